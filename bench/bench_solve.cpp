@@ -1,0 +1,82 @@
+// resection-bench: times solve() with the whole precision report (a plain steady_clock harness,
+// medians over repetitions). Cases: the seed's exercise from its approximation, and a seeded
+// near-vertical scene of 10⁶ points. Run from a Release build:
+//   cmake --preset release && cmake --build --preset release && build/release/bench/resection-bench
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <resection/resection.hpp>
+#include <vector>
+
+#include "support/exercise.hpp"
+#include "support/scenes.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;  // Linux: KiB
+}
+
+// Median over `reps` timings of `batch` calls each, in microseconds per call.
+template <class F>
+double median_us(int reps, int batch, F&& f) {
+  std::vector<double> t;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < batch; ++i) f();
+    t.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / batch);
+  }
+  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+  return t[t.size() / 2];
+}
+
+volatile double sink = 0;  // keeps the optimiser from dropping the solves
+
+}  // namespace
+
+int main() {
+  std::printf("resection %s benchmark (median of repetitions; one core)\n\n",
+              resection::version_string);
+  std::printf("%-34s %14s %12s %14s\n", "case", "time", "iterations", "peak RSS");
+
+  {
+    const auto problem = testdata::exercise_problem();
+    const auto approx = testdata::exercise_approximation();
+    const auto r = resection::solve(problem, approx);
+    const double us = median_us(31, 20000, [&] {
+      const auto rep = resection::solve(problem, approx);
+      sink = sink + rep.precision.std_dev(0);
+    });
+    std::printf("%-34s %11.3f us %12d %10.1f MiB\n", "exercise (7 points, full report)", us,
+                r.iterations, peak_rss_mib());
+  }
+  {
+    const int n = 1000000;
+    const auto scene = testdata::near_vertical(n, 2024, 0.005);
+    const double rss_input = peak_rss_mib();
+    for (bool store : {false, true}) {
+      resection::Options<double> o;
+      o.store_residuals = store;
+      const auto r = resection::solve(scene.problem, scene.approximation, o);
+      if (!r.usable()) {
+        std::printf("n = 10^6 failed: %s\n", r.message.c_str());
+        return 1;
+      }
+      const double us = median_us(7, 1, [&] {
+        const auto rep = resection::solve(scene.problem, scene.approximation, o);
+        sink = sink + rep.precision.std_dev(0);
+      });
+      std::printf("%-34s %11.3f ms %12d %10.1f MiB (input alone: %.1f MiB)\n",
+                  store ? "10^6 points, residuals stored" : "10^6 points, no residual vector",
+                  us / 1000.0, r.iterations, peak_rss_mib(), rss_input);
+    }
+  }
+  return 0;
+}

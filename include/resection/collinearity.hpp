@@ -1,0 +1,115 @@
+#pragma once
+/// \file collinearity.hpp
+/// The collinearity equations of the seed and their analytic 2×6 Jacobian.
+///
+/// With d = (X − X0, Y − Y0, Z − Z0) the ground point relative to the projection centre (ground
+/// frame, m) and Q = M·d (image frame, m), the seed's functional model La = F(Xa) is
+///
+///   x − x0 = −f·Qx/Qz,    y − y0 = −f·Qy/Qz            (x, y, x0, y0, f in mm)
+///
+/// A point in front of the camera has Qz < 0. The Jacobian follows the seed's quotient rule,
+///
+///   ∂x/∂p = −f·(Qz·∂Qx/∂p − Qx·∂Qz/∂p)/Qz²,   ∂y/∂p = −f·(Qz·∂Qy/∂p − Qy·∂Qz/∂p)/Qz²,
+///
+/// with ∂Q/∂(X0, Y0, Z0) = −M, ∂Q/∂ω = ∂M/∂ω·d = (−m13·dY + m12·dZ, −m23·dY + m22·dZ,
+/// −m33·dY + m32·dZ), ∂Q/∂φ = ∂M/∂φ·d (the seed's written-out φ terms) and ∂Q/∂κ = (Qy, −Qx, 0).
+/// Units of the Jacobian: mm/m for the position columns, mm/rad for the angle columns.
+
+#include <Eigen/Core>
+
+#include "orientation.hpp"
+#include "rotation.hpp"
+
+namespace resection {
+
+template <typename Scalar>
+using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+template <typename Scalar>
+using Matrix2 = Eigen::Matrix<Scalar, 2, 2>;
+template <typename Scalar>
+using Matrix26 = Eigen::Matrix<Scalar, 2, 6>;
+
+/// The collinearity projection for one exterior and interior orientation.
+///
+/// Construction computes M and ∂M/∂φ once (the trigonometry); each call then costs a few dozen
+/// flops per point, so an adjuster builds one per iteration and applies it to every point.
+template <typename Scalar>
+class Collinearity {
+ public:
+  Collinearity(const ExteriorOrientation<Scalar>& eo, const InteriorOrientation<Scalar>& io)
+      : rot_(rotation_with_derivatives(eo.omega, eo.phi, eo.kappa)),
+        centre_(eo.position),
+        io_(io) {}
+
+  /// Q = M·(X − X0): the ground point in the image frame [m]; Q(2) < 0 in front of the camera.
+  Vector3<Scalar> image_frame(const Vector3<Scalar>& ground) const {
+    return rot_.M * (ground - centre_);
+  }
+
+  /// Photo coordinates (x, y) [mm] of a ground point (X, Y, Z) [m].
+  Vector2<Scalar> operator()(const Vector3<Scalar>& ground) const {
+    const Vector3<Scalar> Q = image_frame(ground);
+    const Scalar s = -io_.f / Q(2);
+    return Vector2<Scalar>(io_.x0 + s * Q(0), io_.y0 + s * Q(1));
+  }
+
+  /// Photo coordinates (x, y) [mm] and, in J_xy_eop, ∂(x, y)/∂(X0, Y0, Z0, ω, φ, κ)
+  /// [mm/m, mm/rad]. Also returns Qz [m] in *depth when depth is not null.
+  Vector2<Scalar> project(const Vector3<Scalar>& ground, Matrix26<Scalar>& J_xy_eop,
+                          Scalar* depth = nullptr) const {
+    const Matrix3<Scalar>& M = rot_.M;
+    const Vector3<Scalar> d = ground - centre_;
+    const Vector3<Scalar> Q = M * d;
+    if (depth != nullptr) *depth = Q(2);
+    const Scalar s = -io_.f / Q(2);  // −f/Qz
+    const Scalar u = Q(0) / Q(2);    // Qx/Qz
+    const Scalar w = Q(1) / Q(2);    // Qy/Qz
+    // ∂x/∂p = s·(∂Qx/∂p − u·∂Qz/∂p), ∂y/∂p = s·(∂Qy/∂p − w·∂Qz/∂p).
+    // Position: ∂Q/∂X0 = −M·e_j.
+    for (int j = 0; j < 3; ++j) {
+      J_xy_eop(0, j) = s * (u * M(2, j) - M(0, j));
+      J_xy_eop(1, j) = s * (w * M(2, j) - M(1, j));
+    }
+    // ω: ∂Q/∂ω = (−m13·dY + m12·dZ, −m23·dY + m22·dZ, −m33·dY + m32·dZ).
+    const Scalar dQx_dw = -M(0, 2) * d(1) + M(0, 1) * d(2);
+    const Scalar dQy_dw = -M(1, 2) * d(1) + M(1, 1) * d(2);
+    const Scalar dQz_dw = -M(2, 2) * d(1) + M(2, 1) * d(2);
+    J_xy_eop(0, 3) = s * (dQx_dw - u * dQz_dw);
+    J_xy_eop(1, 3) = s * (dQy_dw - w * dQz_dw);
+    // φ: ∂Q/∂φ = ∂M/∂φ·d.
+    const Vector3<Scalar> dQ_dp = rot_.dM_dphi * d;
+    J_xy_eop(0, 4) = s * (dQ_dp(0) - u * dQ_dp(2));
+    J_xy_eop(1, 4) = s * (dQ_dp(1) - w * dQ_dp(2));
+    // κ: ∂Q/∂κ = (Qy, −Qx, 0).
+    J_xy_eop(0, 5) = s * Q(1);
+    J_xy_eop(1, 5) = -s * Q(0);
+    return Vector2<Scalar>(io_.x0 + s * Q(0), io_.y0 + s * Q(1));
+  }
+
+  /// M, ∂M/∂ω, ∂M/∂φ, ∂M/∂κ of this orientation.
+  const RotationWithDerivatives<Scalar>& rotation() const { return rot_; }
+
+ private:
+  RotationWithDerivatives<Scalar> rot_;
+  Vector3<Scalar> centre_;
+  InteriorOrientation<Scalar> io_;
+};
+
+/// Photo coordinates (x, y) [mm] of a ground point [m]: one-off form of Collinearity.
+template <typename Scalar>
+Vector2<Scalar> project(const ExteriorOrientation<Scalar>& eo,
+                        const InteriorOrientation<Scalar>& io, const Vector3<Scalar>& ground) {
+  return Collinearity<Scalar>(eo, io)(ground);
+}
+
+/// ∂(x, y)/∂(X0, Y0, Z0, ω, φ, κ) [mm/m, mm/rad] at a ground point [m]: one-off form.
+template <typename Scalar>
+Matrix26<Scalar> collinearity_jacobian(const ExteriorOrientation<Scalar>& eo,
+                                       const InteriorOrientation<Scalar>& io,
+                                       const Vector3<Scalar>& ground) {
+  Matrix26<Scalar> J;
+  Collinearity<Scalar>(eo, io).project(ground, J);
+  return J;
+}
+
+}  // namespace resection

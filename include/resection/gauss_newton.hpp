@@ -1,0 +1,357 @@
+#pragma once
+/// \file gauss_newton.hpp
+/// A generic dense normal-equation Gauss–Newton adjuster: the parametric method (Gauss–Markov
+/// model La = F(Xa)). No photogrammetry inside; resection's model lives in solve.hpp.
+///
+/// At each iteration, with r = F(x) − Lb the residual of the current estimate, A = ∂F/∂x and P the
+/// weight matrix, the model adds its observation blocks one by one to
+///
+///   N = AᵀPA (u×u),   g = AᵀPr (u),   vᵀPv = rᵀPr,
+///
+/// so neither the 2n×2n weight matrix nor the 2n×u design matrix is ever formed: the cost of an
+/// iteration grows linearly with the number of blocks and the memory not at all. The correction
+/// is dx = −N⁻¹g (Cholesky factorisation of the Jacobi-scaled N, whose conditioning is checked),
+/// and x ← x + dx. Parameter count: the compile-time `Model::kNumParams`, or Eigen::Dynamic with
+/// `model.num_params()`; a fixed count keeps every matrix on the stack (no heap allocation in the
+/// loop).
+///
+/// Model requirements:
+///   using Scalar = ...;
+///   static constexpr int kNumParams = ...;                      // or Eigen::Dynamic
+///   int num_params() const;
+///   template <class Acc> Eigen::Index linearize(const Vector& x, Acc& acc) const;
+///     // calls acc.add(J, r, P) or acc.add_diagonal(J, r, w) for every observation block;
+///     // returns −1, or the index of the block at which F or its Jacobian is not finite
+///   Scalar vtpv(const Vector& x) const;  // rᵀPr at x (no Jacobian)
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "detail/not_computed.hpp"
+
+namespace resection {
+
+/// Accumulates the normal equations N = AᵀPA, g = AᵀPr and vᵀPv = rᵀPr block by block.
+template <typename Scalar, int NumParams>
+class NormalEquations {
+ public:
+  using Matrix = Eigen::Matrix<Scalar, NumParams, NumParams>;
+  using Vector = Eigen::Matrix<Scalar, NumParams, 1>;
+
+  /// num_params: the parameter count u (must equal NumParams when that is fixed).
+  explicit NormalEquations(int num_params) : N_(num_params, num_params), g_(num_params) { reset(); }
+
+  /// Sets N, g and vᵀPv to zero.
+  void reset() {
+    N_.setZero();
+    g_.setZero();
+    vtpv_ = Scalar(0);
+    lower_pending_ = false;
+  }
+
+  /// Adds one observation block: J = ∂F/∂x (k×u), r = F(x) − Lb (k), P its weight (k×k, SPD).
+  template <typename DerivedJ, typename DerivedR, typename DerivedP>
+  void add(const Eigen::MatrixBase<DerivedJ>& J, const Eigen::MatrixBase<DerivedR>& r,
+           const Eigen::MatrixBase<DerivedP>& P) {
+    const auto PJ = (P * J).eval();  // k×u
+    const auto Pr = (P * r).eval();  // k
+    if (lower_pending_) normal_matrix();
+    N_.noalias() += J.transpose().lazyProduct(PJ);
+    g_.noalias() += J.transpose() * Pr;
+    vtpv_ += r.dot(Pr);
+  }
+
+  /// Adds one block with a diagonal weight matrix P = diag(w): the common case, summed over the
+  /// upper triangle of N only (N is symmetric) to halve the work.
+  template <typename DerivedJ, typename DerivedR, typename DerivedW>
+  void add_diagonal(const Eigen::MatrixBase<DerivedJ>& J, const Eigen::MatrixBase<DerivedR>& r,
+                    const Eigen::MatrixBase<DerivedW>& w) {
+    const auto WJ = (w.asDiagonal() * J).eval();
+    const Eigen::Index k = J.rows();
+    for (Eigen::Index j = 0; j < J.cols(); ++j) {
+      for (Eigen::Index i = 0; i <= j; ++i) {
+        Scalar sum = N_(i, j);
+        for (Eigen::Index row = 0; row < k; ++row) sum += J(row, i) * WJ(row, j);
+        N_(i, j) = sum;
+      }
+      Scalar gj = g_(j);
+      for (Eigen::Index row = 0; row < k; ++row) gj += WJ(row, j) * r(row);
+      g_(j) = gj;
+    }
+    for (Eigen::Index row = 0; row < k; ++row) vtpv_ += w(row) * r(row) * r(row);
+    lower_pending_ = true;
+  }
+
+  /// N = AᵀPA.
+  const Matrix& normal_matrix() const {
+    if (lower_pending_) {  // mirror what add_diagonal summed into the upper triangle
+      N_.template triangularView<Eigen::StrictlyLower>() = N_.transpose();
+      lower_pending_ = false;
+    }
+    return N_;
+  }
+  const Vector& gradient() const { return g_; }  ///< g = AᵀPr (half the gradient of vᵀPv)
+  Scalar vtpv() const { return vtpv_; }          ///< vᵀPv = rᵀPr
+  /// True when N, g and vᵀPv are all finite.
+  bool all_finite() const {
+    using std::isfinite;
+    return isfinite(vtpv_) && N_.allFinite() && g_.allFinite();
+  }
+
+ private:
+  mutable Matrix N_;                    // mutable: the lower triangle is filled on demand
+  mutable bool lower_pending_ = false;  // add_diagonal summed the upper triangle only
+  Vector g_;
+  Scalar vtpv_ = Scalar(0);
+};
+
+/// A Cholesky factorisation Ns = L·Lᵀ of the Jacobi-scaled normal matrix Ns = D·N·D with
+/// D = diag(1/√N_ii), which makes the conditioning tests independent of the parameters' units
+/// (metres against radians). Written out (not Eigen::LLT) so that the fixed-size path is
+/// unrolled and its inverse needs no blocked triangular solve.
+template <typename Scalar, int NumParams>
+class ScaledCholesky {
+ public:
+  using Matrix = Eigen::Matrix<Scalar, NumParams, NumParams>;
+  using Vector = Eigen::Matrix<Scalar, NumParams, 1>;
+
+  explicit ScaledCholesky(int num_params) : d_(num_params), L_(num_params, num_params) {}
+
+  /// Factorises N. False when a diagonal entry is not finite and > 0, or a pivot of the
+  /// factorisation is not > 0. min_pivot() is then min_j L_jj² ∈ [λmin(Ns), 1] (0 on failure).
+  bool compute(const Matrix& N) {
+    using std::isfinite;
+    using std::sqrt;
+    const Eigen::Index u = N.rows();
+    min_pivot_ = Scalar(0);
+    for (Eigen::Index i = 0; i < u; ++i) {
+      const Scalar n = N(i, i);
+      if (!(n > Scalar(0)) || !isfinite(n)) return false;
+      d_(i) = Scalar(1) / sqrt(n);
+    }
+    Scalar min_pivot = Scalar(1);
+    L_.setZero();
+    for (Eigen::Index j = 0; j < u; ++j) {
+      Scalar pivot = N(j, j) * d_(j) * d_(j);
+      for (Eigen::Index k = 0; k < j; ++k) pivot -= L_(j, k) * L_(j, k);
+      if (!(pivot > Scalar(0)) || !isfinite(pivot)) return false;
+      if (pivot < min_pivot) min_pivot = pivot;
+      const Scalar Ljj = sqrt(pivot);
+      L_(j, j) = Ljj;
+      for (Eigen::Index i = j + 1; i < u; ++i) {
+        Scalar a = N(i, j) * d_(i) * d_(j);
+        for (Eigen::Index k = 0; k < j; ++k) a -= L_(i, k) * L_(j, k);
+        L_(i, j) = a / Ljj;
+      }
+    }
+    min_pivot_ = min_pivot;
+    return true;
+  }
+
+  /// N⁻¹·b.
+  Vector solve(const Vector& b) const {
+    const Eigen::Index u = b.size();
+    Vector z = d_.cwiseProduct(b);
+    for (Eigen::Index i = 0; i < u; ++i) {  // L·y = D·b
+      for (Eigen::Index k = 0; k < i; ++k) z(i) -= L_(i, k) * z(k);
+      z(i) /= L_(i, i);
+    }
+    for (Eigen::Index i = u - 1; i >= 0; --i) {  // Lᵀ·w = y
+      for (Eigen::Index k = i + 1; k < u; ++k) z(i) -= L_(k, i) * z(k);
+      z(i) /= L_(i, i);
+    }
+    return d_.cwiseProduct(z);
+  }
+
+  /// N⁻¹ = D·L⁻ᵀ·L⁻¹·D, the cofactor matrix of the parameters; *rcond (when not null) receives
+  /// the reciprocal 1-norm condition number 1/(‖Ns‖₁·‖Ns⁻¹‖₁) of the scaled matrix.
+  Matrix inverse(Scalar* rcond = nullptr) const {
+    const Eigen::Index u = d_.size();
+    Matrix Linv = Matrix::Zero(u, u);
+    for (Eigen::Index j = 0; j < u; ++j) {
+      Linv(j, j) = Scalar(1) / L_(j, j);
+      for (Eigen::Index i = j + 1; i < u; ++i) {
+        Scalar a = Scalar(0);
+        for (Eigen::Index k = j; k < i; ++k) a -= L_(i, k) * Linv(k, j);
+        Linv(i, j) = a / L_(i, i);
+      }
+    }
+    const Matrix Ns_inv = Linv.transpose() * Linv;
+    if (rcond != nullptr) {
+      const Matrix Ns = L_ * L_.transpose();
+      const Scalar norm = Ns.cwiseAbs().colwise().sum().maxCoeff();
+      const Scalar norm_inv = Ns_inv.cwiseAbs().colwise().sum().maxCoeff();
+      *rcond = Scalar(1) / (norm * norm_inv);
+    }
+    return d_.asDiagonal() * Ns_inv * d_.asDiagonal();
+  }
+
+  /// min_j L_jj² of the last successful compute(): a cheap bound, λmin(Ns) ≤ min_pivot ≤ 1.
+  Scalar min_pivot() const { return min_pivot_; }
+
+ private:
+  Vector d_;
+  Matrix L_;  // lower triangular
+  Scalar min_pivot_ = Scalar(0);
+};
+
+/// Why the adjuster stopped.
+enum class GaussNewtonStatus {
+  converged,       ///< every |dx_i| ≤ tolerance_i
+  max_iterations,  ///< max_iterations corrections applied without converging
+  diverged,        ///< vᵀPv grew in divergence_increases consecutive iterations
+  singular,        ///< N not positive definite, or rcond(D·N·D) < min_rcond
+  non_finite,      ///< F, its Jacobian, N or the correction not finite
+};
+
+/// Stopping rules of the adjuster; every field has a default.
+template <typename Scalar>
+struct GaussNewtonOptions {
+  /// Stop (max_iterations) after this many corrections.
+  int max_iterations = 50;
+  /// Stop (diverged) when vᵀPv_k > vᵀPv_{k−1}·(1 + divergence_margin) in this many consecutive
+  /// iterations.
+  int divergence_increases = 3;
+  /// Relative growth of vᵀPv that counts as an increase (absorbs rounding near the minimum).
+  Scalar divergence_margin = Scalar(1e-9);
+  /// Stop (singular) when the reciprocal 1-norm condition number of the Jacobi-scaled normal
+  /// matrix D·N·D at the final estimate, or the smallest Cholesky pivot of D·N·D during the
+  /// iterations, is below this.
+  Scalar min_rcond = Scalar(1e-12);
+};
+
+/// One iteration: the correction applied and vᵀPv before and after it.
+template <typename Scalar, int NumParams>
+struct GaussNewtonIteration {
+  int number = 0;  ///< 1-based
+  /// dx = −N⁻¹g
+  Eigen::Matrix<Scalar, NumParams, 1> correction =
+      detail::not_computed<Eigen::Matrix<Scalar, NumParams, 1>>();
+  Scalar vtpv_before = std::numeric_limits<Scalar>::quiet_NaN();  ///< rᵀPr at x_{k−1}
+  Scalar vtpv_after = std::numeric_limits<Scalar>::quiet_NaN();  ///< rᵀPr at x_k = x_{k−1} + dx
+};
+
+/// What the adjuster returns. `x` is the final estimate and `vtpv` its rᵀPr. `normal_matrix`,
+/// `inverse` and `rcond` come from the last linearisation: on `converged` that is at x_{k−1},
+/// the point from which the last correction (below the tolerances) was computed, as in the
+/// usual practice of the parametric method; its difference from N(x_k) is of the order of that
+/// correction.
+template <typename Scalar, int NumParams>
+struct GaussNewtonSummary {
+  using Matrix = Eigen::Matrix<Scalar, NumParams, NumParams>;
+  using Vector = Eigen::Matrix<Scalar, NumParams, 1>;
+
+  GaussNewtonStatus status = GaussNewtonStatus::non_finite;
+  int iterations = 0;                         ///< corrections applied
+  Vector x = detail::not_computed<Vector>();  ///< final estimate
+  /// N = AᵀPA of the last linearisation
+  Matrix normal_matrix = detail::not_computed<Matrix>();
+  /// N⁻¹ of the last linearisation (NaN unless converged or max_iterations)
+  Matrix inverse = detail::not_computed<Matrix>();
+  Scalar vtpv = std::numeric_limits<Scalar>::quiet_NaN();  ///< vᵀPv at x
+  /// Reciprocal 1-norm condition number of D·N·D (on singular: the smallest pivot, or 0).
+  Scalar rcond = std::numeric_limits<Scalar>::quiet_NaN();
+  Eigen::Index failed_block = -1;  ///< block that was not finite (non_finite), else −1
+  std::vector<GaussNewtonIteration<Scalar, NumParams>> history;
+};
+
+/// Runs Gauss–Newton from x0 until every |dx_i| ≤ tolerance(i) (absolute, in the parameters'
+/// units), or another stopping rule of `options` fires. Never throws on bad data.
+template <typename Model>
+GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
+    const Model& model, const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& x0,
+    const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& tolerance,
+    const GaussNewtonOptions<typename Model::Scalar>& options = {}) {
+  using Scalar = typename Model::Scalar;
+  constexpr int U = Model::kNumParams;
+  using Summary = GaussNewtonSummary<Scalar, U>;
+  using Vector = typename Summary::Vector;
+  using Matrix = typename Summary::Matrix;
+  using std::isfinite;
+  const int u = model.num_params();
+  const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+
+  Summary out;
+  out.x = x0;
+  out.normal_matrix.setConstant(u, u, nan);
+  out.inverse.setConstant(u, u, nan);
+  out.history.reserve(static_cast<std::size_t>(std::min(std::max(options.max_iterations, 0), 16)));
+
+  NormalEquations<Scalar, U> ne(u);
+  ScaledCholesky<Scalar, U> chol(u);
+
+  // Linearises at out.x; false (status non_finite) when anything is not finite.
+  auto linearize = [&]() {
+    ne.reset();
+    out.failed_block = model.linearize(out.x, ne);
+    out.vtpv = ne.vtpv();
+    out.normal_matrix = ne.normal_matrix();
+    if (out.failed_block >= 0 || !ne.all_finite()) {
+      out.status = GaussNewtonStatus::non_finite;
+      return false;
+    }
+    return true;
+  };
+
+  if (!linearize()) return out;
+  int increases = 0;
+  for (int k = 1;; ++k) {
+    const bool factored = chol.compute(out.normal_matrix);
+    out.rcond = factored ? chol.min_pivot() : Scalar(0);
+    if (!factored || !(out.rcond >= options.min_rcond)) {
+      out.status = GaussNewtonStatus::singular;
+      return out;
+    }
+    if (k > options.max_iterations) {
+      out.status = GaussNewtonStatus::max_iterations;
+      break;
+    }
+    const Vector dx = -chol.solve(ne.gradient());
+    if (!dx.allFinite()) {
+      out.status = GaussNewtonStatus::non_finite;
+      return out;
+    }
+    GaussNewtonIteration<Scalar, U> it;
+    it.number = k;
+    it.correction = dx;
+    it.vtpv_before = out.vtpv;
+    out.x += dx;
+    ++out.iterations;
+    if ((dx.cwiseAbs().array() <= tolerance.array()).all()) {
+      // Converged: keep N of x_{k−1} (see GaussNewtonSummary), take vᵀPv at x_k.
+      out.vtpv = model.vtpv(out.x);
+      it.vtpv_after = out.vtpv;
+      out.history.push_back(it);
+      if (!isfinite(out.vtpv)) {
+        out.status = GaussNewtonStatus::non_finite;
+        return out;
+      }
+      out.status = GaussNewtonStatus::converged;
+      break;
+    }
+    const bool finite = linearize();
+    it.vtpv_after = out.vtpv;
+    out.history.push_back(it);
+    if (!finite) return out;
+    increases =
+        out.vtpv > it.vtpv_before * (Scalar(1) + options.divergence_margin) ? increases + 1 : 0;
+    if (increases >= options.divergence_increases) {
+      out.status = GaussNewtonStatus::diverged;
+      return out;
+    }
+  }
+  Scalar rcond = Scalar(0);
+  const Matrix inverse = chol.inverse(&rcond);
+  out.rcond = rcond;
+  if (!(rcond >= options.min_rcond) || !inverse.allFinite()) {
+    out.status = GaussNewtonStatus::singular;
+    return out;
+  }
+  out.inverse = inverse;
+  return out;
+}
+
+}  // namespace resection

@@ -1,0 +1,351 @@
+#pragma once
+/// \file io.hpp
+/// The observation-file reader, usable by any tool (not only the CLI).
+///
+/// Format (one item per line; comments run from '#' to the end of the line):
+///   f 153.010                     principal distance [mm] (required, > 0)
+///   pp 0 0                        principal point x0 y0 [mm] (default 0 0)
+///   sigma 0.40                    std dev of the photo coordinates [mm]: σ, or σx σy
+///                                 (absent: unit weights, relative precision)
+///   approx X0 Y0 Z0 ω φ κ         approximation: [m] and [degrees] (required for now)
+///   ID x y X Y Z                  a control point: any id that is not a keyword, x y [mm],
+///                                 X Y Z [m]
+/// Numbers take '.' or ',' as the decimal separator (the seed's table writes 153,010); fields are
+/// separated by spaces or tabs; CRLF line ends, a UTF-8 byte-order mark and trailing comments
+/// are accepted. The reader never throws: it returns a ReadResult whose error, if any, names
+/// the file, the line and the point.
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <unordered_map>
+#include <vector>
+
+#include "observations.hpp"
+#include "orientation.hpp"
+
+namespace resection {
+
+/// What went wrong while reading an observation file.
+struct ReadError {
+  enum class Kind {
+    none,   ///< no error
+    io,     ///< the file could not be opened or read
+    parse,  ///< the contents are not a valid observation file
+  };
+  Kind kind = Kind::none;
+  std::string file;     ///< the name the file was given as
+  int line = 0;         ///< 1-based line number (0 for I/O errors)
+  std::string message;  ///< what is wrong, naming the point id where there is one
+
+  /// "FILE:LINE: message" (or "FILE: message" without a line).
+  std::string what() const {
+    return file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + message;
+  }
+};
+
+/// The contents of an observation file.
+struct ObservationFile {
+  Problem<double> problem;  ///< camera, weights and points (each with its line number)
+  /// From `approx` (angles converted to radians); empty when the file has none.
+  std::optional<ExteriorOrientation<double>> approximation;
+  int line_f = 0, line_pp = 0, line_sigma = 0, line_approx = 0;  ///< where each keyword was
+};
+
+/// A parse result: `error.kind == none` and the data, or the first error found.
+struct ReadResult {
+  ObservationFile data;
+  ReadError error;
+  bool ok() const { return error.kind == ReadError::Kind::none; }
+};
+
+/// Longest accepted line, in bytes (a guard against binary files and runaway input).
+inline constexpr std::size_t kMaxLineLength = 4096;
+
+/// The keywords of the format, in the order the reader documents them.
+inline constexpr const char* kKeywords[] = {"f", "pp", "sigma", "approx"};
+
+namespace detail {
+
+/// Parses one number with '.' or ',' as decimal separator; false unless the whole token is a
+/// finite double. *why receives the reason on failure.
+inline bool parse_number(std::string_view token, double& value, std::string* why) {
+  std::string s(token);
+  const auto commas = std::count(s.begin(), s.end(), ',');
+  const auto dots = std::count(s.begin(), s.end(), '.');
+  if (commas + dots > 1) {
+    *why = "has more than one decimal separator";
+    return false;
+  }
+  std::replace(s.begin(), s.end(), ',', '.');
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  // from_chars takes no leading '+'
+  if (last - first > 1 && first[0] == '+' && first[1] != '-') ++first;
+  const auto res = std::from_chars(first, last, value, std::chars_format::general);
+  if (res.ec == std::errc::result_out_of_range) {
+    *why = "is out of the range of a double-precision number";
+    return false;
+  }
+  if (res.ec != std::errc() || res.ptr != last) {
+    *why = "is not a number";
+    return false;
+  }
+  if (!std::isfinite(value)) {
+    *why = "is not a finite number";
+    return false;
+  }
+  return true;
+}
+
+/// Levenshtein distance, for "did you mean" suggestions on short tokens.
+inline std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+/// Length of the valid UTF-8 sequence starting at s[i], or 0 when it is not valid.
+inline std::size_t utf8_sequence_length(std::string_view s, std::size_t i) {
+  const auto c = static_cast<unsigned char>(s[i]);
+  std::size_t n = 0;
+  unsigned min_code = 0;
+  unsigned code = 0;
+  if (c < 0x80) return 1;
+  if ((c & 0xE0) == 0xC0)
+    n = 2, code = c & 0x1F, min_code = 0x80;
+  else if ((c & 0xF0) == 0xE0)
+    n = 3, code = c & 0x0F, min_code = 0x800;
+  else if ((c & 0xF8) == 0xF0)
+    n = 4, code = c & 0x07, min_code = 0x10000;
+  else
+    return 0;
+  if (i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const auto cc = static_cast<unsigned char>(s[i + k]);
+    if ((cc & 0xC0) != 0x80) return 0;
+    code = (code << 6) | (cc & 0x3F);
+  }
+  if (code < min_code || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return 0;
+  return n;
+}
+
+}  // namespace detail
+
+/// Parses the text of an observation file; `source` names it in messages.
+inline ReadResult parse_observations(std::string_view text, const std::string& source) {
+  ReadResult result;
+  ObservationFile& out = result.data;
+  auto fail = [&](int line, std::string message) {
+    result.error.kind = ReadError::Kind::parse;
+    result.error.file = source;
+    result.error.line = line;
+    result.error.message = std::move(message);
+    return result;
+  };
+
+  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  if (text.empty()) return fail(1, "the file is empty: expected `f`, `approx` and point rows");
+
+  bool have_f = false;
+  std::unordered_map<std::string, int> id_lines;  // id -> line of first use
+  int line_no = 0;
+  std::size_t pos = 0;
+  std::vector<std::string_view> tokens;
+  while (pos < text.size()) {
+    ++line_no;
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    if (line.size() > kMaxLineLength)
+      return fail(line_no, "the line is longer than " + std::to_string(kMaxLineLength) +
+                               " bytes (" + std::to_string(line.size()) +
+                               "): is this an observation file?");
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    // Characters: tab and printable ASCII, or valid UTF-8; a lone CR or a NUL byte is an error.
+    for (std::size_t i = 0; i < line.size();) {
+      const auto c = static_cast<unsigned char>(line[i]);
+      if (c == '\r')
+        return fail(
+            line_no,
+            "a carriage return (\\r) not followed by a line feed: use LF or CRLF line ends");
+      if (c == 0) return fail(line_no, "a NUL byte: this is binary data, not an observation file");
+      if ((c < 0x20 && c != '\t') || c == 0x7F) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "0x%02X", c);
+        return fail(line_no, std::string("a control character (") + buf +
+                                 "): this is not a text observation file");
+      }
+      const std::size_t n = detail::utf8_sequence_length(line, i);
+      if (n == 0) return fail(line_no, "the text is not valid UTF-8");
+      i += n;
+    }
+    const std::size_t hash = line.find('#');
+    if (hash != std::string_view::npos) line = line.substr(0, hash);
+
+    tokens.clear();
+    for (std::size_t i = 0; i < line.size();) {
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+      const std::size_t start = i;
+      while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+      if (i > start) tokens.push_back(line.substr(start, i - start));
+    }
+    if (tokens.empty()) continue;
+
+    const std::string_view key = tokens[0];
+    const std::size_t nvalues = tokens.size() - 1;
+    // Parses the values of this line into v; on error returns the message.
+    double v[6] = {0, 0, 0, 0, 0, 0};
+    auto numbers = [&](const std::string& what) -> std::string {
+      for (std::size_t k = 0; k < nvalues && k < 6; ++k) {
+        std::string why;
+        if (!detail::parse_number(tokens[k + 1], v[k], &why))
+          return "value " + std::to_string(k + 1) + " of " + what + ", `" +
+                 std::string(tokens[k + 1]) + "`, " + why;
+      }
+      return {};
+    };
+    auto once = [&](int& where, const char* name) -> std::string {
+      if (where != 0)
+        return std::string("the keyword `") + name + "` is given twice (first on line " +
+               std::to_string(where) + ")";
+      where = line_no;
+      return {};
+    };
+    std::string err;
+    if (key == "f") {
+      if (!(err = once(out.line_f, "f")).empty()) return fail(line_no, err);
+      if (nvalues != 1)
+        return fail(line_no, "`f` takes 1 value (the principal distance [mm]), not " +
+                                 std::to_string(nvalues));
+      if (!(err = numbers("`f`")).empty()) return fail(line_no, err);
+      if (!(v[0] > 0))
+        return fail(line_no,
+                    "the principal distance f must be > 0 [mm], not " + std::string(tokens[1]));
+      out.problem.interior.f = v[0];
+      have_f = true;
+    } else if (key == "pp") {
+      if (!(err = once(out.line_pp, "pp")).empty()) return fail(line_no, err);
+      if (nvalues != 2)
+        return fail(line_no, "`pp` takes 2 values (x0 y0 [mm]), not " + std::to_string(nvalues));
+      if (!(err = numbers("`pp`")).empty()) return fail(line_no, err);
+      out.problem.interior.x0 = v[0];
+      out.problem.interior.y0 = v[1];
+    } else if (key == "sigma") {
+      if (!(err = once(out.line_sigma, "sigma")).empty()) return fail(line_no, err);
+      if (nvalues != 1 && nvalues != 2)
+        return fail(line_no, "`sigma` takes 1 value (σx = σy) or 2 (σx σy) [mm], not " +
+                                 std::to_string(nvalues));
+      if (!(err = numbers("`sigma`")).empty()) return fail(line_no, err);
+      if (nvalues == 1) v[1] = v[0];
+      if (!(v[0] > 0) || !(v[1] > 0)) return fail(line_no, "a standard deviation must be > 0 [mm]");
+      out.problem.image_sigma << v[0], v[1];
+      out.problem.sigma_given = true;
+    } else if (key == "approx") {
+      if (!(err = once(out.line_approx, "approx")).empty()) return fail(line_no, err);
+      if (nvalues != 6)
+        return fail(line_no,
+                    "`approx` takes 6 values (X0 Y0 Z0 [m], omega phi kappa [degrees]), not " +
+                        std::to_string(nvalues));
+      if (!(err = numbers("`approx`")).empty()) return fail(line_no, err);
+      out.approximation =
+          ExteriorOrientation<double>::from_degrees(v[0], v[1], v[2], v[3], v[4], v[5]);
+    } else {
+      const std::string id(key);
+      if (nvalues != 5) {
+        std::string msg = "a point row is an id and 5 numbers (x y [mm], X Y Z [m]); `" + id +
+                          "` is followed by " + std::to_string(nvalues) +
+                          (nvalues == 1 ? " value" : " values");
+        std::string best;
+        std::size_t best_d = 3;
+        for (const char* kw : kKeywords) {
+          const std::size_t d = detail::edit_distance(id, kw);
+          if (d < best_d && d <= std::max<std::size_t>(1, id.size() / 3)) best = kw, best_d = d;
+        }
+        if (!best.empty())
+          msg += ": a misspelt keyword? did you mean `" + best + "`?";
+        else if (nvalues < 5)
+          msg += " (a misspelt keyword, or a value missing?)";
+        return fail(line_no, msg);
+      }
+      if (!(err = numbers("point " + id)).empty()) return fail(line_no, err);
+      const auto [it, inserted] = id_lines.emplace(id, line_no);
+      if (!inserted)
+        return fail(line_no, "point id `" + id + "` is used twice: first on line " +
+                                 std::to_string(it->second) + ", again on line " +
+                                 std::to_string(line_no));
+      ControlPoint<double> p;
+      p.id = id;
+      p.image << v[0], v[1];
+      p.ground << v[2], v[3], v[4];
+      p.line = line_no;
+      out.problem.points.push_back(std::move(p));
+    }
+  }
+
+  const int last = std::max(line_no, 1);
+  if (!have_f)
+    return fail(last, "end of file without the principal distance: add a line `f VALUE` [mm]");
+  if (!out.approximation)
+    return fail(last,
+                "end of file without an approximation: add a line `approx X0 Y0 Z0 omega phi "
+                "kappa` ([m], [degrees])");
+  if (out.problem.points.empty())
+    return fail(last, "end of file without any point rows (id x y X Y Z)");
+  if (out.problem.points.size() < 3)
+    return fail(
+        last, "only " + std::to_string(out.problem.points.size()) +
+                  (out.problem.points.size() == 1 ? " point" : " points") +
+                  ": at least 3 are needed (2n = " + std::to_string(2 * out.problem.points.size()) +
+                  " observations < 6 unknowns, underdetermined)");
+  return result;
+}
+
+/// Reads a whole stream and parses it; `source` names it in messages.
+inline ReadResult read_observations(std::istream& in, const std::string& source) {
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    ReadResult r;
+    r.error = {ReadError::Kind::io, source, 0, "cannot read the input"};
+    return r;
+  }
+  return parse_observations(text, source);
+}
+
+/// Opens and parses the file at `path`.
+inline ReadResult read_observation_file(const std::string& path) {
+  ReadResult r;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    r.error = {ReadError::Kind::io, path, 0, "is a directory, not an observation file"};
+    return r;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    r.error = {ReadError::Kind::io, path, 0,
+               std::string("cannot open the file for reading: ") + std::strerror(errno)};
+    return r;
+  }
+  return read_observations(in, path);
+}
+
+}  // namespace resection

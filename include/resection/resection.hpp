@@ -1,0 +1,14 @@
+#pragma once
+/// \file resection.hpp
+/// Umbrella header: photogrammetric space resection by the parametric method (collinearity
+/// equations, Gauss–Markov model La = F(Xa)) with its precision. See README.md.
+
+#include "collinearity.hpp"
+#include "gauss_newton.hpp"
+#include "io.hpp"
+#include "observations.hpp"
+#include "orientation.hpp"
+#include "precision.hpp"
+#include "rotation.hpp"
+#include "solve.hpp"
+#include "version.hpp"

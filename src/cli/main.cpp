@@ -1,0 +1,104 @@
+// resect: space resection of one image from an observation file (see README.md).
+//
+// Exit codes: 0 converged and usable; 1 not converged, singular or otherwise unusable;
+// 2 bad input or usage; 3 the file cannot be read.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <resection/resection.hpp>
+#include <string>
+
+#include "report.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitUnusable = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitIo = 3;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "resect " RESECTION_VERSION_STRING
+      ": photogrammetric space resection by the parametric method (collinearity equations,\n"
+      "Gauss-Markov model La = F(Xa)). Reads an observation file and prints the adjusted\n"
+      "exterior orientation X0 Y0 Z0 omega phi kappa with its precision.",
+      "resect"};
+  app.footer(
+      "Examples:\n"
+      "  resect data/exercise.txt            the seed's exercise, full report\n"
+      "  resect --json data/exercise.txt     the same as one JSON object\n"
+      "  resect - < data/exercise.txt        read standard input\n"
+      "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
+      "3 the file cannot be read.");
+  std::string file;
+  bool json = false;
+  resection::Options<double> options;
+  double tol_angle_deg = resection::rad_to_deg(options.angle_tolerance);
+  app.add_option("FILE", file, "observation file ('-' reads standard input)")->required();
+  app.add_flag("--json", json, "print one JSON object instead of the text report");
+  app.add_option("--max-iterations", options.gauss_newton.max_iterations,
+                 "stop after this many iterations")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--tol-position", options.position_tolerance,
+                 "converged when every position correction is <= this [m]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--tol-angle", tol_angle_deg,
+                 "... and every angle correction is <= this [degrees]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.set_version_flag("--version", "resect " RESECTION_VERSION_STRING);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+  options.angle_tolerance = resection::deg_to_rad(tol_angle_deg);
+
+  try {
+    const std::string name = file == "-" ? std::string("<stdin>") : file;
+    const resection::ReadResult read = file == "-" ? resection::read_observations(std::cin, name)
+                                                   : resection::read_observation_file(file);
+    if (!read.ok()) {
+      std::cerr << "resect: " << read.error.what() << "\n";
+      return read.error.kind == resection::ReadError::Kind::io ? kExitIo : kExitBadInput;
+    }
+    const auto& data = read.data;
+    const auto report = resection::solve(data.problem, *data.approximation, options);
+    if (report.status == resection::Status::invalid_input) {
+      std::cerr << "resect: " << name << ": " << report.message << "\n";
+      return kExitBadInput;
+    }
+    if (json) {
+      std::cout << resect::json_report(name, data, report).dump(2) << "\n";
+    } else {
+      resect::print_text_report(std::cout, name, data, options, report);
+    }
+    if (!report.usable()) {
+      std::cerr << "resect: " << name << ": " << resection::to_string(report.status) << ": "
+                << report.message << "\n";
+      return kExitUnusable;
+    }
+    return kExitOk;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "resect: out of memory\n";
+    return kExitIo;
+  } catch (const std::exception& e) {
+    std::cerr << "resect: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}

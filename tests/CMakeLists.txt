@@ -1,0 +1,24 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(resection_catch_main STATIC support/catch_main.cpp)
+target_link_libraries(resection_catch_main PUBLIC Catch2::Catch2)
+
+set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve io no_malloc)
+foreach(name IN LISTS RESECTION_UNIT_TESTS)
+  add_executable(test_${name} test_${name}.cpp)
+  target_link_libraries(test_${name} PRIVATE resection::resection resection_catch_main)
+  target_include_directories(test_${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(test_${name} PRIVATE
+    RESECTION_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  resection_warnings(test_${name})
+  catch_discover_tests(test_${name} TEST_PREFIX "${name}: ")
+endforeach()
+
+if(RESECTION_BUILD_CLI)
+  add_subdirectory(cli)
+endif()
+
+if(RESECTION_INSTALL)
+  add_subdirectory(package)
+endif()

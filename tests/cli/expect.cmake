@@ -1,0 +1,23 @@
+# Runs one resect command and checks its exit code and output.
+#   -DCMD="exe|arg|..."   the command, '|' between its words
+#   -DEXIT=N              the expected exit code
+#   -DSTDOUT=regex        optional, must match standard output
+#   -DSTDERR=regex        optional, must match standard error
+#   -DINPUT=file          optional, fed to standard input
+string(REPLACE "|" ";" CMD "${CMD}")
+if(DEFINED INPUT)
+  execute_process(COMMAND ${CMD} INPUT_FILE "${INPUT}" RESULT_VARIABLE rc
+    OUTPUT_VARIABLE out ERROR_VARIABLE err)
+else()
+  execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+endif()
+if(NOT "${rc}" STREQUAL "${EXIT}")
+  message(FATAL_ERROR "exit code ${rc}, expected ${EXIT}\n--- stdout:\n${out}\n--- stderr:\n${err}")
+endif()
+if(DEFINED STDOUT AND NOT out MATCHES "${STDOUT}")
+  message(FATAL_ERROR "stdout does not match '${STDOUT}':\n${out}\n--- stderr:\n${err}")
+endif()
+if(DEFINED STDERR AND NOT err MATCHES "${STDERR}")
+  message(FATAL_ERROR "stderr does not match '${STDERR}':\n${err}")
+endif()
+message(STATUS "ok: exit ${rc}")

@@ -1,0 +1,32 @@
+# Stages an install of the resection build, then configures, builds and runs the consumer
+# project twice: once with find_package(resection), once with add_subdirectory(<source>).
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE "${WORK_DIR}")
+run(${CMAKE_COMMAND} --install "${RESECTION_BUILD_DIR}" --prefix "${WORK_DIR}/stage")
+if(NOT EXISTS "${WORK_DIR}/stage/share/cmake/resection/resectionConfig.cmake")
+  message(FATAL_ERROR "no resectionConfig.cmake in the staged install")
+endif()
+if(NOT EXISTS "${WORK_DIR}/stage/share/cmake/resection/resectionConfigVersion.cmake")
+  message(FATAL_ERROR "no resectionConfigVersion.cmake in the staged install")
+endif()
+
+foreach(mode find_package add_subdirectory)
+  set(b "${WORK_DIR}/${mode}")
+  run(${CMAKE_COMMAND} -S "${CONSUMER_DIR}" -B "${b}" -G "${GENERATOR}"
+      -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release
+      -DCMAKE_PREFIX_PATH=${WORK_DIR}/stage
+      -DCONSUMER_MODE=${mode} -DRESECTION_SOURCE_DIR=${RESECTION_SOURCE_DIR})
+  run(${CMAKE_COMMAND} --build "${b}")
+  run("${b}/consumer" "${DATA}")
+  if(NOT last_output MATCHES "converged X0=2429\\.348")
+    message(FATAL_ERROR "${mode}: unexpected consumer output: ${last_output}")
+  endif()
+  message(STATUS "${mode}: ${last_output}")
+endforeach()

@@ -1,0 +1,18 @@
+// The fixed-size 6-parameter path allocates nothing on Eigen's heap: the whole adjustment runs
+// with Eigen's run-time allocation check armed (EIGEN_RUNTIME_NO_MALLOC, own executable so the
+// macro is the same in every translation unit that sees Eigen).
+
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <catch2/catch.hpp>
+#include <resection/solve.hpp>
+
+#include "support/exercise.hpp"
+
+TEST_CASE("solve() makes no Eigen heap allocation", "[gauss_newton][no_malloc]") {
+  const auto problem = testdata::exercise_problem();
+  const auto approx = testdata::exercise_approximation();
+  Eigen::internal::set_is_malloc_allowed(false);
+  const auto r = resection::solve(problem, approx);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(r.status == resection::Status::converged);
+}

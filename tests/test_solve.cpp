@@ -1,0 +1,367 @@
+// solve.hpp: the seed's exercise against the independent 40-digit answer and against a second
+// solver, synthetic truths, invariances (permutation, UTM-sized translation) and one test per
+// status.
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <resection/solve.hpp>
+
+#include "support/eigen_matchers.hpp"
+#include "support/exercise.hpp"
+#include "support/reference_solver.hpp"
+#include "support/scenes.hpp"
+
+using resection::deg_to_rad;
+using resection::rad_to_deg;
+using resection::Status;
+using testdata::Reference;
+
+namespace {
+
+std::vector<reference::Point> reference_points(const resection::Problem<double>& p) {
+  std::vector<reference::Point> pts;
+  for (const auto& c : p.points) pts.push_back({c.image, c.ground});
+  return pts;
+}
+
+reference::Result reference_solve(const resection::Problem<double>& p,
+                                  const resection::ExteriorOrientation<double>& approx) {
+  return reference::solve(reference_points(p), p.interior.f, p.interior.x0, p.interior.y0,
+                          p.image_sigma, approx.to_vector());
+}
+
+}  // namespace
+
+TEST_CASE("the seed's exercise matches the independent 40-digit answer", "[solve][exercise]") {
+  const auto problem = testdata::exercise_problem();
+  const auto r = resection::solve(problem, testdata::exercise_approximation());
+  REQUIRE(r.status == Status::converged);
+  REQUIRE(r.usable());
+  const auto& e = r.estimate;
+  CHECK_THAT(e.position.x(), Catch::Matchers::WithinAbs(Reference::X0, 1e-5));
+  CHECK_THAT(e.position.y(), Catch::Matchers::WithinAbs(Reference::Y0, 1e-5));
+  CHECK_THAT(e.position.z(), Catch::Matchers::WithinAbs(Reference::Z0, 1e-5));
+  CHECK_THAT(rad_to_deg(e.omega), Catch::Matchers::WithinAbs(Reference::omega_deg, 1e-7));
+  CHECK_THAT(rad_to_deg(e.phi), Catch::Matchers::WithinAbs(Reference::phi_deg, 1e-7));
+  CHECK_THAT(rad_to_deg(e.kappa), Catch::Matchers::WithinAbs(Reference::kappa_deg, 1e-7));
+  const auto& p = r.precision;
+  CHECK(p.redundancy == Reference::redundancy);
+  CHECK_THAT(p.sigma0_squared, Catch::Matchers::WithinAbs(Reference::sigma0_squared, 1e-6));
+  CHECK_THAT(p.vtpv, Catch::Matchers::WithinAbs(Reference::vtpv, 1e-6));
+  for (int i = 0; i < 6; ++i) {
+    const double post = i < 3 ? p.std_dev(i) : rad_to_deg(p.std_dev(i));
+    const double prior = i < 3 ? p.std_dev_apriori(i) : rad_to_deg(p.std_dev_apriori(i));
+    CHECK_THAT(post, Catch::Matchers::WithinRel(Reference::std_post[i], 1e-5));
+    CHECK_THAT(prior, Catch::Matchers::WithinRel(Reference::std_prior[i], 1e-5));
+  }
+  CHECK_THAT(p.correlation(resection::kX0, resection::kPhi),
+             Catch::Matchers::WithinAbs(Reference::rho_X0_phi, 1e-6));
+  REQUIRE(r.residuals.size() == 7);
+  CHECK_THAT(r.residuals[3](0), Catch::Matchers::WithinAbs(Reference::vx_point4, 1e-6));
+  // Both covariances, labelled: a posteriori = σ̂0²·(a priori).
+  CHECK_THAT(testdata::dense(p.covariance),
+             testdata::IsApprox(p.sigma0_squared * p.covariance_apriori, 1e-12));
+  CHECK(r.history.size() == std::size_t(r.iterations));
+  CHECK(r.history.front().vtpv_before > r.history.back().vtpv_after);
+}
+
+TEST_CASE("the exercise answer is a minimum: A^T P v vanishes, a second solver agrees",
+          "[solve][exercise]") {
+  const auto problem = testdata::exercise_problem();
+  const auto r = resection::solve(problem, testdata::exercise_approximation());
+  REQUIRE(r.usable());
+  // Gradient with the test's own numerical Jacobian of the independent projection.
+  const auto pts = reference_points(problem);
+  const reference::Vec6 x = r.estimate.to_vector();
+  reference::Vec6 gradient = reference::Vec6::Zero();
+  double vtpv = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector2d v = reference::project(x, 153.010, 0, 0, pts[i].XYZ) - pts[i].xy;
+    CHECK_THAT(testdata::dense(v), testdata::IsApprox(r.residuals[i], 1e-9));
+    vtpv += v.squaredNorm() / 0.16;
+    for (int j = 0; j < 6; ++j) {
+      const double h = j < 3 ? 1e-4 : 1e-8;
+      reference::Vec6 xp = x, xm = x;
+      xp(j) += h;
+      xm(j) -= h;
+      const Eigen::Vector2d dj = (reference::project(xp, 153.010, 0, 0, pts[i].XYZ) -
+                                  reference::project(xm, 153.010, 0, 0, pts[i].XYZ)) /
+                                 (2 * h);
+      gradient(j) += dj.dot(v) / 0.16;
+    }
+  }
+  CHECK(vtpv == Approx(r.precision.vtpv).epsilon(1e-9));
+  // |AᵀPv| relative to the size of its terms (|A|·|Pv|): positions in mm/m, angles in mm/rad.
+  CHECK(std::abs(gradient(0)) < 1e-7);
+  CHECK(std::abs(gradient(1)) < 1e-7);
+  CHECK(std::abs(gradient(2)) < 1e-7);
+  CHECK(std::abs(gradient(3)) < 1e-4);
+  CHECK(std::abs(gradient(4)) < 1e-4);
+  CHECK(std::abs(gradient(5)) < 1e-4);
+
+  const auto ref = reference_solve(problem, testdata::exercise_approximation());
+  CHECK_THAT(testdata::dense(r.estimate.position), testdata::IsApprox(ref.x.head<3>(), 1e-6));
+  CHECK_THAT(testdata::dense(r.estimate.to_vector().tail<3>()),
+             testdata::IsApprox(ref.x.tail<3>(), 1e-10));
+  CHECK(r.precision.vtpv == Approx(ref.vtpv).epsilon(1e-9));
+  CHECK_THAT(testdata::dense(r.precision.covariance_apriori),
+             testdata::IsApprox(ref.Qxx, 1e-6 * ref.Qxx.cwiseAbs().maxCoeff()));
+}
+
+TEST_CASE("noise-free synthetic scenes recover the truth with sigma0 near 0", "[solve]") {
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u}) {
+    const auto s = testdata::near_vertical(12, seed, 0.0);
+    const auto r = resection::solve(s.problem, s.approximation);
+    INFO("seed " << seed << ": " << r.message);
+    REQUIRE(r.status == Status::converged);
+    CHECK_THAT(testdata::dense(r.estimate.position), testdata::IsApprox(s.truth.position, 1e-6));
+    CHECK_THAT(r.estimate.omega, Catch::Matchers::WithinAbs(s.truth.omega, 1e-10));
+    CHECK_THAT(r.estimate.phi, Catch::Matchers::WithinAbs(s.truth.phi, 1e-10));
+    CHECK_THAT(r.estimate.kappa, Catch::Matchers::WithinAbs(s.truth.kappa, 1e-10));
+    CHECK(std::sqrt(r.precision.sigma0_squared) < 1e-6);
+  }
+}
+
+TEST_CASE("seeded noisy scenes: truth within the predicted precision, sigma0 near 1", "[solve]") {
+  double sum_s02 = 0;
+  int count = 0, outside = 0;
+  for (unsigned seed = 100; seed < 140; ++seed) {
+    const auto s = testdata::near_vertical(30, seed, 0.005);
+    const auto r = resection::solve(s.problem, s.approximation);
+    REQUIRE(r.status == Status::converged);
+    const reference::Vec6 err = r.estimate.to_vector() - s.truth.to_vector();
+    for (int i = 0; i < 6; ++i)
+      if (std::abs(err(i)) > 4.0 * r.precision.std_dev_apriori(i)) ++outside;
+    sum_s02 += r.precision.sigma0_squared;
+    ++count;
+    const auto ref = reference_solve(s.problem, s.approximation);
+    CHECK_THAT(testdata::dense(r.estimate.to_vector()), testdata::IsApprox(ref.x, 1e-6));
+  }
+  CHECK(outside == 0);  // 4σ over 240 parameters: P(any) ≈ 1.5 %, and the seeds are fixed
+  // Mean of 40 σ̂0² with 54 degrees of freedom each: std dev √(2/54/40) ≈ 0.03.
+  CHECK(sum_s02 / count == Approx(1.0).margin(0.12));
+}
+
+TEST_CASE("permuting the points changes nothing", "[solve]") {
+  auto problem = testdata::exercise_problem();
+  const auto a = resection::solve(problem, testdata::exercise_approximation());
+  std::mt19937 rng(7);
+  std::shuffle(problem.points.begin(), problem.points.end(), rng);
+  const auto b = resection::solve(problem, testdata::exercise_approximation());
+  REQUIRE(b.usable());
+  CHECK_THAT(testdata::dense(b.estimate.to_vector()),
+             testdata::IsApprox(a.estimate.to_vector(), 1e-9));
+  CHECK(b.precision.vtpv == Approx(a.precision.vtpv).epsilon(1e-12));
+  CHECK_THAT(testdata::dense(b.precision.std_dev), testdata::IsApprox(a.precision.std_dev, 1e-9));
+  // Residuals follow their points.
+  for (std::size_t i = 0; i < problem.points.size(); ++i) {
+    const std::size_t k = std::size_t(std::stoi(problem.points[i].id) - 1);
+    CHECK_THAT(testdata::dense(b.residuals[i]), testdata::IsApprox(a.residuals[k], 1e-9));
+  }
+}
+
+TEST_CASE("UTM-sized ground coordinates give the same answer, shifted", "[solve]") {
+  const Eigen::Vector3d shift(500000.0, 7000000.0, 0.0);
+  const auto problem = testdata::exercise_problem();
+  auto shifted = problem;
+  for (auto& p : shifted.points) p.ground += shift;
+  auto approx = testdata::exercise_approximation();
+  const auto a = resection::solve(problem, approx);
+  approx.position += shift;
+  const auto b = resection::solve(shifted, approx);
+  REQUIRE(a.usable());
+  REQUIRE(b.usable());
+  CHECK_THAT(testdata::dense(b.estimate.position - shift),
+             testdata::IsApprox(a.estimate.position, 1e-6));
+  CHECK_THAT(b.estimate.omega, Catch::Matchers::WithinAbs(a.estimate.omega, 1e-9));
+  CHECK_THAT(b.estimate.phi, Catch::Matchers::WithinAbs(a.estimate.phi, 1e-9));
+  CHECK_THAT(b.estimate.kappa, Catch::Matchers::WithinAbs(a.estimate.kappa, 1e-9));
+  for (int i = 0; i < 6; ++i) {
+    CHECK_THAT(b.precision.std_dev(i), Catch::Matchers::WithinRel(a.precision.std_dev(i), 1e-9));
+    CHECK_THAT(b.precision.std_dev_apriori(i),
+               Catch::Matchers::WithinRel(a.precision.std_dev_apriori(i), 1e-9));
+  }
+  // And the answer is the 40-digit one, shifted.
+  CHECK_THAT(b.estimate.position.x(), Catch::Matchers::WithinAbs(Reference::X0 + 500000.0, 1e-5));
+  CHECK_THAT(b.estimate.position.y(), Catch::Matchers::WithinAbs(Reference::Y0 + 7000000.0, 1e-5));
+}
+
+TEST_CASE("unit weights: the precision is relative", "[solve]") {
+  auto problem = testdata::exercise_problem();
+  problem.image_sigma << 1.0, 1.0;
+  problem.sigma_given = false;
+  const auto r = resection::solve(problem, testdata::exercise_approximation());
+  REQUIRE(r.usable());
+  CHECK(r.relative_precision);
+  // σ̂0² scales with 1/σ² of the weights; the a-posteriori covariance does not change.
+  CHECK_THAT(r.precision.sigma0_squared,
+             Catch::Matchers::WithinRel(Reference::sigma0_squared * 0.16, 1e-5));
+  CHECK_THAT(r.precision.std_dev(0), Catch::Matchers::WithinRel(Reference::std_post[0], 1e-5));
+}
+
+// ---- one test per status ----------------------------------------------------------------------
+
+TEST_CASE("status converged", "[solve][status]") {
+  const auto r = resection::solve(testdata::exercise_problem(), testdata::exercise_approximation());
+  CHECK(r.status == Status::converged);
+  CHECK(std::string(resection::to_string(r.status)) == "converged");
+  CHECK(r.message.find("converged") != std::string::npos);
+}
+
+TEST_CASE("status max_iterations", "[solve][status]") {
+  resection::Options<double> o;
+  o.gauss_newton.max_iterations = 2;
+  const auto r =
+      resection::solve(testdata::exercise_problem(), testdata::exercise_approximation(), o);
+  CHECK(r.status == Status::max_iterations);
+  CHECK_FALSE(r.usable());
+  CHECK(r.iterations == 2);
+  CHECK(r.message.find("did not converge in 2 iterations") != std::string::npos);
+}
+
+TEST_CASE("status diverged", "[solve][status]") {
+  // The camera guessed below the terrain and looking up: Gauss–Newton runs away.
+  auto approx = testdata::exercise_approximation();
+  approx.position.z() = 0.0;
+  approx.omega = deg_to_rad(170.0);
+  resection::Options<double> o;
+  o.gauss_newton.divergence_increases = 1;
+  const auto r = resection::solve(testdata::exercise_problem(), approx, o);
+  INFO(r.message);
+  CHECK(r.status == Status::diverged);
+  CHECK_FALSE(r.usable());
+  CHECK(r.message.find("diverged") != std::string::npos);
+}
+
+TEST_CASE("status singular_normal_matrix", "[solve][status]") {
+  // Three points (redundancy 0) on a circle and the camera on the danger cylinder through them:
+  // the 6×6 Jacobian of the collinearity equations is singular there.
+  resection::Problem<double> p;
+  p.interior.f = 100.0;
+  p.image_sigma << 0.01, 0.01;
+  p.sigma_given = true;
+  resection::ExteriorOrientation<double> truth;
+  truth.position << 1000.0, 0.0, 800.0;  // x² + y² = R²: on the cylinder of radius 1000 m
+  const resection::Collinearity<double> cam(truth, p.interior);
+  for (int i = 0; i < 3; ++i) {
+    const double t = 0.3 + 1.9 * i;
+    resection::ControlPoint<double> c;
+    c.id = std::to_string(i);
+    c.ground << 1000.0 * std::cos(t), 1000.0 * std::sin(t), 0.0;
+    c.image = cam(c.ground);
+    p.points.push_back(c);
+  }
+  resection::Options<double> o;
+  o.gauss_newton.min_rcond = 1e-6;
+  const auto r = resection::solve(p, truth, o);
+  INFO(r.message << " rcond " << r.rcond);
+  CHECK(r.status == Status::singular_normal_matrix);
+  CHECK(r.rcond < 1e-6);
+  CHECK(r.message.find("danger cylinder") != std::string::npos);
+  // Off the cylinder the same points are fine.
+  truth.position << 300.0, 200.0, 800.0;
+  const resection::Collinearity<double> cam2(truth, p.interior);
+  for (auto& c : p.points) c.image = cam2(c.ground);
+  CHECK(resection::solve(p, truth, o).status == Status::converged);
+}
+
+TEST_CASE("status collinear_points", "[solve][status]") {
+  auto p = testdata::exercise_problem();
+  for (std::size_t i = 0; i < p.points.size(); ++i)
+    p.points[i].ground << 1000.0 + 100.0 * double(i), 4000.0 + 50.0 * double(i), 900.0;
+  const auto r = resection::solve(p, testdata::exercise_approximation());
+  CHECK(r.status == Status::collinear_points);
+  CHECK(r.message.find("collinear") != std::string::npos);
+  for (auto& c : p.points) c.ground << 2000.0, 4000.0, 900.0;  // coincident
+  CHECK(resection::solve(p, testdata::exercise_approximation()).status == Status::collinear_points);
+}
+
+TEST_CASE("status numerical_failure", "[solve][status]") {
+  auto p = testdata::exercise_problem();
+  p.points[4].ground.z() = 2800.0;  // the height of the approximate projection centre: Qz = 0
+  p.points[4].line = 12;
+  const auto r = resection::solve(p, testdata::exercise_approximation());
+  CHECK(r.status == Status::numerical_failure);
+  CHECK(r.point == 4);
+  CHECK(r.message.find("point 5 (line 12)") != std::string::npos);
+}
+
+TEST_CASE("status point_behind_camera", "[solve][status]") {
+  auto s = testdata::near_vertical(10, 9, 0.0);
+  // A point above the camera: its photo coordinates exist (the projection is a line through
+  // the centre) but it is behind the camera.
+  resection::ControlPoint<double> above;
+  above.id = "high";
+  above.line = 40;
+  above.ground = s.truth.position + Eigen::Vector3d(50.0, -30.0, 400.0);
+  above.image = resection::project(s.truth, s.problem.interior, above.ground);
+  s.problem.points.push_back(above);
+  const auto r = resection::solve(s.problem, s.approximation);
+  CHECK(r.status == Status::point_behind_camera);
+  CHECK(r.point == 10);
+  CHECK(r.message.find("point high (line 40) is behind the camera") != std::string::npos);
+  CHECK_FALSE(r.usable());
+}
+
+TEST_CASE("status invalid_input", "[solve][status]") {
+  const auto approx = testdata::exercise_approximation();
+  auto check = [&](const resection::Problem<double>& p, const char* words) {
+    const auto r = resection::solve(p, approx);
+    INFO(r.message);
+    CHECK(r.status == Status::invalid_input);
+    CHECK(r.message.find(words) != std::string::npos);
+    CHECK_FALSE(r.usable());
+  };
+  auto p = testdata::exercise_problem();
+  p.interior.f = 0;
+  check(p, "principal distance");
+  p = testdata::exercise_problem();
+  p.interior.f = std::nan("");
+  check(p, "principal distance");
+  p = testdata::exercise_problem();
+  p.image_sigma(1) = -0.4;
+  check(p, "standard deviations");
+  p = testdata::exercise_problem();
+  p.points.resize(2);
+  check(p, "at least 3");
+  p = testdata::exercise_problem();
+  p.points[2].image(1) = std::numeric_limits<double>::infinity();
+  check(p, "point 3 has a coordinate");
+  auto bad = approx;
+  bad.kappa = std::nan("");
+  const auto r = resection::solve(testdata::exercise_problem(), bad);
+  CHECK(r.status == Status::invalid_input);
+  CHECK(r.message.find("approximation") != std::string::npos);
+}
+
+TEST_CASE("a default Report is not usable and says so", "[solve]") {
+  const resection::Report<double> r;
+  CHECK_FALSE(r.usable());
+  CHECK(std::isnan(r.estimate.position.x()));
+  CHECK(std::isnan(r.precision.covariance(0, 0)));
+  CHECK(std::isnan(r.rcond));
+}
+
+TEST_CASE("solve compiles for float", "[solve]") {
+  // float runs out of digits before the double tolerances: looser ones, same answer.
+  resection::Problem<float> p;
+  const auto pd = testdata::exercise_problem();
+  p.interior.f = 153.010f;
+  p.image_sigma << 0.4f, 0.4f;
+  p.sigma_given = true;
+  for (const auto& c : pd.points) {
+    resection::ControlPoint<float> q;
+    q.id = c.id;
+    q.image = c.image.cast<float>();
+    q.ground = c.ground.cast<float>();
+    p.points.push_back(q);
+  }
+  resection::Options<float> o;
+  o.position_tolerance = 1e-2f;
+  o.angle_tolerance = 1e-5f;
+  const auto r = resection::solve(p, testdata::exercise_approximation().cast<float>(), o);
+  REQUIRE(r.status == Status::converged);
+  CHECK_THAT(double(r.estimate.position.x()), Catch::Matchers::WithinAbs(Reference::X0, 0.05));
+}
