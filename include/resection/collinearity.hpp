@@ -37,13 +37,11 @@ template <typename Scalar>
 class Collinearity {
  public:
   Collinearity(const ExteriorOrientation<Scalar>& eo, const InteriorOrientation<Scalar>& io)
-      : rot_(rotation_with_derivatives(eo.omega, eo.phi, eo.kappa)),
-        centre_(eo.position),
-        io_(io) {}
+      : Collinearity(rotation_with_derivatives(eo.omega, eo.phi, eo.kappa), eo.position, io) {}
 
   /// Q = M·(X − X0): the ground point in the image frame [m]; Q(2) < 0 in front of the camera.
   Vector3<Scalar> image_frame(const Vector3<Scalar>& ground) const {
-    return rot_.M * (ground - centre_);
+    return M_ * (ground - centre_);
   }
 
   /// Photo coordinates (x, y) [mm] of a ground point (X, Y, Z) [m].
@@ -57,13 +55,14 @@ class Collinearity {
   /// [mm/m, mm/rad]. Also returns Qz [m] in *depth when depth is not null.
   Vector2<Scalar> project(const Vector3<Scalar>& ground, Matrix26<Scalar>& J_xy_eop,
                           Scalar* depth = nullptr) const {
-    const Matrix3<Scalar>& M = rot_.M;
+    const Matrix3<Scalar>& M = M_;
     const Vector3<Scalar> d = ground - centre_;
     const Vector3<Scalar> Q = M * d;
     if (depth != nullptr) *depth = Q(2);
-    const Scalar s = -io_.f / Q(2);  // −f/Qz
-    const Scalar u = Q(0) / Q(2);    // Qx/Qz
-    const Scalar w = Q(1) / Q(2);    // Qy/Qz
+    const Scalar iqz = Scalar(1) / Q(2);
+    const Scalar s = -io_.f * iqz;  // −f/Qz
+    const Scalar u = Q(0) * iqz;    // Qx/Qz
+    const Scalar w = Q(1) * iqz;    // Qy/Qz
     // ∂x/∂p = s·(∂Qx/∂p − u·∂Qz/∂p), ∂y/∂p = s·(∂Qy/∂p − w·∂Qz/∂p).
     // Position: ∂Q/∂X0 = −M·e_j.
     for (int j = 0; j < 3; ++j) {
@@ -77,7 +76,7 @@ class Collinearity {
     J_xy_eop(0, 3) = s * (dQx_dw - u * dQz_dw);
     J_xy_eop(1, 3) = s * (dQy_dw - w * dQz_dw);
     // φ: ∂Q/∂φ = ∂M/∂φ·d.
-    const Vector3<Scalar> dQ_dp = rot_.dM_dphi * d;
+    const Vector3<Scalar> dQ_dp = dM_dphi_ * d;
     J_xy_eop(0, 4) = s * (dQ_dp(0) - u * dQ_dp(2));
     J_xy_eop(1, 4) = s * (dQ_dp(1) - w * dQ_dp(2));
     // κ: ∂Q/∂κ = (Qy, −Qx, 0).
@@ -86,12 +85,17 @@ class Collinearity {
     return Vector2<Scalar>(io_.x0 + s * Q(0), io_.y0 + s * Q(1));
   }
 
-  /// M, ∂M/∂ω, ∂M/∂φ, ∂M/∂κ of this orientation.
-  const RotationWithDerivatives<Scalar>& rotation() const { return rot_; }
+  /// M = R(κ)R(φ)R(ω) of this orientation (object → image).
+  const Matrix3<Scalar>& rotation() const { return M_; }
 
  private:
-  RotationWithDerivatives<Scalar> rot_;
-  Vector3<Scalar> centre_;
+  Collinearity(const RotationWithDerivatives<Scalar>& r, const Vector3<Scalar>& centre,
+               const InteriorOrientation<Scalar>& io)
+      : M_(r.M), dM_dphi_(r.dM_dphi), centre_(centre), io_(io) {}
+
+  Matrix3<Scalar> M_;        // object → image
+  Matrix3<Scalar> dM_dphi_;  // ∂M/∂φ (∂M/∂ω and ∂M/∂κ are written with M's entries)
+  Vector3<Scalar> centre_;   // X0 Y0 Z0 [m]
   InteriorOrientation<Scalar> io_;
 };
 

@@ -21,7 +21,8 @@
 ///   int num_params() const;
 ///   template <class Acc> Eigen::Index linearize(const Vector& x, Acc& acc) const;
 ///     // calls acc.add(J, r, P) or acc.add_diagonal(J, r, w) for every observation block;
-///     // returns −1, or the index of the block at which F or its Jacobian is not finite
+///     // returns −1, or the index of a block it knows to be unusable at x (the adjuster also
+///     // checks that N, g and vᵀPv are finite)
 ///   Scalar vtpv(const Vector& x) const;  // rᵀPr at x (no Jacobian)
 
 #include <Eigen/Core>
@@ -118,7 +119,8 @@ class ScaledCholesky {
   using Matrix = Eigen::Matrix<Scalar, NumParams, NumParams>;
   using Vector = Eigen::Matrix<Scalar, NumParams, 1>;
 
-  explicit ScaledCholesky(int num_params) : d_(num_params), L_(num_params, num_params) {}
+  explicit ScaledCholesky(int num_params)
+      : d_(num_params), inv_diag_(num_params), L_(num_params, num_params) {}
 
   /// Factorises N. False when a diagonal entry is not finite and > 0, or a pivot of the
   /// factorisation is not > 0. min_pivot() is then min_j L_jj² ∈ [λmin(Ns), 1] (0 on failure).
@@ -133,18 +135,21 @@ class ScaledCholesky {
       d_(i) = Scalar(1) / sqrt(n);
     }
     Scalar min_pivot = Scalar(1);
-    L_.setZero();
+    for (Eigen::Index j = 0; j < u; ++j)
+      for (Eigen::Index i = j + 1; i < u; ++i) L_(i, j) = N(i, j) * d_(i) * d_(j);
     for (Eigen::Index j = 0; j < u; ++j) {
-      Scalar pivot = N(j, j) * d_(j) * d_(j);
+      Scalar pivot = Scalar(1);  // (D·N·D)_jj
       for (Eigen::Index k = 0; k < j; ++k) pivot -= L_(j, k) * L_(j, k);
       if (!(pivot > Scalar(0)) || !isfinite(pivot)) return false;
       if (pivot < min_pivot) min_pivot = pivot;
       const Scalar Ljj = sqrt(pivot);
+      const Scalar inv = Scalar(1) / Ljj;
       L_(j, j) = Ljj;
+      inv_diag_(j) = inv;
       for (Eigen::Index i = j + 1; i < u; ++i) {
-        Scalar a = N(i, j) * d_(i) * d_(j);
+        Scalar a = L_(i, j);
         for (Eigen::Index k = 0; k < j; ++k) a -= L_(i, k) * L_(j, k);
-        L_(i, j) = a / Ljj;
+        L_(i, j) = a * inv;
       }
     }
     min_pivot_ = min_pivot;
@@ -157,11 +162,11 @@ class ScaledCholesky {
     Vector z = d_.cwiseProduct(b);
     for (Eigen::Index i = 0; i < u; ++i) {  // L·y = D·b
       for (Eigen::Index k = 0; k < i; ++k) z(i) -= L_(i, k) * z(k);
-      z(i) /= L_(i, i);
+      z(i) *= inv_diag_(i);
     }
     for (Eigen::Index i = u - 1; i >= 0; --i) {  // Lᵀ·w = y
       for (Eigen::Index k = i + 1; k < u; ++k) z(i) -= L_(k, i) * z(k);
-      z(i) /= L_(i, i);
+      z(i) *= inv_diag_(i);
     }
     return d_.cwiseProduct(z);
   }
@@ -172,19 +177,19 @@ class ScaledCholesky {
     const Eigen::Index u = d_.size();
     Matrix Linv = Matrix::Zero(u, u);
     for (Eigen::Index j = 0; j < u; ++j) {
-      Linv(j, j) = Scalar(1) / L_(j, j);
+      Linv(j, j) = inv_diag_(j);
       for (Eigen::Index i = j + 1; i < u; ++i) {
         Scalar a = Scalar(0);
         for (Eigen::Index k = j; k < i; ++k) a -= L_(i, k) * Linv(k, j);
-        Linv(i, j) = a / L_(i, i);
+        Linv(i, j) = a * inv_diag_(i);
       }
     }
     const Matrix Ns_inv = Linv.transpose() * Linv;
     if (rcond != nullptr) {
-      const Matrix Ns = L_ * L_.transpose();
-      const Scalar norm = Ns.cwiseAbs().colwise().sum().maxCoeff();
-      const Scalar norm_inv = Ns_inv.cwiseAbs().colwise().sum().maxCoeff();
-      *rcond = Scalar(1) / (norm * norm_inv);
+      const Matrix Ltri = L_.template triangularView<Eigen::Lower>();
+      const Matrix Ns = Ltri * Ltri.transpose();
+      *rcond = Scalar(1) / (Ns.cwiseAbs().colwise().sum().maxCoeff() *
+                            Ns_inv.cwiseAbs().colwise().sum().maxCoeff());
     }
     return d_.asDiagonal() * Ns_inv * d_.asDiagonal();
   }
@@ -193,8 +198,9 @@ class ScaledCholesky {
   Scalar min_pivot() const { return min_pivot_; }
 
  private:
-  Vector d_;
-  Matrix L_;  // lower triangular
+  Vector d_;         // D = diag(1/√N_ii)
+  Vector inv_diag_;  // 1/L_jj
+  Matrix L_;         // lower triangle: the factor; strict upper triangle: unused
   Scalar min_pivot_ = Scalar(0);
 };
 
@@ -288,8 +294,8 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
     ne.reset();
     out.failed_block = model.linearize(out.x, ne);
     out.vtpv = ne.vtpv();
-    out.normal_matrix = ne.normal_matrix();
     if (out.failed_block >= 0 || !ne.all_finite()) {
+      out.normal_matrix = ne.normal_matrix();
       out.status = GaussNewtonStatus::non_finite;
       return false;
     }
@@ -299,9 +305,10 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
   if (!linearize()) return out;
   int increases = 0;
   for (int k = 1;; ++k) {
-    const bool factored = chol.compute(out.normal_matrix);
+    const bool factored = chol.compute(ne.normal_matrix());
     out.rcond = factored ? chol.min_pivot() : Scalar(0);
     if (!factored || !(out.rcond >= options.min_rcond)) {
+      out.normal_matrix = ne.normal_matrix();
       out.status = GaussNewtonStatus::singular;
       return out;
     }
@@ -343,6 +350,7 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
       return out;
     }
   }
+  out.normal_matrix = ne.normal_matrix();
   Scalar rcond = Scalar(0);
   const Matrix inverse = chol.inverse(&rcond);
   out.rcond = rcond;

@@ -139,7 +139,7 @@ class ResectionModel {
       const Vector2<Scalar> r = cam.project(p.ground - centroid_, J) - p.image;
       acc.add_diagonal(J, r, w_);
     }
-    return acc.all_finite() ? Eigen::Index(-1) : first_non_finite(cam);
+    return -1;
   }
 
   /// vᵀPv at x.
@@ -163,6 +163,17 @@ class ResectionModel {
     return behind;
   }
 
+  /// Index of the first point whose photo coordinates or Jacobian are not finite at x, else −1.
+  std::ptrdiff_t first_non_finite(const Vector& x) const {
+    const Collinearity<Scalar> cam(ExteriorOrientation<Scalar>::from_vector(x), problem_.interior);
+    Matrix26<Scalar> J;
+    for (std::size_t i = 0; i < problem_.points.size(); ++i) {
+      const auto F = cam.project(problem_.points[i].ground - centroid_, J);
+      if (!F.allFinite() || !J.allFinite()) return static_cast<std::ptrdiff_t>(i);
+    }
+    return -1;
+  }
+
  private:
   /// Calls f(i, Q, v) for every point i, with Q = M·(X − X0) [m] and v = F(x) − Lb [mm].
   template <class F>
@@ -172,18 +183,9 @@ class ResectionModel {
     for (std::size_t i = 0; i < problem_.points.size(); ++i) {
       const auto& p = problem_.points[i];
       const Vector3<Scalar> Q = cam.image_frame(p.ground - centroid_);
-      const Scalar s = -io.f / Q(2);
+      const Scalar s = -io.f / Q(2);  // one division per point: this pass is cheap anyway
       f(i, Q, Vector2<Scalar>(io.x0 + s * Q(0) - p.image(0), io.y0 + s * Q(1) - p.image(1)));
     }
-  }
-
-  Eigen::Index first_non_finite(const Collinearity<Scalar>& cam) const {
-    Matrix26<Scalar> J;
-    for (std::size_t i = 0; i < problem_.points.size(); ++i) {
-      const auto F = cam.project(problem_.points[i].ground - centroid_, J);
-      if (!F.allFinite() || !J.allFinite()) return static_cast<Eigen::Index>(i);
-    }
-    return 0;  // the sums overflowed although every term is finite: blame the first point
   }
 
   const Problem<Scalar>& problem_;
@@ -317,7 +319,7 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
       break;
     case GaussNewtonStatus::non_finite: {
       report.status = Status::numerical_failure;
-      const auto b = gn.failed_block;
+      const auto b = gn.failed_block >= 0 ? gn.failed_block : model.first_non_finite(gn.x);
       if (b >= 0 && std::size_t(b) < problem.points.size()) {
         report.point = b;
         report.message = describe_point(problem.points[std::size_t(b)]) +
