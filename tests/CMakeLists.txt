@@ -22,3 +22,11 @@ endif()
 if(RESECTION_INSTALL)
   add_subdirectory(package)
 endif()
+
+# The README's example program, run as a test.
+add_executable(example_readme example_readme.cpp)
+target_link_libraries(example_readme PRIVATE resection::resection)
+resection_warnings(example_readme)
+add_test(NAME "example: README library program" COMMAND example_readme)
+set_tests_properties("example: README library program" PROPERTIES
+  PASS_REGULAR_EXPRESSION "X0 = 2429\\.348 m ± 10\\.619 m, kappa = 30\\.080202 deg")

@@ -52,17 +52,16 @@ std::string describe_point(const ControlPoint<Scalar>& p) {
   return s;
 }
 
-/// Checks what the solver needs: f > 0 and finite, a finite principal point, σ > 0 and finite,
-/// at least 3 points (2n ≥ 6 = u), and finite coordinates for every point. O(n); does not
-/// look for duplicate ids (the file reader does).
+namespace detail {
+/// The checks of validate() that do not look at the points: f, the principal point, σ and
+/// the number of points.
 template <typename Scalar>
-Validation validate(const Problem<Scalar>& problem) {
+Validation validate_settings(const Problem<Scalar>& problem) {
   using std::isfinite;
   Validation v;
-  auto fail = [&v](std::string message, std::size_t point = static_cast<std::size_t>(-1)) {
+  auto fail = [&v](std::string message) {
     v.ok = false;
     v.message = std::move(message);
-    v.point = point;
     return v;
   };
   const auto& io = problem.interior;
@@ -73,13 +72,28 @@ Validation validate(const Problem<Scalar>& problem) {
   if (!problem.image_sigma.allFinite() || !(problem.image_sigma.minCoeff() > Scalar(0)))
     return fail("the standard deviations of the photo coordinates must be finite and > 0 [mm]");
   if (problem.points.size() < 3)
-    return fail(
-        "at least 3 control points are needed (2n = " + std::to_string(2 * problem.points.size()) +
-        " observations < 6 unknowns): the problem is underdetermined");
+    return fail("at least 3 control points are needed (2n = " +
+                std::to_string(2 * problem.points.size()) +
+                " observations < 6 unknowns): the problem is underdetermined");
+  return v;
+}
+}  // namespace detail
+
+/// Checks what the solver needs: f > 0 and finite, a finite principal point, σ > 0 and finite,
+/// at least 3 points (2n ≥ 6 = u), and finite coordinates for every point. O(n); does not
+/// look for duplicate ids (the file reader does).
+template <typename Scalar>
+Validation validate(const Problem<Scalar>& problem) {
+  Validation v = detail::validate_settings(problem);
+  if (!v.ok) return v;
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
     const auto& p = problem.points[i];
-    if (!p.image.allFinite() || !p.ground.allFinite())
-      return fail(describe_point(p) + " has a coordinate that is not a finite number", i);
+    if (!p.image.allFinite() || !p.ground.allFinite()) {
+      v.ok = false;
+      v.message = describe_point(p) + " has a coordinate that is not a finite number";
+      v.point = i;
+      return v;
+    }
   }
   return v;
 }

@@ -142,26 +142,33 @@ class ResectionModel {
     return -1;
   }
 
-  /// vᵀPv at x.
+  /// vᵀPv at x. Also, being the adjuster's last pass over the points on convergence, records
+  /// at x the residuals v = F(x) − Lb [mm] (into the vector given to record_residuals(), if any)
+  /// and the index of the first point with Qz ≥ 0, on or behind the camera (first_behind()).
   Scalar vtpv(const Vector& x) const {
+    const Collinearity<Scalar> cam(ExteriorOrientation<Scalar>::from_vector(x),
+                                   problem_.interior);
+    const auto& io = problem_.interior;
+    std::vector<Vector2<Scalar>>* out = residuals_;
+    if (out != nullptr) out->resize(problem_.points.size());
+    first_behind_ = -1;
     Scalar sum(0);
-    for_each_residual(x, [&](std::size_t, const Vector3<Scalar>&, const Vector2<Scalar>& v) {
+    for (std::size_t i = 0; i < problem_.points.size(); ++i) {
+      const auto& p = problem_.points[i];
+      const Vector3<Scalar> Q = cam.image_frame(p.ground - centroid_);
+      const Scalar s = -io.f / Q(2);
+      const Vector2<Scalar> v(io.x0 + s * Q(0) - p.image(0), io.y0 + s * Q(1) - p.image(1));
       sum += v.dot(w_.cwiseProduct(v));
-    });
+      if (!(Q(2) < Scalar(0)) && first_behind_ < 0) first_behind_ = std::ptrdiff_t(i);
+      if (out != nullptr) (*out)[i] = v;
+    }
     return sum;
   }
 
-  /// Residuals v = F(x) − Lb [mm] into *out (when not null); returns the index of the first
-  /// point with Qz ≥ 0 (on or behind the camera), or −1.
-  std::ptrdiff_t residuals(const Vector& x, std::vector<Vector2<Scalar>>* out) const {
-    std::ptrdiff_t behind = -1;
-    if (out != nullptr) out->resize(problem_.points.size());
-    for_each_residual(x, [&](std::size_t i, const Vector3<Scalar>& Q, const Vector2<Scalar>& v) {
-      if (!(Q(2) < Scalar(0)) && behind < 0) behind = static_cast<std::ptrdiff_t>(i);
-      if (out != nullptr) (*out)[i] = v;
-    });
-    return behind;
-  }
+  /// Where vtpv() writes the residuals (nullptr: nowhere).
+  void record_residuals(std::vector<Vector2<Scalar>>* out) { residuals_ = out; }
+  /// The first point with Qz ≥ 0 at the x of the last vtpv() call, or −1.
+  std::ptrdiff_t first_behind() const { return first_behind_; }
 
   /// Index of the first point whose photo coordinates or Jacobian are not finite at x, else −1.
   std::ptrdiff_t first_non_finite(const Vector& x) const {
@@ -175,43 +182,42 @@ class ResectionModel {
   }
 
  private:
-  /// Calls f(i, Q, v) for every point i, with Q = M·(X − X0) [m] and v = F(x) − Lb [mm].
-  template <class F>
-  void for_each_residual(const Vector& x, F&& f) const {
-    const Collinearity<Scalar> cam(ExteriorOrientation<Scalar>::from_vector(x), problem_.interior);
-    const auto& io = problem_.interior;
-    for (std::size_t i = 0; i < problem_.points.size(); ++i) {
-      const auto& p = problem_.points[i];
-      const Vector3<Scalar> Q = cam.image_frame(p.ground - centroid_);
-      const Scalar s = -io.f / Q(2);  // one division per point: this pass is cheap anyway
-      f(i, Q, Vector2<Scalar>(io.x0 + s * Q(0) - p.image(0), io.y0 + s * Q(1) - p.image(1)));
-    }
-  }
-
   const Problem<Scalar>& problem_;
   Vector3<Scalar> centroid_;
   Vector2<Scalar> w_;  // diagonal of P = diag(1/σx², 1/σy²)
+  std::vector<Vector2<Scalar>>* residuals_ = nullptr;
+  mutable std::ptrdiff_t first_behind_ = -1;
 };
 
 /// Centroid g of the ground points, and their spread E2(S)/tr(S)² where S = Σ(X − g)(X − g)ᵀ
 /// and E2 is the sum of the principal 2×2 minors of S. With λ1 ≥ λ2 ≥ λ3 the eigenvalues of S,
 /// λ2/(9·λ1) ≤ E2/tr² ≤ 3·λ2/λ1: the spread is (width/length)² of the point cloud up to a
-/// factor, and 0 for collinear or coincident points.
+/// factor, and 0 for collinear or coincident points. One pass, with the sums taken relative to
+/// the first point (so that UTM-sized coordinates lose no digits). Returns false when a sum is
+/// not finite (a non-finite coordinate, or an overflow).
 template <typename Scalar>
-void ground_centroid_and_spread(const Problem<Scalar>& problem, Vector3<Scalar>& g,
+bool ground_centroid_and_spread(const Problem<Scalar>& problem, Vector3<Scalar>& g,
                                 Scalar& spread) {
-  g.setZero();
-  for (const auto& p : problem.points) g += p.ground;
-  g /= Scalar(problem.points.size());
+  using std::isfinite;
+  const Vector3<Scalar> origin = problem.points.front().ground;
+  Vector3<Scalar> sum = Vector3<Scalar>::Zero();
   Matrix3<Scalar> S = Matrix3<Scalar>::Zero();
+  Vector2<Scalar> image_sum = Vector2<Scalar>::Zero();  // only to detect non-finite values
   for (const auto& p : problem.points) {
-    const Vector3<Scalar> d = p.ground - g;
+    const Vector3<Scalar> d = p.ground - origin;
+    sum += d;
     S.noalias() += d * d.transpose();
+    image_sum += p.image;
   }
+  const Scalar n = Scalar(problem.points.size());
+  const Vector3<Scalar> m = sum / n;
+  g = origin + m;
+  S.noalias() -= n * m * m.transpose();
   const Scalar tr = S.trace();
-  const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2) +
-                    S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
+  const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) -
+                    S(0, 2) * S(0, 2) + S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
   spread = tr > Scalar(0) ? e2 / (tr * tr) : Scalar(0);
+  return isfinite(image_sum.sum()) && isfinite(S.sum()) && g.allFinite();
 }
 
 inline std::string format_number(double v, const char* fmt = "%.6g") {
@@ -256,7 +262,8 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
     return report;
   }
 
-  const detail::ResectionModel<Scalar> model(problem, g);
+  detail::ResectionModel<Scalar> model(problem, g);
+  model.record_residuals(options.store_residuals ? &report.residuals : nullptr);
   Vector6<Scalar> x0 = approximation.to_vector();
   x0.template head<3>() -= g;
   Vector6<Scalar> tol;
@@ -282,8 +289,7 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
   };
   switch (gn.status) {
     case GaussNewtonStatus::converged: {
-      const std::ptrdiff_t behind =
-          model.residuals(gn.x, options.store_residuals ? &report.residuals : nullptr);
+      const std::ptrdiff_t behind = model.first_behind();  // from the last vtpv() pass
       if (behind >= 0) {
         report.status = Status::point_behind_camera;
         report.point = behind;
