@@ -60,6 +60,8 @@ TEST_CASE("the seed's exercise matches the independent 40-digit answer", "[solve
              Catch::Matchers::WithinAbs(Reference::rho_X0_phi, 1e-6));
   REQUIRE(r.residuals.size() == 7);
   CHECK_THAT(r.residuals[3](0), Catch::Matchers::WithinAbs(Reference::vx_point4, 1e-6));
+  CHECK_THAT(r.adjusted_observation(problem, 3)(0),
+             Catch::Matchers::WithinAbs(-14.876 + Reference::vx_point4, 1e-6));
   // Both covariances, labelled: a posteriori = σ̂0²·(a priori).
   CHECK_THAT(testdata::dense(p.covariance),
              testdata::IsApprox(p.sigma0_squared * p.covariance_apriori, 1e-12));

@@ -72,9 +72,9 @@ Validation validate_settings(const Problem<Scalar>& problem) {
   if (!problem.image_sigma.allFinite() || !(problem.image_sigma.minCoeff() > Scalar(0)))
     return fail("the standard deviations of the photo coordinates must be finite and > 0 [mm]");
   if (problem.points.size() < 3)
-    return fail("at least 3 control points are needed (2n = " +
-                std::to_string(2 * problem.points.size()) +
-                " observations < 6 unknowns): the problem is underdetermined");
+    return fail(
+        "at least 3 control points are needed (2n = " + std::to_string(2 * problem.points.size()) +
+        " observations < 6 unknowns): the problem is underdetermined");
   return v;
 }
 }  // namespace detail

@@ -110,6 +110,12 @@ struct Report {
 
   /// True only when the adjustment converged with every point in front of the camera.
   bool usable() const { return status == Status::converged; }
+
+  /// The adjusted photo coordinates La = Lb + v [mm] of point i of `problem` (the problem that
+  /// was solved; needs Options::store_residuals).
+  Vector2<Scalar> adjusted_observation(const Problem<Scalar>& problem, std::size_t i) const {
+    return problem.points[i].image + residuals[i];
+  }
 };
 
 namespace detail {
@@ -146,8 +152,7 @@ class ResectionModel {
   /// at x the residuals v = F(x) − Lb [mm] (into the vector given to record_residuals(), if any)
   /// and the index of the first point with Qz ≥ 0, on or behind the camera (first_behind()).
   Scalar vtpv(const Vector& x) const {
-    const Collinearity<Scalar> cam(ExteriorOrientation<Scalar>::from_vector(x),
-                                   problem_.interior);
+    const Collinearity<Scalar> cam(ExteriorOrientation<Scalar>::from_vector(x), problem_.interior);
     const auto& io = problem_.interior;
     std::vector<Vector2<Scalar>>* out = residuals_;
     if (out != nullptr) out->resize(problem_.points.size());
@@ -214,8 +219,8 @@ bool ground_centroid_and_spread(const Problem<Scalar>& problem, Vector3<Scalar>&
   g = origin + m;
   S.noalias() -= n * m * m.transpose();
   const Scalar tr = S.trace();
-  const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) -
-                    S(0, 2) * S(0, 2) + S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
+  const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2) +
+                    S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
   spread = tr > Scalar(0) ? e2 / (tr * tr) : Scalar(0);
   return isfinite(image_sum.sum()) && isfinite(S.sum()) && g.allFinite();
 }

@@ -19,6 +19,13 @@ std::string fmt(const char* format, Args... args) {
   return buf;
 }
 
+/// s right-aligned in `width` characters (UTF-8 code points, not bytes).
+inline std::string pad_left(const std::string& s, std::size_t width) {
+  std::size_t chars = 0;
+  for (const char c : s) chars += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return chars >= width ? s : std::string(width - chars, ' ') + s;
+}
+
 /// Degrees as ±D° MM′ SS.ss″ (decimals: digits of the seconds).
 inline std::string dms(double deg, int decimals = 2) {
   if (!std::isfinite(deg)) return "nan";
@@ -97,8 +104,8 @@ inline void print_text_report(std::ostream& os, const std::string& name,
     os << fmt("  %s = %14.4f m          ± %9.4f m\n", kSymbols[i], v[i], p.std_dev(i));
   for (int i = 3; i < 6; ++i) {
     const double deg = rad_to_deg(v[i]), sd = rad_to_deg(p.std_dev(i));
-    os << fmt("  %s = %14.7f° = %16s  ± %9.6f° = %s\n", kSymbols[i], deg, dms(deg).c_str(), sd,
-              dms(sd, 1).c_str());
+    os << fmt("  %s = %14.7f° = %s  ± %9.6f° = %s\n", kSymbols[i], deg,
+              pad_left(dms(deg), 16).c_str(), sd, dms(sd, 1).c_str());
   }
 
   os << "\nVariance factor\n";
@@ -131,8 +138,9 @@ inline void print_text_report(std::ostream& os, const std::string& name,
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
     const auto& res = r.residuals[i];
+    const auto adjusted = r.adjusted_observation(pb, i);
     os << fmt("  %-12s %10.3f %10.3f %10.4f %10.4f %10.4f %10.4f\n", pt.id.c_str(), pt.image(0),
-              pt.image(1), res(0), res(1), pt.image(0) + res(0), pt.image(1) + res(1));
+              pt.image(1), res(0), res(1), adjusted(0), adjusted(1));
   }
 }
 
@@ -180,29 +188,35 @@ inline nlohmann::ordered_json json_report(const std::string& name,
                     {"vtpv_before", it.vtpv_before},
                     {"vtpv_after", it.vtpv_after}});
   j["history"] = hist;
-  j["eop"] = eop_json(r.estimate.to_vector());
-  j["std"] = eop_json(p.std_dev);
-  j["std_apriori"] = eop_json(p.std_dev_apriori);
-  j["sigma0_squared"] = p.sigma0_squared;
+  // The estimate and its precision only when usable; otherwise null, with the iterate where the
+  // solver stopped in `last_iterate` (never to be taken as an answer).
+  const bool ok = r.usable();
+  j["eop"] = ok ? eop_json(r.estimate.to_vector()) : json(nullptr);
+  j["last_iterate"] = ok ? json(nullptr) : eop_json(r.estimate.to_vector());
+  j["std"] = ok ? eop_json(p.std_dev) : json(nullptr);
+  j["std_apriori"] = ok ? eop_json(p.std_dev_apriori) : json(nullptr);
+  j["sigma0_squared"] = ok ? json(p.sigma0_squared) : json(nullptr);
   j["redundancy"] = p.redundancy;
   j["num_observations"] = r.num_observations;
   j["num_parameters"] = r.num_parameters;
-  j["vtpv"] = p.vtpv;
+  j["vtpv"] = ok ? json(p.vtpv) : json(nullptr);
   j["rcond"] = r.rcond;
-  j["covariance"] = matrix_json(p.covariance);
-  j["covariance_apriori"] = matrix_json(p.covariance_apriori);
-  j["correlation"] = matrix_json(p.correlation);
+  j["covariance"] = ok ? matrix_json(p.covariance) : json(nullptr);
+  j["covariance_apriori"] = ok ? matrix_json(p.covariance_apriori) : json(nullptr);
+  j["correlation"] = ok ? matrix_json(p.correlation) : json(nullptr);
   json pts = json::array();
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
     json o = {{"id", pt.id},       {"line", pt.line},   {"x", pt.image(0)}, {"y", pt.image(1)},
               {"X", pt.ground(0)}, {"Y", pt.ground(1)}, {"Z", pt.ground(2)}};
-    if (i < r.residuals.size()) {
+    if (r.usable() && i < r.residuals.size()) {
+      const auto adjusted = r.adjusted_observation(pb, i);
       o["vx"] = r.residuals[i](0);
       o["vy"] = r.residuals[i](1);
+      o["x_adjusted"] = adjusted(0);
+      o["y_adjusted"] = adjusted(1);
     } else {
-      o["vx"] = nullptr;
-      o["vy"] = nullptr;
+      o["vx"] = o["vy"] = o["x_adjusted"] = o["y_adjusted"] = nullptr;
     }
     pts.push_back(o);
   }

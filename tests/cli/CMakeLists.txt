@@ -33,6 +33,8 @@ resection_cli_test(utm EXIT 0 ARGS "${_data}/exercise_utm.txt"
 resection_cli_test(stdin EXIT 0 ARGS - INPUT "${_data}/exercise.txt" STDOUT "Input: <stdin>")
 resection_cli_test(collinear EXIT 1 ARGS "${_data}/collinear.txt"
   STDERR "collinear_points: the ground points are collinear")
+resection_cli_test(collinear_json EXIT 1 ARGS --json "${_data}/collinear.txt"
+  STDOUT "\"status\": \"collinear_points\".*\"usable\": false.*\"eop\": null")
 resection_cli_test(max_iterations EXIT 1 ARGS --max-iterations 1 "${_data}/exercise.txt"
   STDERR "max_iterations: did not converge in 1 iterations")
 resection_cli_test(tolerances EXIT 0 ARGS --tol-position 0.01 --tol-angle 1e-6 "${_data}/exercise.txt"
