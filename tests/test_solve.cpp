@@ -190,6 +190,20 @@ TEST_CASE("UTM-sized ground coordinates give the same answer, shifted", "[solve]
   CHECK_THAT(b.estimate.position.y(), Catch::Matchers::WithinAbs(Reference::Y0 + 7000000.0, 1e-5));
 }
 
+TEST_CASE("the angles of the answer are wrapped into -180..180 degrees", "[solve]") {
+  auto approx = testdata::exercise_approximation();
+  approx.kappa += deg_to_rad(360.0);
+  approx.omega -= deg_to_rad(720.0);
+  const auto r = resection::solve(testdata::exercise_problem(), approx);
+  REQUIRE(r.usable());
+  CHECK_THAT(rad_to_deg(r.estimate.kappa), Catch::Matchers::WithinAbs(Reference::kappa_deg, 1e-7));
+  CHECK_THAT(rad_to_deg(r.estimate.omega), Catch::Matchers::WithinAbs(Reference::omega_deg, 1e-7));
+  CHECK(resection::wrap_angle(resection::pi<double>()) == resection::pi<double>());
+  CHECK(resection::wrap_angle(-resection::pi<double>()) == resection::pi<double>());
+  CHECK_THAT(resection::wrap_angle(deg_to_rad(-190.0)),
+             Catch::Matchers::WithinAbs(deg_to_rad(170.0), 1e-15));
+}
+
 TEST_CASE("unit weights: the precision is relative", "[solve]") {
   auto problem = testdata::exercise_problem();
   problem.image_sigma << 1.0, 1.0;

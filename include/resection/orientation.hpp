@@ -48,6 +48,16 @@ constexpr Scalar rad_to_deg(const Scalar& rad) {
   return rad * (Scalar(180) / pi<Scalar>());
 }
 
+/// An angle [rad] wrapped into (−π, π].
+template <typename Scalar>
+Scalar wrap_angle(const Scalar& a) {
+  using std::floor;
+  const Scalar two_pi = Scalar(2) * pi<Scalar>();
+  Scalar w = a - two_pi * floor((a + pi<Scalar>()) / two_pi);  // [−π, π)
+  if (w <= -pi<Scalar>()) w += two_pi;
+  return w;
+}
+
 /// Interior orientation of a calibrated camera (seed: POI (x0; y0; f)), all in mm.
 template <typename Scalar = double>
 struct InteriorOrientation {

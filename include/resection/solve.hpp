@@ -89,7 +89,8 @@ struct Report {
   int iterations = 0;                     ///< corrections applied
   /// Corrections (X0 Y0 Z0 [m], ω φ κ [rad]) and vᵀPv before and after each of them.
   std::vector<GaussNewtonIteration<Scalar, kNumEop>> history;
-  /// The adjusted exterior orientation (X0 Y0 Z0 in the input ground frame [m]; angles [rad]).
+  /// The adjusted exterior orientation (X0 Y0 Z0 in the input ground frame [m]; angles [rad],
+  /// each wrapped into (−π, π]).
   ExteriorOrientation<Scalar> estimate =
       ExteriorOrientation<Scalar>::from_vector(Vector6<Scalar>::Constant(nan()));
   int num_points = 0;            ///< control points used
@@ -280,6 +281,7 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
   report.history = std::move(gn.history);
   Vector6<Scalar> x = gn.x;
   x.template head<3>() += g;
+  for (int i = kOmega; i <= kKappa; ++i) x(i) = wrap_angle(x(i));  // the same M, in (−π, π]
   report.estimate = ExteriorOrientation<Scalar>::from_vector(x);
   report.rcond = gn.rcond;
   report.precision =
