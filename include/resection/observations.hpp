@@ -22,6 +22,9 @@ struct ControlPoint {
   Vector2<Scalar> image = Vector2<Scalar>::Zero();   ///< observed x, y [mm], image frame
   Vector3<Scalar> ground = Vector3<Scalar>::Zero();  ///< X, Y, Z [m], ground frame
   int line = 0;  ///< line of the observation file it came from; 0 when not read from a file
+  /// Factor on the point's weight matrix, P_i = weight·σ0²·Σ⁻¹ (> 0; 1: the a-priori weight;
+  /// robust estimation lowers it).
+  Scalar weight = Scalar(1);
 };
 
 /// A space-resection problem.
@@ -80,17 +83,20 @@ Validation validate_settings(const Problem<Scalar>& problem) {
 }  // namespace detail
 
 /// Checks what the solver needs: f > 0 and finite, a finite principal point, σ > 0 and finite,
-/// at least 3 points (2n ≥ 6 = u), and finite coordinates for every point. O(n); does not
-/// look for duplicate ids (the file reader does).
+/// at least 3 points (2n ≥ 6 = u), finite coordinates and a weight factor > 0 for every point.
+/// O(n); does not look for duplicate ids (the file reader does).
 template <typename Scalar>
 Validation validate(const Problem<Scalar>& problem) {
   Validation v = detail::validate_settings(problem);
   if (!v.ok) return v;
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
     const auto& p = problem.points[i];
-    if (!p.image.allFinite() || !p.ground.allFinite()) {
+    if (!p.image.allFinite() || !p.ground.allFinite() || !std::isfinite(p.weight) ||
+        !(p.weight > Scalar(0))) {
       v.ok = false;
-      v.message = describe_point(p) + " has a coordinate that is not a finite number";
+      v.message = describe_point(p) + (p.image.allFinite() && p.ground.allFinite()
+                                           ? " has a weight factor that is not finite and > 0"
+                                           : " has a coordinate that is not a finite number");
       v.point = i;
       return v;
     }

@@ -123,7 +123,7 @@ namespace detail {
 
 /// The resection model for gauss_newton(): parameters (X0 − gX, Y0 − gY, Z0 − gZ [m], ω, φ, κ
 /// [rad]), one 2-row observation block per point with r = F(x) − (x, y)_observed [mm] and weight
-/// P = diag(1/σx², 1/σy²).
+/// P = weight·diag(1/σx², 1/σy²).
 template <typename ScalarT>
 class ResectionModel {
  public:
@@ -144,7 +144,7 @@ class ResectionModel {
     Matrix26<Scalar> J;
     for (const auto& p : problem_.points) {
       const Vector2<Scalar> r = cam.project(p.ground - centroid_, J) - p.image;
-      acc.add_diagonal(J, r, w_);
+      acc.add_diagonal(J, r, (w_ * p.weight).eval());
     }
     return -1;
   }
@@ -164,7 +164,7 @@ class ResectionModel {
       const Vector3<Scalar> Q = cam.image_frame(p.ground - centroid_);
       const Scalar s = -io.f / Q(2);
       const Vector2<Scalar> v(io.x0 + s * Q(0) - p.image(0), io.y0 + s * Q(1) - p.image(1));
-      sum += v.dot(w_.cwiseProduct(v));
+      sum += p.weight * v.dot(w_.cwiseProduct(v));
       if (!(Q(2) < Scalar(0)) && first_behind_ < 0) first_behind_ = std::ptrdiff_t(i);
       if (out != nullptr) (*out)[i] = v;
     }
@@ -200,7 +200,7 @@ class ResectionModel {
 /// λ2/(9·λ1) ≤ E2/tr² ≤ 3·λ2/λ1: the spread is (width/length)² of the point cloud up to a
 /// factor, and 0 for collinear or coincident points. One pass, with the sums taken relative to
 /// the first point (so that UTM-sized coordinates lose no digits). Returns false when a sum is
-/// not finite (a non-finite coordinate, or an overflow).
+/// not finite (a non-finite coordinate, or an overflow) or a weight factor is not > 0.
 template <typename Scalar>
 bool ground_centroid_and_spread(const Problem<Scalar>& problem, Vector3<Scalar>& g,
                                 Scalar& spread) {
@@ -209,11 +209,13 @@ bool ground_centroid_and_spread(const Problem<Scalar>& problem, Vector3<Scalar>&
   Vector3<Scalar> sum = Vector3<Scalar>::Zero();
   Matrix3<Scalar> S = Matrix3<Scalar>::Zero();
   Vector2<Scalar> image_sum = Vector2<Scalar>::Zero();  // only to detect non-finite values
+  bool weights_positive = true;
   for (const auto& p : problem.points) {
     const Vector3<Scalar> d = p.ground - origin;
     sum += d;
     S.noalias() += d * d.transpose();
     image_sum += p.image;
+    weights_positive = weights_positive && p.weight > Scalar(0) && isfinite(p.weight);
   }
   const Scalar n = Scalar(problem.points.size());
   const Vector3<Scalar> m = sum / n;
@@ -223,7 +225,7 @@ bool ground_centroid_and_spread(const Problem<Scalar>& problem, Vector3<Scalar>&
   const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2) +
                     S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
   spread = tr > Scalar(0) ? e2 / (tr * tr) : Scalar(0);
-  return isfinite(image_sum.sum()) && isfinite(S.sum()) && g.allFinite();
+  return weights_positive && isfinite(image_sum.sum()) && isfinite(S.sum()) && g.allFinite();
 }
 
 inline std::string format_number(double v, const char* fmt = "%.6g") {

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
       "  resect data/exercise.txt            the seed's exercise, full report\n"
       "  resect --json data/exercise.txt     the same as one JSON object\n"
       "  resect - < data/exercise.txt        read standard input\n"
+      "  resect --snooping FILE              remove blunders one point at a time (w-test)\n"
+      "  resect --robust danish FILE         robust estimation, then a plain adjustment\n"
       "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
       "3 the file cannot be read.");
   std::string file;
@@ -53,6 +55,29 @@ int main(int argc, char** argv) {
                  "... and every angle correction is <= this [degrees]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  resection::QualityOptions<double> qoptions;
+  bool snooping = false;
+  std::string robust;
+  app.add_flag("--snooping", snooping,
+               "iterative data snooping: remove the point with the largest |w| beyond the "
+               "critical value, adjust again, until none is left");
+  app.add_option("--robust", robust,
+                 "robust estimation (IRLS) with the weight function huber or danish, then a "
+                 "plain adjustment without the rejected points")
+      ->check(CLI::IsMember({"huber", "danish"}))
+      ->excludes(app.get_option("--snooping"));
+  app.add_option("--alpha", qoptions.alpha, "two-sided level of the global chi-square test")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-12, 0.5));
+  app.add_option("--alpha0", qoptions.alpha0, "two-sided level of each observation's test")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-12, 0.5));
+  app.add_option("--beta", qoptions.beta, "power for the minimal detectable bias")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 0.999999));
+  app.add_flag("--tau", qoptions.tau_test,
+               "test the observations with Pope's tau (a-posteriori sigma0) instead of "
+               "Baarda's w");
   app.set_version_flag("--version", "resect " RESECTION_VERSION_STRING);
 
   try {
@@ -78,15 +103,35 @@ int main(int argc, char** argv) {
       return read.error.kind == resection::ReadError::Kind::io ? kExitIo : kExitBadInput;
     }
     const auto& data = read.data;
-    const auto report = resection::solve(data.problem, *data.approximation, options);
-    if (report.status == resection::Status::invalid_input) {
+    resect::Outcome out;
+    if (snooping) {
+      out.mode = resect::Outcome::Mode::snooping;
+      out.screening =
+          resection::data_snooping(data.problem, *data.approximation, options, qoptions);
+    } else if (!robust.empty()) {
+      out.mode = resect::Outcome::Mode::robust;
+      resection::RobustOptions<double> ro;
+      ro.function =
+          robust == "huber" ? resection::RobustFunction::huber : resection::RobustFunction::danish;
+      out.robust = ro;
+      out.screening =
+          resection::robust_adjustment(data.problem, *data.approximation, options, qoptions, ro);
+    } else {
+      auto& sc = out.screening;
+      sc.problem = data.problem;
+      for (std::size_t i = 0; i < data.problem.points.size(); ++i) sc.kept.push_back(i);
+      sc.report = resection::solve(data.problem, *data.approximation, options);
+      sc.quality = resection::assess(sc.problem, sc.report, qoptions);
+    }
+    const auto& report = out.screening.report;
+    if (report.status == resection::Status::invalid_input && out.screening.rejected.empty()) {
       std::cerr << "resect: " << name << ": " << report.message << "\n";
       return kExitBadInput;
     }
     if (json) {
-      std::cout << resect::json_report(name, data, report).dump(2) << "\n";
+      std::cout << resect::json_report(name, data, out).dump(2) << "\n";
     } else {
-      resect::print_text_report(std::cout, name, data, options, report);
+      resect::print_text_report(std::cout, name, data, options, out);
     }
     if (!report.usable()) {
       std::cerr << "resect: " << name << ": " << resection::to_string(report.status) << ": "

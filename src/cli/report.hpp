@@ -8,6 +8,7 @@
 #include <ostream>
 #include <resection/resection.hpp>
 #include <string>
+#include <vector>
 
 namespace resect {
 
@@ -43,20 +44,123 @@ inline std::string dms(double deg, int decimals = 2) {
 
 inline const char* const kSymbols[6] = {"X0", "Y0", "Z0", "ω ", "φ ", "κ "};
 
+/// What resect computed: the final adjustment (plain, after data snooping, or after robust
+/// estimation) of the points it kept, with its quality control.
+struct Outcome {
+  enum class Mode { plain, snooping, robust };
+  Mode mode = Mode::plain;
+  resection::RobustOptions<double> robust;  ///< used when mode == robust
+  resection::Screening<double> screening;   ///< for plain: all points kept, nothing rejected
+};
+
+/// For every input point, its index in the final adjustment, or −1 when it was removed.
+inline std::vector<std::ptrdiff_t> final_index(const Outcome& out, std::size_t n) {
+  std::vector<std::ptrdiff_t> idx(n, -1);
+  for (std::size_t j = 0; j < out.screening.kept.size(); ++j)
+    idx[out.screening.kept[j]] = std::ptrdiff_t(j);
+  return idx;
+}
+
 /// A parameter value in report units: metres for positions, degrees for angles.
 inline double report_units(int i, double v) {
   return i < 3 ? v : resection::rad_to_deg(v);
 }
 
+/// The quality-control section: global test, points, flags, correlations, screening.
+inline void print_quality(std::ostream& os, const resection::ObservationFile& data,
+                          const Outcome& out) {
+  const auto& sc = out.screening;
+  const auto& q = sc.quality;
+  const auto& r = sc.report;
+  const auto& pb = data.problem;
+  os << "\nQuality control\n";
+  const auto& g = q.global;
+  if (g.defined)
+    os << fmt("  global test: vᵀPv/σ0² = %.4f, χ²(%d) bounds at α = %g: [%.3f, %.3f]: %s\n",
+              g.statistic, g.dof, g.alpha, g.lower, g.upper, g.passed ? "passed" : "FAILED");
+  else
+    os << "  global test: no redundancy, nothing to test\n";
+  const char* stat = q.tau_test ? "τ" : "w";
+  os << fmt(
+      "  %s-test of every observation: critical value %.3f (α0 = %g); minimal detectable "
+      "bias with δ0 = %.4f (β = %g)\n",
+      q.tau_test ? "Pope's τ" : "Baarda's w", q.critical, q.alpha0, q.delta0, q.beta);
+  os << fmt("  id             r_x    r_y     %s_x     %s_y    ∇x [mm]  ∇y [mm]  ext [σ]%s\n", stat,
+            stat, out.mode == Outcome::Mode::robust ? "  weight" : "");
+  const auto idx = final_index(out, pb.points.size());
+  const resection::Collinearity<double> cam(r.estimate, pb.interior);
+  for (std::size_t i = 0; i < pb.points.size(); ++i) {
+    const auto& pt = pb.points[i];
+    const std::string weight =
+        out.mode == Outcome::Mode::robust ? fmt("  %6.3f", sc.weights[i]) : std::string();
+    if (idx[i] < 0) {
+      const Eigen::Vector2d v = cam(pt.ground) - pt.image;
+      os << fmt("  %-12s  removed: v = (%.4f, %.4f) mm from the final orientation%s\n",
+                pt.id.c_str(), v(0), v(1), weight.c_str());
+      continue;
+    }
+    const auto& pq = q.points[std::size_t(idx[i])];
+    const auto& t = q.tau_test ? pq.tau : pq.w;
+    os << fmt("  %-12s %6.3f %6.3f %8.3f %8.3f %9.4f %8.4f %8.2f%s%s\n", pt.id.c_str(),
+              pq.redundancy(0), pq.redundancy(1), t(0), t(1), pq.mdb(0), pq.mdb(1), pq.external_max,
+              weight.c_str(), pq.flagged ? "  <- beyond critical" : "");
+  }
+  os << "  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
+        "undetected ∇ on a parameter, in units of its a-priori σ)\n";
+  std::size_t flagged = 0;
+  for (const auto& pq : q.points) flagged += pq.flagged;
+  if (flagged == 0)
+    os << fmt(
+        "  no observation beyond the critical value; the largest |%s| is %.3f (point %s, "
+        "%s)\n",
+        stat, std::fabs(q.worst_statistic),
+        q.worst_point >= 0 ? sc.problem.points[std::size_t(q.worst_point)].id.c_str() : "-",
+        q.worst_coordinate == 0 ? "x" : "y");
+  else
+    os << fmt(
+        "  %zu point(s) beyond the critical value: a blunder is likely; try --snooping or "
+        "--robust\n",
+        flagged);
+  for (const auto& f : q.high_correlations)
+    os << fmt("  high correlation ρ(%s, %s) = %.4f: ", resection::eop_names[std::size_t(f.i)],
+              resection::eop_names[std::size_t(f.j)], f.rho)
+       << f.why << "\n";
+  if (out.mode != Outcome::Mode::plain) {
+    os << "\n"
+       << (out.mode == Outcome::Mode::snooping ? "Data snooping" : "Robust estimation") << ": "
+       << sc.message << "\n";
+    for (const auto& rej : sc.rejected)
+      os << fmt("  %s point %s: %s_%s = %.3f\n",
+                out.mode == Outcome::Mode::snooping ? "removed" : "rejected", rej.id.c_str(),
+                out.mode == Outcome::Mode::snooping ? stat : "v/σ", rej.coordinate == 0 ? "x" : "y",
+                rej.statistic);
+    if (out.mode == Outcome::Mode::robust)
+      os << fmt("  weight function %s, c = %g (in units of σ)\n",
+                resection::to_string(out.robust.function),
+                out.robust.function == resection::RobustFunction::huber ? out.robust.huber_c
+                                                                        : out.robust.danish_c);
+  }
+}
+
 inline void print_text_report(std::ostream& os, const std::string& name,
                               const resection::ObservationFile& data,
-                              const resection::Options<double>& options,
-                              const resection::Report<double>& r) {
+                              const resection::Options<double>& options, const Outcome& out) {
   using resection::rad_to_deg;
+  const auto& r = out.screening.report;
+  const auto& final_problem = out.screening.problem;
   const auto& pb = data.problem;
   const auto& a = *data.approximation;
   os << "resect " << resection::version_string
      << " - space resection by the parametric method (Gauss-Markov, La = F(Xa))\n\n";
+  const auto& g = out.screening.quality.global;
+  if (out.screening.quality.computed && g.defined && !g.passed)
+    os << fmt(
+        "WARNING: the global test fails: vᵀPv/σ0² = %.4f is outside [%.3f, %.3f] "
+        "(χ²(%d), α = %g): %s\n\n",
+        g.statistic, g.lower, g.upper, g.dof, g.alpha,
+        g.statistic > g.upper
+            ? "the residuals are larger than σ predicts (a blunder, or σ too small)"
+            : "the residuals are smaller than σ predicts (σ too large?)");
   os << "Input: " << name << "\n";
   os << fmt("  principal distance f          %.3f mm\n", pb.interior.f);
   os << fmt("  principal point x0, y0        %.3f mm, %.3f mm\n", pb.interior.x0, pb.interior.y0);
@@ -65,10 +169,11 @@ inline void print_text_report(std::ostream& os, const std::string& name,
               pb.image_sigma(0), pb.image_sigma(1));
   else
     os << "  a-priori std dev of (x, y)    none given: unit weights, the precision is relative\n";
-  os << fmt(
-      "  control points                %d (n = %d observations, u = %d unknowns, "
-      "redundancy r = %d)\n",
-      r.num_points, r.num_observations, r.num_parameters, r.precision.redundancy);
+  os << fmt("  control points                %zu", pb.points.size());
+  if (final_problem.points.size() != pb.points.size())
+    os << fmt(", %zu after screening", final_problem.points.size());
+  os << fmt(" (n = %d observations, u = %d unknowns, redundancy r = %d)\n", r.num_observations,
+            r.num_parameters, r.precision.redundancy);
   os << fmt("  approximation                 X0 = %.3f m, Y0 = %.3f m, Z0 = %.3f m,\n",
             a.position(0), a.position(1), a.position(2));
   os << fmt("                                ω = %.6f°, φ = %.6f°, κ = %.6f°\n",
@@ -94,7 +199,10 @@ inline void print_text_report(std::ostream& os, const std::string& name,
     os << "\nStatus: " << r.message << "\n";
   else
     os << "\nStatus: " << resection::to_string(r.status) << ": " << r.message << "\n";
-  if (!r.usable()) return;
+  if (!r.usable()) {
+    if (out.mode != Outcome::Mode::plain) os << out.screening.message << "\n";
+    return;
+  }
 
   const auto& p = r.precision;
   const auto& e = r.estimate;
@@ -135,13 +243,14 @@ inline void print_text_report(std::ostream& os, const std::string& name,
 
   os << "\nResiduals v = F(Xa) − Lb and adjusted photo coordinates [mm]\n";
   os << "  id                 x          y         vx         vy      x adj      y adj\n";
-  for (std::size_t i = 0; i < pb.points.size(); ++i) {
-    const auto& pt = pb.points[i];
+  for (std::size_t i = 0; i < final_problem.points.size(); ++i) {
+    const auto& pt = final_problem.points[i];
     const auto& res = r.residuals[i];
-    const auto adjusted = r.adjusted_observation(pb, i);
+    const auto adjusted = r.adjusted_observation(final_problem, i);
     os << fmt("  %-12s %10.3f %10.3f %10.4f %10.4f %10.4f %10.4f\n", pt.id.c_str(), pt.image(0),
               pt.image(1), res(0), res(1), adjusted(0), adjusted(1));
   }
+  print_quality(os, data, out);
 }
 
 /// A 6-vector as {"X0": .., ...} in report units (m, degrees).
@@ -164,8 +273,11 @@ inline nlohmann::ordered_json matrix_json(const resection::Matrix6<double>& m) {
 
 inline nlohmann::ordered_json json_report(const std::string& name,
                                           const resection::ObservationFile& data,
-                                          const resection::Report<double>& r) {
+                                          const Outcome& out) {
   using json = nlohmann::ordered_json;
+  const auto& sc = out.screening;
+  const auto& r = sc.report;
+  const auto& q = sc.quality;
   const auto& pb = data.problem;
   const auto& p = r.precision;
   json j;
@@ -204,20 +316,83 @@ inline nlohmann::ordered_json json_report(const std::string& name,
   j["covariance"] = ok ? matrix_json(p.covariance) : json(nullptr);
   j["covariance_apriori"] = ok ? matrix_json(p.covariance_apriori) : json(nullptr);
   j["correlation"] = ok ? matrix_json(p.correlation) : json(nullptr);
+  if (q.computed) {
+    j["global_test"] = {{"statistic", q.global.statistic}, {"dof", q.global.dof},
+                        {"lower", q.global.lower},         {"upper", q.global.upper},
+                        {"alpha", q.global.alpha},         {"passed", q.global.passed}};
+    j["test"] = {{"statistic", q.tau_test ? "tau" : "w"},
+                 {"critical", q.critical},
+                 {"alpha0", q.alpha0},
+                 {"beta", q.beta},
+                 {"delta0", q.delta0}};
+    json flags = json::array();
+    for (const auto& f : q.high_correlations)
+      flags.push_back({{"parameters", json::array({resection::eop_names[std::size_t(f.i)],
+                                                   resection::eop_names[std::size_t(f.j)]})},
+                       {"rho", f.rho},
+                       {"why", f.why}});
+    j["high_correlations"] = flags;
+  } else {
+    j["global_test"] = nullptr;
+    j["test"] = nullptr;
+    j["high_correlations"] = nullptr;
+  }
+  if (out.mode != Outcome::Mode::plain) {
+    j["screening"] = {
+        {"method", out.mode == Outcome::Mode::snooping
+                       ? std::string("snooping")
+                       : std::string("robust_") + resection::to_string(out.robust.function)},
+        {"message", sc.message},
+        {"refused", sc.refused},
+        {"rounds", sc.rounds}};
+  }
+  json rejected = json::array();
+  for (const auto& rej : sc.rejected)
+    rejected.push_back(
+        {{"id", rej.id}, {"coordinate", rej.coordinate == 0 ? "x" : "y"}, {"w", rej.statistic}});
+  j["rejected"] = rejected;
   json pts = json::array();
+  const auto idx = final_index(out, pb.points.size());
+  const resection::Collinearity<double> cam(r.estimate, pb.interior);
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
-    json o = {{"id", pt.id},       {"line", pt.line},   {"x", pt.image(0)}, {"y", pt.image(1)},
-              {"X", pt.ground(0)}, {"Y", pt.ground(1)}, {"Z", pt.ground(2)}};
-    if (r.usable() && i < r.residuals.size()) {
-      const auto adjusted = r.adjusted_observation(pb, i);
-      o["vx"] = r.residuals[i](0);
-      o["vy"] = r.residuals[i](1);
+    json o = {{"id", pt.id},       {"line", pt.line},   {"x", pt.image(0)},  {"y", pt.image(1)},
+              {"X", pt.ground(0)}, {"Y", pt.ground(1)}, {"Z", pt.ground(2)}, {"used", idx[i] >= 0}};
+    const std::size_t k = std::size_t(idx[i]);
+    if (ok && idx[i] >= 0 && k < r.residuals.size()) {
+      const auto adjusted = r.adjusted_observation(sc.problem, k);
+      o["vx"] = r.residuals[k](0);
+      o["vy"] = r.residuals[k](1);
       o["x_adjusted"] = adjusted(0);
       o["y_adjusted"] = adjusted(1);
+    } else if (ok) {  // removed: its misclosure against the final orientation
+      const Eigen::Vector2d v = cam(pt.ground) - pt.image;
+      o["vx"] = v(0);
+      o["vy"] = v(1);
+      o["x_adjusted"] = nullptr;
+      o["y_adjusted"] = nullptr;
     } else {
-      o["vx"] = o["vy"] = o["x_adjusted"] = o["y_adjusted"] = nullptr;
+      for (const char* key : {"vx", "vy", "x_adjusted", "y_adjusted"}) o[key] = nullptr;
     }
+    if (q.computed && idx[i] >= 0) {
+      const auto& pq = q.points[k];
+      o["r_x"] = pq.redundancy(0);
+      o["r_y"] = pq.redundancy(1);
+      o["w_x"] = pq.w(0);
+      o["w_y"] = pq.w(1);
+      o["tau_x"] = pq.tau(0);
+      o["tau_y"] = pq.tau(1);
+      o["mdb_x"] = pq.mdb(0);
+      o["mdb_y"] = pq.mdb(1);
+      o["external_max"] = pq.external_max;
+      o["flagged"] = pq.flagged;
+    } else {
+      for (const char* key : {"r_x", "r_y", "w_x", "w_y", "tau_x", "tau_y", "mdb_x", "mdb_y",
+                              "external_max", "flagged"})
+        o[key] = nullptr;
+    }
+    if (out.mode == Outcome::Mode::robust)
+      o["weight"] = sc.weights.empty() ? json(nullptr) : json(sc.weights[i]);
     pts.push_back(o);
   }
   j["points"] = pts;

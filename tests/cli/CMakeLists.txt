@@ -42,6 +42,26 @@ resection_cli_test(tolerances EXIT 0 ARGS --tol-position 0.01 --tol-angle 1e-6 "
 resection_cli_test(help EXIT 0 ARGS --help STDOUT "Usage:.*--json.*Examples:")
 resection_cli_test(version EXIT 0 ARGS --version STDOUT "resect ${PROJECT_VERSION}")
 
+# Quality control (issue 3): the global test, r, w, MDB, snooping and robust estimation.
+resection_cli_test(quality EXIT 0 ARGS "${_data}/exercise.txt"
+  STDOUT "global test: vᵀPv/σ0² = 4\\.4595, χ²\\(8\\) bounds at α = 0\\.05: \\[2\\.180, 17\\.535\\]: passed.*\n  1 +0\\.747 +0\\.627 +0\\.281 +-0\\.158 +1\\.9129 +2\\.0877.*\n  4 +0\\.647 +0\\.505 +-2\\.103 .*largest \\|w\\| is 2\\.103 \\(point 4, x\\).*high correlation ρ\\(X0, phi\\) = 0\\.9909")
+resection_cli_test(quality_json EXIT 0 ARGS --json "${_data}/exercise.txt"
+  STDOUT "\"global_test\": {\n +\"statistic\": 4\\.4594[0-9]*,\n +\"dof\": 8,\n +\"lower\": 2\\.179[0-9]*,\n +\"upper\": 17\\.534[0-9]*,\n +\"alpha\": 0\\.05,\n +\"passed\": true.*\"rejected\": \\[\\].*\"id\": \"1\".*\"r_x\": 0\\.7466[0-9]*,\n +\"r_y\": 0\\.6268[0-9]*,\n +\"w_x\": 0\\.2807[0-9]*,\n +\"w_y\": -0\\.1578[0-9]*,.*\"mdb_x\": 1\\.912[0-9]*,\n +\"mdb_y\": 2\\.087[0-9]*")
+resection_cli_test(global_test_fails EXIT 0 ARGS "${_data}/exercise_blunder.txt"
+  STDOUT "^[^\n]*\n\nWARNING: the global test fails: vᵀPv/σ0² = 58\\.[0-9]+ is outside.*\n  3 .*<- beyond critical.*try --snooping or --robust")
+resection_cli_test(snooping EXIT 0 ARGS --snooping "${_data}/exercise_blunder.txt"
+  STDOUT "6 after screening.*  3 +removed: v = .*Data snooping: removed 1 point.*removed point 3: w_x = -7\\.42")
+resection_cli_test(snooping_json EXIT 0 ARGS --json --snooping "${_data}/exercise_blunder.txt"
+  STDOUT "\"rejected\": \\[\n +{\n +\"id\": \"3\",\n +\"coordinate\": \"x\",\n +\"w\": -7\\.42[0-9]*.*\"id\": \"3\".*\"used\": false")
+resection_cli_test(robust_danish EXIT 0 ARGS --robust danish "${_data}/exercise_blunder.txt"
+  STDOUT "weight.*  3 +removed: .* 0\\.000\n.*danish weights, [0-9]+ weighted adjustments: rejected 1 point.*rejected point 3: v/σ_x = -8\\.")
+resection_cli_test(robust_huber_json EXIT 0 ARGS --json --robust huber "${_data}/exercise_blunder.txt"
+  STDOUT "\"method\": \"robust_huber\".*\"rejected\": \\[\n +{\n +\"id\": \"3\".*\"id\": \"1\".*\"weight\": 1\\.0.*\"id\": \"3\".*\"weight\": 0\\.[0-9]+")
+resection_cli_test(tau EXIT 0 ARGS --tau "${_data}/exercise.txt" STDOUT "Pope's τ-test of every observation: critical value 2\\.541")
+resection_cli_test(robust_bad_function EXIT 2 ARGS --robust tukey "${_data}/exercise.txt")
+resection_cli_test(snooping_and_robust EXIT 2 ARGS --snooping --robust huber "${_data}/exercise.txt")
+resection_cli_test(bad_alpha EXIT 2 ARGS --alpha 2 "${_data}/exercise.txt")
+
 # Bad input: exit 2 and FILE:LINE: what is wrong.
 resection_cli_test(missing_f EXIT 2 ARGS "${_bad}/missing_f.txt" STDERR "missing_f\\.txt:5: .*`f VALUE`")
 resection_cli_test(misspelt EXIT 2 ARGS "${_bad}/misspelt.txt" STDERR "misspelt\\.txt:2: .*did you mean `sigma`")

@@ -1,0 +1,214 @@
+#pragma once
+/// \file quality.hpp
+/// Quality control of one adjustment: the global test of the variance factor, the redundancy
+/// numbers, Baarda's w-test (or Pope's τ-test), internal and external reliability, and flags for
+/// high correlations.
+///
+/// Per point i (2 observations, weight P_i = σ0²·Σ_i⁻¹, design block A_i = ∂F_i/∂x at the
+/// estimate, Q = N⁻¹, σ0 = 1), never as a 2n×2n matrix:
+///   Qvv_i = Σ_i/σ0² − A_i·Q·A_iᵀ                (2×2 block of the residuals' cofactor matrix)
+///   r_ik  = (Qvv_i·P_i)_kk                        (redundancy numbers; Σ r = n − u)
+///   w_ik  = v_ik / (σ0·√(Qvv_i)_kk)               (Baarda; standard normal under H0)
+///   τ_ik  = v_ik / (σ̂0·√(Qvv_i)_kk)              (Pope; τ-distributed with r degrees of freedom)
+///   ∇_ik  = δ0·σ_ik/√r_ik                         (minimal detectable bias, internal reliability)
+///   ∇x_ik = Q·A_iᵀ·P_i·e_k·∇_ik                   (its effect on the parameters, external)
+/// Global test: vᵀPv/σ0² ~ χ²(n − u) under H0; passed when χ²(r; α/2) ≤ vᵀPv/σ0² ≤ χ²(r; 1 − α/2).
+/// Baarda, A testing procedure for use in geodetic networks (1968); Pope, The statistics of
+/// residuals and the detection of outliers (1976); Förstner (1987).
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "collinearity.hpp"
+#include "detail/not_computed.hpp"
+#include "observations.hpp"
+#include "orientation.hpp"
+#include "solve.hpp"
+#include "statistics.hpp"
+
+namespace resection {
+
+/// Levels of the tests; every field has a default.
+template <typename Scalar = double>
+struct QualityOptions {
+  /// Two-sided level of the global test: passed when χ²(r; α/2) ≤ vᵀPv/σ0² ≤ χ²(r; 1 − α/2).
+  Scalar alpha = Scalar(0.05);
+  /// Two-sided level of each observation's test: |w| > z(1 − α0/2) (3.29 for 0.001) flags it.
+  Scalar alpha0 = Scalar(0.001);
+  /// Power of the w-test against the minimal detectable bias: δ0 = z(1 − α0/2) + z(β).
+  Scalar beta = Scalar(0.80);
+  /// Flag with Pope's τ = v/(σ̂0·√Qvv) against τ_crit(r, α0) instead of Baarda's w.
+  bool tau_test = false;
+  /// Correlations with |ρ| above this are flagged.
+  Scalar correlation_limit = Scalar(0.9);
+};
+
+/// The global test of the variance factor.
+template <typename Scalar = double>
+struct GlobalTest {
+  Scalar statistic = detail::not_computed<Scalar>();  ///< vᵀPv/σ0² (σ0 = 1)
+  int dof = 0;                                        ///< redundancy n − u
+  Scalar lower = detail::not_computed<Scalar>();      ///< χ²(dof; α/2)
+  Scalar upper = detail::not_computed<Scalar>();      ///< χ²(dof; 1 − α/2)
+  Scalar alpha = detail::not_computed<Scalar>();      ///< two-sided level
+  bool defined = false;                               ///< false when dof = 0: nothing to test
+  bool passed = false;                                ///< lower ≤ statistic ≤ upper
+};
+
+/// Statistics of one point's two observations (x, y). NaN until computed.
+template <typename Scalar = double>
+struct PointQuality {
+  Vector2<Scalar> redundancy = detail::not_computed<Vector2<Scalar>>();  ///< r_x, r_y ∈ [0, 1]
+  Vector2<Scalar> w = detail::not_computed<Vector2<Scalar>>();           ///< Baarda's w
+  Vector2<Scalar> tau = detail::not_computed<Vector2<Scalar>>();  ///< Pope's τ (NaN if r = 0)
+  Vector2<Scalar> mdb = detail::not_computed<Vector2<Scalar>>();  ///< ∇x, ∇y [mm]
+  /// Effect of an undetected ∇ in x (column 0) and in y (column 1) on X0 Y0 Z0 [m], ω φ κ [rad].
+  Eigen::Matrix<Scalar, 6, 2> external = detail::not_computed<Eigen::Matrix<Scalar, 6, 2>>();
+  /// Largest effect in units of the parameters' a-priori std devs: max_jk |external_jk|/σ_j.
+  Scalar external_max = detail::not_computed<Scalar>();
+  bool flagged = false;  ///< |w| (or |τ|) of x or y beyond the critical value
+};
+
+/// A pair of parameters whose correlation is beyond QualityOptions::correlation_limit.
+template <typename Scalar = double>
+struct CorrelationFlag {
+  int i = 0, j = 0;                             ///< parameter indices (EopIndex), i < j
+  Scalar rho = detail::not_computed<Scalar>();  ///< the correlation
+  std::string why;                              ///< a sentence on why it occurs
+};
+
+/// Quality control of one adjustment; `computed` is false when the adjustment was not usable.
+template <typename Scalar = double>
+struct Quality {
+  bool computed = false;
+  GlobalTest<Scalar> global;
+  std::vector<PointQuality<Scalar>> points;          ///< in the order of the problem's points
+  bool tau_test = false;                             ///< the flags use τ (else w)
+  Scalar critical = detail::not_computed<Scalar>();  ///< z(1 − α0/2), or τ_crit(r, α0)
+  Scalar delta0 = detail::not_computed<Scalar>();    ///< z(1 − α0/2) + z(β)
+  Scalar alpha0 = detail::not_computed<Scalar>();
+  Scalar beta = detail::not_computed<Scalar>();
+  /// The largest |test statistic|: point index (−1 if none), coordinate (0 = x, 1 = y), value.
+  std::ptrdiff_t worst_point = -1;
+  int worst_coordinate = 0;
+  Scalar worst_statistic = detail::not_computed<Scalar>();
+  std::vector<CorrelationFlag<Scalar>> high_correlations;
+  std::string message;  ///< why it was not computed, when it was not
+};
+
+namespace detail {
+
+/// Why two exterior-orientation parameters correlate strongly, in a sentence.
+inline std::string correlation_reason(int i, int j) {
+  if ((i == kX0 && j == kPhi) || (i == kY0 && j == kOmega))
+    return std::string("in a near-vertical image a shift of the projection centre along ") +
+           (i == kX0 ? "X moves the image almost as a rotation phi about Y"
+                     : "Y moves the "
+                       "image almost as a "
+                       "rotation omega "
+                       "about X") +
+           " does; only the height differences of the control points and the angular extent of "
+           "the image tell them apart";
+  if (j == kKappa || i == kZ0 || j == kZ0)
+    return "the control points cover too small a part of the image, or too narrow a depth "
+           "range, to separate these parameters";
+  return "the geometry of the control points separates these parameters poorly";
+}
+
+}  // namespace detail
+
+/// The quality control of a usable adjustment `report` of `problem` (with its residuals stored).
+template <typename Scalar>
+Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& report,
+                       const QualityOptions<Scalar>& options = {}) {
+  using std::abs;
+  using std::sqrt;
+  Quality<Scalar> q;
+  q.tau_test = options.tau_test;
+  q.alpha0 = options.alpha0;
+  q.beta = options.beta;
+  if (!report.usable() || report.residuals.size() != problem.points.size()) {
+    q.message = report.usable() ? "the residuals were not stored (Options::store_residuals)"
+                                : "the adjustment is not usable: " + report.message;
+    return q;
+  }
+  const auto& prec = report.precision;
+  const int dof = prec.redundancy;
+  const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+
+  // Global test.
+  q.global.dof = dof;
+  q.global.alpha = options.alpha;
+  q.global.statistic = prec.vtpv;  // / σ0², σ0 = 1
+  if (dof > 0) {
+    q.global.defined = true;
+    q.global.lower = Scalar(stats::chi2_quantile(double(options.alpha) / 2, dof));
+    q.global.upper = Scalar(stats::chi2_quantile(1 - double(options.alpha) / 2, dof));
+    q.global.passed = q.global.lower <= q.global.statistic && q.global.statistic <= q.global.upper;
+  }
+  q.delta0 = Scalar(stats::baarda_delta0(double(options.alpha0), double(options.beta)));
+  q.critical = options.tau_test ? Scalar(stats::tau_critical(dof, double(options.alpha0)))
+                                : Scalar(stats::normal_quantile(1 - double(options.alpha0) / 2));
+  const Scalar sigma0_hat = dof > 0 ? sqrt(prec.sigma0_squared) : nan;
+
+  // Per point, with A_i at the estimate (relative to the first point, to keep digits).
+  const Matrix6<Scalar>& Q = prec.covariance_apriori;  // σ0²·N⁻¹ with σ0 = 1
+  const Vector6<Scalar> sd = prec.std_dev_apriori;
+  const Vector3<Scalar> origin = problem.points.front().ground;
+  ExteriorOrientation<Scalar> eo = report.estimate;
+  eo.position -= origin;
+  const Collinearity<Scalar> cam(eo, problem.interior);
+  const Vector2<Scalar> sigma = problem.image_sigma;
+  q.points.resize(problem.points.size());
+  Scalar worst = Scalar(-1);
+  Matrix26<Scalar> A;
+  for (std::size_t i = 0; i < problem.points.size(); ++i) {
+    const auto& pt = problem.points[i];
+    auto& pq = q.points[i];
+    cam.project(pt.ground - origin, A);
+    const Vector2<Scalar> var = sigma.cwiseAbs2() / pt.weight;  // Σ_i diagonal [mm²]
+    const Eigen::Matrix<Scalar, 6, 2> QAt = Q * A.transpose();
+    const Matrix2<Scalar> Qvv = Matrix2<Scalar>(var.asDiagonal()) - A * QAt;
+    const Vector2<Scalar>& v = report.residuals[i];
+    for (int k = 0; k < 2; ++k) {
+      const Scalar qvv = Qvv(k, k) > Scalar(0) ? Qvv(k, k) : Scalar(0);
+      const Scalar r = qvv / var(k);
+      pq.redundancy(k) = r;
+      pq.w(k) = qvv > Scalar(0) ? v(k) / sqrt(qvv) : nan;
+      pq.tau(k) = qvv > Scalar(0) ? v(k) / (sigma0_hat * sqrt(qvv)) : nan;
+      const Scalar s_k = sqrt(var(k));
+      pq.mdb(k) =
+          r > Scalar(0) ? q.delta0 * s_k / sqrt(r) : std::numeric_limits<Scalar>::infinity();
+      // ∇x = Q·A_iᵀ·P_i·e_k·∇ with P_i = Σ_i⁻¹.
+      pq.external.col(k) = QAt.col(k) * (pq.mdb(k) / var(k));
+      const Scalar t = options.tau_test ? pq.tau(k) : pq.w(k);
+      if (abs(t) > q.critical) pq.flagged = true;
+      if (abs(t) > worst) {
+        worst = abs(t);
+        q.worst_point = std::ptrdiff_t(i);
+        q.worst_coordinate = k;
+        q.worst_statistic = t;
+      }
+    }
+    pq.external_max = (pq.external.cwiseAbs().array().colwise() / sd.array()).maxCoeff();
+  }
+
+  for (int i = 0; i < kNumEop; ++i)
+    for (int j = i + 1; j < kNumEop; ++j)
+      if (abs(prec.correlation(i, j)) > options.correlation_limit) {
+        CorrelationFlag<Scalar> f;
+        f.i = i;
+        f.j = j;
+        f.rho = prec.correlation(i, j);
+        f.why = detail::correlation_reason(i, j);
+        q.high_correlations.push_back(f);
+      }
+  q.computed = true;
+  return q;
+}
+
+}  // namespace resection

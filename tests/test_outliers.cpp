@@ -1,0 +1,126 @@
+// outliers.hpp: data snooping on seeded scenes with one blunder, its refusal at low redundancy,
+// and robust estimation with two blunders.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <resection/outliers.hpp>
+#include <vector>
+
+#include "support/exercise.hpp"
+#include "support/scenes.hpp"
+
+TEST_CASE("snooping removes the blundered point first in at least 99 percent of scenes",
+          "[outliers][monte_carlo]") {
+  // A 10σ blunder on one random coordinate of 12 points. After it is removed, the other 22
+  // observations still raise a false alarm with probability 1 − 0.999²² ≈ 2.2 %, so "only that
+  // point" is checked against that rate, "that point first" against 99 %.
+  const double sigma = 0.005;
+  int exact = 0, first = 0;
+  for (unsigned seed = 1; seed <= 200; ++seed) {
+    auto s = testdata::near_vertical(12, 5000 + seed, sigma);
+    std::mt19937 rng(seed);
+    const std::size_t i = rng() % 12;
+    const int k = int(rng() % 2);
+    s.problem.points[i].image(k) += (rng() % 2 ? 10.0 : -10.0) * sigma;
+    const auto sc = resection::data_snooping(s.problem, s.approximation);
+    REQUIRE(sc.report.usable());
+    if (!sc.rejected.empty() && sc.rejected[0].index == i) ++first;
+    if (sc.rejected.size() == 1 && sc.rejected[0].index == i) ++exact;
+  }
+  INFO("first in " << first << ", exactly in " << exact << " of 200");
+  CHECK(first >= 198);
+  CHECK(exact >= 190);  // 200·(1 − 0.022) = 195.6 expected
+}
+
+TEST_CASE("snooping reports what it removed and leaves a clean adjustment", "[outliers]") {
+  auto problem = testdata::exercise_problem();
+  problem.points[2].image(0) = -11.803;  // -15.803 with one digit misread
+  const auto sc = resection::data_snooping(problem, testdata::exercise_approximation());
+  REQUIRE(sc.report.usable());
+  REQUIRE(sc.rejected.size() == 1);
+  CHECK(sc.rejected[0].id == "3");
+  CHECK(sc.rejected[0].coordinate == 0);
+  CHECK(sc.rejected[0].statistic < -3.29);
+  CHECK(sc.problem.points.size() == 6);
+  CHECK(sc.kept == std::vector<std::size_t>{0, 1, 3, 4, 5, 6});
+  CHECK(sc.weights[2] == 0.0);
+  CHECK(sc.report.precision.redundancy == 6);
+  CHECK(sc.quality.computed);
+  CHECK(sc.message.find("removed 1 point") != std::string::npos);
+  // On the clean exercise nothing is removed.
+  const auto clean =
+      resection::data_snooping(testdata::exercise_problem(), testdata::exercise_approximation());
+  CHECK(clean.rejected.empty());
+  CHECK(clean.message.find("nothing removed") != std::string::npos);
+}
+
+TEST_CASE("snooping refuses to remove anything at redundancy 2", "[outliers]") {
+  auto s = testdata::near_vertical(4, 3, 0.005);  // 8 observations, 6 unknowns
+  s.problem.points[1].image(0) += 0.2;            // 40σ
+  const auto sc = resection::data_snooping(s.problem, s.approximation);
+  REQUIRE(sc.report.usable());
+  CHECK(sc.refused);
+  CHECK(sc.rejected.empty());
+  CHECK(sc.problem.points.size() == 4);
+  CHECK(sc.message.find("cannot be located") != std::string::npos);
+  CHECK(sc.message.find("redundancy 2") != std::string::npos);
+}
+
+TEST_CASE("robust estimation rejects two 20-sigma blunders among 15 points", "[outliers]") {
+  for (auto function : {resection::RobustFunction::danish, resection::RobustFunction::huber}) {
+    for (unsigned seed : {11u, 12u, 13u, 14u, 15u}) {
+      const double sigma = 0.005;
+      auto s = testdata::near_vertical(15, seed, sigma);
+      const auto clean = resection::solve(s.problem, s.approximation);
+      REQUIRE(clean.usable());
+      s.problem.points[3].image(0) += 20 * sigma;
+      s.problem.points[11].image(1) -= 20 * sigma;
+      resection::RobustOptions<double> ro;
+      ro.function = function;
+      const auto sc = resection::robust_adjustment(s.problem, s.approximation, {}, {}, ro);
+      INFO(resection::to_string(function) << " seed " << seed << ": " << sc.message);
+      REQUIRE(sc.report.usable());
+      REQUIRE(sc.rejected.size() == 2);
+      CHECK(sc.rejected[0].index == 3);
+      CHECK(sc.rejected[0].coordinate == 0);
+      CHECK(sc.rejected[1].index == 11);
+      CHECK(sc.rejected[1].coordinate == 1);
+      CHECK(sc.weights.size() == 15);
+      CHECK(sc.weights[3] < 0.5);
+      CHECK(sc.weights[0] == 1.0);
+      // The answer is the clean one of the points kept: the plain adjustment of the same 13
+      // points without the blunders (to 1e-9 σ).
+      auto clean13 = s.problem;
+      clean13.points.clear();
+      const auto unblundered = testdata::near_vertical(15, seed, sigma);
+      for (const std::size_t i : sc.kept) clean13.points.push_back(unblundered.problem.points[i]);
+      const auto c13 = resection::solve(clean13, s.approximation);
+      REQUIRE(c13.usable());
+      const auto sd = sc.report.precision.std_dev_apriori;
+      const auto d13 =
+          (sc.report.estimate.to_vector() - c13.estimate.to_vector()).cwiseQuotient(sd).eval();
+      CHECK(d13.cwiseAbs().maxCoeff() < 1e-6);
+      // And the clean answer of all 15 points is within the precision of the final one: 1σ is
+      // not guaranteed (dropping two good coordinates moves the estimate by up to about 1.4σ in
+      // these scenes), 2σ is.
+      const auto d =
+          (sc.report.estimate.to_vector() - clean.estimate.to_vector()).cwiseQuotient(sd).eval();
+      CHECK(d.cwiseAbs().maxCoeff() < 2.0);
+      // The final precision is that of a plain adjustment of the 13 kept points.
+      CHECK(sc.report.precision.redundancy == 2 * 13 - 6);
+      for (const auto& p : sc.problem.points) CHECK(p.weight == 1.0);
+    }
+  }
+}
+
+TEST_CASE("robust weight functions", "[outliers]") {
+  resection::RobustOptions<double> o;
+  o.function = resection::RobustFunction::huber;
+  CHECK(resection::robust_weight(o, 1.0) == 1.0);
+  CHECK(resection::robust_weight(o, 3.0) == Approx(0.5));
+  o.function = resection::RobustFunction::danish;
+  CHECK(resection::robust_weight(o, 2.5) == 1.0);
+  CHECK(resection::robust_weight(o, 5.0) == Approx(std::exp(1.0 - 4.0)));
+  CHECK(resection::robust_weight(o, 100.0) == o.min_weight);
+}

@@ -1,0 +1,181 @@
+// quality.hpp: redundancy numbers, w-test, MDB and external reliability on the seed's exercise
+// (figures computed independently, issue 3) and on synthetic scenes; Qvv against a dense
+// computation; external reliability against re-solving with the bias applied; the false-alarm
+// rate of the w-test (Monte Carlo with fixed seeds).
+
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <resection/quality.hpp>
+
+#include "support/eigen_matchers.hpp"
+#include "support/exercise.hpp"
+#include "support/reference_solver.hpp"
+#include "support/scenes.hpp"
+
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+TEST_CASE("the exercise: redundancy numbers, w, MDB and the global test", "[quality]") {
+  const auto problem = testdata::exercise_problem();
+  const auto report = resection::solve(problem, testdata::exercise_approximation());
+  REQUIRE(report.usable());
+  const auto q = resection::assess(problem, report);
+  REQUIRE(q.computed);
+  CHECK_THAT(q.points[0].redundancy(0), WithinAbs(0.74663, 1e-5));
+  CHECK_THAT(q.points[0].redundancy(1), WithinAbs(0.62680, 1e-5));
+  CHECK_THAT(q.points[5].redundancy(0), WithinAbs(0.25189, 1e-5));
+  CHECK_THAT(q.points[5].redundancy(1), WithinAbs(0.51853, 1e-5));
+  double sum = 0;
+  for (const auto& p : q.points) sum += p.redundancy.sum();
+  CHECK_THAT(sum, WithinAbs(8.0, 1e-6));
+  CHECK_THAT(q.points[3].w(0), WithinAbs(-2.1029, 1e-4));
+  CHECK_THAT(q.points[3].w(1), WithinAbs(-0.1168, 1e-4));
+  CHECK(q.worst_point == 3);
+  CHECK(q.worst_coordinate == 0);
+  for (const auto& p : q.points) CHECK_FALSE(p.flagged);  // no blunder at α0 = 0.001
+  CHECK_THAT(q.critical, WithinRel(3.2905, 1e-4));
+  // The issue's ∇ of point 1, 1.9119 mm (x) and 2.0866 mm (y), was computed with δ0 = 4.13;
+  // with δ0 = z(0.9995) + z(0.80) = 4.13215 it scales by 4.13215/4.13.
+  CHECK_THAT(q.points[0].mdb(0), WithinRel(1.9119 * q.delta0 / 4.13, 1e-4));
+  CHECK_THAT(q.points[0].mdb(1), WithinRel(2.0866 * q.delta0 / 4.13, 1e-4));
+  // Global test: vᵀPv = 4.4595 inside [2.180, 17.535].
+  CHECK(q.global.defined);
+  CHECK(q.global.dof == 8);
+  CHECK_THAT(q.global.statistic, WithinAbs(4.4595, 1e-4));
+  CHECK_THAT(q.global.lower, WithinAbs(2.180, 1e-3));
+  CHECK_THAT(q.global.upper, WithinAbs(17.535, 1e-3));
+  CHECK(q.global.passed);
+  // The flagged correlations: X0 with φ (0.9909) and Y0 with ω.
+  REQUIRE(q.high_correlations.size() == 2);
+  CHECK(q.high_correlations[0].i == resection::kX0);
+  CHECK(q.high_correlations[0].j == resection::kPhi);
+  CHECK_THAT(q.high_correlations[0].rho, WithinAbs(0.9909, 1e-4));
+  CHECK(q.high_correlations[1].i == resection::kY0);
+  CHECK(q.high_correlations[1].j == resection::kOmega);
+  CHECK(q.high_correlations[0].why.find("near-vertical") != std::string::npos);
+}
+
+TEST_CASE("the sum of the redundancy numbers is n - u on many scenes", "[quality]") {
+  for (unsigned seed = 1; seed <= 30; ++seed) {
+    const int n = 4 + int(seed % 20);
+    const auto s = testdata::near_vertical(n, seed, 0.005);
+    const auto report = resection::solve(s.problem, s.approximation);
+    REQUIRE(report.usable());
+    const auto q = resection::assess(s.problem, report);
+    double sum = 0;
+    for (const auto& p : q.points) {
+      sum += p.redundancy.sum();
+      CHECK(p.redundancy.minCoeff() >= 0.0);
+      CHECK(p.redundancy.maxCoeff() <= 1.0);
+    }
+    CHECK_THAT(sum, WithinAbs(2.0 * n - 6.0, 1e-6));
+  }
+}
+
+TEST_CASE("Qvv blocks equal the dense Qll - A N^-1 A^T", "[quality]") {
+  const auto s = testdata::near_vertical(9, 77, 0.005);
+  const auto report = resection::solve(s.problem, s.approximation);
+  REQUIRE(report.usable());
+  const auto q = resection::assess(s.problem, report);
+  // Dense design matrix by central differences of the test's own projection.
+  const int n = int(s.problem.points.size());
+  Eigen::MatrixXd A(2 * n, 6);
+  const reference::Vec6 x = report.estimate.to_vector();
+  const auto& io = s.problem.interior;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < 6; ++j) {
+      const double h = j < 3 ? 1e-4 : 1e-8;
+      reference::Vec6 xp = x, xm = x;
+      xp(j) += h;
+      xm(j) -= h;
+      A.block<2, 1>(2 * i, j) =
+          (reference::project(xp, io.f, io.x0, io.y0, s.problem.points[std::size_t(i)].ground) -
+           reference::project(xm, io.f, io.x0, io.y0, s.problem.points[std::size_t(i)].ground)) /
+          (2 * h);
+    }
+  const double var = s.problem.image_sigma(0) * s.problem.image_sigma(0);
+  const Eigen::MatrixXd N = A.transpose() * A / var;
+  const Eigen::MatrixXd Qvv =
+      var * Eigen::MatrixXd::Identity(2 * n, 2 * n) - A * N.inverse() * A.transpose();
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 2; ++k) {
+      CHECK_THAT(q.points[std::size_t(i)].redundancy(k),
+                 WithinAbs(Qvv(2 * i + k, 2 * i + k) / var, 1e-6));
+      CHECK_THAT(q.points[std::size_t(i)].w(k), WithinRel(report.residuals[std::size_t(i)](k) /
+                                                              std::sqrt(Qvv(2 * i + k, 2 * i + k)),
+                                                          1e-5));
+    }
+}
+
+TEST_CASE("external reliability equals the change of a solve with the bias applied", "[quality]") {
+  const auto s = testdata::near_vertical(10, 5, 0.0);
+  const auto clean = resection::solve(s.problem, s.approximation);
+  REQUIRE(clean.usable());
+  const auto q = resection::assess(s.problem, clean);
+  for (std::size_t i : {std::size_t(0), std::size_t(4), std::size_t(9)})
+    for (int k = 0; k < 2; ++k) {
+      auto biased = s.problem;
+      biased.points[i].image(k) += q.points[i].mdb(k);
+      const auto b = resection::solve(biased, s.approximation);
+      REQUIRE(b.usable());
+      const reference::Vec6 change = b.estimate.to_vector() - clean.estimate.to_vector();
+      const reference::Vec6 predicted = q.points[i].external.col(k);
+      // Linear prediction of a nonlinear change: agree to a few parts in a thousand.
+      CHECK((change - predicted)
+                .cwiseQuotient(clean.precision.std_dev_apriori)
+                .cwiseAbs()
+                .maxCoeff() <
+            2e-3 *
+                (1.0 +
+                 predicted.cwiseQuotient(clean.precision.std_dev_apriori).cwiseAbs().maxCoeff()));
+      // And the bias is just detectable: its w is about δ0·√r/√r... w = ∇·r/√(σ²r) = δ0 at power 50
+      // %.
+      const auto qb = resection::assess(biased, b);
+      CHECK_THAT(std::abs(qb.points[i].w(k)), WithinRel(q.delta0, 1e-2));
+    }
+}
+
+TEST_CASE("Pope's tau option", "[quality]") {
+  const auto problem = testdata::exercise_problem();
+  const auto report = resection::solve(problem, testdata::exercise_approximation());
+  resection::QualityOptions<double> o;
+  o.tau_test = true;
+  const auto q = resection::assess(problem, report, o);
+  CHECK(q.tau_test);
+  CHECK_THAT(q.points[3].tau(0), WithinRel(-2.1029 / std::sqrt(0.557436), 1e-4));
+  CHECK_THAT(q.critical, WithinRel(resection::stats::tau_critical(8, 0.001), 1e-12));
+}
+
+TEST_CASE("not computed for an unusable adjustment", "[quality]") {
+  auto problem = testdata::exercise_problem();
+  resection::Options<double> o;
+  o.gauss_newton.max_iterations = 1;
+  const auto report = resection::solve(problem, testdata::exercise_approximation(), o);
+  const auto q = resection::assess(problem, report);
+  CHECK_FALSE(q.computed);
+  CHECK(q.message.find("not usable") != std::string::npos);
+}
+
+TEST_CASE("false alarms of the w-test on clean scenes: rate alpha0 within 30 percent",
+          "[quality][monte_carlo]") {
+  // 6000 seeded scenes of 12 points: 144 000 observations, 144 expected alarms at α0 = 0.001
+  // (standard deviation 12; ±30 % is ±43).
+  long alarms = 0, observations = 0;
+  for (unsigned seed = 1; seed <= 6000; ++seed) {
+    const auto s = testdata::near_vertical(12, 100000 + seed, 0.005);
+    const auto report = resection::solve(s.problem, s.approximation);
+    REQUIRE(report.usable());
+    const auto q = resection::assess(s.problem, report);
+    for (const auto& p : q.points)
+      for (int k = 0; k < 2; ++k) {
+        ++observations;
+        if (std::abs(p.w(k)) > q.critical) ++alarms;
+      }
+  }
+  const double rate = double(alarms) / double(observations);
+  INFO("alarms " << alarms << " of " << observations);
+  CHECK(rate > 0.7 * 0.001);
+  CHECK(rate < 1.3 * 0.001);
+}
