@@ -384,11 +384,13 @@ inline nlohmann::ordered_json json_report(const std::string& name,
       o["tau_y"] = pq.tau(1);
       o["mdb_x"] = pq.mdb(0);
       o["mdb_y"] = pq.mdb(1);
+      o["external_x"] = eop_json(pq.external.col(0));
+      o["external_y"] = eop_json(pq.external.col(1));
       o["external_max"] = pq.external_max;
       o["flagged"] = pq.flagged;
     } else {
       for (const char* key : {"r_x", "r_y", "w_x", "w_y", "tau_x", "tau_y", "mdb_x", "mdb_y",
-                              "external_max", "flagged"})
+                              "external_x", "external_y", "external_max", "flagged"})
         o[key] = nullptr;
     }
     if (out.mode == Outcome::Mode::robust)
