@@ -47,6 +47,8 @@ resection_cli_test(quality EXIT 0 ARGS "${_data}/exercise.txt"
   STDOUT "global test: vᵀPv/σ0² = 4\\.4595, χ²\\(8\\) bounds at α = 0\\.05: \\[2\\.180, 17\\.535\\]: passed.*\n  1 +0\\.747 +0\\.627 +0\\.281 +-0\\.158 +1\\.9129 +2\\.0877.*\n  4 +0\\.647 +0\\.505 +-2\\.103 .*largest \\|w\\| is 2\\.103 \\(point 4, x\\).*high correlation ρ\\(X0, phi\\) = 0\\.9909")
 resection_cli_test(quality_json EXIT 0 ARGS --json "${_data}/exercise.txt"
   STDOUT "\"global_test\": {\n +\"statistic\": 4\\.4594[0-9]*,\n +\"dof\": 8,\n +\"lower\": 2\\.179[0-9]*,\n +\"upper\": 17\\.534[0-9]*,\n +\"alpha\": 0\\.05,\n +\"passed\": true.*\"rejected\": \\[\\].*\"id\": \"1\".*\"r_x\": 0\\.7466[0-9]*,\n +\"r_y\": 0\\.6268[0-9]*,\n +\"w_x\": 0\\.2807[0-9]*,\n +\"w_y\": -0\\.1578[0-9]*,.*\"mdb_x\": 1\\.912[0-9]*,\n +\"mdb_y\": 2\\.087[0-9]*")
+resection_cli_test(quality_json_fields EXIT 0 ARGS --json "${_data}/exercise.txt"
+  STDOUT "\"test\": {\n +\"statistic\": \"w\",\n +\"critical\": 3\\.2905[0-9]*,\n +\"alpha0\": 0\\.001,\n +\"beta\": 0\\.8,\n +\"delta0\": 4\\.1321[0-9]*\n.*\"high_correlations\": \\[\n +{\n +\"parameters\": \\[\n +\"X0\",\n +\"phi\"\n +\\],\n +\"rho\": 0\\.9909[0-9]*,\n +\"why\": \"in a near-vertical image.*\"id\": \"1\",.*\"used\": true,.*\"tau_x\": 0\\.3760[0-9]*,.*\"external_x\": {\n +\"X0\": [-0-9.e]+,.*\"external_max\": [0-9.]+,\n +\"flagged\": false")
 resection_cli_test(global_test_fails EXIT 0 ARGS "${_data}/exercise_blunder.txt"
   STDOUT "^[^\n]*\n\nWARNING: the global test fails: vᵀPv/σ0² = 58\\.[0-9]+ is outside.*\n  3 .*<- beyond critical.*try --snooping or --robust")
 resection_cli_test(snooping EXIT 0 ARGS --snooping "${_data}/exercise_blunder.txt"
