@@ -142,8 +142,10 @@ TEST_CASE("every error names its line", "[io]") {
     expect_error(H, 3, "without any point rows");
     expect_error("# only a comment\n\n", 2, "without the principal distance");
   }
-  SECTION("a missing approximation") {
-    expect_error("f 153\n" + P, 4, "without an approximation");
+  SECTION("the approximation is optional") {
+    const auto r = parse_observations("f 153\n" + P, "in.txt");
+    REQUIRE(r.ok());
+    CHECK_FALSE(r.data.approximation.has_value());
   }
   SECTION("misspelt keywords") {
     expect_error("sigmaa 0.40\n", 1, "did you mean `sigma`?");

@@ -229,6 +229,7 @@ TEST_CASE("status converged", "[solve][status]") {
 TEST_CASE("status max_iterations", "[solve][status]") {
   resection::Options<double> o;
   o.gauss_newton.max_iterations = 2;
+  o.closed_form_fallback = false;  // the status of the adjustment from the given start
   const auto r =
       resection::solve(testdata::exercise_problem(), testdata::exercise_approximation(), o);
   CHECK(r.status == Status::max_iterations);
@@ -244,11 +245,21 @@ TEST_CASE("status diverged", "[solve][status]") {
   approx.omega = deg_to_rad(170.0);
   resection::Options<double> o;
   o.gauss_newton.divergence_increases = 1;
+  o.closed_form_fallback = false;
   const auto r = resection::solve(testdata::exercise_problem(), approx, o);
   INFO(r.message);
   CHECK(r.status == Status::diverged);
   CHECK_FALSE(r.usable());
   CHECK(r.message.find("diverged") != std::string::npos);
+  // With the fallback (the default) the closed-form start rescues it.
+  o.closed_form_fallback = true;
+  const auto rescued = resection::solve(testdata::exercise_problem(), approx, o);
+  REQUIRE(rescued.usable());
+  CHECK(rescued.approximation_source ==
+        resection::ApproximationSource::closed_form_after_given_failed);
+  CHECK_THAT(rescued.estimate.position.x(), Catch::Matchers::WithinAbs(Reference::X0, 1e-5));
+  REQUIRE(rescued.notes.size() == 1);
+  CHECK(rescued.notes[0].find("closed-form start was used") != std::string::npos);
 }
 
 TEST_CASE("status singular_normal_matrix", "[solve][status]") {
@@ -298,7 +309,9 @@ TEST_CASE("status numerical_failure", "[solve][status]") {
   auto p = testdata::exercise_problem();
   p.points[4].ground.z() = 2800.0;  // the height of the approximate projection centre: Qz = 0
   p.points[4].line = 12;
-  const auto r = resection::solve(p, testdata::exercise_approximation());
+  resection::Options<double> o;
+  o.closed_form_fallback = false;  // the status of the adjustment from the given start
+  const auto r = resection::solve(p, testdata::exercise_approximation(), o);
   CHECK(r.status == Status::numerical_failure);
   CHECK(r.point == 4);
   CHECK(r.message.find("point 5 (line 12)") != std::string::npos);
@@ -314,7 +327,9 @@ TEST_CASE("status point_behind_camera", "[solve][status]") {
   above.ground = s.truth.position + Eigen::Vector3d(50.0, -30.0, 400.0);
   above.image = resection::project(s.truth, s.problem.interior, above.ground);
   s.problem.points.push_back(above);
-  const auto r = resection::solve(s.problem, s.approximation);
+  resection::Options<double> o;
+  o.closed_form_fallback = false;  // the status of the adjustment from the given start
+  const auto r = resection::solve(s.problem, s.approximation, o);
   CHECK(r.status == Status::point_behind_camera);
   CHECK(r.point == 10);
   CHECK(r.message.find("point high (line 40) is behind the camera") != std::string::npos);
@@ -340,9 +355,6 @@ TEST_CASE("status invalid_input", "[solve][status]") {
   p.image_sigma(1) = -0.4;
   check(p, "standard deviations");
   p = testdata::exercise_problem();
-  p.points.resize(2);
-  check(p, "at least 3");
-  p = testdata::exercise_problem();
   p.points[2].image(1) = std::numeric_limits<double>::infinity();
   check(p, "point 3 has a coordinate");
   auto bad = approx;
@@ -350,6 +362,15 @@ TEST_CASE("status invalid_input", "[solve][status]") {
   const auto r = resection::solve(testdata::exercise_problem(), bad);
   CHECK(r.status == Status::invalid_input);
   CHECK(r.message.find("approximation") != std::string::npos);
+}
+
+TEST_CASE("status too_few_points", "[solve][status]") {
+  auto p = testdata::exercise_problem();
+  p.points.resize(2);
+  const auto r = resection::solve(p, testdata::exercise_approximation());
+  CHECK(r.status == Status::too_few_points);
+  CHECK(r.message.find("at least 3") != std::string::npos);
+  CHECK(resection::solve(p).status == Status::too_few_points);
 }
 
 TEST_CASE("a default Report is not usable and says so", "[solve]") {

@@ -7,7 +7,8 @@
 ///   pp 0 0                        principal point x0 y0 [mm] (default 0 0)
 ///   sigma 0.40                    std dev of the photo coordinates [mm]: σ, or σx σy
 ///                                 (absent: unit weights, relative precision)
-///   approx X0 Y0 Z0 ω φ κ         approximation: [m] and [degrees] (required for now)
+///   approx X0 Y0 Z0 ω φ κ         approximation: [m] and [degrees] (optional: without it the
+///                                 closed-form start of closed_form.hpp is used)
 ///   ID x y X Y Z                  a control point: any id that is not a keyword, x y [mm],
 ///                                 X Y Z [m]
 /// Numbers take '.' or ',' as the decimal separator (the seed's table writes 153,010); fields are
@@ -305,10 +306,6 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
   const int last = std::max(line_no, 1);
   if (!have_f)
     return fail(last, "end of file without the principal distance: add a line `f VALUE` [mm]");
-  if (!out.approximation)
-    return fail(last,
-                "end of file without an approximation: add a line `approx X0 Y0 Z0 omega phi "
-                "kappa` ([m], [degrees])");
   if (out.problem.points.empty())
     return fail(last, "end of file without any point rows (id x y X Y Z)");
   if (out.problem.points.size() < 3)

@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "observations.hpp"
@@ -77,13 +78,30 @@ inline const char* coordinate_name(int k) {
   return k == 0 ? "x" : "y";
 }
 
-/// Adjusts and assesses `s.problem`, from `approximation`; false when unusable.
+/// solve() from *approximation, or (double only) from the closed-form start when it is null.
 template <typename Scalar>
-bool adjust(Screening<Scalar>& s, const ExteriorOrientation<Scalar>& approximation,
+Report<Scalar> solve_from(const Problem<Scalar>& problem,
+                          const ExteriorOrientation<Scalar>* approximation,
+                          const Options<Scalar>& options) {
+  if (approximation != nullptr) return solve(problem, *approximation, options);
+  if constexpr (std::is_same<Scalar, double>::value) {
+    return solve(problem, options);
+  } else {
+    Report<Scalar> r;
+    r.status = Status::invalid_input;
+    r.message = "an approximation is needed for this scalar type";
+    return r;
+  }
+}
+
+/// Adjusts and assesses `s.problem`, from *approximation (or the closed-form start when null);
+/// false when unusable.
+template <typename Scalar>
+bool adjust(Screening<Scalar>& s, const ExteriorOrientation<Scalar>* approximation,
             const Options<Scalar>& options, const QualityOptions<Scalar>& qoptions) {
   Options<Scalar> o = options;
   o.store_residuals = true;
-  s.report = solve(s.problem, approximation, o);
+  s.report = solve_from(s.problem, approximation, o);
   ++s.rounds;
   s.quality = assess(s.problem, s.report, qoptions);
   return s.report.usable();
@@ -91,17 +109,19 @@ bool adjust(Screening<Scalar>& s, const ExteriorOrientation<Scalar>& approximati
 
 }  // namespace detail
 
-/// Iterative data snooping; see the file comment. Never throws on bad data.
+namespace detail {
+
 template <typename Scalar>
 Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
-                                const ExteriorOrientation<Scalar>& approximation,
-                                const Options<Scalar>& options = {},
-                                const QualityOptions<Scalar>& qoptions = {}) {
+                                const ExteriorOrientation<Scalar>* approximation,
+                                const Options<Scalar>& options,
+                                const QualityOptions<Scalar>& qoptions) {
   Screening<Scalar> s;
   for (std::size_t i = 0; i < problem.points.size(); ++i) s.kept.push_back(i);
   s.weights.assign(problem.points.size(), Scalar(1));
   s.problem = detail::subproblem(problem, s.kept);
-  ExteriorOrientation<Scalar> start = approximation;
+  ExteriorOrientation<Scalar> previous;
+  const ExteriorOrientation<Scalar>* start = approximation;
   while (detail::adjust(s, start, options, qoptions)) {
     const auto& q = s.quality;
     const std::size_t worst = std::size_t(q.worst_point);
@@ -129,7 +149,8 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
     s.weights[rej.index] = Scalar(0);
     s.kept.erase(s.kept.begin() + std::ptrdiff_t(worst));
     s.problem = detail::subproblem(problem, s.kept);
-    start = s.report.estimate;
+    previous = s.report.estimate;
+    start = &previous;
   }
   if (!s.report.usable()) {
     s.message = "the adjustment failed after removing " + std::to_string(s.rejected.size()) +
@@ -144,6 +165,24 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
                 detail::format_number(double(s.quality.critical), "%.2f");
   }
   return s;
+}
+
+}  // namespace detail
+
+/// Iterative data snooping from an approximation; see the file comment. Never throws on bad data.
+template <typename Scalar>
+Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
+                                const ExteriorOrientation<Scalar>& approximation,
+                                const Options<Scalar>& options = {},
+                                const QualityOptions<Scalar>& qoptions = {}) {
+  return detail::data_snooping(problem, &approximation, options, qoptions);
+}
+
+/// Iterative data snooping from the closed-form start.
+inline Screening<double> data_snooping(const Problem<double>& problem,
+                                       const Options<double>& options = {},
+                                       const QualityOptions<double>& qoptions = {}) {
+  return detail::data_snooping<double>(problem, nullptr, options, qoptions);
 }
 
 /// The weight function of robust estimation.
@@ -179,21 +218,22 @@ Scalar robust_weight(const RobustOptions<Scalar>& o, Scalar u) {
   return p > o.min_weight ? p : o.min_weight;
 }
 
-/// Robust estimation by IRLS, then a plain adjustment without the rejected points; see the
-/// file comment. Never throws on bad data.
+namespace detail {
+
 template <typename Scalar>
 Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
-                                    const ExteriorOrientation<Scalar>& approximation,
-                                    const Options<Scalar>& options = {},
-                                    const QualityOptions<Scalar>& qoptions = {},
-                                    const RobustOptions<Scalar>& robust = {}) {
+                                    const ExteriorOrientation<Scalar>* approximation,
+                                    const Options<Scalar>& options,
+                                    const QualityOptions<Scalar>& qoptions,
+                                    const RobustOptions<Scalar>& robust) {
   using std::abs;
   using std::fmax;
   Screening<Scalar> s;
   const std::size_t n = problem.points.size();
   for (std::size_t i = 0; i < n; ++i) s.kept.push_back(i);
   s.problem = detail::subproblem(problem, s.kept);  // weights 1
-  ExteriorOrientation<Scalar> start = approximation;
+  ExteriorOrientation<Scalar> previous;
+  const ExteriorOrientation<Scalar>* start = approximation;
   Options<Scalar> o = options;
   o.store_residuals = true;
   const Vector2<Scalar> sigma = problem.image_sigma;
@@ -204,9 +244,12 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
     return u.maxCoeff();
   };
   auto weighted = [&]() {
-    s.report = solve(s.problem, start, o);
+    s.report = solve_from(s.problem, start, o);
     ++s.rounds;
-    if (s.report.usable()) start = s.report.estimate;
+    if (s.report.usable()) {
+      previous = s.report.estimate;
+      start = &previous;
+    }
     return s.report.usable();
   };
   bool converged = false;
@@ -284,7 +327,8 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
       s.rejected = still;
       s.kept = keep;
       s.problem = detail::subproblem(problem, s.kept);
-      if (!detail::adjust(s, s.report.estimate, options, qoptions)) {
+      previous = s.report.estimate;
+      if (!detail::adjust(s, &previous, options, qoptions)) {
         s.message = "robust estimation: the final adjustment failed: " + s.report.message;
         return s;
       }
@@ -295,6 +339,27 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
               ": rejected " + std::to_string(s.rejected.size()) +
               " point(s); the precision is that of a plain adjustment of the others";
   return s;
+}
+
+}  // namespace detail
+
+/// Robust estimation by IRLS from an approximation, then a plain adjustment without the
+/// rejected points; see the file comment. Never throws on bad data.
+template <typename Scalar>
+Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
+                                    const ExteriorOrientation<Scalar>& approximation,
+                                    const Options<Scalar>& options = {},
+                                    const QualityOptions<Scalar>& qoptions = {},
+                                    const RobustOptions<Scalar>& robust = {}) {
+  return detail::robust_adjustment(problem, &approximation, options, qoptions, robust);
+}
+
+/// Robust estimation from the closed-form start.
+inline Screening<double> robust_adjustment(const Problem<double>& problem,
+                                           const Options<double>& options = {},
+                                           const QualityOptions<double>& qoptions = {},
+                                           const RobustOptions<double>& robust = {}) {
+  return detail::robust_adjustment<double>(problem, nullptr, options, qoptions, robust);
 }
 
 }  // namespace resection

@@ -10,31 +10,39 @@
 /// why it stopped.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "closed_form.hpp"
 #include "collinearity.hpp"
 #include "gauss_newton.hpp"
 #include "observations.hpp"
 #include "orientation.hpp"
 #include "precision.hpp"
+#include "statistics.hpp"
 
 namespace resection {
 
 /// Why solve() stopped. Only `converged` gives a usable result.
 enum class Status {
-  converged,               ///< all corrections below the tolerances; result usable
-  max_iterations,          ///< Options::gauss_newton.max_iterations reached without converging
-  diverged,                ///< vᵀPv kept growing: the approximation is too far from the solution
-  singular_normal_matrix,  ///< N not positive definite or too ill-conditioned to solve
-  collinear_points,        ///< the ground points lie on one line (or coincide)
-  numerical_failure,       ///< a non-finite value: a point in the plane Qz = 0, or overflow
-  point_behind_camera,     ///< converged, but a point has Qz ≥ 0 at the solution
-  invalid_input,           ///< the problem failed validate()
+  converged,                ///< all corrections below the tolerances; result usable
+  max_iterations,           ///< Options::gauss_newton.max_iterations reached without converging
+  diverged,                 ///< vᵀPv kept growing: the approximation is too far from the solution
+  singular_normal_matrix,   ///< N not positive definite or too ill-conditioned to solve
+  collinear_points,         ///< the ground points lie on one line (or coincide)
+  numerical_failure,        ///< a non-finite value: a point in the plane Qz = 0, or overflow
+  point_behind_camera,      ///< converged, but a point has Qz ≥ 0 at the solution
+  ill_conditioned,          ///< converged, but N is nearly singular (near the danger cylinder)
+  coincident_image_points,  ///< all photo points at one place
+  too_few_points,           ///< fewer than 3 points (2n < 6 unknowns)
+  no_solution,              ///< no closed-form start found (no approximation given)
+  invalid_input,            ///< the problem failed validate()
 };
 
 /// A stable lower-case name for a status ("converged", "max_iterations", ...).
@@ -54,6 +62,14 @@ inline const char* to_string(Status s) {
       return "numerical_failure";
     case Status::point_behind_camera:
       return "point_behind_camera";
+    case Status::ill_conditioned:
+      return "ill_conditioned";
+    case Status::coincident_image_points:
+      return "coincident_image_points";
+    case Status::too_few_points:
+      return "too_few_points";
+    case Status::no_solution:
+      return "no_solution";
     case Status::invalid_input:
       return "invalid_input";
   }
@@ -74,9 +90,53 @@ struct Options {
   /// lies between λ2/(9λ1) and 3λ2/λ1 (eigenvalues λ1 ≥ λ2 ≥ λ3), i.e. it is about the squared
   /// width/length of the point cloud: 1e-10 is a width of about 1 cm over 1 km.
   Scalar collinearity_tolerance = Scalar(1e-10);
+  /// coincident_image_points when every photo point is within coincidence_tolerance·f of the
+  /// first one.
+  Scalar coincidence_tolerance = Scalar(1e-9);
+  /// ill_conditioned when the reciprocal condition number of the Jacobi-scaled N at the
+  /// solution is below this (the singular limit is gauss_newton.min_rcond).
+  Scalar ill_conditioned_rcond = Scalar(1e-9);
   /// Fill Report::residuals (one pass over the points, 2 scalars each); false keeps the memory
   /// of a solve independent of n.
   bool store_residuals = true;
+  /// With an approximation: try the closed-form start too when the adjustment from the
+  /// approximation fails, or ends with vᵀPv > fallback_vtpv_factor·χ²(r; 0.999).
+  bool closed_form_fallback = true;
+  Scalar fallback_vtpv_factor = Scalar(4);
+  /// RANSAC and P3P settings of the closed-form start.
+  ClosedFormOptions closed_form;
+  /// Without an approximation and with at most this many points, adjust from every distinct
+  /// closed-form hypothesis and list the other minima within alternative_vtpv_ratio of the best
+  /// vᵀPv as alternatives (the planar ambiguity of few points).
+  int alternatives_max_points = 8;
+  Scalar alternative_vtpv_ratio = Scalar(4);
+};
+
+/// Where the approximation of an adjustment came from.
+enum class ApproximationSource {
+  given,                           ///< the caller's approximation
+  closed_form,                     ///< the closed-form start (no approximation given)
+  closed_form_after_given_failed,  ///< the given one failed or fitted poorly; closed form used
+};
+
+/// "given", "closed_form", "closed_form_after_given_failed".
+inline const char* to_string(ApproximationSource s) {
+  switch (s) {
+    case ApproximationSource::given:
+      return "given";
+    case ApproximationSource::closed_form:
+      return "closed_form";
+    case ApproximationSource::closed_form_after_given_failed:
+      return "closed_form_after_given_failed";
+  }
+  return "unknown";
+}
+
+/// Another minimum of vᵀPv (an ambiguity), or another exact solution of three points.
+template <typename Scalar = double>
+struct Alternative {
+  ExteriorOrientation<Scalar> eop;  ///< X0 Y0 Z0 [m], ω φ κ [rad]
+  Scalar vtpv = detail::not_computed<Scalar>();
 };
 
 /// Everything solve() found. Fields not computed stay NaN (or empty); check usable() first.
@@ -108,6 +168,15 @@ struct Report {
   std::ptrdiff_t point = -1;
   /// True when the weights were unit weights (no σ given): only σ̂0²·N⁻¹ is meaningful.
   bool relative_precision = false;
+  /// Where the start of the adjustment came from, and the start itself.
+  ApproximationSource approximation_source = ApproximationSource::given;
+  ExteriorOrientation<Scalar> approximation =
+      ExteriorOrientation<Scalar>::from_vector(Vector6<Scalar>::Constant(nan()));
+  /// Other minima within Options::alternative_vtpv_ratio (or the other exact solutions of 3
+  /// points), best first.
+  std::vector<Alternative<Scalar>> alternatives;
+  /// Warnings and what was done besides the plain adjustment (fallback, ambiguity), in sentences.
+  std::vector<std::string> notes;
 
   /// True only when the adjustment converged with every point in front of the camera.
   bool usable() const { return status == Status::converged; }
@@ -195,37 +264,51 @@ class ResectionModel {
   mutable std::ptrdiff_t first_behind_ = -1;
 };
 
-/// Centroid g of the ground points, and their spread E2(S)/tr(S)² where S = Σ(X − g)(X − g)ᵀ
-/// and E2 is the sum of the principal 2×2 minors of S. With λ1 ≥ λ2 ≥ λ3 the eigenvalues of S,
-/// λ2/(9·λ1) ≤ E2/tr² ≤ 3·λ2/λ1: the spread is (width/length)² of the point cloud up to a
-/// factor, and 0 for collinear or coincident points. One pass, with the sums taken relative to
-/// the first point (so that UTM-sized coordinates lose no digits). Returns false when a sum is
-/// not finite (a non-finite coordinate, or an overflow) or a weight factor is not > 0.
+/// What one pass over the points finds before the adjustment.
 template <typename Scalar>
-bool ground_centroid_and_spread(const Problem<Scalar>& problem, Vector3<Scalar>& g,
-                                Scalar& spread) {
+struct PointScan {
+  Vector3<Scalar> centroid = Vector3<Scalar>::Zero();  ///< g [m]
+  Scalar spread = Scalar(0);        ///< E2(S)/tr(S)², see Options::collinearity_tolerance
+  Scalar image_extent = Scalar(0);  ///< max |(x, y)_i − (x, y)_0| [mm]
+  bool finite = true;               ///< every coordinate finite, every weight factor > 0
+};
+
+/// Centroid g of the ground points, their spread E2(S)/tr(S)² where S = Σ(X − g)(X − g)ᵀ and
+/// E2 is the sum of the principal 2×2 minors of S (with λ1 ≥ λ2 ≥ λ3 the eigenvalues of S,
+/// λ2/(9·λ1) ≤ E2/tr² ≤ 3·λ2/λ1: about the squared width/length of the cloud, 0 when collinear),
+/// the extent of the photo points, and whether everything is finite. One pass, the sums taken
+/// relative to the first point (so that UTM-sized coordinates lose no digits).
+template <typename Scalar>
+PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
   using std::isfinite;
+  using std::sqrt;
+  PointScan<Scalar> out;
   const Vector3<Scalar> origin = problem.points.front().ground;
+  const Vector2<Scalar> image0 = problem.points.front().image;
   Vector3<Scalar> sum = Vector3<Scalar>::Zero();
   Matrix3<Scalar> S = Matrix3<Scalar>::Zero();
-  Vector2<Scalar> image_sum = Vector2<Scalar>::Zero();  // only to detect non-finite values
+  Scalar extent2(0);
   bool weights_positive = true;
   for (const auto& p : problem.points) {
     const Vector3<Scalar> d = p.ground - origin;
     sum += d;
     S.noalias() += d * d.transpose();
-    image_sum += p.image;
+    const Scalar e2 = (p.image - image0).squaredNorm();
+    extent2 = e2 > extent2 ? e2 : extent2;
     weights_positive = weights_positive && p.weight > Scalar(0) && isfinite(p.weight);
   }
   const Scalar n = Scalar(problem.points.size());
   const Vector3<Scalar> m = sum / n;
-  g = origin + m;
+  out.centroid = origin + m;
   S.noalias() -= n * m * m.transpose();
   const Scalar tr = S.trace();
   const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2) +
                     S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
-  spread = tr > Scalar(0) ? e2 / (tr * tr) : Scalar(0);
-  return weights_positive && isfinite(image_sum.sum()) && isfinite(S.sum()) && g.allFinite();
+  out.spread = tr > Scalar(0) ? e2 / (tr * tr) : Scalar(0);
+  out.image_extent = sqrt(extent2);
+  out.finite = weights_positive && isfinite(extent2) && isfinite(S.sum()) &&
+               out.centroid.allFinite() && image0.allFinite();
+  return out;
 }
 
 inline std::string format_number(double v, const char* fmt = "%.6g") {
@@ -234,42 +317,57 @@ inline std::string format_number(double v, const char* fmt = "%.6g") {
   return buf;
 }
 
-}  // namespace detail
-
-/// Space resection of one image: adjusts the exterior orientation from `approximation`
-/// (X0 Y0 Z0 [m] in the ground frame, ω φ κ [rad]) by Gauss–Newton on the collinearity
-/// equations, and computes the precision of the result. Never throws on bad data.
+/// The checks before any adjustment: returns false, with the report's status and message set,
+/// when the problem cannot be solved; otherwise fills *scan.
 template <typename Scalar>
-Report<Scalar> solve(const Problem<Scalar>& problem,
-                     const ExteriorOrientation<Scalar>& approximation,
-                     const Options<Scalar>& options = {}) {
-  Report<Scalar> report;
+bool precheck(const Problem<Scalar>& problem, const Options<Scalar>& options,
+              Report<Scalar>& report, PointScan<Scalar>* scan) {
   report.relative_precision = !problem.sigma_given;
   report.num_points = static_cast<int>(problem.points.size());
   report.num_observations = 2 * report.num_points;
   report.precision.redundancy = report.num_observations - report.num_parameters;
-
-  const Validation valid = validate(problem);
-  if (!valid.ok || !approximation.to_vector().allFinite()) {
-    report.status = Status::invalid_input;
-    report.message =
-        valid.ok ? "the approximation has a value that is not a finite number" : valid.message;
-    report.point =
-        valid.point == static_cast<std::size_t>(-1) ? -1 : static_cast<std::ptrdiff_t>(valid.point);
-    return report;
+  auto fail = [&report](Status status, const Validation& v) {
+    report.status = status;
+    report.message = v.message;
+    report.point = v.point == static_cast<std::size_t>(-1) ? -1 : std::ptrdiff_t(v.point);
+    return false;
+  };
+  const Validation settings = validate_settings(problem);
+  if (!settings.ok)
+    return fail(problem.points.size() < 3 ? Status::too_few_points : Status::invalid_input,
+                settings);
+  *scan = scan_points(problem);
+  if (!scan->finite) {
+    const Validation v = validate(problem);  // name the point
+    if (!v.ok) return fail(Status::invalid_input, v);
+    Validation overflow;
+    overflow.message = "the coordinates are too large: their sums overflow";
+    return fail(Status::numerical_failure, overflow);
   }
-
-  Vector3<Scalar> g;
-  Scalar spread;
-  detail::ground_centroid_and_spread(problem, g, spread);
-  if (!(spread > options.collinearity_tolerance)) {
-    report.status = Status::collinear_points;
-    report.message =
+  if (!(scan->spread > options.collinearity_tolerance)) {
+    Validation v;
+    v.message =
         "the ground points are collinear (or coincide): the rotation about their line is not "
         "determined; add a control point off the line";
-    return report;
+    return fail(Status::collinear_points, v);
   }
+  if (!(scan->image_extent > options.coincidence_tolerance * problem.interior.f)) {
+    Validation v;
+    v.message = "all photo points are at one place (within " +
+                format_number(double(scan->image_extent)) +
+                " mm): they determine no orientation; check the photo coordinates";
+    return fail(Status::coincident_image_points, v);
+  }
+  return true;
+}
 
+/// The adjustment from one start, after precheck(): Gauss–Newton, precision, status.
+template <typename Scalar>
+void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+                 const ExteriorOrientation<Scalar>& approximation, const Options<Scalar>& options,
+                 Report<Scalar>& report) {
+  const Vector3<Scalar> g = scan.centroid;
+  report.approximation = approximation;
   detail::ResectionModel<Scalar> model(problem, g);
   model.record_residuals(options.store_residuals ? &report.residuals : nullptr);
   Vector6<Scalar> x0 = approximation.to_vector();
@@ -279,6 +377,7 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
       Vector3<Scalar>::Constant(options.angle_tolerance);
   auto gn = gauss_newton(model, x0, tol, options.gauss_newton);
 
+  report.point = -1;
   report.iterations = gn.iterations;
   report.history = std::move(gn.history);
   Vector6<Scalar> x = gn.x;
@@ -305,6 +404,14 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
         report.message = describe_point(problem.points[std::size_t(behind)]) +
                          " is behind the camera at the solution (Qz ≥ 0): check the "
                          "approximation, the sign of f and the point's identification";
+      } else if (gn.rcond < options.ill_conditioned_rcond) {
+        report.status = Status::ill_conditioned;
+        report.message =
+            "converged, but the normal matrix is ill-conditioned (condition number " +
+            detail::format_number(1.0 / double(gn.rcond), "%.3g") +
+            "): the camera is on or near the danger cylinder (the circular cylinder through "
+            "the control points with its axis perpendicular to their plane), where the "
+            "resection is indeterminate; use other or more control points";
       } else {
         report.status = Status::converged;
         report.message = "converged after " + std::to_string(gn.iterations) + " iterations";
@@ -326,7 +433,7 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
     case GaussNewtonStatus::singular:
       report.status = Status::singular_normal_matrix;
       report.message =
-          "the normal matrix is singular or ill-conditioned (reciprocal condition number " +
+          "the normal matrix is singular (reciprocal condition number " +
           detail::format_number(double(gn.rcond)) + ", limit " +
           detail::format_number(double(options.gauss_newton.min_rcond)) +
           "): the control points do not determine all six parameters (for example, the "
@@ -349,6 +456,182 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
       break;
     }
   }
+}
+
+/// Scale of the scene [m] (for comparing poses): the largest distance from the first point.
+template <typename Scalar>
+Scalar scene_scale(const Problem<Scalar>& problem) {
+  Scalar s(0);
+  for (const auto& p : problem.points) {
+    const Scalar d = (p.ground - problem.points.front().ground).norm();
+    s = d > s ? d : s;
+  }
+  return s;
+}
+
+/// True when two adjusted orientations are the same minimum.
+template <typename Scalar>
+bool same_minimum(const ExteriorOrientation<Scalar>& a, const ExteriorOrientation<Scalar>& b,
+                  Scalar scale) {
+  const Matrix3<Scalar> Ra = rotation_matrix(a.omega, a.phi, a.kappa);
+  const Matrix3<Scalar> Rb = rotation_matrix(b.omega, b.phi, b.kappa);
+  return (a.position - b.position).norm() <= Scalar(1e-6) * (scale + Scalar(1)) &&
+         (Ra - Rb).norm() <= Scalar(1e-8);
+}
+
+/// "Plausibility" of an exact 3-point solution: |cos| of the angle between the optical axis (z
+/// of the image frame) and the normal of the plane of the first three ground points; 1 = the
+/// image plane parallel to theirs (a vertical aerial image of level ground, a façade taken
+/// square on), the geometry of most photographs.
+inline double plausibility(const Problem<double>& problem, const ExteriorOrientation<double>& eo) {
+  const Eigen::Matrix3d M = rotation_matrix(eo.omega, eo.phi, eo.kappa);
+  const auto& P = problem.points;
+  const Eigen::Vector3d normal = (P[1].ground - P[0].ground).cross(P[2].ground - P[0].ground);
+  return std::abs((M * normal.normalized()).z());
+}
+
+/// Adjusts from every distinct closed-form hypothesis (few points only) and keeps the distinct
+/// usable minima whose vᵀPv is within Options::alternative_vtpv_ratio of the best, best first,
+/// as `alternatives` of `report` (which becomes the best of them).
+inline void search_alternatives(const Problem<double>& problem, const PointScan<double>& scan,
+                                const ClosedFormResult& cf, const Options<double>& options,
+                                Report<double>& report,
+                                const ExteriorOrientation<double>* nearest_to) {
+  const double scale = scene_scale(problem);
+  std::vector<Report<double>> minima;
+  if (report.usable()) minima.push_back(report);
+  Options<double> o = options;
+  for (const auto& h : cf.kept) {
+    Report<double> r;
+    r.relative_precision = report.relative_precision;
+    r.num_points = report.num_points;
+    r.num_observations = report.num_observations;
+    r.precision.redundancy = report.precision.redundancy;
+    adjust_from(problem, scan, h.pose, o, r);
+    if (!r.usable()) continue;
+    bool known = false;
+    for (const auto& m : minima) known = known || same_minimum(m.estimate, r.estimate, scale);
+    if (!known) minima.push_back(std::move(r));
+  }
+  if (minima.empty()) return;
+  // The main answer: nearest the approximation (when given, for exact solutions), else the
+  // smallest vᵀPv, and among exact ones (redundancy 0) the most plausible.
+  auto key = [&](const Report<double>& r) {
+    if (nearest_to != nullptr && r.precision.redundancy == 0)
+      return (r.estimate.to_vector() - nearest_to->to_vector()).head<3>().norm() / (scale + 1) +
+             (rotation_matrix(r.estimate.omega, r.estimate.phi, r.estimate.kappa) -
+              rotation_matrix(nearest_to->omega, nearest_to->phi, nearest_to->kappa))
+                 .norm();
+    if (r.precision.redundancy == 0) return -plausibility(problem, r.estimate);
+    return r.precision.vtpv;
+  };
+  std::sort(minima.begin(), minima.end(),
+            [&](const Report<double>& a, const Report<double>& b) { return key(a) < key(b); });
+  const auto source = report.approximation_source;
+  auto notes = report.notes;
+  report = minima.front();
+  report.approximation_source = source;
+  report.notes = notes;
+  const double best = std::max(report.precision.vtpv, 1e-12 * double(report.num_observations));
+  report.alternatives.clear();
+  for (std::size_t i = 1; i < minima.size(); ++i)
+    if (report.precision.redundancy == 0 ||
+        minima[i].precision.vtpv <= options.alternative_vtpv_ratio * best)
+      report.alternatives.push_back({minima[i].estimate, minima[i].precision.vtpv});
+  if (!report.alternatives.empty() && report.precision.redundancy > 0)
+    report.notes.push_back(
+        "ambiguous: " + std::to_string(report.alternatives.size()) +
+        " other minimum(s) with vᵀPv within a factor " +
+        format_number(double(options.alternative_vtpv_ratio), "%g") +
+        " of the best (listed as alternatives); few points, or nearly planar ones, allow "
+        "more than one orientation");
+  else if (!report.alternatives.empty())
+    report.notes.push_back(std::to_string(report.alternatives.size()) +
+                           " other exact solution(s) of the three points (listed as "
+                           "alternatives)");
+}
+
+}  // namespace detail
+
+/// Space resection of one image from an approximation (X0 Y0 Z0 [m] in the ground frame, ω φ κ
+/// [rad]): Gauss–Newton on the collinearity equations, and the precision of the result. When the
+/// adjustment from the approximation fails (diverges, does not converge, ends with points behind
+/// the camera or fails numerically) or ends far from fitting (vᵀPv/σ0² above the χ²(r; 0.999)
+/// bound times Options::fallback_vtpv_factor), the closed-form start is tried as well and the
+/// better minimum kept (approximation_source = closed_form_after_given_failed). Never throws on
+/// bad data.
+template <typename Scalar>
+Report<Scalar> solve(const Problem<Scalar>& problem,
+                     const ExteriorOrientation<Scalar>& approximation,
+                     const Options<Scalar>& options = {}) {
+  Report<Scalar> report;
+  detail::PointScan<Scalar> scan;
+  if (!detail::precheck(problem, options, report, &scan)) return report;
+  if (!approximation.to_vector().allFinite()) {
+    report.status = Status::invalid_input;
+    report.message = "the approximation has a value that is not a finite number";
+    return report;
+  }
+  report.approximation_source = ApproximationSource::given;
+  detail::adjust_from(problem, scan, approximation, options, report);
+  if constexpr (std::is_same<Scalar, double>::value) {
+    const int r = report.precision.redundancy;
+    const bool failed = !report.usable() && report.status != Status::ill_conditioned &&
+                        report.status != Status::singular_normal_matrix;
+    const bool poor_fit =
+        report.usable() && r > 0 &&
+        report.precision.vtpv > options.fallback_vtpv_factor * stats::chi2_quantile(0.999, r);
+    if (options.closed_form_fallback && (failed || poor_fit || r == 0)) {
+      const ClosedFormResult cf = closed_form_start(problem, options.closed_form);
+      if (cf.ok) {
+        Report<double> given = report;
+        Report<double> alt;
+        alt.relative_precision = report.relative_precision;
+        alt.num_points = report.num_points;
+        alt.num_observations = report.num_observations;
+        alt.precision.redundancy = r;
+        detail::adjust_from(problem, scan, cf.best.pose, options, alt);
+        const bool better =
+            alt.usable() &&
+            (!given.usable() || alt.precision.vtpv < given.precision.vtpv * (1 - 1e-9));
+        if (r == 0) {
+          detail::search_alternatives(problem, scan, cf, options, report, &approximation);
+        } else if (better) {
+          report = std::move(alt);
+          report.approximation_source = ApproximationSource::closed_form_after_given_failed;
+          report.notes.push_back(
+              "the adjustment from the given approximation " +
+              std::string(given.usable() ? "ended at vᵀPv = " +
+                                               detail::format_number(double(given.precision.vtpv))
+                                         : std::string("failed (") + given.message + ")") +
+              "; the closed-form start was used instead");
+        }
+      }
+    }
+  }
+  return report;
+}
+
+/// Space resection without an approximation: the closed-form start (closed_form.hpp), then
+/// Gauss–Newton; with few points (Options::alternatives_max_points) every distinct closed-form
+/// hypothesis is adjusted too, and the other minima within Options::alternative_vtpv_ratio of the
+/// best are listed as `alternatives` (for exactly 3 points: the other exact solutions).
+inline Report<double> solve(const Problem<double>& problem, const Options<double>& options = {}) {
+  Report<double> report;
+  detail::PointScan<double> scan;
+  if (!detail::precheck(problem, options, report, &scan)) return report;
+  const ClosedFormResult cf = closed_form_start(problem, options.closed_form);
+  report.approximation_source = ApproximationSource::closed_form;
+  if (!cf.ok) {
+    report.status = Status::no_solution;
+    report.message =
+        "no closed-form start images 3 or more points in front of the camera within the "
+        "inlier threshold: check the photo coordinates, f and the point identification";
+    return report;
+  }
+  detail::adjust_from(problem, scan, cf.best.pose, options, report);
+  if (int(problem.points.size()) <= options.alternatives_max_points || !report.usable())
+    detail::search_alternatives(problem, scan, cf, options, report, nullptr);
   return report;
 }
 

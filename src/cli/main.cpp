@@ -107,20 +107,25 @@ int main(int argc, char** argv) {
     if (snooping) {
       out.mode = resect::Outcome::Mode::snooping;
       out.screening =
-          resection::data_snooping(data.problem, *data.approximation, options, qoptions);
+          data.approximation
+              ? resection::data_snooping(data.problem, *data.approximation, options, qoptions)
+              : resection::data_snooping(data.problem, options, qoptions);
     } else if (!robust.empty()) {
       out.mode = resect::Outcome::Mode::robust;
       resection::RobustOptions<double> ro;
       ro.function =
           robust == "huber" ? resection::RobustFunction::huber : resection::RobustFunction::danish;
       out.robust = ro;
-      out.screening =
-          resection::robust_adjustment(data.problem, *data.approximation, options, qoptions, ro);
+      out.screening = data.approximation
+                          ? resection::robust_adjustment(data.problem, *data.approximation, options,
+                                                         qoptions, ro)
+                          : resection::robust_adjustment(data.problem, options, qoptions, ro);
     } else {
       auto& sc = out.screening;
       sc.problem = data.problem;
       for (std::size_t i = 0; i < data.problem.points.size(); ++i) sc.kept.push_back(i);
-      sc.report = resection::solve(data.problem, *data.approximation, options);
+      sc.report = data.approximation ? resection::solve(data.problem, *data.approximation, options)
+                                     : resection::solve(data.problem, options);
       sc.quality = resection::assess(sc.problem, sc.report, qoptions);
     }
     const auto& report = out.screening.report;

@@ -149,7 +149,6 @@ inline void print_text_report(std::ostream& os, const std::string& name,
   const auto& r = out.screening.report;
   const auto& final_problem = out.screening.problem;
   const auto& pb = data.problem;
-  const auto& a = *data.approximation;
   os << "resect " << resection::version_string
      << " - space resection by the parametric method (Gauss-Markov, La = F(Xa))\n\n";
   const auto& g = out.screening.quality.global;
@@ -174,10 +173,19 @@ inline void print_text_report(std::ostream& os, const std::string& name,
     os << fmt(", %zu after screening", final_problem.points.size());
   os << fmt(" (n = %d observations, u = %d unknowns, redundancy r = %d)\n", r.num_observations,
             r.num_parameters, r.precision.redundancy);
-  os << fmt("  approximation                 X0 = %.3f m, Y0 = %.3f m, Z0 = %.3f m,\n",
-            a.position(0), a.position(1), a.position(2));
-  os << fmt("                                ω = %.6f°, φ = %.6f°, κ = %.6f°\n",
-            rad_to_deg(a.omega), rad_to_deg(a.phi), rad_to_deg(a.kappa));
+  const auto& a = r.approximation;
+  const char* source = r.approximation_source == resection::ApproximationSource::given
+                           ? "given"
+                           : (r.approximation_source == resection::ApproximationSource::closed_form
+                                  ? "closed-form start (P3P + RANSAC), none given"
+                                  : "closed-form start, after the given one failed");
+  os << fmt("  approximation                 %s\n", source);
+  if (a.to_vector().allFinite()) {
+    os << fmt("                                X0 = %.3f m, Y0 = %.3f m, Z0 = %.3f m,\n",
+              a.position(0), a.position(1), a.position(2));
+    os << fmt("                                ω = %.6f°, φ = %.6f°, κ = %.6f°\n",
+              rad_to_deg(a.omega), rad_to_deg(a.phi), rad_to_deg(a.kappa));
+  }
   os << fmt(
       "  stopping rule                 |dX0|,|dY0|,|dZ0| <= %g m and |dω|,|dφ|,|dκ| <= %g° "
       "(at most %d iterations)\n\n",
@@ -199,6 +207,7 @@ inline void print_text_report(std::ostream& os, const std::string& name,
     os << "\nStatus: " << r.message << "\n";
   else
     os << "\nStatus: " << resection::to_string(r.status) << ": " << r.message << "\n";
+  for (const auto& note : r.notes) os << "Note: " << note << "\n";
   if (!r.usable()) {
     if (out.mode != Outcome::Mode::plain) os << out.screening.message << "\n";
     return;
@@ -214,6 +223,15 @@ inline void print_text_report(std::ostream& os, const std::string& name,
     const double deg = rad_to_deg(v[i]), sd = rad_to_deg(p.std_dev(i));
     os << fmt("  %s = %14.7f° = %s  ± %9.6f° = %s\n", kSymbols[i], deg,
               pad_left(dms(deg), 16).c_str(), sd, dms(sd, 1).c_str());
+  }
+
+  for (std::size_t k = 0; k < r.alternatives.size(); ++k) {
+    const auto& alt = r.alternatives[k];
+    os << fmt(
+        "  alternative %zu: X0 = %.4f m, Y0 = %.4f m, Z0 = %.4f m, ω = %.7f°, φ = %.7f°, "
+        "κ = %.7f°, vᵀPv = %.6g\n",
+        k + 1, alt.eop.position(0), alt.eop.position(1), alt.eop.position(2),
+        rad_to_deg(alt.eop.omega), rad_to_deg(alt.eop.phi), rad_to_deg(alt.eop.kappa), alt.vtpv);
   }
 
   os << "\nVariance factor\n";
@@ -291,7 +309,11 @@ inline nlohmann::ordered_json json_report(const std::string& name,
                 {"sigma", pb.sigma_given ? json::array({pb.image_sigma(0), pb.image_sigma(1)})
                                          : json(nullptr)}};
   j["relative_precision"] = r.relative_precision;
-  j["approximation"] = eop_json(data.approximation->to_vector());
+  j["approximation"] =
+      data.approximation ? eop_json(data.approximation->to_vector()) : json(nullptr);
+  j["approximation_source"] = resection::to_string(r.approximation_source);
+  j["start"] = r.approximation.to_vector().allFinite() ? eop_json(r.approximation.to_vector())
+                                                       : json(nullptr);
   j["iterations"] = r.iterations;
   json hist = json::array();
   for (const auto& it : r.history)
@@ -313,9 +335,14 @@ inline nlohmann::ordered_json json_report(const std::string& name,
   j["num_parameters"] = r.num_parameters;
   j["vtpv"] = ok ? json(p.vtpv) : json(nullptr);
   j["rcond"] = r.rcond;
-  j["covariance"] = ok ? matrix_json(p.covariance) : json(nullptr);
+  j["covariance"] = ok && p.covariance.allFinite() ? matrix_json(p.covariance) : json(nullptr);
   j["covariance_apriori"] = ok ? matrix_json(p.covariance_apriori) : json(nullptr);
   j["correlation"] = ok ? matrix_json(p.correlation) : json(nullptr);
+  json alternatives = json::array();
+  for (const auto& alt : r.alternatives)
+    alternatives.push_back({{"eop", eop_json(alt.eop.to_vector())}, {"vtpv", alt.vtpv}});
+  j["alternatives"] = alternatives;
+  j["notes"] = r.notes;
   if (q.computed) {
     j["global_test"] = {{"statistic", q.global.statistic}, {"dof", q.global.dof},
                         {"lower", q.global.lower},         {"upper", q.global.upper},

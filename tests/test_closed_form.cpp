@@ -1,0 +1,318 @@
+// p3p.hpp and closed_form.hpp, and solve() without approximations: the quartic and P3P
+// solvers, 10 000 random scenes of every kind, 30 % gross outliers, the exercise without its
+// approximation, κ + 180°, three points, and the degeneracy diagnostics.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <resection/closed_form.hpp>
+#include <resection/solve.hpp>
+
+#include "support/exercise.hpp"
+#include "support/scenes.hpp"
+
+using resection::deg_to_rad;
+using resection::ExteriorOrientation;
+using resection::Status;
+
+TEST_CASE("the quartic solver finds known real roots", "[closed_form]") {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> U(-5, 5);
+  for (int t = 0; t < 2000; ++t) {
+    const double r[4] = {U(rng), U(rng), U(rng), U(rng)};
+    const double lead = 0.5 + std::abs(U(rng));
+    // lead·Π(x − r_i), ascending coefficients.
+    double c[5] = {1, 0, 0, 0, 0};
+    int deg = 0;
+    for (double ri : r) {
+      for (int k = deg + 1; k >= 1; --k) c[k] = c[k - 1] - ri * c[k];
+      c[0] = -ri * c[0];
+      ++deg;
+    }
+    for (double& ci : c) ci *= lead;
+    double roots[4];
+    const int n = resection::detail::solve_quartic(c, roots);
+    REQUIRE(n == 4);
+    for (double ri : r) {
+      double best = 1e300;
+      for (int k = 0; k < n; ++k) best = std::min(best, std::abs(roots[k] - ri));
+      CHECK(best < 1e-6 * (1 + std::abs(ri)));
+    }
+  }
+  // x⁴ + 1 has no real root; (x² + 1)(x − 2)(x + 3) has two.
+  const double none[5] = {1, 0, 0, 0, 1};
+  double roots[4];
+  CHECK(resection::detail::solve_quartic(none, roots) == 0);
+  const double two[5] = {-6, 1, -5, 1, 1};
+  REQUIRE(resection::detail::solve_quartic(two, roots) == 2);
+}
+
+TEST_CASE("P3P recovers the pose among its solutions", "[closed_form]") {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const resection::InteriorOrientation<double> io{150.0, 0.1, -0.2};
+  int exact = 0;
+  const int trials = 5000;
+  for (int t = 0; t < trials; ++t) {
+    ExteriorOrientation<double> eo;
+    eo.position << 1000 * U(rng), 1000 * U(rng), 500 * U(rng);
+    eo.omega = 3.1 * U(rng);
+    eo.phi = 1.5 * U(rng);
+    eo.kappa = 3.1 * U(rng);
+    const Eigen::Matrix3d M = resection::rotation_matrix(eo.omega, eo.phi, eo.kappa);
+    std::array<Eigen::Vector3d, 3> P, f;
+    for (int k = 0; k < 3; ++k) {
+      P[std::size_t(k)] = eo.position + M.transpose() * Eigen::Vector3d(300 * U(rng), 300 * U(rng),
+                                                                        -(400 + 300 * U(rng)));
+      f[std::size_t(k)] = resection::bearing(io, resection::project(eo, io, P[std::size_t(k)]));
+    }
+    std::array<ExteriorOrientation<double>, 4> sols;
+    const int n = resection::p3p(f, P, sols);
+    double best = 1e300;
+    for (int s = 0; s < n; ++s) {
+      best = std::min(best, (sols[std::size_t(s)].position - eo.position).norm());
+      // Every solution images the three points exactly, in front of the camera.
+      const resection::Collinearity<double> cam(sols[std::size_t(s)], io);
+      for (int k = 0; k < 3; ++k) {
+        CHECK(cam.image_frame(P[std::size_t(k)]).z() < 0);
+        CHECK((cam(P[std::size_t(k)]) - resection::project(eo, io, P[std::size_t(k)])).norm() <
+              1e-3);
+      }
+    }
+    if (best < 1e-5) ++exact;
+  }
+  // Near-degenerate triples (a double root of the quartic) lose digits: ≥ 99.8 % to 10 µm.
+  CHECK(exact >= trials * 998 / 1000);
+}
+
+TEST_CASE("angles from the rotation matrix round-trip", "[closed_form]") {
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int t = 0; t < 1000; ++t) {
+    const double w = 3.1 * U(rng), p = 1.5 * U(rng), k = 3.1 * U(rng);
+    double w2, p2, k2;
+    resection::angles_from_rotation(resection::rotation_matrix(w, p, k), w2, p2, k2);
+    CHECK(w2 == Approx(w).margin(1e-12));
+    CHECK(p2 == Approx(p).margin(1e-12));
+    CHECK(k2 == Approx(k).margin(1e-12));
+  }
+}
+
+namespace {
+
+// A random scene: 0 near-vertical aerial, 1 oblique (tilt up to 80°), 2 close range (non-planar,
+// any viewing direction); κ uniform; n points; noise 0.005 mm.
+testdata::Scene random_scene(int kind, int n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::normal_distribution<double> G;
+  testdata::Scene s;
+  auto& pb = s.problem;
+  pb.interior = {kind == 2 ? 35.0 : 150.0, 0.01, -0.02};
+  pb.image_sigma << 0.005, 0.005;
+  pb.sigma_given = true;
+  auto& eo = s.truth;
+  if (kind == 0) {
+    eo.omega = deg_to_rad(3 * U(rng));
+    eo.phi = deg_to_rad(3 * U(rng));
+  } else if (kind == 1) {
+    eo.omega = deg_to_rad(80 * U(rng));
+    eo.phi = deg_to_rad(30 * U(rng));
+  } else {
+    eo.omega = deg_to_rad(180 * U(rng));
+    eo.phi = deg_to_rad(85 * U(rng));
+  }
+  eo.kappa = deg_to_rad(180 * U(rng));
+  eo.position << 1000 + 500 * U(rng), 2000 + 500 * U(rng), kind == 2 ? 10 * U(rng) : 1500.0;
+  const Eigen::Matrix3d M = resection::rotation_matrix(eo.omega, eo.phi, eo.kappa);
+  while (int(pb.points.size()) < n) {
+    resection::ControlPoint<double> c;
+    c.id = std::to_string(pb.points.size() + 1);
+    const double depth = kind == 2 ? 5 + 10 * (U(rng) + 1) : 1500.0;
+    const Eigen::Vector3d ray =
+        M.transpose() * Eigen::Vector3d(0.5 * U(rng), 0.5 * U(rng), -1).normalized();
+    if (kind == 2) {
+      c.ground = eo.position + depth * ray;
+    } else {  // terrain Z = ±60 m
+      if (ray.z() > -1e-3) continue;
+      const double scale = (60 * U(rng) - eo.position.z()) / ray.z();
+      if (scale > 20000) continue;
+      c.ground = eo.position + scale * ray;
+    }
+    c.image =
+        resection::project(eo, pb.interior, c.ground) + 0.005 * Eigen::Vector2d(G(rng), G(rng));
+    pb.points.push_back(c);
+  }
+  return s;
+}
+
+bool same_answer(const resection::Report<double>& a, const resection::Report<double>& b) {
+  return a.usable() && b.usable() &&
+         (a.estimate.position - b.estimate.position).norm() <=
+             1e-6 * (1 + b.estimate.position.norm()) &&
+         std::abs(a.precision.vtpv - b.precision.vtpv) <= 1e-6 * (1 + b.precision.vtpv);
+}
+
+}  // namespace
+
+TEST_CASE("without approximations: 10 000 random scenes end at the optimum",
+          "[closed_form][monte_carlo]") {
+  std::mt19937 rng(44);
+  int total = 0, good = 0;
+  for (int t = 0; t < 10000; ++t) {
+    const int kind = t % 3;
+    const auto s = random_scene(kind, 4 + int(rng() % 30), rng);
+    resection::Options<double> o;
+    o.closed_form_fallback = false;
+    const auto from_truth = resection::solve(s.problem, s.truth, o);
+    if (!from_truth.usable()) continue;  // e.g. an ill-conditioned draw: not this test's subject
+    ++total;
+    const auto r = resection::solve(s.problem);
+    if (same_answer(r, from_truth))
+      ++good;
+    else
+      UNSCOPED_INFO("kind " << kind << ", n " << s.problem.points.size() << ": "
+                            << resection::to_string(r.status) << " " << r.message);
+  }
+  INFO(good << " of " << total);
+  CHECK(total >= 9900);
+  CHECK(good >= total * 999 / 1000);
+}
+
+TEST_CASE("with 30 percent gross outliers RANSAC still finds the optimum",
+          "[closed_form][monte_carlo]") {
+  std::mt19937 rng(45);
+  std::uniform_real_distribution<double> U(-1, 1);
+  int total = 0, good = 0, clean_start = 0;
+  for (int t = 0; t < 1000; ++t) {
+    auto s = random_scene(t % 3, 20, rng);
+    std::vector<bool> outlier(20, false);
+    for (int k = 0; k < 6; ++k) {  // 30 %: photo coordinates moved by 1–10 mm
+      std::size_t i;
+      do i = rng() % 20;
+      while (outlier[i]);
+      outlier[i] = true;
+      s.problem.points[i].image +=
+          (1 + 9 * std::abs(U(rng))) * Eigen::Vector2d(U(rng), U(rng)).normalized();
+    }
+    resection::Options<double> o;
+    o.closed_form_fallback = false;
+    const auto from_truth = resection::solve(s.problem, s.truth, o);
+    const auto cf = resection::closed_form_start(s.problem);
+    // The start keeps the blunders out: none of them is an inlier of the best hypothesis.
+    bool blunders_out = cf.ok;
+    for (std::size_t i = 0; cf.ok && i < 20; ++i)
+      blunders_out = blunders_out && !(outlier[i] && cf.inlier[i]);
+    clean_start += blunders_out;
+    if (!from_truth.usable()) continue;
+    ++total;
+    good += same_answer(resection::solve(s.problem), from_truth);
+  }
+  INFO("optimum " << good << " of " << total << "; blunders kept out " << clean_start
+                  << " of 1000");
+  CHECK(good >= total * 99 / 100);
+  CHECK(clean_start >= 990);
+}
+
+TEST_CASE("the exercise without approx gives the same answer as with it", "[closed_form]") {
+  const auto p = testdata::exercise_problem();
+  const auto with = resection::solve(p, testdata::exercise_approximation());
+  const auto without = resection::solve(p);
+  REQUIRE(without.usable());
+  CHECK(without.approximation_source == resection::ApproximationSource::closed_form);
+  CHECK(same_answer(without, with));
+  CHECK_THAT(without.estimate.position.x(),
+             Catch::Matchers::WithinAbs(testdata::Reference::X0, 1e-5));
+  CHECK(without.alternatives.empty());
+}
+
+TEST_CASE("an approximation with kappa + 180 degrees gives the same answer", "[closed_form]") {
+  const auto p = testdata::exercise_problem();
+  auto approx = testdata::exercise_approximation();
+  const auto right = resection::solve(p, approx);
+  approx.kappa += deg_to_rad(180.0);
+  const auto r = resection::solve(p, approx);
+  REQUIRE(r.usable());
+  CHECK(same_answer(r, right));
+  CHECK(r.approximation_source == resection::ApproximationSource::closed_form_after_given_failed);
+}
+
+TEST_CASE("three points give their exact solutions", "[closed_form]") {
+  auto p = testdata::exercise_problem();
+  p.points.resize(3);
+  const auto r = resection::solve(p);
+  REQUIRE(r.usable());
+  CHECK(r.precision.redundancy == 0);
+  CHECK(std::isnan(r.precision.sigma0_squared));
+  CHECK(std::isnan(r.precision.covariance(0, 0)));
+  CHECK(r.residuals[0].norm() < 1e-9);
+  REQUIRE(r.alternatives.size() >= 1);
+  // Every alternative images the three points exactly and differs from the answer.
+  for (const auto& alt : r.alternatives) {
+    const resection::Collinearity<double> cam(alt.eop, p.interior);
+    for (const auto& pt : p.points) CHECK((cam(pt.ground) - pt.image).norm() < 1e-8);
+    CHECK((alt.eop.position - r.estimate.position).norm() > 1.0);
+  }
+  // The most plausible one is the near-vertical image (the exercise's camera is tilted 0.2°).
+  CHECK(std::abs(r.estimate.omega) < deg_to_rad(5.0));
+  CHECK(std::abs(r.estimate.phi) < deg_to_rad(5.0));
+  // With an approximation, the solution nearest it.
+  const auto alt = r.alternatives.front().eop;
+  const auto near_alt = resection::solve(p, alt);
+  REQUIRE(near_alt.usable());
+  CHECK((near_alt.estimate.position - alt.position).norm() < 1e-6);
+  REQUIRE(near_alt.alternatives.size() >= 1);
+}
+
+TEST_CASE("status coincident_image_points", "[closed_form][status]") {
+  auto p = testdata::exercise_problem();
+  for (auto& pt : p.points) pt.image << 12.5, -3.25;
+  const auto r = resection::solve(p);
+  CHECK(r.status == Status::coincident_image_points);
+  CHECK(r.message.find("one place") != std::string::npos);
+  CHECK(resection::solve(p, testdata::exercise_approximation()).status ==
+        Status::coincident_image_points);
+}
+
+TEST_CASE("status ill_conditioned near the danger cylinder", "[closed_form][status]") {
+  // Three points on a circle of radius 1000 m in the plane Z = 0; the camera 0.5 m off the
+  // cylinder through them: the resection is nearly indeterminate.
+  resection::Problem<double> p;
+  p.interior.f = 100.0;
+  p.image_sigma << 0.01, 0.01;
+  p.sigma_given = true;
+  ExteriorOrientation<double> truth;
+  truth.position << 1000.5, 0.0, 800.0;
+  truth.phi = deg_to_rad(-20.0);
+  for (int i = 0; i < 3; ++i) {
+    const double t = 0.3 + 1.9 * i;
+    resection::ControlPoint<double> c;
+    c.id = std::to_string(i + 1);
+    c.ground << 1000.0 * std::cos(t), 1000.0 * std::sin(t), 0.0;
+    c.image = resection::project(truth, p.interior, c.ground);
+    p.points.push_back(c);
+  }
+  const auto r = resection::solve(p, truth);
+  INFO(r.message << " rcond " << r.rcond);
+  CHECK((r.status == Status::ill_conditioned || r.status == Status::singular_normal_matrix));
+  CHECK(r.message.find("danger cylinder") != std::string::npos);
+  CHECK_FALSE(r.usable());
+  // Far from the cylinder the same points are well determined.
+  truth.position << 200.0, 100.0, 800.0;
+  truth.phi = 0;
+  for (auto& c : p.points) c.image = resection::project(truth, p.interior, c.ground);
+  CHECK(resection::solve(p, truth).status == Status::converged);
+}
+
+TEST_CASE("status no_solution when nothing can be imaged in front", "[closed_form][status]") {
+  auto p = testdata::exercise_problem();
+  // Photo coordinates that no camera can produce for these ground points: a random jumble.
+  std::mt19937 rng(46);
+  std::uniform_real_distribution<double> U(-100, 100);
+  resection::Options<double> o;
+  o.closed_form.inlier_threshold = 0.001;  // and a threshold no triple can meet
+  for (auto& pt : p.points) pt.image << U(rng), U(rng);
+  const auto r = resection::solve(p, o);
+  INFO(r.message);
+  CHECK(r.status == Status::no_solution);
+  CHECK(r.approximation_source == resection::ApproximationSource::closed_form);
+}
