@@ -56,6 +56,34 @@ int main() {
     });
     std::printf("%-34s %11.3f us %12d %10.1f MiB\n", "exercise (7 points, full report)", us,
                 r.iterations, peak_rss_mib());
+    const double cf_us = median_us(31, 20000, [&] {
+      const auto cf = resection::closed_form_start(problem);
+      sink = sink + cf.best.cost;
+    });
+    std::printf("%-34s %11.3f us %12s\n", "exercise: closed-form start only", cf_us, "-");
+    const auto rn = resection::solve(problem);
+    const double noapprox_us = median_us(31, 5000, [&] {
+      const auto rep = resection::solve(problem);
+      sink = sink + rep.precision.std_dev(0);
+    });
+    std::printf("%-34s %11.3f us %12d   (%.2fx the solve from the approximation)\n",
+                "exercise without approximation", noapprox_us, rn.iterations, noapprox_us / us);
+  }
+  for (int n : {100, 1000, 10000}) {
+    const auto scene = testdata::near_vertical(n, 77, 0.005);
+    const int batch = n <= 100 ? 2000 : (n <= 1000 ? 200 : 20);
+    const double with_us = median_us(15, batch, [&] {
+      const auto rep = resection::solve(scene.problem, scene.approximation);
+      sink = sink + rep.precision.std_dev(0);
+    });
+    const double without_us = median_us(15, batch, [&] {
+      const auto rep = resection::solve(scene.problem);
+      sink = sink + rep.precision.std_dev(0);
+    });
+    char label[64];
+    std::snprintf(label, sizeof label, "n = %d: with / without approx", n);
+    std::printf("%-34s %8.1f / %.1f us   (ratio %.2f)\n", label, with_us, without_us,
+                without_us / with_us);
   }
   {
     const int n = 1000000;

@@ -43,8 +43,10 @@ struct ClosedFormOptions {
   int exhaustive_below = 5;
   /// Seed of the triple generator.
   std::uint64_t seed = 0x9E3779B97F4A7C15ull;
+  /// Hypotheses are scored on at most this many points, spread evenly over the input.
+  int score_points = 64;
   /// How many distinct hypotheses to keep (best first) for the search of alternatives.
-  int keep = 8;
+  int keep = 4;
 };
 
 /// A pose hypothesis and its score.
@@ -52,7 +54,7 @@ struct Hypothesis {
   ExteriorOrientation<double> pose;
   Eigen::Matrix3d M = Eigen::Matrix3d::Identity();  ///< its rotation (object → image)
   double cost = 0;                                  ///< Σ min(e²/σ², T²)
-  int inliers = 0;
+  int inliers = 0;  ///< among the scored points (for `best`: among all points)
 };
 
 /// What closed_form_start() found.
@@ -104,13 +106,19 @@ inline ClosedFormResult closed_form_start(const Problem<double>& problem,
   for (const auto& p : problem.points)
     scale = std::max(scale, (p.ground - problem.points[0].ground).norm());
 
+  // Hypotheses are scored on at most score_points points (spread evenly over the input), so
+  // that the loop's cost does not grow with n; the best is counted on all of them at the end.
+  std::vector<std::size_t> scored;
+  const std::size_t m = std::min<std::size_t>(n, std::size_t(std::max(options.score_points, 8)));
+  for (std::size_t k = 0; k < m; ++k) scored.push_back(k * n / m);
   auto score = [&](const ExteriorOrientation<double>& eo, Hypothesis& h) {
     const Collinearity<double> cam(eo, io);
     h.pose = eo;
     h.M = cam.rotation();
     h.cost = 0;
     h.inliers = 0;
-    for (const auto& p : problem.points) {
+    for (const std::size_t i : scored) {
+      const auto& p = problem.points[i];
       const Eigen::Vector3d Q = cam.image_frame(p.ground);
       double e2 = T2;
       if (Q(2) < 0) {
@@ -164,7 +172,7 @@ inline ClosedFormResult closed_form_start(const Problem<double>& problem,
       if (k >= std::max(i, j)) ++k;
       try_triple(i, j, k);
       if (!out.kept.empty()) {
-        const double w = double(out.kept.front().inliers) / double(n);
+        const double w = double(out.kept.front().inliers) / double(m);
         const double w3 = w * w * w;
         needed = w3 >= 1.0   ? 1.0
                  : w3 <= 0.0 ? double(options.max_iterations)

@@ -95,7 +95,7 @@ struct Options {
   Scalar coincidence_tolerance = Scalar(1e-9);
   /// ill_conditioned when the reciprocal condition number of the Jacobi-scaled N at the
   /// solution is below this (the singular limit is gauss_newton.min_rcond).
-  Scalar ill_conditioned_rcond = Scalar(1e-9);
+  Scalar ill_conditioned_rcond = Scalar(1e-8);
   /// Fill Report::residuals (one pass over the points, 2 scalars each); false keeps the memory
   /// of a solve independent of n.
   bool store_residuals = true;
@@ -502,6 +502,8 @@ inline void search_alternatives(const Problem<double>& problem, const PointScan<
   if (report.usable()) minima.push_back(report);
   Options<double> o = options;
   for (const auto& h : cf.kept) {
+    // Hypotheses that fit less than half as many points as the best are not near a minimum.
+    if (2 * h.inliers < cf.kept.front().inliers) continue;
     Report<double> r;
     r.relative_precision = report.relative_precision;
     r.num_points = report.num_points;
@@ -576,10 +578,15 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
   detail::adjust_from(problem, scan, approximation, options, report);
   if constexpr (std::is_same<Scalar, double>::value) {
     const int r = report.precision.redundancy;
-    const bool failed = !report.usable() && report.status != Status::ill_conditioned &&
-                        report.status != Status::singular_normal_matrix;
+    // Singular at the approximation itself, or ill-conditioned at convergence, is a diagnostic
+    // of the geometry there (kept); singular on the way is a failure of the start.
+    const bool diagnostic =
+        report.status == Status::ill_conditioned ||
+        (report.status == Status::singular_normal_matrix && report.iterations == 0);
+    const bool failed = !report.usable() && !diagnostic;
+    // χ²(r; 0.999) > r: the quantile is computed only when vᵀPv exceeds factor·r at all.
     const bool poor_fit =
-        report.usable() && r > 0 &&
+        report.usable() && r > 0 && report.precision.vtpv > options.fallback_vtpv_factor * r &&
         report.precision.vtpv > options.fallback_vtpv_factor * stats::chi2_quantile(0.999, r);
     if (options.closed_form_fallback && (failed || poor_fit || r == 0)) {
       const ClosedFormResult cf = closed_form_start(problem, options.closed_form);
@@ -594,8 +601,17 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
         const bool better =
             alt.usable() &&
             (!given.usable() || alt.precision.vtpv < given.precision.vtpv * (1 - 1e-9));
-        if (r == 0) {
+        if (r == 0 && (report.usable() || failed)) {
           detail::search_alternatives(problem, scan, cf, options, report, &approximation);
+        } else if (r == 0) {
+          // The given start ended at a diagnostic (singular, ill-conditioned): keep it, and list
+          // the usable exact solutions as alternatives.
+          Report<double> others = alt;
+          others.approximation_source = ApproximationSource::closed_form;
+          detail::search_alternatives(problem, scan, cf, options, others, &approximation);
+          if (others.usable())
+            report.alternatives.push_back({others.estimate, others.precision.vtpv});
+          for (const auto& a : others.alternatives) report.alternatives.push_back(a);
         } else if (better) {
           report = std::move(alt);
           report.approximation_source = ApproximationSource::closed_form_after_given_failed;

@@ -64,6 +64,24 @@ resection_cli_test(robust_bad_function EXIT 2 ARGS --robust tukey "${_data}/exer
 resection_cli_test(snooping_and_robust EXIT 2 ARGS --snooping --robust huber "${_data}/exercise.txt")
 resection_cli_test(bad_alpha EXIT 2 ARGS --alpha 2 "${_data}/exercise.txt")
 
+# No approximations needed (issue 4): closed-form start, fallback, three points, diagnostics.
+resection_cli_test(noapprox EXIT 0 ARGS "${_data}/exercise_noapprox.txt"
+  STDOUT "approximation +closed-form start \\(P3P \\+ RANSAC\\), none given.*X0 = +2429\\.3484 m +± +10\\.6189 m.*κ  = +30\\.0802019°")
+resection_cli_test(noapprox_json EXIT 0 ARGS --json "${_data}/exercise_noapprox.txt"
+  STDOUT "\"approximation\": null,\n +\"approximation_source\": \"closed_form\",\n +\"start\": {.*\"eop\": {\n +\"X0\": 2429\\.3484.*\"alternatives\": \\[\\]")
+resection_cli_test(kappa180 EXIT 0 ARGS "${_data}/exercise_kappa180.txt"
+  STDOUT "closed-form start, after the given one failed.*Note: the adjustment from the given approximation .*the closed-form start was used instead.*X0 = +2429\\.3484 m")
+resection_cli_test(kappa180_json EXIT 0 ARGS --json "${_data}/exercise_kappa180.txt"
+  STDOUT "\"approximation\": {[^}]*\"kappa\": 210\\.0[0-9]*[^}]*},\n +\"approximation_source\": \"closed_form_after_given_failed\"")
+resection_cli_test(three_points_json EXIT 0 ARGS --json "${_data}/three_points.txt"
+  STDOUT "\"sigma0_squared\": null.*\"covariance\": null.*\"alternatives\": \\[\n +{\n +\"eop\": {\n +\"X0\": [0-9.]+,.*\"vtpv\": [0-9.e-]+\n +}.*\"notes\": \\[\n +\"1 other exact solution")
+resection_cli_test(danger_cylinder EXIT 1 ARGS "${_data}/danger_cylinder.txt"
+  STDERR "ill_conditioned: .*condition number [0-9.]+e\\+[0-9]+\\).*danger cylinder")
+resection_cli_test(coincident EXIT 1 ARGS "${_data}/coincident.txt"
+  STDERR "coincident_image_points: all photo points are at one place")
+resection_cli_test(behind_camera EXIT 1 ARGS "${_data}/behind_camera.txt"
+  STDERR "point_behind_camera: point H \\(line 18\\) is behind the camera")
+
 # Bad input: exit 2 and FILE:LINE: what is wrong.
 resection_cli_test(missing_f EXIT 2 ARGS "${_bad}/missing_f.txt" STDERR "missing_f\\.txt:5: .*`f VALUE`")
 resection_cli_test(misspelt EXIT 2 ARGS "${_bad}/misspelt.txt" STDERR "misspelt\\.txt:2: .*did you mean `sigma`")
