@@ -317,15 +317,21 @@ inline std::string format_number(double v, const char* fmt = "%.6g") {
   return buf;
 }
 
+/// The report fields that follow from the problem alone: counts, redundancy, unit weights.
+template <typename Scalar>
+void describe_problem(const Problem<Scalar>& problem, Report<Scalar>& report) {
+  report.relative_precision = !problem.sigma_given;
+  report.num_points = static_cast<int>(problem.points.size());
+  report.num_observations = 2 * report.num_points;
+  report.precision.redundancy = report.num_observations - report.num_parameters;
+}
+
 /// The checks before any adjustment: returns false, with the report's status and message set,
 /// when the problem cannot be solved; otherwise fills *scan.
 template <typename Scalar>
 bool precheck(const Problem<Scalar>& problem, const Options<Scalar>& options,
               Report<Scalar>& report, PointScan<Scalar>* scan) {
-  report.relative_precision = !problem.sigma_given;
-  report.num_points = static_cast<int>(problem.points.size());
-  report.num_observations = 2 * report.num_points;
-  report.precision.redundancy = report.num_observations - report.num_parameters;
+  describe_problem(problem, report);
   auto fail = [&report](Status status, const Validation& v) {
     report.status = status;
     report.message = v.message;
@@ -367,6 +373,7 @@ void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
                  const ExteriorOrientation<Scalar>& approximation, const Options<Scalar>& options,
                  Report<Scalar>& report) {
   const Vector3<Scalar> g = scan.centroid;
+  describe_problem(problem, report);
   report.approximation = approximation;
   detail::ResectionModel<Scalar> model(problem, g);
   model.record_residuals(options.store_residuals ? &report.residuals : nullptr);
@@ -500,16 +507,11 @@ inline void search_alternatives(const Problem<double>& problem, const PointScan<
   const double scale = scene_scale(problem);
   std::vector<Report<double>> minima;
   if (report.usable()) minima.push_back(report);
-  Options<double> o = options;
   for (const auto& h : cf.kept) {
     // Hypotheses that fit less than half as many points as the best are not near a minimum.
     if (2 * h.inliers < cf.kept.front().inliers) continue;
     Report<double> r;
-    r.relative_precision = report.relative_precision;
-    r.num_points = report.num_points;
-    r.num_observations = report.num_observations;
-    r.precision.redundancy = report.precision.redundancy;
-    adjust_from(problem, scan, h.pose, o, r);
+    adjust_from(problem, scan, h.pose, options, r);
     if (!r.usable()) continue;
     bool known = false;
     for (const auto& m : minima) known = known || same_minimum(m.estimate, r.estimate, scale);
@@ -593,10 +595,6 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
       if (cf.ok) {
         Report<double> given = report;
         Report<double> alt;
-        alt.relative_precision = report.relative_precision;
-        alt.num_points = report.num_points;
-        alt.num_observations = report.num_observations;
-        alt.precision.redundancy = r;
         detail::adjust_from(problem, scan, cf.best.pose, options, alt);
         const bool better =
             alt.usable() &&
