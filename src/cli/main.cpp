@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
       "  resect data/exercise.txt            the seed's exercise, full report\n"
       "  resect --json data/exercise.txt     the same as one JSON object\n"
       "  resect - < data/exercise.txt        read standard input\n"
+      "  resect data/exercise_noapprox.txt   no approx line: a closed-form start is computed\n"
       "  resect --snooping FILE              remove blunders one point at a time (w-test)\n"
       "  resect --robust danish FILE         robust estimation, then a plain adjustment\n"
       "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
