@@ -6,8 +6,9 @@
 ///
 /// The ground coordinates are reduced to their centroid g before the adjustment (X − g and
 /// X0 − g), so that UTM-sized coordinates (10⁶–10⁷ m) lose no digits; the results are reported
-/// in the input frame. solve() never throws on bad data: it returns a Report whose `status` says
-/// why it stopped.
+/// in the input frame. Without an approximation (or when the given one fails) the start comes
+/// from closed_form.hpp. solve() never throws on bad data: it returns a Report whose `status`
+/// says why it stopped.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -178,7 +179,8 @@ struct Report {
   /// Warnings and what was done besides the plain adjustment (fallback, ambiguity), in sentences.
   std::vector<std::string> notes;
 
-  /// True only when the adjustment converged with every point in front of the camera.
+  /// True only when the adjustment converged, well-conditioned, with every point in front of the
+  /// camera.
   bool usable() const { return status == Status::converged; }
 
   /// The adjusted photo coordinates La = Lb + v [mm] of point i of `problem` (the problem that
