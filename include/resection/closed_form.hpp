@@ -59,8 +59,10 @@ struct Hypothesis {
 
 /// What closed_form_start() found.
 struct ClosedFormResult {
-  bool ok = false;  ///< a hypothesis with min(n, 4) inliers was found (one beyond its triple)
-  Hypothesis best;  ///< the best by cost
+  /// A hypothesis with min(n, 4) inliers was found (one beyond its triple); when false, `kept`
+  /// may still hold unconfirmed candidates.
+  bool ok = false;
+  Hypothesis best;               ///< the best by cost
   std::vector<Hypothesis> kept;  ///< distinct hypotheses, best first (best included)
   std::vector<bool> inlier;      ///< per point, for `best`
   int iterations = 0;            ///< triples tried

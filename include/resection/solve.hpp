@@ -638,11 +638,26 @@ inline Report<double> solve(const Problem<double>& problem, const Options<double
   if (!detail::precheck(problem, options, report, &scan)) return report;
   const ClosedFormResult cf = closed_form_start(problem, options.closed_form);
   report.approximation_source = ApproximationSource::closed_form;
-  if (!cf.ok) {
+  if (cf.kept.empty()) {
     report.status = Status::no_solution;
     report.message =
-        "no closed-form start images 3 or more points in front of the camera within the "
-        "inlier threshold: check the photo coordinates, f and the point identification";
+        "no triple of points has a P3P solution: check the photo coordinates, f and the point "
+        "identification";
+    return report;
+  }
+  if (!cf.ok) {
+    // No hypothesis is confirmed by a point beyond its triple (few points, weak geometry): let
+    // the adjustment decide among the hypotheses.
+    report.status = Status::no_solution;
+    report.message =
+        "no closed-form start is confirmed by a fourth point within the inlier threshold, and "
+        "no adjustment from the candidates converged: check the photo coordinates, f and the "
+        "point identification";
+    detail::search_alternatives(problem, scan, cf, options, report, nullptr);
+    if (report.usable())
+      report.notes.push_back(
+          "the closed-form start was not confirmed by a fourth point within the inlier "
+          "threshold; the adjustment from the best candidate converged");
     return report;
   }
   detail::adjust_from(problem, scan, cf.best.pose, options, report);
