@@ -90,13 +90,22 @@ inline bool same_pose(const Hypothesis& a, const Hypothesis& b, double scale) {
 
 }  // namespace detail
 
-/// The closed-form start for `problem` (≥ 3 points). Never throws.
+/// The closed-form start for `problem` (≥ 3 points; with lens distortion, from the undistorted
+/// photo points). Never throws.
 inline ClosedFormResult closed_form_start(const Problem<double>& problem,
                                           const ClosedFormOptions& options = {}) {
   ClosedFormResult out;
   const std::size_t n = problem.points.size();
   if (n < 3) return out;
   const auto& io = problem.interior;
+  if (io.distorted()) {  // the start is computed on the ideal (undistorted) photo points
+    Problem<double> pinhole = problem;
+    pinhole.check_points.clear();
+    for (auto& p : pinhole.points)
+      p.image = Eigen::Vector2d(io.x0, io.y0) + undistort(io, p.image);
+    pinhole.interior = InteriorOrientation<double>{io.f, io.x0, io.y0};
+    return closed_form_start(pinhole, options);
+  }
   const double sigma = problem.sigma_given ? problem.image_sigma.maxCoeff() : 1.0;
   const double floor_mm = options.min_threshold_mm * io.f / 150.0;
   const double T = std::max(options.inlier_threshold, floor_mm / sigma);  // in σ

@@ -14,9 +14,13 @@
 /// with ∂Q/∂(X0, Y0, Z0) = −M, ∂Q/∂ω = ∂M/∂ω·d = (−m13·dY + m12·dZ, −m23·dY + m22·dZ,
 /// −m33·dY + m32·dZ), ∂Q/∂φ = ∂M/∂φ·d (the seed's written-out φ terms) and ∂Q/∂κ = (Qy, −Qx, 0).
 /// Units of the Jacobian: mm/m for the position columns, mm/rad for the angle columns.
+///
+/// With lens distortion (InteriorOrientation, distortion.hpp) the photo point is x0 + u with
+/// u + Δ(u) = −f·(Qx, Qy)/Qz, and the Jacobian is (I + ∂Δ/∂u)⁻¹ times the one above.
 
 #include <Eigen/Core>
 
+#include "distortion.hpp"
 #include "orientation.hpp"
 #include "rotation.hpp"
 
@@ -48,7 +52,10 @@ class Collinearity {
   Vector2<Scalar> operator()(const Vector3<Scalar>& ground) const {
     const Vector3<Scalar> Q = image_frame(ground);
     const Scalar s = -io_.f / Q(2);
-    return Vector2<Scalar>(io_.x0 + s * Q(0), io_.y0 + s * Q(1));
+    if (!distorted_) return Vector2<Scalar>(io_.x0 + s * Q(0), io_.y0 + s * Q(1));
+    Vector2<Scalar> u;
+    distort(io_, Vector2<Scalar>(s * Q(0), s * Q(1)), u);
+    return Vector2<Scalar>(io_.x0 + u(0), io_.y0 + u(1));
   }
 
   /// Photo coordinates (x, y) [mm] and, in J_xy_eop, ∂(x, y)/∂(X0, Y0, Z0, ω, φ, κ)
@@ -82,7 +89,12 @@ class Collinearity {
     // κ: ∂Q/∂κ = (Qy, −Qx, 0).
     J_xy_eop(0, 5) = s * Q(1);
     J_xy_eop(1, 5) = -s * Q(0);
-    return Vector2<Scalar>(io_.x0 + s * Q(0), io_.y0 + s * Q(1));
+    if (!distorted_) return Vector2<Scalar>(io_.x0 + s * Q(0), io_.y0 + s * Q(1));
+    Vector2<Scalar> uv;
+    Matrix2<Scalar> D;  // I + ∂Δ/∂u
+    distort(io_, Vector2<Scalar>(s * Q(0), s * Q(1)), uv, &D);
+    J_xy_eop = (D.inverse() * J_xy_eop).eval();
+    return Vector2<Scalar>(io_.x0 + uv(0), io_.y0 + uv(1));
   }
 
   /// M = R(κ)R(φ)R(ω) of this orientation (object → image).
@@ -91,12 +103,13 @@ class Collinearity {
  private:
   Collinearity(const RotationWithDerivatives<Scalar>& r, const Vector3<Scalar>& centre,
                const InteriorOrientation<Scalar>& io)
-      : M_(r.M), dM_dphi_(r.dM_dphi), centre_(centre), io_(io) {}
+      : M_(r.M), dM_dphi_(r.dM_dphi), centre_(centre), io_(io), distorted_(io.distorted()) {}
 
   Matrix3<Scalar> M_;        // object → image
   Matrix3<Scalar> dM_dphi_;  // ∂M/∂φ (∂M/∂ω and ∂M/∂κ are written with M's entries)
   Vector3<Scalar> centre_;   // X0 Y0 Z0 [m]
   InteriorOrientation<Scalar> io_;
+  bool distorted_;  // any distortion coefficient ≠ 0
 };
 
 /// Photo coordinates (x, y) [mm] of a ground point [m]: one-off form of Collinearity.

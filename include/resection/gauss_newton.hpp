@@ -24,11 +24,18 @@
 ///     // returns −1, or the index of a block it knows to be unusable at x (the adjuster also
 ///     // checks that N, g and vᵀPv are finite)
 ///   Scalar vtpv(const Vector& x) const;  // rᵀPr at x (no Jacobian)
+/// Optionally, for models with local parameters eliminated block by block (Schur complement,
+/// added with acc.add_normal()):
+///   bool step_local(const Vector& dx) const;
+///     // called after x ← x + dx: applies the back-substituted local corrections (mutable
+///     // state of the model) and returns true when they are all within the model's tolerance
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "detail/not_computed.hpp"
@@ -86,6 +93,17 @@ class NormalEquations {
     lower_pending_ = true;
   }
 
+  /// Adds a contribution already in normal form: N += Nb (u×u, symmetric), g += gb, vᵀPv += e
+  /// (the reduced normal equations of a block whose local parameters were eliminated).
+  template <typename DerivedN, typename DerivedG>
+  void add_normal(const Eigen::MatrixBase<DerivedN>& Nb, const Eigen::MatrixBase<DerivedG>& gb,
+                  const Scalar& e) {
+    if (lower_pending_) normal_matrix();
+    N_ += Nb;
+    g_ += gb;
+    vtpv_ += e;
+  }
+
   /// N = AᵀPA.
   const Matrix& normal_matrix() const {
     if (lower_pending_) {  // mirror what add_diagonal summed into the upper triangle
@@ -129,8 +147,10 @@ class ScaledCholesky {
     using std::sqrt;
     const Eigen::Index u = N.rows();
     min_pivot_ = Scalar(0);
+    failed_pivot_ = -1;
     for (Eigen::Index i = 0; i < u; ++i) {
       const Scalar n = N(i, i);
+      failed_pivot_ = i;
       if (!(n > Scalar(0)) || !isfinite(n)) return false;
       d_(i) = Scalar(1) / sqrt(n);
     }
@@ -140,8 +160,9 @@ class ScaledCholesky {
     for (Eigen::Index j = 0; j < u; ++j) {
       Scalar pivot = Scalar(1);  // (D·N·D)_jj
       for (Eigen::Index k = 0; k < j; ++k) pivot -= L_(j, k) * L_(j, k);
+      failed_pivot_ = j;
       if (!(pivot > Scalar(0)) || !isfinite(pivot)) return false;
-      if (pivot < min_pivot) min_pivot = pivot;
+      if (pivot < min_pivot) min_pivot = pivot, smallest_pivot_ = j;
       const Scalar Ljj = sqrt(pivot);
       const Scalar inv = Scalar(1) / Ljj;
       L_(j, j) = Ljj;
@@ -153,6 +174,7 @@ class ScaledCholesky {
       }
     }
     min_pivot_ = min_pivot;
+    failed_pivot_ = -1;
     return true;
   }
 
@@ -196,13 +218,30 @@ class ScaledCholesky {
 
   /// min_j L_jj² of the last successful compute(): a cheap bound, λmin(Ns) ≤ min_pivot ≤ 1.
   Scalar min_pivot() const { return min_pivot_; }
+  /// The parameter whose pivot failed in the last compute() (−1 when it succeeded): it depends
+  /// linearly on the parameters before it.
+  Eigen::Index failed_pivot() const { return failed_pivot_; }
+  /// The parameter of the smallest pivot of the last successful compute().
+  Eigen::Index smallest_pivot() const { return smallest_pivot_; }
 
  private:
   Vector d_;         // D = diag(1/√N_ii)
   Vector inv_diag_;  // 1/L_jj
   Matrix L_;         // lower triangle: the factor; strict upper triangle: unused
   Scalar min_pivot_ = Scalar(0);
+  Eigen::Index failed_pivot_ = -1;
+  Eigen::Index smallest_pivot_ = 0;
 };
+
+namespace detail {
+/// Whether Model has step_local(dx) (local parameters eliminated by the Schur complement).
+template <class Model, class Vector, class = void>
+struct has_step_local : std::false_type {};
+template <class Model, class Vector>
+struct has_step_local<Model, Vector,
+                      std::void_t<decltype(std::declval<const Model&>().step_local(
+                          std::declval<const Vector&>()))>> : std::true_type {};
+}  // namespace detail
 
 /// Why the adjuster stopped.
 enum class GaussNewtonStatus {
@@ -261,6 +300,8 @@ struct GaussNewtonSummary {
   /// Reciprocal 1-norm condition number of D·N·D (on singular: the smallest pivot, or 0).
   Scalar rcond = std::numeric_limits<Scalar>::quiet_NaN();
   Eigen::Index failed_block = -1;  ///< block that was not finite (non_finite), else −1
+  /// On singular: the parameter whose Cholesky pivot failed (or was the smallest), else −1.
+  Eigen::Index failed_parameter = -1;
   std::vector<GaussNewtonIteration<Scalar, NumParams>> history;
 };
 
@@ -310,6 +351,7 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
     if (!factored || !(out.rcond >= options.min_rcond)) {
       out.normal_matrix = ne.normal_matrix();
       out.status = GaussNewtonStatus::singular;
+      out.failed_parameter = factored ? chol.smallest_pivot() : chol.failed_pivot();
       return out;
     }
     if (k > options.max_iterations) {
@@ -327,7 +369,9 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
     it.vtpv_before = out.vtpv;
     out.x += dx;
     ++out.iterations;
-    if ((dx.cwiseAbs().array() <= tolerance.array()).all()) {
+    bool local_converged = true;
+    if constexpr (detail::has_step_local<Model, Vector>::value) local_converged = model.step_local(dx);
+    if (local_converged && (dx.cwiseAbs().array() <= tolerance.array()).all()) {
       // Converged: keep N of x_{k−1} (see GaussNewtonSummary), take vᵀPv at x_k.
       out.vtpv = model.vtpv(out.x);
       it.vtpv_after = out.vtpv;
@@ -356,6 +400,7 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
   out.rcond = rcond;
   if (!(rcond >= options.min_rcond) || !inverse.allFinite()) {
     out.status = GaussNewtonStatus::singular;
+    out.failed_parameter = chol.smallest_pivot();
     return out;
   }
   out.inverse = inverse;

@@ -1,10 +1,14 @@
 #pragma once
 /// \file observations.hpp
 /// The problem a resection solves: the camera's interior orientation, the weights of the photo
-/// coordinates, and one vector of control-point records (never parallel vectors).
+/// coordinates, and one vector of control-point records (never parallel vectors); optionally
+/// weighted ground coordinates, check points, priors on the exterior orientation, fixed
+/// parameters and interior-orientation parameters to estimate (self-calibration).
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -14,8 +18,8 @@
 
 namespace resection {
 
-/// One control point: its observed photo coordinates and its fixed, error-free ground
-/// coordinates (the seed's model: (x, y) observed, (X, Y, Z) fixed).
+/// One control point: its observed photo coordinates and its ground coordinates (the seed's
+/// model: (x, y) observed, (X, Y, Z) fixed and error-free; optionally observed too).
 template <typename Scalar = double>
 struct ControlPoint {
   std::string id;                                    ///< the point's name, unique in a problem
@@ -25,6 +29,14 @@ struct ControlPoint {
   /// Factor on the point's weight matrix, P_i = weight·σ0²·Σ⁻¹ (> 0; 1: the a-priori weight;
   /// robust estimation lowers it).
   Scalar weight = Scalar(1);
+  /// Std devs σx, σy of this point's photo coordinates [mm]; NaN: Problem::image_sigma.
+  Vector2<Scalar> sigma = Vector2<Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
+  /// Correlation ρxy of its photo coordinates, |ρ| < 1: Σ = [σx², ρσxσy; ρσxσy, σy²].
+  Scalar rho = Scalar(0);
+  /// Std devs σX, σY, σZ of its ground coordinates [m] (0: that coordinate fixed, error-free);
+  /// NaN: Problem::ground_sigma.
+  Vector3<Scalar> ground_sigma =
+      Vector3<Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
 };
 
 /// A space-resection problem.
@@ -38,7 +50,87 @@ struct Problem {
   /// False when no σ was given: unit weights (σx = σy = 1 mm), and the precision is relative
   /// (only σ̂0²·N⁻¹ is meaningful).
   bool sigma_given = false;
+  /// Std devs σX, σY, σZ [m] of the ground coordinates of every point without its own; 0 (the
+  /// default, the seed's model): fixed and error-free. A coordinate with σ > 0 is a parameter
+  /// with a pseudo-observation (Gauss–Markov with observed unknowns).
+  Vector3<Scalar> ground_sigma = Vector3<Scalar>::Zero();
+  /// Check points: not used in the adjustment; the report compares their photo coordinates with
+  /// the ones projected from the adjusted orientation.
+  std::vector<ControlPoint<Scalar>> check_points;
+  /// Priors (GNSS/IMU) on X0 Y0 Z0 [m] (ground frame) and ω φ κ [rad], as pseudo-observations
+  /// with std devs prior_sigma [m, rad]; NaN in either: no prior on that parameter.
+  Vector6<Scalar> prior = Vector6<Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
+  Vector6<Scalar> prior_sigma =
+      Vector6<Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
+  /// Exterior-orientation parameters (EopIndex) held at the approximation.
+  std::array<bool, kNumEop> fixed = {};
+  /// Interior-orientation parameters (IopIndex) estimated with the exterior orientation
+  /// (self-calibration); the others are held at `interior`.
+  std::array<bool, kNumIop> estimate = {};
 };
+
+/// Σ of point p's photo coordinates [mm²] (before its weight factor).
+template <typename Scalar>
+Matrix2<Scalar> image_covariance(const Problem<Scalar>& problem, const ControlPoint<Scalar>& p) {
+  using std::isnan;
+  const Vector2<Scalar> s = isnan(p.sigma(0)) ? problem.image_sigma : p.sigma;
+  Matrix2<Scalar> S;
+  S << s(0) * s(0), p.rho * s(0) * s(1), p.rho * s(0) * s(1), s(1) * s(1);
+  return S;
+}
+
+/// σX, σY, σZ of point p's ground coordinates [m] (0: fixed).
+template <typename Scalar>
+Vector3<Scalar> ground_sigma(const Problem<Scalar>& problem, const ControlPoint<Scalar>& p) {
+  using std::isnan;
+  return isnan(p.ground_sigma(0)) ? problem.ground_sigma : p.ground_sigma;
+}
+
+/// True when point p's ground coordinates are all fixed (the seed's model).
+template <typename Scalar>
+bool ground_fixed(const Problem<Scalar>& problem, const ControlPoint<Scalar>& p) {
+  return !(ground_sigma(problem, p).maxCoeff() > Scalar(0));
+}
+
+/// True when the problem has a prior on parameter j (EopIndex) that is not fixed.
+template <typename Scalar>
+bool has_prior(const Problem<Scalar>& problem, int j) {
+  using std::isfinite;
+  return !problem.fixed[std::size_t(j)] && isfinite(problem.prior(j)) &&
+         isfinite(problem.prior_sigma(j));
+}
+
+/// Number of unknowns u: the exterior-orientation parameters not fixed plus the estimated
+/// interior ones (the ground coordinates, eliminated point by point, add as many unknowns as
+/// pseudo-observations and so do not change the redundancy).
+template <typename Scalar>
+int num_unknowns(const Problem<Scalar>& problem) {
+  int u = 0;
+  for (bool f : problem.fixed) u += f ? 0 : 1;
+  for (bool e : problem.estimate) u += e ? 1 : 0;
+  return u;
+}
+
+/// Number of prior pseudo-observations.
+template <typename Scalar>
+int num_priors(const Problem<Scalar>& problem) {
+  int m = 0;
+  for (int j = 0; j < kNumEop; ++j) m += has_prior(problem, j) ? 1 : 0;
+  return m;
+}
+
+/// True for the seed's model: no distortion, no self-calibration, fixed ground, no priors, no
+/// fixed parameters, one diagonal weight matrix for all points. Such problems take the
+/// fixed-size path of solve() (no heap allocation).
+template <typename Scalar>
+bool is_plain(const Problem<Scalar>& problem) {
+  using std::isnan;
+  if (problem.interior.distorted() || num_unknowns(problem) != kNumEop || num_priors(problem) > 0)
+    return false;
+  for (const auto& p : problem.points)
+    if (!isnan(p.sigma(0)) || p.rho != Scalar(0) || !ground_fixed(problem, p)) return false;
+  return true;
+}
 
 /// The result of validate(): ok, or the first problem found and the point it concerns.
 struct Validation {
@@ -74,16 +166,28 @@ Validation validate_settings(const Problem<Scalar>& problem) {
     return fail("the principal point x0, y0 must be finite [mm]");
   if (!problem.image_sigma.allFinite() || !(problem.image_sigma.minCoeff() > Scalar(0)))
     return fail("the standard deviations of the photo coordinates must be finite and > 0 [mm]");
-  if (problem.points.size() < 3)
-    return fail(
-        "at least 3 control points are needed (2n = " + std::to_string(2 * problem.points.size()) +
-        " observations < 6 unknowns): the problem is underdetermined");
+  if (!problem.interior.to_vector().allFinite())
+    return fail("the distortion coefficients must be finite numbers");
+  if (!problem.ground_sigma.allFinite() || problem.ground_sigma.minCoeff() < Scalar(0))
+    return fail("the standard deviations of the ground coordinates must be finite and >= 0 [m]");
+  for (int j = 0; j < kNumEop; ++j)
+    if (isfinite(problem.prior(j)) && !(problem.prior_sigma(j) > Scalar(0)))
+      return fail(std::string("the prior on ") + eop_names[std::size_t(j)] +
+                  " needs a standard deviation > 0 (to hold a parameter, fix it)");
+  const int u = num_unknowns(problem);
+  if (u == 0) return fail("every parameter is fixed: there is nothing to adjust");
+  const int m = num_priors(problem);
+  if (problem.points.size() < 3 || 2 * int(problem.points.size()) + m < u)
+    return fail("at least 3 control points are needed, and 2n + priors >= u unknowns (2n = " +
+                std::to_string(2 * problem.points.size()) + " observations, " + std::to_string(m) +
+                " priors, " + std::to_string(u) + " unknowns): the problem is underdetermined");
   return v;
 }
 }  // namespace detail
 
-/// Checks what the solver needs: f > 0 and finite, a finite principal point, σ > 0 and finite,
-/// at least 3 points (2n ≥ 6 = u), finite coordinates and a weight factor > 0 for every point.
+/// Checks what the solver needs: f > 0 and finite, a finite principal point and distortion,
+/// σ > 0 and finite, at least 3 points and 2n + priors ≥ u, finite coordinates, a weight factor
+/// > 0, σ > 0, |ρ| < 1 and ground σ ≥ 0 for every point.
 /// O(n); does not look for duplicate ids (the file reader does).
 template <typename Scalar>
 Validation validate(const Problem<Scalar>& problem) {
@@ -91,16 +195,31 @@ Validation validate(const Problem<Scalar>& problem) {
   if (!v.ok) return v;
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
     const auto& p = problem.points[i];
-    if (!p.image.allFinite() || !p.ground.allFinite() || !std::isfinite(p.weight) ||
-        !(p.weight > Scalar(0))) {
+    const char* why = nullptr;
+    if (!p.image.allFinite() || !p.ground.allFinite())
+      why = " has a coordinate that is not a finite number";
+    else if (!std::isfinite(p.weight) || !(p.weight > Scalar(0)))
+      why = " has a weight factor that is not finite and > 0";
+    else if (!std::isnan(p.sigma(0)) && !(p.sigma.allFinite() && p.sigma.minCoeff() > Scalar(0)))
+      why = " has a standard deviation of its photo coordinates that is not finite and > 0";
+    else if (!(std::abs(p.rho) < Scalar(1)))
+      why = " has a correlation rxy of its photo coordinates that is not in (-1, 1)";
+    else if (!std::isnan(p.ground_sigma(0)) &&
+             !(p.ground_sigma.allFinite() && p.ground_sigma.minCoeff() >= Scalar(0)))
+      why = " has a standard deviation of its ground coordinates that is not finite and >= 0";
+    if (why != nullptr) {
       v.ok = false;
-      v.message = describe_point(p) + (p.image.allFinite() && p.ground.allFinite()
-                                           ? " has a weight factor that is not finite and > 0"
-                                           : " has a coordinate that is not a finite number");
+      v.message = describe_point(p) + why;
       v.point = i;
       return v;
     }
   }
+  for (const auto& p : problem.check_points)
+    if (!p.image.allFinite() || !p.ground.allFinite()) {
+      v.ok = false;
+      v.message = "check " + describe_point(p) + " has a coordinate that is not a finite number";
+      return v;
+    }
   return v;
 }
 

@@ -58,12 +58,79 @@ Scalar wrap_angle(const Scalar& a) {
   return w;
 }
 
-/// Interior orientation of a calibrated camera (seed: POI (x0; y0; f)), all in mm.
+/// Indices of the interior-orientation parameter vector (f, x0, y0, then the lens distortion of
+/// distortion.hpp), in the one order used everywhere.
+enum IopIndex : int {
+  kF = 0,
+  kPpx = 1,  ///< x0
+  kPpy = 2,  ///< y0
+  kK1 = 3,
+  kK2 = 4,
+  kK3 = 5,
+  kP1 = 6,
+  kP2 = 7,
+  kB1 = 8,
+  kB2 = 9,
+};
+
+/// Number of interior-orientation parameters.
+inline constexpr int kNumIop = 10;
+
+/// ASCII names of the interior-orientation parameters, in IopIndex order (the file's keywords
+/// and the JSON keys).
+inline constexpr std::array<const char*, kNumIop> iop_names = {"f",  "x0", "y0", "K1", "K2",
+                                                               "K3", "P1", "P2", "B1", "B2"};
+
+/// Interior orientation (seed: POI (x0; y0; f)) and lens distortion, in mm-based units.
+///
+/// Distortion (Brown–Conrady as in Fraser 1997): with x̄ = x − x0, ȳ = y − y0 the observed photo
+/// coordinates reduced to the principal point [mm] and r² = x̄² + ȳ², the correction
+///   Δx = x̄(K1·r² + K2·r⁴ + K3·r⁶) + P1(r² + 2x̄²) + 2P2·x̄ȳ + B1·x̄ + B2·ȳ
+///   Δy = ȳ(K1·r² + K2·r⁴ + K3·r⁶) + P2(r² + 2ȳ²) + 2P1·x̄ȳ
+/// is *added* to the observed point to give the ideal (pin-hole) one: x̄ + Δx = −f·Qx/Qz. So
+/// K1 > 0 is barrel distortion (the observed points lie nearer the principal point than the ideal
+/// ones), K1 < 0 pincushion. Units: K1 mm⁻², K2 mm⁻⁴, K3 mm⁻⁶, P1 P2 mm⁻¹, B1 B2 unitless.
 template <typename Scalar = double>
 struct InteriorOrientation {
   Scalar f = Scalar(0);   ///< principal distance [mm], > 0
   Scalar x0 = Scalar(0);  ///< principal point x [mm], image frame
   Scalar y0 = Scalar(0);  ///< principal point y [mm], image frame
+  Scalar K1 = Scalar(0);  ///< radial distortion [mm⁻²]
+  Scalar K2 = Scalar(0);  ///< radial distortion [mm⁻⁴]
+  Scalar K3 = Scalar(0);  ///< radial distortion [mm⁻⁶]
+  Scalar P1 = Scalar(0);  ///< decentering distortion [mm⁻¹]
+  Scalar P2 = Scalar(0);  ///< decentering distortion [mm⁻¹]
+  Scalar B1 = Scalar(0);  ///< affinity (difference of scale x/y) [1]
+  Scalar B2 = Scalar(0);  ///< shear (non-orthogonality) [1]
+
+  /// True when any distortion coefficient is not zero.
+  bool distorted() const {
+    return K1 != Scalar(0) || K2 != Scalar(0) || K3 != Scalar(0) || P1 != Scalar(0) ||
+           P2 != Scalar(0) || B1 != Scalar(0) || B2 != Scalar(0);
+  }
+
+  /// The parameter vector in IopIndex order (f x0 y0 K1 K2 K3 P1 P2 B1 B2).
+  Eigen::Matrix<Scalar, kNumIop, 1> to_vector() const {
+    Eigen::Matrix<Scalar, kNumIop, 1> v;
+    v << f, x0, y0, K1, K2, K3, P1, P2, B1, B2;
+    return v;
+  }
+
+  /// From a parameter vector in IopIndex order.
+  template <typename Derived>
+  static InteriorOrientation from_vector(const Eigen::MatrixBase<Derived>& v) {
+    InteriorOrientation io;
+    io.f = v(kF), io.x0 = v(kPpx), io.y0 = v(kPpy);
+    io.K1 = v(kK1), io.K2 = v(kK2), io.K3 = v(kK3);
+    io.P1 = v(kP1), io.P2 = v(kP2), io.B1 = v(kB1), io.B2 = v(kB2);
+    return io;
+  }
+
+  /// The same interior orientation in another scalar type.
+  template <typename Other>
+  InteriorOrientation<Other> cast() const {
+    return InteriorOrientation<Other>::from_vector(to_vector().template cast<Other>());
+  }
 };
 
 /// Exterior orientation (seed: POE): the projection centre in the ground frame and the rotation

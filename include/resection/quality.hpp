@@ -13,10 +13,18 @@
 ///   ∇_ik  = δ0·σ_ik/√r_ik                         (minimal detectable bias, internal reliability)
 ///   ∇x_ik = Q·A_iᵀ·P_i·e_k·∇_ik                   (its effect on the parameters, external)
 /// Global test: vᵀPv/σ0² ~ χ²(n − u) under H0; passed when χ²(r; α/2) ≤ vᵀPv/σ0² ≤ χ²(r; 1 − α/2).
+/// With weighted ground points A_i·Q·A_iᵀ includes their eliminated block (general_model.hpp):
+/// Qvv_i = Σ_i − B_i·Q·B_iᵀ − J_G·N_GG⁻¹·J_Gᵀ with B_i = J_x − J_G·K_i.
+/// Priors (m of them, residuals v_p, a-priori Σ_p): T = v_pᵀ·(Σ_p − Q_pp)⁻¹·v_p ~ χ²(m) under H0 —
+/// the increase of vᵀPv that the priors cause over the image-only adjustment (the misclosure of
+/// the prior with the image data, tested); passed when T ≤ χ²(m; 1 − α); per prior
+/// w_j = v_j/√(Σ_p − Q_pp)_jj.
 /// Baarda, A testing procedure for use in geodetic networks (1968); Pope, The statistics of
 /// residuals and the detection of outliers (1976); Förstner (1987).
 
 #include <Eigen/Core>
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -25,6 +33,7 @@
 
 #include "collinearity.hpp"
 #include "detail/not_computed.hpp"
+#include "general_model.hpp"
 #include "observations.hpp"
 #include "orientation.hpp"
 #include "solve.hpp"
@@ -73,10 +82,22 @@ struct PointQuality {
   bool flagged = false;  ///< |w| (or |τ|) of x or y beyond the critical value
 };
 
+/// Whether the priors on the exterior orientation agree with the image data.
+template <typename Scalar = double>
+struct PriorTest {
+  bool defined = false;                               ///< priors given and Σ_p − Q_pp invertible
+  int dof = 0;                                        ///< number of priors m
+  Scalar statistic = detail::not_computed<Scalar>();  ///< T = v_pᵀ·(Σ_p − Q_pp)⁻¹·v_p
+  Scalar critical = detail::not_computed<Scalar>();   ///< χ²(m; 1 − α)
+  bool passed = false;                                ///< T ≤ critical
+  /// w_j = v_j/√(Σ_p − Q_pp)_jj per prior (EopIndex order; NaN without a prior).
+  Vector6<Scalar> w = Vector6<Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
+};
+
 /// A pair of parameters whose correlation is beyond QualityOptions::correlation_limit.
 template <typename Scalar = double>
 struct CorrelationFlag {
-  int i = 0, j = 0;                             ///< parameter indices (EopIndex), i < j
+  int i = 0, j = 0;  ///< parameter indices in θ (EopIndex, then kNumEop + IopIndex), i < j
   Scalar rho = detail::not_computed<Scalar>();  ///< the correlation
   std::string why;                              ///< a sentence on why it occurs
 };
@@ -97,13 +118,20 @@ struct Quality {
   int worst_coordinate = 0;
   Scalar worst_statistic = detail::not_computed<Scalar>();
   std::vector<CorrelationFlag<Scalar>> high_correlations;
-  std::string message;  ///< why it was not computed, when it was not
+  PriorTest<Scalar> prior;  ///< the test of the priors (defined only when there are some)
+  std::string message;      ///< why it was not computed, when it was not
 };
 
 namespace detail {
 
 /// Why two exterior-orientation parameters correlate strongly, in a sentence.
 inline std::string correlation_reason(int i, int j) {
+  if (j >= kNumEop)
+    return i >= kNumEop ? "interior-orientation parameters with similar image effects; more "
+                          "points towards the corners of the image, or more images, separate "
+                          "them"
+                        : "the interior and exterior orientation compensate each other in this "
+                          "geometry; points at more depths, or an oblique view, separate them";
   if ((i == kX0 && j == kPhi) || (i == kY0 && j == kOmega))
     return std::string("in a near-vertical image a shift of the projection centre along ") +
            (i == kX0 ? "X moves the image almost as a rotation phi about Y"
@@ -155,36 +183,40 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
                                 : Scalar(stats::normal_quantile(1 - double(options.alpha0) / 2));
   const Scalar sigma0_hat = dof > 0 ? sqrt(prec.sigma0_squared) : nan;
 
-  // Per point, with A_i at the estimate (relative to the first point, to keep digits).
-  const Matrix6<Scalar>& Q = prec.covariance_apriori;  // σ0²·N⁻¹ with σ0 = 1
-  const Vector6<Scalar> sd = prec.std_dev_apriori;
+  // Per point, with the design at the estimate (reduced to the first point, to keep digits).
+  const auto& all = report.parameters;
+  const auto& idx = report.parameter_index;
+  const int u = int(idx.size());
+  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& Q = all.covariance_apriori;
   const Vector3<Scalar> origin = problem.points.front().ground;
-  ExteriorOrientation<Scalar> eo = report.estimate;
-  eo.position -= origin;
-  const Collinearity<Scalar> cam(eo, problem.interior);
-  const Vector2<Scalar> sigma = problem.image_sigma;
+  VectorTheta<Scalar> theta;
+  theta << report.estimate.to_vector(), report.interior.to_vector();
+  theta.template head<3>() -= origin;
+  detail::GeneralModel<Scalar> model(problem, origin, theta, Scalar(0));
+  for (const auto& g : report.ground) model.set_ground(g.index, g.adjusted - origin);
   q.points.resize(problem.points.size());
   Scalar worst = Scalar(-1);
-  Matrix26<Scalar> A;
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
-    const auto& pt = problem.points[i];
     auto& pq = q.points[i];
-    cam.project(pt.ground - origin, A);
-    const Vector2<Scalar> var = sigma.cwiseAbs2() / pt.weight;  // Σ_i diagonal [mm²]
-    const Eigen::Matrix<Scalar, 6, 2> QAt = Q * A.transpose();
-    const Matrix2<Scalar> Qvv = Matrix2<Scalar>(var.asDiagonal()) - A * QAt;
+    const auto d = detail::point_design(model, theta, i);
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> QBt = Q * d.B.transpose();
+    const Matrix2<Scalar> Qvv = d.Sigma - d.B * QBt - d.ground_term;
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> gain = QBt * d.P;  // Q·Bᵀ·P
     const Vector2<Scalar>& v = report.residuals[i];
     for (int k = 0; k < 2; ++k) {
       const Scalar qvv = Qvv(k, k) > Scalar(0) ? Qvv(k, k) : Scalar(0);
-      const Scalar r = qvv / var(k);
+      // r_k = (Qvv·P)_kk; with a diagonal P that is Qvv_kk/σ_k².
+      const Scalar r = (Qvv * d.P)(k, k);
       pq.redundancy(k) = r;
       pq.w(k) = qvv > Scalar(0) ? v(k) / sqrt(qvv) : nan;
       pq.tau(k) = qvv > Scalar(0) ? v(k) / (sigma0_hat * sqrt(qvv)) : nan;
-      const Scalar s_k = sqrt(var(k));
+      const Scalar s_k = sqrt(d.Sigma(k, k));
       pq.mdb(k) =
           r > Scalar(0) ? q.delta0 * s_k / sqrt(r) : std::numeric_limits<Scalar>::infinity();
-      // ∇x = Q·A_iᵀ·P_i·e_k·∇ with P_i = Σ_i⁻¹.
-      pq.external.col(k) = QAt.col(k) * (pq.mdb(k) / var(k));
+      // ∇x = Q·Bᵀ·P·e_k·∇, its exterior part.
+      pq.external.col(k).setZero();
+      for (int a = 0; a < u; ++a)
+        if (idx[std::size_t(a)] < kNumEop) pq.external(idx[std::size_t(a)], k) = gain(a, k) * pq.mdb(k);
       const Scalar t = options.tau_test ? pq.tau(k) : pq.w(k);
       if (abs(t) > q.critical) pq.flagged = true;
       if (abs(t) > worst) {
@@ -194,19 +226,56 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
         q.worst_statistic = t;
       }
     }
-    pq.external_max = (pq.external.cwiseAbs().array().colwise() / sd.array()).maxCoeff();
+    Scalar em(0);
+    for (int a = 0; a < u; ++a) {
+      const int j = idx[std::size_t(a)];
+      if (j >= kNumEop) continue;
+      const Scalar sd = prec.std_dev_apriori(j);
+      for (int k = 0; k < 2; ++k) em = std::max(em, abs(pq.external(j, k)) / sd);
+    }
+    pq.external_max = em;
   }
 
-  for (int i = 0; i < kNumEop; ++i)
-    for (int j = i + 1; j < kNumEop; ++j)
-      if (abs(prec.correlation(i, j)) > options.correlation_limit) {
+  for (int a = 0; a < u; ++a)
+    for (int b = a + 1; b < u; ++b)
+      if (abs(all.correlation(a, b)) > options.correlation_limit) {
         CorrelationFlag<Scalar> f;
-        f.i = i;
-        f.j = j;
-        f.rho = prec.correlation(i, j);
-        f.why = detail::correlation_reason(i, j);
+        f.i = idx[std::size_t(a)];
+        f.j = idx[std::size_t(b)];
+        f.rho = all.correlation(a, b);
+        f.why = detail::correlation_reason(f.i, f.j);
         q.high_correlations.push_back(f);
       }
+
+  // The priors against the image data.
+  std::vector<int> pri;  // positions in x of the parameters with a prior
+  std::vector<int> which;
+  for (int j = 0; j < kNumEop; ++j)
+    if (has_prior(problem, j))
+      for (int a = 0; a < u; ++a)
+        if (idx[std::size_t(a)] == j) pri.push_back(a), which.push_back(j);
+  const int m = int(pri.size());
+  if (m > 0) {
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> Qvv(m, m);
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> vp(m);
+    for (int a = 0; a < m; ++a) {
+      vp(a) = report.prior_residuals(which[std::size_t(a)]);
+      for (int b = 0; b < m; ++b)
+        Qvv(a, b) = -Q(pri[std::size_t(a)], pri[std::size_t(b)]);
+      const Scalar sp = problem.prior_sigma(which[std::size_t(a)]);
+      Qvv(a, a) += sp * sp;
+    }
+    const Eigen::LLT<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> llt(Qvv);
+    q.prior.dof = m;
+    q.prior.critical = Scalar(stats::chi2_quantile(1 - double(options.alpha), m));
+    if (llt.info() == Eigen::Success && vp.allFinite()) {
+      q.prior.defined = true;
+      q.prior.statistic = vp.dot(llt.solve(vp));
+      q.prior.passed = q.prior.statistic <= q.prior.critical;
+      for (int a = 0; a < m; ++a)
+        q.prior.w(which[std::size_t(a)]) = Qvv(a, a) > Scalar(0) ? vp(a) / sqrt(Qvv(a, a)) : nan;
+    }
+  }
   q.computed = true;
   return q;
 }

@@ -13,5 +13,7 @@
 #include "quality.hpp"
 #include "rotation.hpp"
 #include "solve.hpp"
+#include "distortion.hpp"
+#include "general_model.hpp"
 #include "statistics.hpp"
 #include "version.hpp"

@@ -23,6 +23,7 @@
 #include "closed_form.hpp"
 #include "collinearity.hpp"
 #include "gauss_newton.hpp"
+#include "general_model.hpp"
 #include "observations.hpp"
 #include "orientation.hpp"
 #include "precision.hpp"
@@ -44,6 +45,9 @@ enum class Status {
   too_few_points,           ///< fewer than 3 points (2n < 6 unknowns)
   no_solution,              ///< no closed-form start found (no approximation given)
   invalid_input,            ///< the problem failed validate()
+  /// self-calibration: the geometry does not determine an estimated interior parameter (it is
+  /// singular with, or correlates beyond Options::max_iop_correlation with, another parameter)
+  undetermined_parameters,
 };
 
 /// A stable lower-case name for a status ("converged", "max_iterations", ...).
@@ -73,6 +77,8 @@ inline const char* to_string(Status s) {
       return "no_solution";
     case Status::invalid_input:
       return "invalid_input";
+    case Status::undetermined_parameters:
+      return "undetermined_parameters";
   }
   return "unknown";
 }
@@ -82,8 +88,16 @@ template <typename Scalar = double>
 struct Options {
   /// Converged when max(|dX0|, |dY0|, |dZ0|) ≤ position_tolerance [m] ...
   Scalar position_tolerance = Scalar(1e-5);
-  /// ... and max(|dω|, |dφ|, |dκ|) ≤ angle_tolerance [rad] (1e-9 rad ≈ 0.0002″).
+  /// ... and max(|dω|, |dφ|, |dκ|) ≤ angle_tolerance [rad] (1e-9 rad ≈ 0.0002″) ...
   Scalar angle_tolerance = Scalar(1e-9);
+  /// ... and (self-calibration) no estimated interior parameter's correction moves a photo point
+  /// by more than interior_tolerance [mm]: |df|, |dx0|, |dy0|, |dK1|·r³, |dK2|·r⁵, |dK3|·r⁷,
+  /// |dP1|·3r², |dP2|·3r², |dB1|·r, |dB2|·r ≤ it, r the largest distance of a photo point from
+  /// the principal point [mm]; weighted ground points converge with position_tolerance.
+  Scalar interior_tolerance = Scalar(1e-7);
+  /// Self-calibration is refused (undetermined_parameters) when an estimated interior parameter
+  /// correlates with another parameter beyond this |ρ|.
+  Scalar max_iop_correlation = Scalar(0.999);
   /// Iteration limit, divergence rule and conditioning threshold of the adjuster.
   GaussNewtonOptions<Scalar> gauss_newton;
   /// collinear_points when E2(S)/tr(S)² ≤ collinearity_tolerance, with S = Σ(X − g)(X − g)ᵀ the
@@ -118,6 +132,7 @@ enum class ApproximationSource {
   given,                           ///< the caller's approximation
   closed_form,                     ///< the closed-form start (no approximation given)
   closed_form_after_given_failed,  ///< the given one failed or fitted poorly; closed form used
+  prior,                           ///< no approximation given: the prior (Problem::prior)
 };
 
 /// "given", "closed_form", "closed_form_after_given_failed".
@@ -129,6 +144,8 @@ inline const char* to_string(ApproximationSource s) {
       return "closed_form";
     case ApproximationSource::closed_form_after_given_failed:
       return "closed_form_after_given_failed";
+    case ApproximationSource::prior:
+      return "prior";
   }
   return "unknown";
 }
@@ -138,6 +155,26 @@ template <typename Scalar = double>
 struct Alternative {
   ExteriorOrientation<Scalar> eop;  ///< X0 Y0 Z0 [m], ω φ κ [rad]
   Scalar vtpv = detail::not_computed<Scalar>();
+};
+
+/// A weighted ground point after the adjustment (Problem::ground_sigma, ControlPoint).
+template <typename Scalar = double>
+struct GroundResult {
+  std::size_t index = 0;  ///< the point's index in Problem::points
+  /// Adjusted X, Y, Z [m] (input frame), residuals v = adjusted − observed [m], std devs [m]
+  /// (a posteriori σ̂0²·Q_GG and a priori σ0²·Q_GG; 0 for a fixed coordinate).
+  Vector3<Scalar> adjusted = detail::not_computed<Vector3<Scalar>>();
+  Vector3<Scalar> residual = detail::not_computed<Vector3<Scalar>>();
+  Vector3<Scalar> std_dev = detail::not_computed<Vector3<Scalar>>();
+  Vector3<Scalar> std_dev_apriori = detail::not_computed<Vector3<Scalar>>();
+};
+
+/// A check point: its projection from the adjusted orientation minus its measured photo
+/// coordinates, d = F(Xa) − Lb [mm] (the sign of a residual).
+template <typename Scalar = double>
+struct CheckResult {
+  std::size_t index = 0;  ///< the point's index in Problem::check_points
+  Vector2<Scalar> difference = detail::not_computed<Vector2<Scalar>>();  ///< dx, dy [mm]
 };
 
 /// Everything solve() found. Fields not computed stay NaN (or empty); check usable() first.
@@ -178,6 +215,27 @@ struct Report {
   std::vector<Alternative<Scalar>> alternatives;
   /// Warnings and what was done besides the plain adjustment (fallback, ambiguity), in sentences.
   std::vector<std::string> notes;
+  /// The interior orientation: the problem's, with the estimated parameters adjusted.
+  InteriorOrientation<Scalar> interior;
+  /// The adjusted parameters as θ indices (theta_name()): the exterior ones not fixed, then the
+  /// estimated interior ones; the order of the matrices of `parameters`.
+  std::vector<int> parameter_index;
+  /// σ̂0², covariances, std devs and correlations of all adjusted parameters (units: m, rad, mm,
+  /// mm⁻², ...). `precision` is its exterior part (a fixed parameter: variance 0, ρ NaN).
+  Precision<Scalar, Eigen::Dynamic> parameters;
+  /// Std devs of the interior orientation in IopIndex order, a posteriori and a priori; NaN for
+  /// the parameters not estimated.
+  Eigen::Matrix<Scalar, kNumIop, 1> iop_std_dev =
+      Eigen::Matrix<Scalar, kNumIop, 1>::Constant(nan());
+  Eigen::Matrix<Scalar, kNumIop, 1> iop_std_dev_apriori =
+      Eigen::Matrix<Scalar, kNumIop, 1>::Constant(nan());
+  /// The weighted ground points, adjusted (in the order of Problem::points).
+  std::vector<GroundResult<Scalar>> ground;
+  /// The check points (Problem::check_points) and the RMS of their differences [mm].
+  std::vector<CheckResult<Scalar>> check_points;
+  Vector2<Scalar> check_rms = Vector2<Scalar>::Constant(nan());
+  /// Residuals of the priors, adjusted − prior (X0 Y0 Z0 [m], ω φ κ [rad]); NaN without one.
+  Vector6<Scalar> prior_residuals = Vector6<Scalar>::Constant(nan());
 
   /// True only when the adjustment converged, well-conditioned, with every point in front of the
   /// camera.
@@ -324,8 +382,14 @@ template <typename Scalar>
 void describe_problem(const Problem<Scalar>& problem, Report<Scalar>& report) {
   report.relative_precision = !problem.sigma_given;
   report.num_points = static_cast<int>(problem.points.size());
-  report.num_observations = 2 * report.num_points;
+  int ground = 0;  // weighted ground coordinates: one parameter and one pseudo-observation each
+  for (const auto& p : problem.points)
+    if (!ground_fixed(problem, p)) ground += int((ground_sigma(problem, p).array() > 0).count());
+  report.num_observations = 2 * report.num_points + num_priors(problem) + ground;
+  report.num_parameters = num_unknowns(problem) + ground;
   report.precision.redundancy = report.num_observations - report.num_parameters;
+  report.parameters.redundancy = report.precision.redundancy;
+  report.interior = problem.interior;
 }
 
 /// The checks before any adjustment: returns false, with the report's status and message set,
@@ -342,8 +406,12 @@ bool precheck(const Problem<Scalar>& problem, const Options<Scalar>& options,
   };
   const Validation settings = validate_settings(problem);
   if (!settings.ok)
-    return fail(problem.points.size() < 3 ? Status::too_few_points : Status::invalid_input,
+    return fail(problem.points.size() < 3 || 2 * problem.points.size() + std::size_t(num_priors(problem)) < std::size_t(num_unknowns(problem)) ? Status::too_few_points : Status::invalid_input,
                 settings);
+  if (!is_plain(problem)) {
+    const Validation v = validate(problem);
+    if (!v.ok) return fail(Status::invalid_input, v);
+  }
   *scan = scan_points(problem);
   if (!scan->finite) {
     const Validation v = validate(problem);  // name the point
@@ -369,34 +437,12 @@ bool precheck(const Problem<Scalar>& problem, const Options<Scalar>& options,
   return true;
 }
 
-/// The adjustment from one start, after precheck(): Gauss–Newton, precision, status.
-template <typename Scalar>
-void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
-                 const ExteriorOrientation<Scalar>& approximation, const Options<Scalar>& options,
-                 Report<Scalar>& report) {
-  const Vector3<Scalar> g = scan.centroid;
-  describe_problem(problem, report);
-  report.approximation = approximation;
-  detail::ResectionModel<Scalar> model(problem, g);
-  model.record_residuals(options.store_residuals ? &report.residuals : nullptr);
-  Vector6<Scalar> x0 = approximation.to_vector();
-  x0.template head<3>() -= g;
-  Vector6<Scalar> tol;
-  tol << Vector3<Scalar>::Constant(options.position_tolerance),
-      Vector3<Scalar>::Constant(options.angle_tolerance);
-  auto gn = gauss_newton(model, x0, tol, options.gauss_newton);
-
+/// The status and message of an adjustment from its Gauss–Newton summary.
+template <typename Scalar, class Model, class Summary>
+void conclude(const Problem<Scalar>& problem, const Options<Scalar>& options, const Model& model,
+              const Summary& gn, Report<Scalar>& report) {
   report.point = -1;
   report.iterations = gn.iterations;
-  report.history = std::move(gn.history);
-  Vector6<Scalar> x = gn.x;
-  x.template head<3>() += g;
-  for (int i = kOmega; i <= kKappa; ++i) x(i) = wrap_angle(x(i));  // the same M, in (−π, π]
-  report.estimate = ExteriorOrientation<Scalar>::from_vector(x);
-  report.rcond = gn.rcond;
-  report.precision =
-      compute_precision<Scalar, kNumEop>(gn.inverse, gn.vtpv, report.precision.redundancy);
-
   auto last_correction = [&]() {
     if (report.history.empty()) return std::string();
     const auto& dx = report.history.back().correction;
@@ -466,6 +512,251 @@ void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
     }
   }
 }
+
+/// The check points' differences d = F(Xa) − Lb [mm] and their RMS, from the estimate.
+template <typename Scalar>
+void evaluate_check_points(const Problem<Scalar>& problem, const Vector3<Scalar>& g,
+                           Report<Scalar>& report) {
+  report.check_points.clear();
+  report.check_rms.setConstant(Report<Scalar>::nan());
+  if (problem.check_points.empty() || !report.estimate.to_vector().allFinite()) return;
+  ExteriorOrientation<Scalar> eo = report.estimate;
+  eo.position -= g;
+  const Collinearity<Scalar> cam(eo, report.interior);
+  Vector2<Scalar> sum = Vector2<Scalar>::Zero();
+  for (std::size_t i = 0; i < problem.check_points.size(); ++i) {
+    const auto& p = problem.check_points[i];
+    CheckResult<Scalar> c;
+    c.index = i;
+    c.difference = cam(p.ground - g) - p.image;
+    sum += c.difference.cwiseAbs2();
+    report.check_points.push_back(c);
+  }
+  using std::sqrt;
+  report.check_rms = (sum / Scalar(problem.check_points.size())).cwiseSqrt();
+}
+
+/// The exterior block of the precision of all parameters (fixed ones: variance 0, ρ NaN).
+template <typename Scalar>
+void exterior_precision(Report<Scalar>& report) {
+  const auto& P = report.parameters;
+  auto& E = report.precision;
+  const Scalar nan = Report<Scalar>::nan();
+  E.redundancy = P.redundancy;
+  E.vtpv = P.vtpv;
+  E.sigma0_squared = P.sigma0_squared;
+  E.covariance.setZero();
+  E.covariance_apriori.setZero();
+  E.correlation.setConstant(nan);
+  const auto& idx = report.parameter_index;
+  for (std::size_t a = 0; a < idx.size(); ++a) {
+    if (idx[a] >= kNumEop) continue;
+    for (std::size_t b = 0; b < idx.size(); ++b) {
+      if (idx[b] >= kNumEop) continue;
+      E.covariance(idx[a], idx[b]) = P.covariance(Eigen::Index(a), Eigen::Index(b));
+      E.covariance_apriori(idx[a], idx[b]) = P.covariance_apriori(Eigen::Index(a), Eigen::Index(b));
+      E.correlation(idx[a], idx[b]) = P.correlation(Eigen::Index(a), Eigen::Index(b));
+    }
+  }
+  if (!P.covariance_apriori.allFinite()) E.covariance_apriori.setConstant(nan);
+  if (!P.covariance.allFinite()) E.covariance.setConstant(nan);
+  E.std_dev = E.covariance.diagonal().cwiseSqrt();
+  E.std_dev_apriori = E.covariance_apriori.diagonal().cwiseSqrt();
+  for (std::size_t a = 0; a < idx.size(); ++a)
+    if (idx[a] >= kNumEop) {
+      report.iop_std_dev(idx[a] - kNumEop) = P.std_dev(Eigen::Index(a));
+      report.iop_std_dev_apriori(idx[a] - kNumEop) = P.std_dev_apriori(Eigen::Index(a));
+    }
+}
+
+/// The seed's model (is_plain()): fixed-size Gauss–Newton, no heap allocation.
+template <typename Scalar>
+void adjust_plain(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+                  const ExteriorOrientation<Scalar>& approximation, const Options<Scalar>& options,
+                  Report<Scalar>& report) {
+  const Vector3<Scalar> g = scan.centroid;
+  detail::ResectionModel<Scalar> model(problem, g);
+  model.record_residuals(options.store_residuals ? &report.residuals : nullptr);
+  Vector6<Scalar> x0 = approximation.to_vector();
+  x0.template head<3>() -= g;
+  Vector6<Scalar> tol;
+  tol << Vector3<Scalar>::Constant(options.position_tolerance),
+      Vector3<Scalar>::Constant(options.angle_tolerance);
+  auto gn = gauss_newton(model, x0, tol, options.gauss_newton);
+  report.history = std::move(gn.history);
+  Vector6<Scalar> x = gn.x;
+  x.template head<3>() += g;
+  for (int i = kOmega; i <= kKappa; ++i) x(i) = wrap_angle(x(i));  // the same M, in (−π, π]
+  report.estimate = ExteriorOrientation<Scalar>::from_vector(x);
+  report.rcond = gn.rcond;
+  report.precision =
+      compute_precision<Scalar, kNumEop>(gn.inverse, gn.vtpv, report.precision.redundancy);
+  conclude(problem, options, model, gn, report);
+}
+
+/// Largest distance of a photo point from the principal point [mm].
+template <typename Scalar>
+Scalar image_radius(const Problem<Scalar>& problem) {
+  Scalar r(0);
+  for (const auto& p : problem.points) {
+    const Scalar d = (p.image - Vector2<Scalar>(problem.interior.x0, problem.interior.y0)).norm();
+    r = d > r ? d : r;
+  }
+  return r;
+}
+
+/// Everything else (general_model.hpp): dynamic-size Gauss–Newton with the ground points
+/// eliminated, then the interior orientation, the ground points and the priors of the report.
+template <typename Scalar>
+void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+                    const ExteriorOrientation<Scalar>& approximation,
+                    const Options<Scalar>& options, Report<Scalar>& report) {
+  using std::abs;
+  using std::sqrt;
+  const Vector3<Scalar> g = scan.centroid;
+  VectorTheta<Scalar> theta0;
+  theta0 << approximation.to_vector(), problem.interior.to_vector();
+  theta0.template head<3>() -= g;
+  GeneralModel<Scalar> model(problem, g, theta0, options.position_tolerance);
+  model.record_residuals(options.store_residuals ? &report.residuals : nullptr);
+  const ParameterLayout& layout = model.layout();
+  const int u = layout.size();
+  // Tolerances: m, rad, and the photo-coordinate effect of the interior parameters.
+  const Scalar r = image_radius(problem) + Scalar(1e-3);
+  const Scalar effect[kNumIop] = {Scalar(1), Scalar(1), Scalar(1), r * r * r,
+                                  r * r * r * r * r, r * r * r * r * r * r * r,
+                                  Scalar(3) * r * r, Scalar(3) * r * r, r, r};
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> tol(u);
+  for (int j = 0; j < u; ++j) {
+    const int k = layout.theta[std::size_t(j)];
+    tol(j) = k < 3               ? options.position_tolerance
+             : k < kNumEop       ? options.angle_tolerance
+                                 : options.interior_tolerance / effect[k - kNumEop];
+  }
+  auto gn = gauss_newton(model, model.initial(), tol, options.gauss_newton);
+  report.history.clear();
+  for (const auto& it : gn.history) {
+    GaussNewtonIteration<Scalar, kNumEop> h;
+    h.number = it.number;
+    h.correction.setZero();
+    for (int j = 0; j < u; ++j)
+      if (layout.theta[std::size_t(j)] < kNumEop) h.correction(layout.theta[std::size_t(j)]) = it.correction(j);
+    h.vtpv_before = it.vtpv_before;
+    h.vtpv_after = it.vtpv_after;
+    report.history.push_back(h);
+  }
+  VectorTheta<Scalar> t = model.theta(gn.x);
+  Vector6<Scalar> x = t.template head<kNumEop>();
+  x.template head<3>() += g;
+  for (int i = kOmega; i <= kKappa; ++i) x(i) = wrap_angle(x(i));
+  report.estimate = ExteriorOrientation<Scalar>::from_vector(x);
+  report.interior = InteriorOrientation<Scalar>::from_vector(t.template tail<kNumIop>());
+  report.rcond = gn.rcond;
+  report.parameter_index = layout.theta;
+  report.parameters = compute_precision<Scalar, Eigen::Dynamic>(gn.inverse, gn.vtpv,
+                                                                report.precision.redundancy);
+  exterior_precision(report);
+  conclude(problem, options, model, gn, report);
+
+  const bool self_calibration = layout.size() > 0 && layout.theta.back() >= kNumEop;
+  if (self_calibration && gn.status == GaussNewtonStatus::singular) {
+    // Name the parameter that depends on the others, and its closest partner.
+    const Eigen::Index j = gn.failed_parameter;
+    const auto& N = gn.normal_matrix;
+    if (j >= 0 && j < u && N.allFinite()) {
+      Eigen::Index partner = -1;
+      Scalar best(-1);
+      for (Eigen::Index k = 0; k < u; ++k) {
+        if (k == j) continue;
+        const Scalar c = abs(N(j, k)) / sqrt(N(j, j) * N(k, k));
+        if (c > best) best = c, partner = k;
+      }
+      if (partner >= 0) {
+        report.status = Status::undetermined_parameters;
+        report.message =
+            std::string("self-calibration refused: ") +
+            theta_name(layout.theta[std::size_t(std::min(j, partner))]) + " and " +
+            theta_name(layout.theta[std::size_t(std::max(j, partner))]) +
+            " cannot be separated by this geometry (the normal matrix is singular; their design "
+            "columns correlate at " +
+            format_number(double(best), "%.6f") +
+            "); for example, f and Z0 are one for flat ground seen vertically: fix one of "
+            "them, or add control points at other depths or an oblique view";
+      }
+    }
+  } else if (self_calibration && report.usable()) {
+    Scalar worst(0);
+    int wa = -1, wb = -1;
+    for (int a = 0; a < u; ++a)
+      for (int b = a + 1; b < u; ++b) {
+        if (layout.theta[std::size_t(b)] < kNumEop) continue;  // an interior parameter in it
+        const Scalar c = abs(report.parameters.correlation(a, b));
+        if (c > worst) worst = c, wa = a, wb = b;
+      }
+    if (wa >= 0 && worst > options.max_iop_correlation) {
+      report.status = Status::undetermined_parameters;
+      report.message =
+          std::string("self-calibration refused: ") + theta_name(layout.theta[std::size_t(wa)]) +
+          " and " + theta_name(layout.theta[std::size_t(wb)]) + " correlate at ρ = " +
+          format_number(double(report.parameters.correlation(wa, wb)), "%.6f") +
+          " (limit " + format_number(double(options.max_iop_correlation), "%g") +
+          "): the geometry cannot tell them apart; fix one of them, or add control points at "
+          "other depths or an oblique view";
+    }
+  }
+
+  // Weighted ground points: adjusted coordinates, residuals and std devs
+  // (Q_GG = N_GG⁻¹ + K·Q_xx·Kᵀ from the last linearisation).
+  report.ground.clear();
+  for (std::size_t i = 0; i < problem.points.size(); ++i) {
+    if (!model.weighted_ground(i)) continue;
+    GroundResult<Scalar> gr;
+    gr.index = i;
+    gr.adjusted = model.ground(i) + g;
+    gr.residual = gr.adjusted - problem.points[i].ground;
+    if (report.parameters.covariance_apriori.allFinite()) {
+      const auto K = model.K(i);
+      const Matrix3<Scalar> Qgg =
+          model.Ngg_inv(i) + K * report.parameters.covariance_apriori * K.transpose();
+      const Vector3<Scalar> s = ground_sigma(problem, problem.points[i]);
+      Vector3<Scalar> q = Qgg.diagonal();
+      for (int c = 0; c < 3; ++c) q(c) = s(c) > Scalar(0) ? q(c) : Scalar(0);
+      gr.std_dev_apriori = q.cwiseSqrt();
+      gr.std_dev = (q * report.parameters.sigma0_squared).cwiseSqrt();
+    }
+    report.ground.push_back(gr);
+  }
+  for (int j = 0; j < kNumEop; ++j)
+    if (has_prior(problem, j)) report.prior_residuals(j) = model.prior_residual(t, j);
+}
+
+/// The adjustment from one start, after precheck(): Gauss–Newton, precision, status, check
+/// points.
+template <typename Scalar>
+void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+                 const ExteriorOrientation<Scalar>& approximation, const Options<Scalar>& options,
+                 Report<Scalar>& report) {
+  describe_problem(problem, report);
+  report.approximation = approximation;
+  if (is_plain(problem)) {
+    adjust_plain(problem, scan, approximation, options, report);
+    report.parameter_index = {kX0, kY0, kZ0, kOmega, kPhi, kKappa};
+    const auto& e = report.precision;
+    auto& a = report.parameters;
+    a.redundancy = e.redundancy;
+    a.vtpv = e.vtpv;
+    a.sigma0_squared = e.sigma0_squared;
+    a.covariance = e.covariance;
+    a.covariance_apriori = e.covariance_apriori;
+    a.correlation = e.correlation;
+    a.std_dev = e.std_dev;
+    a.std_dev_apriori = e.std_dev_apriori;
+  } else {
+    adjust_general(problem, scan, approximation, options, report);
+  }
+  evaluate_check_points(problem, scan.centroid, report);
+}
+
 
 /// Scale of the scene [m] (for comparing poses): the largest distance from the first point.
 template <typename Scalar>
@@ -592,7 +883,9 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
     const bool poor_fit =
         report.usable() && r > 0 && report.precision.vtpv > options.fallback_vtpv_factor * r &&
         report.precision.vtpv > options.fallback_vtpv_factor * stats::chi2_quantile(0.999, r);
-    if (options.closed_form_fallback && (failed || poor_fit || r == 0)) {
+    bool any_fixed = false;  // a fixed parameter holds the given approximation: no other start
+    for (bool f : problem.fixed) any_fixed = any_fixed || f;
+    if (options.closed_form_fallback && !any_fixed && (failed || poor_fit || r == 0)) {
       const ClosedFormResult cf = closed_form_start(problem, options.closed_form);
       if (cf.ok) {
         Report<double> given = report;
@@ -636,6 +929,20 @@ inline Report<double> solve(const Problem<double>& problem, const Options<double
   Report<double> report;
   detail::PointScan<double> scan;
   if (!detail::precheck(problem, options, report, &scan)) return report;
+  for (int j = 0; j < kNumEop; ++j)
+    if (problem.fixed[std::size_t(j)]) {
+      report.status = Status::invalid_input;
+      report.message = std::string("the parameter ") + eop_names[std::size_t(j)] +
+                       " is fixed, which holds it at the approximation: give one";
+      return report;
+    }
+  if (problem.prior.allFinite() && problem.prior_sigma.allFinite()) {
+    // A complete prior (GNSS/IMU) is the approximation.
+    report = solve(problem, ExteriorOrientation<double>::from_vector(problem.prior), options);
+    if (report.approximation_source == ApproximationSource::given)
+      report.approximation_source = ApproximationSource::prior;
+    return report;
+  }
   const ClosedFormResult cf = closed_form_start(problem, options.closed_form);
   report.approximation_source = ApproximationSource::closed_form;
   if (cf.kept.empty()) {

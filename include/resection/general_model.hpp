@@ -1,0 +1,370 @@
+#pragma once
+/// \file general_model.hpp
+/// The resection model beyond the seed's: lens distortion, self-calibration, per-point weight
+/// matrices, weighted ground points, priors and fixed parameters (the seed's model itself takes
+/// the fixed-size path in solve.hpp).
+///
+/// Full parameter vector θ (16): X0 − gX, Y0 − gY, Z0 − gZ [m], ω, φ, κ [rad], then the
+/// interior orientation f x0 y0 [mm], K1 K2 K3, P1 P2, B1 B2 (IopIndex); g is the centroid of the
+/// ground points. The adjusted vector x holds the free entries of θ in that order (ParameterLayout);
+/// the others stay at their start.
+///
+/// Observations and their weights (σ0 = 1):
+///   photo point i:   F_i(θ, G_i) − (x, y)_i, P_i = weight_i·Σ_i⁻¹, F_i = (x0, y0) + u with
+///                    u + Δ(u) = −f·(Qx, Qy)/Qz (distortion.hpp);
+///   ground point i:  G_i − G_i,observed, P_Gi = diag(1/σX², 1/σY², 1/σZ²) for the coordinates
+///                    with σ > 0 (the others are fixed: not parameters);
+///   prior j:         θ_j − prior_j (angles wrapped into (−π, π]), weight 1/σ_j².
+/// Each weighted ground point is a 3-parameter block eliminated from the normal equations by
+/// the Schur complement (Gauss–Markov with observed unknowns):
+///   N_GG = J_Gᵀ P J_G + P_G,  N_Gx = J_Gᵀ P J_x,  b_G = J_Gᵀ P r + P_G (G − G_obs)
+///   N_xx ← N_xx + J_xᵀ P J_x − N_Gxᵀ N_GG⁻¹ N_Gx,  b_x ← b_x + J_xᵀ P r − N_Gxᵀ N_GG⁻¹ b_G
+/// and after the step dx of the reduced system dG = −N_GG⁻¹ (b_G + N_Gx dx). The cofactors of a
+/// ground point are Q_GG = N_GG⁻¹ + K Q_xx Kᵀ and Q_Gx = −K Q_xx with K = N_GG⁻¹ N_Gx; the cost
+/// stays linear in the number of points.
+
+#include <Eigen/Core>
+#include <Eigen/Dense>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "collinearity.hpp"
+#include "distortion.hpp"
+#include "observations.hpp"
+#include "orientation.hpp"
+
+namespace resection {
+
+/// Size of the full parameter vector θ: 6 exterior + 10 interior.
+inline constexpr int kNumTheta = kNumEop + kNumIop;
+
+template <typename Scalar>
+using VectorTheta = Eigen::Matrix<Scalar, kNumTheta, 1>;
+
+/// Name of entry k of θ ("X0" … "kappa", "f" … "B2").
+inline const char* theta_name(int k) {
+  return k < kNumEop ? eop_names[std::size_t(k)] : iop_names[std::size_t(k - kNumEop)];
+}
+
+namespace detail {
+
+/// Which entries of θ are adjusted, and where they are in x.
+struct ParameterLayout {
+  std::array<int, kNumTheta> position{};  ///< θ index → x index, or −1 (held)
+  std::vector<int> theta;                 ///< x index → θ index
+  int size() const { return int(theta.size()); }
+};
+
+template <typename Scalar>
+ParameterLayout parameter_layout(const Problem<Scalar>& problem) {
+  ParameterLayout l;
+  for (int k = 0; k < kNumTheta; ++k) {
+    const bool free = k < kNumEop ? !problem.fixed[std::size_t(k)]
+                                  : problem.estimate[std::size_t(k - kNumEop)];
+    l.position[std::size_t(k)] = free ? int(l.theta.size()) : -1;
+    if (free) l.theta.push_back(k);
+  }
+  return l;
+}
+
+/// The general resection model for gauss_newton() (parameter count Eigen::Dynamic).
+template <typename ScalarT>
+class GeneralModel {
+ public:
+  using Scalar = ScalarT;
+  static constexpr int kNumParams = Eigen::Dynamic;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Row2 = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  using Matrix216 = Eigen::Matrix<Scalar, 2, kNumTheta>;
+
+  /// theta0: the start (position reduced to `centroid`); ground_tolerance [m]: step_local()
+  /// reports convergence when every ground correction is within it.
+  GeneralModel(const Problem<Scalar>& problem, const Vector3<Scalar>& centroid,
+               const VectorTheta<Scalar>& theta0, Scalar ground_tolerance)
+      : problem_(problem),
+        centroid_(centroid),
+        layout_(parameter_layout(problem)),
+        theta0_(theta0),
+        ground_tolerance_(ground_tolerance) {
+    local_.assign(problem.points.size(), -1);
+    for (std::size_t i = 0; i < problem.points.size(); ++i) {
+      const auto& p = problem.points[i];
+      if (ground_fixed(problem, p)) continue;
+      local_[i] = int(ground_.size());
+      ground_.push_back(p.ground - centroid);
+    }
+    const auto m = ground_.size();
+    Ngg_inv_.assign(m, Matrix3<Scalar>::Zero());
+    K_.setZero(3 * Eigen::Index(m), layout_.size());
+    k_.setZero(3 * Eigen::Index(m));
+  }
+
+  int num_params() const { return layout_.size(); }
+  const ParameterLayout& layout() const { return layout_; }
+
+  /// x of the start.
+  Vector initial() const {
+    Vector x(layout_.size());
+    for (int j = 0; j < layout_.size(); ++j) x(j) = theta0_(layout_.theta[std::size_t(j)]);
+    return x;
+  }
+
+  /// θ with the entries of x in their places.
+  VectorTheta<Scalar> theta(const Vector& x) const {
+    VectorTheta<Scalar> t = theta0_;
+    for (int j = 0; j < layout_.size(); ++j) t(layout_.theta[std::size_t(j)]) = x(j);
+    return t;
+  }
+
+  /// The current (reduced) ground point of point i: adjusted when weighted, else observed.
+  Vector3<Scalar> ground(std::size_t i) const {
+    return local_[i] < 0 ? Vector3<Scalar>(problem_.points[i].ground - centroid_)
+                         : ground_[std::size_t(local_[i])];
+  }
+  /// Sets the current adjusted ground point of a weighted point i (reduced) [m].
+  void set_ground(std::size_t i, const Vector3<Scalar>& G) {
+    if (local_[i] >= 0) ground_[std::size_t(local_[i])] = G;
+  }
+  bool weighted_ground(std::size_t i) const { return local_[i] >= 0; }
+
+  /// F_i = (x, y) [mm] of ground point G (reduced) under θ; J = ∂F/∂θ (2×16) when not null, and
+  /// Qz [m] in *depth. False when the projection or the distortion's inversion fails.
+  static bool project(const VectorTheta<Scalar>& t, const Vector3<Scalar>& G, Vector2<Scalar>& F,
+                      Matrix216* J = nullptr, Scalar* depth = nullptr) {
+    const InteriorOrientation<Scalar> io =
+        InteriorOrientation<Scalar>::from_vector(t.template tail<kNumIop>());
+    InteriorOrientation<Scalar> pinhole;
+    pinhole.f = io.f;
+    const Collinearity<Scalar> cam(
+        ExteriorOrientation<Scalar>::from_vector(t.template head<kNumEop>()), pinhole);
+    Matrix26<Scalar> Je;
+    const Vector2<Scalar> p = cam.project(G, Je, depth);  // ideal, reduced [mm]
+    Vector2<Scalar> u = p;
+    Matrix2<Scalar> D = Matrix2<Scalar>::Identity();
+    bool ok = p.allFinite();
+    if (io.distorted()) ok = distort(io, p, u, &D) && ok;
+    F << io.x0 + u(0), io.y0 + u(1);
+    if (J != nullptr) {
+      const Matrix2<Scalar> Dinv = D.inverse();
+      J->template leftCols<kNumEop>() = Dinv * Je;
+      J->col(kNumEop + kF) = Dinv * (p / io.f);
+      J->col(kNumEop + kPpx) << Scalar(1), Scalar(0);
+      J->col(kNumEop + kPpy) << Scalar(0), Scalar(1);
+      J->template rightCols<7>() = -Dinv * distortion_dk(u);
+      ok = ok && J->allFinite();
+    }
+    return ok && F.allFinite();
+  }
+
+  /// One point's linearisation at θ: the design blocks of the adjusted parameters and of its
+  /// ground point, the residual and the weight.
+  struct PointBlock {
+    Row2 Jx;                                        ///< ∂F/∂x (2×u)
+    Eigen::Matrix<Scalar, 2, 3> Jg;                 ///< ∂F/∂G (2×3), fixed coordinates zeroed
+    Vector2<Scalar> r = Vector2<Scalar>::Zero();    ///< F − observed [mm]
+    Matrix2<Scalar> P = Matrix2<Scalar>::Zero();    ///< weight·Σ⁻¹
+    Vector3<Scalar> pg = Vector3<Scalar>::Zero();   ///< diag of P_G (0: fixed coordinate)
+    Vector3<Scalar> rg = Vector3<Scalar>::Zero();   ///< G − G_observed [m]
+    Scalar depth = Scalar(0);                       ///< Qz [m]
+    bool ok = false;
+  };
+
+  PointBlock block(const VectorTheta<Scalar>& t, std::size_t i) const {
+    const auto& pt = problem_.points[i];
+    PointBlock b;
+    Matrix216 J;
+    Vector2<Scalar> F;
+    const Vector3<Scalar> G = ground(i);
+    b.ok = project(t, G, F, &J, &b.depth);
+    b.r = F - pt.image;
+    b.P = image_covariance(problem_, pt).inverse() * pt.weight;
+    b.Jx.resize(2, layout_.size());
+    for (int j = 0; j < layout_.size(); ++j) b.Jx.col(j) = J.col(layout_.theta[std::size_t(j)]);
+    b.Jg = -J.template leftCols<3>();
+    if (local_[i] >= 0) {
+      const Vector3<Scalar> s = ground_sigma(problem_, pt);
+      for (int c = 0; c < 3; ++c) {
+        if (s(c) > Scalar(0)) {
+          b.pg(c) = Scalar(1) / (s(c) * s(c));
+          b.rg(c) = G(c) - (pt.ground(c) - centroid_(c));
+        } else {
+          b.Jg.col(c).setZero();
+        }
+      }
+    }
+    return b;
+  }
+
+  /// The Schur complement pieces of a weighted ground point: N_GG⁻¹, K = N_GG⁻¹N_Gx, k = N_GG⁻¹b_G
+  /// (a fixed coordinate gets N_GG = 1 on its diagonal and no coupling: its correction is 0).
+  static void eliminate(const PointBlock& b, Matrix3<Scalar>& Ngg_inv,
+                        Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& K, Vector3<Scalar>& k) {
+    const Eigen::Matrix<Scalar, 3, 2> JgtP = b.Jg.transpose() * b.P;
+    Matrix3<Scalar> Ngg = JgtP * b.Jg;
+    for (int c = 0; c < 3; ++c) Ngg(c, c) += b.pg(c) > Scalar(0) ? b.pg(c) : Scalar(1);
+    Ngg_inv = Ngg.inverse();
+    K = Ngg_inv * (JgtP * b.Jx);
+    k = Ngg_inv * (JgtP * b.r + b.pg.cwiseProduct(b.rg));
+  }
+
+  template <class Acc>
+  Eigen::Index linearize(const Vector& x, Acc& acc) const {
+    const VectorTheta<Scalar> t = theta(x);
+    Eigen::Matrix<Scalar, 3, Eigen::Dynamic> K(3, layout_.size());
+    Vector3<Scalar> k;
+    Matrix3<Scalar> Ninv;
+    for (std::size_t i = 0; i < problem_.points.size(); ++i) {
+      const PointBlock b = block(t, i);
+      if (!b.ok) return Eigen::Index(i);
+      if (local_[i] < 0) {
+        acc.add(b.Jx, b.r, b.P);
+        continue;
+      }
+      eliminate(b, Ninv, K, k);
+      const Eigen::Matrix<Scalar, 3, Eigen::Dynamic> Ngx = b.Jg.transpose() * b.P * b.Jx;
+      const Matrix JtP = b.Jx.transpose() * b.P;
+      const Matrix Nred = JtP * b.Jx - Ngx.transpose() * K;
+      const Vector gred = JtP * b.r - Ngx.transpose() * k;
+      acc.add_normal(Nred, gred, b.r.dot(b.P * b.r) + b.rg.dot(b.pg.cwiseProduct(b.rg)));
+      const auto m = local_[i];
+      Ngg_inv_[std::size_t(m)] = Ninv;
+      for (int c = 0; c < 3; ++c) {  // (element-wise: GCC 12 misreads a packet copy here)
+        K_.row(3 * m + c) = K.row(c);
+        k_(3 * m + c) = k(c);
+      }
+    }
+    Eigen::Matrix<Scalar, 1, Eigen::Dynamic> row(1, layout_.size());
+    for (int j = 0; j < kNumEop; ++j) {
+      if (!has_prior(problem_, j)) continue;
+      row.setZero();
+      row(layout_.position[std::size_t(j)]) = Scalar(1);
+      const Eigen::Matrix<Scalar, 1, 1> e(prior_residual(t, j));
+      const Eigen::Matrix<Scalar, 1, 1> w(Scalar(1) / (problem_.prior_sigma(j) *
+                                                       problem_.prior_sigma(j)));
+      acc.add_diagonal(row, e, w);
+    }
+    return -1;
+  }
+
+  /// θ_j − prior_j [m or rad] (the prior's position reduced to the centroid; angles wrapped).
+  Scalar prior_residual(const VectorTheta<Scalar>& t, int j) const {
+    if (j < 3) return t(j) - (problem_.prior(j) - centroid_(j));
+    return wrap_angle(t(j) - problem_.prior(j));
+  }
+
+  /// vᵀPv at x (photo points, ground pseudo-observations, priors); records the photo residuals
+  /// (see record_residuals()) and the first point with Qz ≥ 0.
+  Scalar vtpv(const Vector& x) const {
+    const VectorTheta<Scalar> t = theta(x);
+    std::vector<Vector2<Scalar>>* out = residuals_;
+    if (out != nullptr) out->resize(problem_.points.size());
+    first_behind_ = -1;
+    Scalar sum(0);
+    Vector2<Scalar> F;
+    for (std::size_t i = 0; i < problem_.points.size(); ++i) {
+      const auto& pt = problem_.points[i];
+      Scalar depth(0);
+      const Vector3<Scalar> G = ground(i);
+      if (!project(t, G, F, nullptr, &depth)) return std::numeric_limits<Scalar>::quiet_NaN();
+      const Vector2<Scalar> v = F - pt.image;
+      sum += pt.weight * v.dot(image_covariance(problem_, pt).inverse() * v);
+      if (local_[i] >= 0) {
+        const Vector3<Scalar> s = ground_sigma(problem_, pt);
+        for (int c = 0; c < 3; ++c)
+          if (s(c) > Scalar(0)) {
+            const Scalar e = G(c) - (pt.ground(c) - centroid_(c));
+            sum += e * e / (s(c) * s(c));
+          }
+      }
+      if (!(depth < Scalar(0)) && first_behind_ < 0) first_behind_ = std::ptrdiff_t(i);
+      if (out != nullptr) (*out)[i] = v;
+    }
+    for (int j = 0; j < kNumEop; ++j)
+      if (has_prior(problem_, j)) {
+        const Scalar e = prior_residual(t, j);
+        sum += e * e / (problem_.prior_sigma(j) * problem_.prior_sigma(j));
+      }
+    return sum;
+  }
+
+  /// Back-substitution after x ← x + dx: dG = −(k + K·dx) for every weighted ground point.
+  bool step_local(const Vector& dx) const {
+    bool small = true;
+    using std::abs;
+    for (std::size_t m = 0; m < ground_.size(); ++m) {
+      const Vector3<Scalar> dG =
+          -(k_.segment(3 * Eigen::Index(m), 3) + K_.middleRows(3 * Eigen::Index(m), 3) * dx);
+      ground_[m] += dG;
+      small = small && dG.cwiseAbs().maxCoeff() <= ground_tolerance_;
+    }
+    return small;
+  }
+
+  /// N_GG⁻¹ and K of weighted point i from the last linearize() (for its cofactors).
+  const Matrix3<Scalar>& Ngg_inv(std::size_t i) const { return Ngg_inv_[std::size_t(local_[i])]; }
+  Eigen::Matrix<Scalar, 3, Eigen::Dynamic> K(std::size_t i) const {
+    return K_.middleRows(3 * local_[i], 3);
+  }
+
+  void record_residuals(std::vector<Vector2<Scalar>>* out) { residuals_ = out; }
+  std::ptrdiff_t first_behind() const { return first_behind_; }
+  std::ptrdiff_t first_non_finite(const Vector& x) const {
+    const VectorTheta<Scalar> t = theta(x);
+    for (std::size_t i = 0; i < problem_.points.size(); ++i)
+      if (!block(t, i).ok) return std::ptrdiff_t(i);
+    return -1;
+  }
+
+ private:
+  const Problem<Scalar>& problem_;
+  Vector3<Scalar> centroid_;
+  ParameterLayout layout_;
+  VectorTheta<Scalar> theta0_;
+  Scalar ground_tolerance_;
+  std::vector<int> local_;  // point → index of its ground block, or −1 (fixed)
+  mutable std::vector<Vector3<Scalar>> ground_;  // adjusted ground points (reduced)
+  mutable std::vector<Matrix3<Scalar>> Ngg_inv_;
+  mutable Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> K_;  // 3m × u
+  mutable Vector k_;                                                 // 3m
+  std::vector<Vector2<Scalar>>* residuals_ = nullptr;
+  mutable std::ptrdiff_t first_behind_ = -1;
+};
+
+/// Per point, what quality control needs at the estimate: the reduced design block
+/// B = J_x − J_G·K (the effect of the adjusted parameters once the ground point is eliminated),
+/// the ground term J_G·N_GG⁻¹·J_Gᵀ of A·Q·Aᵀ, Σ (weight applied) and P:
+///   Qvv_i = Σ_i − B·Q_xx·Bᵀ − J_G·N_GG⁻¹·J_Gᵀ.
+template <typename Scalar>
+struct PointDesign {
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic> B;
+  Matrix2<Scalar> ground_term = Matrix2<Scalar>::Zero();
+  Matrix2<Scalar> Sigma = Matrix2<Scalar>::Identity();
+  Matrix2<Scalar> P = Matrix2<Scalar>::Identity();
+};
+
+template <typename Scalar>
+PointDesign<Scalar> point_design(const GeneralModel<Scalar>& model, const VectorTheta<Scalar>& t,
+                                 std::size_t i) {
+  const auto b = model.block(t, i);
+  PointDesign<Scalar> d;
+  d.P = b.P;
+  d.Sigma = b.P.inverse();
+  d.B = b.Jx;
+  if (model.weighted_ground(i)) {
+    Matrix3<Scalar> Ninv;
+    Eigen::Matrix<Scalar, 3, Eigen::Dynamic> K(3, model.num_params());
+    Vector3<Scalar> k;
+    GeneralModel<Scalar>::eliminate(b, Ninv, K, k);
+    d.B -= b.Jg * K;
+    d.ground_term = b.Jg * Ninv * b.Jg.transpose();
+  }
+  return d;
+}
+
+}  // namespace detail
+}  // namespace resection
