@@ -2,11 +2,14 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 #include <resection/io.hpp>
+#include <resection/solve.hpp>
 #include <sstream>
 #include <string>
 
 #include "support/exercise.hpp"
+#include "support/scenes.hpp"
 
 using resection::parse_observations;
 using resection::ReadError;
@@ -184,4 +187,155 @@ TEST_CASE("read_observations reads a stream", "[io]") {
   const auto r = resection::read_observations(in, "<stdin>");
   REQUIRE(r.ok());
   CHECK(r.data.problem.points.size() == 3);
+}
+
+TEST_CASE("camera and observation keywords", "[io]") {
+  const std::string H = kHeader;
+  SECTION("distortion, sigma_ground, prior, fix, estimate") {
+    const auto r = parse_observations(H +
+                                          "radial 1e-5 -2e-8\n"
+                                          "decentering 3e-6 -4e-6\n"
+                                          "affinity 1e-4 2e-4\n"
+                                          "sigma_ground 0.5 0.5 0.8\n"
+                                          "prior 2410 - 2790 0 - 30\n"
+                                          "prior_sigma 5 - 5 0.1 - 0.2\n"
+                                          "fix omega\n"
+                                          "estimate f K1\n" +
+                                          kPoints,
+                                      "in.txt");
+    REQUIRE(r.ok());
+    const auto& p = r.data.problem;
+    CHECK(p.interior.K1 == 1e-5);
+    CHECK(p.interior.K2 == -2e-8);
+    CHECK(p.interior.K3 == 0);
+    CHECK(p.interior.P2 == -4e-6);
+    CHECK(p.interior.B2 == 2e-4);
+    CHECK(p.ground_sigma.z() == 0.8);
+    CHECK(p.prior(0) == 2410);
+    CHECK(std::isnan(p.prior(1)));
+    CHECK_THAT(p.prior(5), Catch::Matchers::WithinAbs(resection::deg_to_rad(30.0), 1e-15));
+    CHECK_THAT(p.prior_sigma(5), Catch::Matchers::WithinAbs(resection::deg_to_rad(0.2), 1e-15));
+    CHECK(p.fixed[resection::kOmega]);
+    CHECK_FALSE(p.fixed[resection::kPhi]);
+    CHECK(p.estimate[resection::kF]);
+    CHECK(p.estimate[resection::kK1]);
+    CHECK_FALSE(p.estimate[resection::kK2]);
+  }
+  SECTION("columns, per-point weights and use") {
+    const auto r = parse_observations(H +
+                                          "columns id x y X Y Z sx sy rxy sX sY sZ use\n"
+                                          "1 57.880 3.726 3027.941 4629.186 920.184 0.3 0.5 0.2 "
+                                          "0.1 0.1 0.2 control\n"
+                                          "2 76.097 48.110 2953.797 5222.251 903.042 - - - - - - "
+                                          "check\n"
+                                          "3 -15.803 58.601 1903.811 4765.178 905.396 - - - 0 0 "
+                                          "0 control\n"
+                                          "4 -14.876 86.594 1730.967 5061.563 911.622 - - - - - - "
+                                          "off\n"
+                                          "5 -53.442 -28.298 2039.821 3603.992 918.265 - - - - - - "
+                                          "control\n"
+                                          "6 -104.090 6.251 1298.400 3665.744 935.397 - - - - - - "
+                                          "control\n",
+                                      "in.txt");
+    REQUIRE(r.ok());
+    const auto& p = r.data.problem;
+    REQUIRE(p.points.size() == 4);
+    REQUIRE(p.check_points.size() == 1);
+    REQUIRE(r.data.off_points.size() == 1);
+    CHECK(r.data.uses.size() == 6);
+    CHECK(p.points[0].sigma == Eigen::Vector2d(0.3, 0.5));
+    CHECK(p.points[0].rho == 0.2);
+    CHECK(p.points[0].ground_sigma == Eigen::Vector3d(0.1, 0.1, 0.2));
+    CHECK(std::isnan(p.points[2].sigma(0)));
+    CHECK(p.check_points[0].id == "2");
+    CHECK(p.points[1].ground_sigma == Eigen::Vector3d::Zero());
+    CHECK(resection::image_covariance(p, p.points[2]).isApprox(0.16 * Eigen::Matrix2d::Identity()));
+  }
+  SECTION("pixel coordinates") {
+    const auto r = parse_observations(
+        "f 35\nsigma 0.5\nimage 6000 4000 0.004\ncolumns id x y X Y Z sx sy\n"
+        "a 3000 2000 1 2 3 - -\nb 0 0 4 5 6 1 2\nc 6000 4000 7 8 9 - -\n",
+        "in.txt");
+    REQUIRE(r.ok());
+    const auto& p = r.data.problem;
+    CHECK(p.image_sigma == Eigen::Vector2d(0.002, 0.002));
+    CHECK(p.points[0].image == Eigen::Vector2d(0, 0));
+    CHECK(p.points[1].image == Eigen::Vector2d(-12, 8));  // top-left corner: x < 0, y > 0
+    CHECK(p.points[2].image == Eigen::Vector2d(12, -8));
+    CHECK(p.points[1].sigma == Eigen::Vector2d(0.004, 0.008));
+    REQUIRE(r.data.pixels.has_value());
+    CHECK(r.data.pixels->pixel(p.points[1].image).isApprox(Eigen::Vector2d(0, 0)));
+  }
+  SECTION("errors") {
+    expect_error(H + "radial\n", 4, "`radial` takes 1 to 3 values");
+    expect_error(H + "decentering 1\n", 4, "`decentering` takes 2 values");
+    expect_error(H + "image 100 0 0.01\n", 4, "must be > 0");
+    expect_error(H + "sigma_ground 1 2\n", 4, "`sigma_ground` takes 1 value");
+    expect_error(H + "sigma_ground -1\n", 4, "must be >= 0");
+    expect_error(H + "prior 1 2 3 4 5 6\n" + kPoints, 4, "`prior` needs `prior_sigma`");
+    expect_error(H + "prior 1 2 3 4 5 6\nprior_sigma 1 1 1 0 1 1\n" + kPoints, 5,
+                 "standard deviation of omega must be > 0");
+    expect_error(H + "prior 1 2 3 4 5 6\nprior_sigma 1 - 1 1 1 1\n" + kPoints, 4,
+                 "prior on Y0 needs both");
+    expect_error("f 153\nfix kappa\n" + std::string(kPoints), 2, "add an `approx` line");
+    expect_error(H + "fix kapa\n", 4, "unknown parameter `kapa`");
+    expect_error(H + "fix X0 X0\n", 4, "named twice");
+    expect_error(H + "estimate K4\n", 4, "unknown parameter `K4`");
+    expect_error(H + "columns id x y X Y\n", 4, "must name `Z`");
+    expect_error(H + "columns id x y X Y Z q\n", 4, "unknown column `q`");
+    expect_error(H + "columns id x y X Y Z sy\n", 4, "`sy` needs `sx`");
+    expect_error(H + kPoints + "columns id x y X Y Z sx\n", 7, "before the point rows");
+    expect_error(H + "columns id x y X Y Z sx sy\n7 1 2 3 4 5 0 1\n", 5, "sx must be > 0");
+    expect_error(H + "columns id x y X Y Z rxy sx\n7 1 2 3 4 5 1 1\n", 5, "rxy must lie in");
+    expect_error(H + "columns id x y X Y Z sX sY sZ\n7 1 2 3 4 5 1 -1 1\n", 5, "sY must be >= 0");
+    expect_error(H + "columns id x y X Y Z sx sy\n7 1 2 3 4 5 1 -\n", 5, "both sx and sy");
+    expect_error(H + "columns id x y X Y Z use\n7 1 2 3 4 5 maybe\n", 5,
+                 "`control`, `check` or `off`");
+    expect_error(H + "columns id x y X Y Z use\n7 1 2 3 4 5\n", 5, "has 7 fields");
+    expect_error(H + "columns id x y X Y Z use\n1 1 2 3 4 5 check\n2 1 2 3 4 6 control\n"
+                     "3 1 2 3 4 7 control\n",
+                 7, "only 2 points used as control");
+  }
+}
+
+TEST_CASE("the same scene in pixels and in mm gives the same answer", "[io][solve]") {
+  // A near-vertical scene through a lens with radial and decentering distortion.
+  auto s = testdata::near_vertical(12, 17, 0.004);
+  auto& io = s.problem.interior;
+  io.K1 = 3e-9, io.P1 = 2e-7;
+  const resection::Collinearity<double> cam(s.truth, io);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> G(0, 0.004);
+  for (auto& p : s.problem.points) p.image = cam(p.ground) + Eigen::Vector2d(G(rng), G(rng));
+  const resection::PixelGrid grid{11500, 11500, 0.02};
+  std::ostringstream head, mm, px;
+  head.precision(17);
+  mm.precision(17);
+  px.precision(17);
+  head << "f " << io.f << "\npp " << io.x0 << " " << io.y0 << "\nradial " << io.K1
+       << "\ndecentering " << io.P1 << " 0\napprox " << s.approximation.position.transpose()
+       << " " << resection::rad_to_deg(s.approximation.omega) << " "
+       << resection::rad_to_deg(s.approximation.phi) << " "
+       << resection::rad_to_deg(s.approximation.kappa) << "\n";
+  mm << head.str() << "sigma 0.004\n";
+  px << head.str() << "sigma 0.2\nimage 11500 11500 0.02\n";
+  for (const auto& p : s.problem.points) {
+    const Eigen::Vector2d cr = grid.pixel(p.image);
+    mm << p.id << " " << p.image.transpose() << " " << p.ground.transpose() << "\n";
+    px << p.id << " " << cr.transpose() << " " << p.ground.transpose() << "\n";
+  }
+  const auto a = parse_observations(mm.str(), "mm.txt");
+  const auto b = parse_observations(px.str(), "px.txt");
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  const auto ra = resection::solve(a.data.problem, *a.data.approximation);
+  const auto rb = resection::solve(b.data.problem, *b.data.approximation);
+  REQUIRE(ra.status == resection::Status::converged);
+  REQUIRE(rb.status == resection::Status::converged);
+  CHECK((ra.estimate.position - rb.estimate.position).norm() < 1e-6);
+  CHECK(std::abs(ra.estimate.kappa - rb.estimate.kappa) < 1e-10);
+  CHECK_THAT(ra.precision.vtpv, Catch::Matchers::WithinRel(rb.precision.vtpv, 1e-6));
+  CHECK((ra.precision.std_dev - rb.precision.std_dev).cwiseAbs().maxCoeff() < 1e-6);
+  // And it is the truth within the noise.
+  CHECK((ra.estimate.position - s.truth.position).norm() < 5 * ra.precision.std_dev.head<3>().norm());
 }

@@ -9,8 +9,20 @@
 ///                                 (absent: unit weights, relative precision)
 ///   approx X0 Y0 Z0 ω φ κ         approximation: [m] and [degrees] (optional: without it the
 ///                                 closed-form start of closed_form.hpp is used)
-///   ID x y X Y Z                  a control point: any id that is not a keyword, x y [mm],
-///                                 X Y Z [m]
+///   radial K1 [K2 [K3]]           lens distortion (InteriorOrientation): mm⁻², mm⁻⁴, mm⁻⁶
+///   decentering P1 P2             [mm⁻¹]
+///   affinity B1 B2                [unitless]                        (absent: zero)
+///   image W H PS                  the rows give (column, row) in pixels of an image of W × H px
+///                                 of PS mm (PixelGrid); `sigma` and sx sy are then in px
+///   sigma_ground σ | σX σY σZ     std devs of the ground coordinates [m] (0, the default: fixed)
+///   prior X0 Y0 Z0 ω φ κ          priors (GNSS/IMU) [m, degrees], `-` for none, with
+///   prior_sigma sX0 … sκ          their std devs [m, degrees]
+///   fix NAME…                     hold X0 Y0 Z0 omega phi kappa (any subset) at `approx`
+///   estimate NAME…                self-calibrate f x0 y0 K1 K2 K3 P1 P2 B1 B2 (any subset)
+///   columns NAME…                 the fields of the point rows (before the first row): id x y
+///                                 X Y Z (required), sx sy [mm or px], rxy, sX sY sZ [m], use
+///                                 (control, check or off); `-` in an optional field: not given
+///   ID x y X Y Z                  a point row: any id that is not a keyword, x y [mm], X Y Z [m]
 /// Numbers take '.' or ',' as the decimal separator (the seed's table writes 153,010); fields are
 /// separated by spaces or tabs; CRLF line ends, a UTF-8 byte-order mark and trailing comments
 /// are accepted. The reader never throws: it returns a ReadResult whose error, if any, names
@@ -26,6 +38,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -38,6 +51,9 @@
 #include "orientation.hpp"
 
 namespace resection {
+
+/// What a point row is for (the `use` column).
+enum class PointUse { control, check, off };
 
 /// What went wrong while reading an observation file.
 struct ReadError {
@@ -59,10 +75,21 @@ struct ReadError {
 
 /// The contents of an observation file.
 struct ObservationFile {
-  Problem<double> problem;  ///< camera, weights and points (each with its line number)
+  /// Camera, weights, control points (problem.points) and check points (problem.check_points),
+  /// each with its line number; photo coordinates and σ in mm (converted from px with `image`).
+  Problem<double> problem;
   /// From `approx` (angles converted to radians); empty when the file has none.
   std::optional<ExteriorOrientation<double>> approximation;
+  /// From `image`: the rows were pixels (column, row); empty when they were mm.
+  std::optional<PixelGrid> pixels;
+  /// The rows with `use off`: read, checked, not used.
+  std::vector<ControlPoint<double>> off_points;
+  /// The `use` of every point row, in file order.
+  std::vector<PointUse> uses;
   int line_f = 0, line_pp = 0, line_sigma = 0, line_approx = 0;  ///< where each keyword was
+  int line_radial = 0, line_decentering = 0, line_affinity = 0, line_image = 0;
+  int line_sigma_ground = 0, line_prior = 0, line_prior_sigma = 0, line_fix = 0;
+  int line_estimate = 0, line_columns = 0;
 };
 
 /// A parse result: `error.kind == none` and the data, or the first error found.
@@ -76,7 +103,14 @@ struct ReadResult {
 inline constexpr std::size_t kMaxLineLength = 4096;
 
 /// The keywords of the format, in the order the reader documents them.
-inline constexpr const char* kKeywords[] = {"f", "pp", "sigma", "approx"};
+inline constexpr const char* kKeywords[] = {
+    "f",     "pp",           "sigma", "approx",      "radial", "decentering", "affinity",
+    "image", "sigma_ground", "prior", "prior_sigma", "fix",    "estimate",    "columns"};
+
+/// The column names `columns` accepts.
+inline constexpr const char* kColumnNames[] = {"id", "x",  "y",  "X",  "Y",  "Z",  "sx",
+                                               "sy", "rxy", "sX", "sY", "sZ", "use"};
+
 
 namespace detail {
 
@@ -168,6 +202,11 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
 
   bool have_f = false;
   std::unordered_map<std::string, int> id_lines;  // id -> line of first use
+  std::vector<std::string> columns = {"id", "x", "y", "X", "Y", "Z"};
+  int first_row_line = 0;
+  Eigen::Matrix<double, 6, 1> prior = Eigen::Matrix<double, 6, 1>::Constant(
+      std::numeric_limits<double>::quiet_NaN());
+  Eigen::Matrix<double, 6, 1> prior_sigma = prior;
   int line_no = 0;
   std::size_t pos = 0;
   std::vector<std::string_view> tokens;
@@ -214,11 +253,16 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
 
     const std::string_view key = tokens[0];
     const std::size_t nvalues = tokens.size() - 1;
-    // Parses the values of this line into v; on error returns the message.
+    // Parses the values of this line into v; on error returns the message. With dash_ok a value
+    // `-` gives NaN ("not given").
     double v[6] = {0, 0, 0, 0, 0, 0};
-    auto numbers = [&](const std::string& what) -> std::string {
+    auto numbers = [&](const std::string& what, bool dash_ok = false) -> std::string {
       for (std::size_t k = 0; k < nvalues && k < 6; ++k) {
         std::string why;
+        if (dash_ok && tokens[k + 1] == "-") {
+          v[k] = std::numeric_limits<double>::quiet_NaN();
+          continue;
+        }
         if (!detail::parse_number(tokens[k + 1], v[k], &why))
           return "value " + std::to_string(k + 1) + " of " + what + ", `" +
                  std::string(tokens[k + 1]) + "`, " + why;
@@ -231,6 +275,13 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
                std::to_string(where) + ")";
       where = line_no;
       return {};
+    };
+    auto count = [&](const char* name, std::size_t lo, std::size_t hi,
+                     const char* what) -> std::string {
+      if (nvalues >= lo && nvalues <= hi) return {};
+      return std::string("`") + name + "` takes " +
+             (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) +
+             " values (" + what + "), not " + std::to_string(nvalues);
     };
     std::string err;
     if (key == "f") {
@@ -254,7 +305,8 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
     } else if (key == "sigma") {
       if (!(err = once(out.line_sigma, "sigma")).empty()) return fail(line_no, err);
       if (nvalues != 1 && nvalues != 2)
-        return fail(line_no, "`sigma` takes 1 value (σx = σy) or 2 (σx σy) [mm], not " +
+        return fail(line_no, "`sigma` takes 1 value (σx = σy) or 2 (σx σy) [mm, or px with "
+                             "`image`], not " +
                                  std::to_string(nvalues));
       if (!(err = numbers("`sigma`")).empty()) return fail(line_no, err);
       if (nvalues == 1) v[1] = v[0];
@@ -270,12 +322,131 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
       if (!(err = numbers("`approx`")).empty()) return fail(line_no, err);
       out.approximation =
           ExteriorOrientation<double>::from_degrees(v[0], v[1], v[2], v[3], v[4], v[5]);
+    } else if (key == "radial" || key == "decentering" || key == "affinity") {
+      const bool radial = key == "radial";
+      int& where = radial ? out.line_radial : key == "decentering" ? out.line_decentering
+                                                                   : out.line_affinity;
+      const std::string name(key);
+      if (!(err = once(where, name.c_str())).empty()) return fail(line_no, err);
+      if (!(err = radial ? count("radial", 1, 3, "K1 [K2 [K3]], mm^-2 mm^-4 mm^-6")
+                         : count(name.c_str(), 2, 2,
+                                 key == "decentering" ? "P1 P2 [mm^-1]" : "B1 B2 [unitless]"))
+               .empty())
+        return fail(line_no, err);
+      if (!(err = numbers("`" + name + "`")).empty()) return fail(line_no, err);
+      auto& io = out.problem.interior;
+      if (radial)
+        io.K1 = v[0], io.K2 = nvalues > 1 ? v[1] : 0.0, io.K3 = nvalues > 2 ? v[2] : 0.0;
+      else if (key == "decentering")
+        io.P1 = v[0], io.P2 = v[1];
+      else
+        io.B1 = v[0], io.B2 = v[1];
+    } else if (key == "image") {
+      if (!(err = once(out.line_image, "image")).empty()) return fail(line_no, err);
+      if (!(err = count("image", 3, 3, "WIDTH HEIGHT [px] PIXEL_SIZE [mm]")).empty())
+        return fail(line_no, err);
+      if (!(err = numbers("`image`")).empty()) return fail(line_no, err);
+      if (!(v[0] > 0) || !(v[1] > 0) || !(v[2] > 0))
+        return fail(line_no, "the image size [px] and the pixel size [mm] must be > 0");
+      out.pixels = PixelGrid{v[0], v[1], v[2]};
+    } else if (key == "sigma_ground") {
+      if (!(err = once(out.line_sigma_ground, "sigma_ground")).empty()) return fail(line_no, err);
+      if (nvalues != 1 && nvalues != 3)
+        return fail(line_no,
+                    "`sigma_ground` takes 1 value (σX = σY = σZ) or 3 (σX σY σZ) [m; 0: fixed], "
+                    "not " +
+                        std::to_string(nvalues));
+      if (!(err = numbers("`sigma_ground`")).empty()) return fail(line_no, err);
+      if (nvalues == 1) v[1] = v[2] = v[0];
+      if (v[0] < 0 || v[1] < 0 || v[2] < 0)
+        return fail(line_no, "a standard deviation of the ground coordinates must be >= 0 [m]");
+      out.problem.ground_sigma << v[0], v[1], v[2];
+    } else if (key == "prior" || key == "prior_sigma") {
+      const bool is_sigma = key == "prior_sigma";
+      const std::string name(key);
+      if (!(err = once(is_sigma ? out.line_prior_sigma : out.line_prior, name.c_str())).empty())
+        return fail(line_no, err);
+      if (!(err = count(name.c_str(), 6, 6,
+                        is_sigma ? "sX0 sY0 sZ0 [m], somega sphi skappa [degrees]; - for none"
+                                 : "X0 Y0 Z0 [m], omega phi kappa [degrees]; - for none"))
+               .empty())
+        return fail(line_no, err);
+      if (!(err = numbers("`" + name + "`", true)).empty()) return fail(line_no, err);
+      auto& dst = is_sigma ? prior_sigma : prior;
+      for (int k = 0; k < 6; ++k) {
+        if (is_sigma && !std::isnan(v[k]) && !(v[k] > 0))
+          return fail(line_no, std::string("the prior's standard deviation of ") +
+                                   eop_names[std::size_t(k)] +
+                                   " must be > 0 (to hold a parameter, use `fix`)");
+        dst(k) = k < 3 ? v[k] : deg_to_rad(v[k]);
+      }
+    } else if (key == "fix" || key == "estimate") {
+      const bool fix = key == "fix";
+      const std::string name(key);
+      if (!(err = once(fix ? out.line_fix : out.line_estimate, name.c_str())).empty())
+        return fail(line_no, err);
+      if (nvalues == 0)
+        return fail(line_no, fix ? "`fix` takes the names of parameters: X0 Y0 Z0 omega phi kappa"
+                                 : "`estimate` takes the names of parameters: f x0 y0 K1 K2 K3 "
+                                   "P1 P2 B1 B2");
+      for (std::size_t k = 1; k < tokens.size(); ++k) {
+        int found = -1;
+        const int count_names = fix ? kNumEop : kNumIop;
+        for (int j = 0; j < count_names; ++j)
+          if (tokens[k] == (fix ? eop_names[std::size_t(j)] : iop_names[std::size_t(j)]))
+            found = j;
+        if (found < 0)
+          return fail(line_no, "`" + name + "`: unknown parameter `" + std::string(tokens[k]) +
+                                   "` (known: " +
+                                   (fix ? "X0 Y0 Z0 omega phi kappa"
+                                        : "f x0 y0 K1 K2 K3 P1 P2 B1 B2") +
+                                   ")");
+        auto& flag = fix ? out.problem.fixed[std::size_t(found)]
+                         : out.problem.estimate[std::size_t(found)];
+        if (flag)
+          return fail(line_no, "`" + name + "`: `" + std::string(tokens[k]) + "` is named twice");
+        flag = true;
+      }
+    } else if (key == "columns") {
+      if (!(err = once(out.line_columns, "columns")).empty()) return fail(line_no, err);
+      if (first_row_line != 0)
+        return fail(line_no, "`columns` must come before the point rows (the first is on line " +
+                                 std::to_string(first_row_line) + ")");
+      columns.clear();
+      for (std::size_t k = 1; k < tokens.size(); ++k) {
+        const std::string c(tokens[k]);
+        bool known = false;
+        for (const char* name : kColumnNames) known = known || c == name;
+        if (!known)
+          return fail(line_no, "`columns`: unknown column `" + c +
+                                   "` (known: id x y X Y Z sx sy rxy sX sY sZ use)");
+        if (std::find(columns.begin(), columns.end(), c) != columns.end())
+          return fail(line_no, "`columns`: `" + c + "` is named twice");
+        columns.push_back(c);
+      }
+      for (const char* required : {"id", "x", "y", "X", "Y", "Z"})
+        if (std::find(columns.begin(), columns.end(), required) == columns.end())
+          return fail(line_no, std::string("`columns` must name `") + required +
+                                   "` (required: id x y X Y Z)");
+      auto has = [&](const char* c) {
+        return std::find(columns.begin(), columns.end(), c) != columns.end();
+      };
+      if (has("sy") && !has("sx")) return fail(line_no, "`columns`: `sy` needs `sx`");
+      if (has("rxy") && !has("sx")) return fail(line_no, "`columns`: `rxy` needs `sx`");
+      if ((has("sY") || has("sZ")) && !has("sX"))
+        return fail(line_no, "`columns`: `sY` and `sZ` need `sX`");
     } else {
       const std::string id(key);
-      if (nvalues != 5) {
-        std::string msg = "a point row is an id and 5 numbers (x y [mm], X Y Z [m]); `" + id +
-                          "` is followed by " + std::to_string(nvalues) +
-                          (nvalues == 1 ? " value" : " values");
+      if (tokens.size() != columns.size()) {
+        std::string msg =
+            "a point row has " + std::to_string(columns.size()) + " fields (" +
+            [&] {
+              std::string c;
+              for (const auto& name : columns) c += (c.empty() ? "" : " ") + name;
+              return c;
+            }() +
+            "); `" + id + "` is followed by " + std::to_string(nvalues) +
+            (nvalues == 1 ? " value" : " values");
         std::string best;
         std::size_t best_d = 3;
         for (const char* kw : kKeywords) {
@@ -284,38 +455,119 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
         }
         if (!best.empty())
           msg += ": a misspelt keyword? did you mean `" + best + "`?";
-        else if (nvalues < 5)
+        else if (tokens.size() < columns.size())
           msg += " (a misspelt keyword, or a value missing?)";
         return fail(line_no, msg);
       }
-      if (!(err = numbers("point " + id)).empty()) return fail(line_no, err);
+      if (first_row_line == 0) first_row_line = line_no;
+      ControlPoint<double> p;
+      p.id = id;
+      p.line = line_no;
+      PointUse use = PointUse::control;
+      for (std::size_t k = 1; k < tokens.size(); ++k) {
+        const std::string& c = columns[k];
+        const std::string_view t = tokens[k];
+        if (c == "id") continue;
+        if (c == "use") {
+          if (t == "control")
+            use = PointUse::control;
+          else if (t == "check")
+            use = PointUse::check;
+          else if (t == "off")
+            use = PointUse::off;
+          else
+            return fail(line_no, "point " + id + ": `use` is `control`, `check` or `off`, not `" +
+                                     std::string(t) + "`");
+          continue;
+        }
+        const bool optional = c != "x" && c != "y" && c != "X" && c != "Y" && c != "Z";
+        double value = std::numeric_limits<double>::quiet_NaN();
+        std::string why;
+        if (!(optional && t == "-") && !detail::parse_number(t, value, &why))
+          return fail(line_no, "value " + std::to_string(k) + " of point " + id + ", `" +
+                                   std::string(t) + "`, " + why + " (column " + c + ")");
+        if (c == "x") p.image(0) = value;
+        if (c == "y") p.image(1) = value;
+        if (c == "X") p.ground(0) = value;
+        if (c == "Y") p.ground(1) = value;
+        if (c == "Z") p.ground(2) = value;
+        if ((c == "sx" || c == "sy") && !std::isnan(value) && !(value > 0))
+          return fail(line_no, "point " + id + ": " + c + " must be > 0, not " + std::string(t));
+        if ((c == "sX" || c == "sY" || c == "sZ") && !std::isnan(value) && !(value >= 0))
+          return fail(line_no, "point " + id + ": " + c + " must be >= 0 [m] (0: fixed), not " +
+                                   std::string(t));
+        if (c == "rxy" && !std::isnan(value) && !(std::abs(value) < 1))
+          return fail(line_no,
+                      "point " + id + ": rxy must lie in (-1, 1), not " + std::string(t));
+        if (c == "sx") p.sigma << value, value;  // sy, when a column, overrides
+        if (c == "sy") p.sigma(1) = value;
+        if (c == "rxy") p.rho = std::isnan(value) ? 0.0 : value;
+        if (c == "sX") p.ground_sigma << value, value, value;
+        if (c == "sY") p.ground_sigma(1) = value;
+        if (c == "sZ") p.ground_sigma(2) = value;
+      }
+      if (std::isnan(p.sigma(0)) != std::isnan(p.sigma(1)))
+        return fail(line_no, "point " + id + ": give both sx and sy, or `-` for both");
+      if (p.ground_sigma.array().isNaN().any() && !p.ground_sigma.array().isNaN().all())
+        return fail(line_no, "point " + id + ": give all of sX sY sZ, or `-` for all");
       const auto [it, inserted] = id_lines.emplace(id, line_no);
       if (!inserted)
         return fail(line_no, "point id `" + id + "` is used twice: first on line " +
                                  std::to_string(it->second) + ", again on line " +
                                  std::to_string(line_no));
-      ControlPoint<double> p;
-      p.id = id;
-      p.image << v[0], v[1];
-      p.ground << v[2], v[3], v[4];
-      p.line = line_no;
-      out.problem.points.push_back(std::move(p));
+      out.uses.push_back(use);
+      if (use == PointUse::control)
+        out.problem.points.push_back(std::move(p));
+      else if (use == PointUse::check)
+        out.problem.check_points.push_back(std::move(p));
+      else
+        out.off_points.push_back(std::move(p));
     }
   }
 
   const int last = std::max(line_no, 1);
   if (!have_f)
     return fail(last, "end of file without the principal distance: add a line `f VALUE` [mm]");
+  if (out.line_prior != 0 && out.line_prior_sigma == 0)
+    return fail(out.line_prior, "`prior` needs `prior_sigma` (the std devs of the prior)");
+  if (out.line_prior_sigma != 0 && out.line_prior == 0)
+    return fail(out.line_prior_sigma, "`prior_sigma` without `prior`");
+  for (int k = 0; k < 6; ++k)
+    if (std::isnan(prior(k)) != std::isnan(prior_sigma(k)))
+      return fail(out.line_prior, std::string("the prior on ") + eop_names[std::size_t(k)] +
+                                      " needs both a value and a std dev (or `-` for both)");
+  out.problem.prior = prior;
+  out.problem.prior_sigma = prior_sigma;
+  if (out.line_fix != 0 && !out.approximation)
+    return fail(out.line_fix, "`fix` holds parameters at the approximation: add an `approx` line");
+  if (out.pixels) {
+    // Rows in (column, row) px and σ in px: into photo coordinates [mm].
+    const PixelGrid& g = *out.pixels;
+    for (auto* list : {&out.problem.points, &out.problem.check_points, &out.off_points})
+      for (auto& p : *list) {
+        p.image = g.photo(p.image);
+        p.sigma *= g.pixel_size;
+        p.rho = -p.rho;  // rows grow downwards: y = −row
+      }
+    out.problem.image_sigma *= g.pixel_size;
+  }
   if (out.problem.points.empty())
-    return fail(last, "end of file without any point rows (id x y X Y Z)");
+    return fail(last, out.problem.check_points.empty() && out.off_points.empty()
+                          ? "end of file without any point rows (id x y X Y Z)"
+                          : "end of file without any point rows used as control (`use "
+                            "control`)");
   if (out.problem.points.size() < 3)
     return fail(
         last, "only " + std::to_string(out.problem.points.size()) +
                   (out.problem.points.size() == 1 ? " point" : " points") +
+                  (out.problem.check_points.empty() && out.off_points.empty()
+                       ? ""
+                       : " used as control (check and off points do not count)") +
                   ": at least 3 are needed (2n = " + std::to_string(2 * out.problem.points.size()) +
                   " observations < 6 unknowns, underdetermined)");
   return result;
 }
+
 
 /// Reads a whole stream and parses it; `source` names it in messages.
 inline ReadResult read_observations(std::istream& in, const std::string& source) {

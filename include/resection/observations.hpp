@@ -132,6 +132,28 @@ bool is_plain(const Problem<Scalar>& problem) {
   return true;
 }
 
+/// Pixel coordinates: an image of width × height pixels of pixel_size mm, measured in (column,
+/// row) with the origin at the top-left corner of the top-left pixel and rows growing downwards.
+/// Photo coordinates: x = (col − W/2)·ps, y = (H/2 − row)·ps [mm], before the principal point and
+/// the distortion are applied (integer (col, row) are pixel corners; a pixel's centre is +½).
+struct PixelGrid {
+  double width = 0, height = 0;  ///< [px]
+  double pixel_size = 0;         ///< [mm]
+
+  /// (col, row) [px] → (x, y) [mm].
+  Eigen::Vector2d photo(const Eigen::Vector2d& pixel) const {
+    return {(pixel(0) - width / 2) * pixel_size, (height / 2 - pixel(1)) * pixel_size};
+  }
+  /// (x, y) [mm] → (col, row) [px].
+  Eigen::Vector2d pixel(const Eigen::Vector2d& photo) const {
+    return {photo(0) / pixel_size + width / 2, height / 2 - photo(1) / pixel_size};
+  }
+  /// A photo-coordinate difference (dx, dy) [mm] in (column, row) pixels: (dx, −dy)/ps.
+  Eigen::Vector2d pixel_difference(const Eigen::Vector2d& d) const {
+    return {d(0) / pixel_size, -d(1) / pixel_size};
+  }
+};
+
 /// The result of validate(): ok, or the first problem found and the point it concerns.
 struct Validation {
   bool ok = true;
