@@ -54,8 +54,8 @@ CloseRange close_range(const InteriorOrientation<double>& io, int n, unsigned se
   s.problem.image_sigma.setConstant(noise > 0 ? noise : 0.001);
   s.problem.sigma_given = true;
   // Looking along +Y (ω = 90°): the image frame's −z axis points to +Y.
-  s.truth = resection::ExteriorOrientation<double>::from_degrees(1000.3, 2000.7, 101.2, 88.0,
-                                                                  3.0, -2.0);
+  s.truth =
+      resection::ExteriorOrientation<double>::from_degrees(1000.3, 2000.7, 101.2, 88.0, 3.0, -2.0);
   const resection::Collinearity<double> cam(s.truth, io);
   while (int(s.problem.points.size()) < n) {
     const Eigen::Vector3d X(1000 + 9 * U(rng), 2020 + 3 * U(rng), 101 + 6 * U(rng));
@@ -94,7 +94,8 @@ TEST_CASE("distortion: derivatives and inversion", "[distortion]") {
   // The formula of the issue, written out once more.
   const double x = u(0), y = u(1), r2 = x * x + y * y;
   const double radial = io.K1 * r2 + io.K2 * r2 * r2 + io.K3 * r2 * r2 * r2;
-  const double dx = x * radial + io.P1 * (r2 + 2 * x * x) + 2 * io.P2 * x * y + io.B1 * x + io.B2 * y;
+  const double dx =
+      x * radial + io.P1 * (r2 + 2 * x * x) + 2 * io.P2 * x * y + io.B1 * x + io.B2 * y;
   const double dy = y * radial + io.P2 * (r2 + 2 * y * y) + 2 * io.P1 * x * y;
   CHECK_THAT(resection::distortion(io, u).x(), WithinAbs(dx, 1e-15));
   CHECK_THAT(resection::distortion(io, u).y(), WithinAbs(dy, 1e-15));
@@ -127,9 +128,9 @@ TEST_CASE("collinearity with distortion: the Jacobian against central difference
     pin.y0 = s.problem.interior.y0;
     const Eigen::Vector2d ideal = resection::project(s.truth, pin, p.ground);
     const Eigen::Vector2d u = F - Eigen::Vector2d(pin.x0, pin.y0);
-    CHECK((u + resection::distortion(s.problem.interior, u) + Eigen::Vector2d(pin.x0, pin.y0) -
-           ideal)
-              .norm() < 1e-11);
+    CHECK(
+        (u + resection::distortion(s.problem.interior, u) + Eigen::Vector2d(pin.x0, pin.y0) - ideal)
+            .norm() < 1e-11);
     for (int j = 0; j < 6; ++j) {
       const double h = j < 3 ? 1e-5 : 1e-8;
       auto e = s.truth.to_vector();
@@ -158,10 +159,22 @@ TEST_CASE("general model: ∂F/∂θ against central differences", "[distortion]
     for (int k = 0; k < resection::kNumTheta; ++k) {
       // Steps that move the image by about 1e-6 mm at r ≈ 20 mm.
       const double r = 20;
-      const double steps[resection::kNumTheta] = {
-          1e-5, 1e-5, 1e-5, 1e-8, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6, 1e-6 / std::pow(r, 3),
-          1e-6 / std::pow(r, 5), 1e-6 / std::pow(r, 7), 1e-6 / (r * r), 1e-6 / (r * r), 1e-6 / r,
-          1e-6 / r};
+      const double steps[resection::kNumTheta] = {1e-5,
+                                                  1e-5,
+                                                  1e-5,
+                                                  1e-8,
+                                                  1e-8,
+                                                  1e-8,
+                                                  1e-6,
+                                                  1e-6,
+                                                  1e-6,
+                                                  1e-6 / std::pow(r, 3),
+                                                  1e-6 / std::pow(r, 5),
+                                                  1e-6 / std::pow(r, 7),
+                                                  1e-6 / (r * r),
+                                                  1e-6 / (r * r),
+                                                  1e-6 / r,
+                                                  1e-6 / r};
       const double h = steps[k];
       auto tp = t, tm = t;
       tp(k) += h, tm(k) -= h;
@@ -227,13 +240,12 @@ TEST_CASE("per-point covariance with correlation: the gradient vanishes at the s
   auto objective = [&](const Eigen::Matrix<double, 6, 1>& x) {
     double sum = 0;
     for (const auto& c : s.problem.points) {
-      const Eigen::Vector2d v =
-          reference::project(x, s.problem.interior.f, s.problem.interior.x0,
-                             s.problem.interior.y0, c.ground) -
-          c.image;
+      const Eigen::Vector2d v = reference::project(x, s.problem.interior.f, s.problem.interior.x0,
+                                                   s.problem.interior.y0, c.ground) -
+                                c.image;
       Eigen::Matrix2d S;
-      S << c.sigma(0) * c.sigma(0), c.rho * c.sigma(0) * c.sigma(1), c.rho * c.sigma(0) * c.sigma(1),
-          c.sigma(1) * c.sigma(1);
+      S << c.sigma(0) * c.sigma(0), c.rho * c.sigma(0) * c.sigma(1),
+          c.rho * c.sigma(0) * c.sigma(1), c.sigma(1) * c.sigma(1);
       sum += v.dot(S.inverse() * v);
     }
     return sum;
@@ -322,9 +334,10 @@ TEST_CASE("weighted ground control: sigma_ground 0 is the fixed-control answer, 
   CHECK(b.ground.empty());
 }
 
-TEST_CASE("weighted ground control matches full normal equations with the ground points as "
-          "parameters",
-          "[ground]") {
+TEST_CASE(
+    "weighted ground control matches full normal equations with the ground points as "
+    "parameters",
+    "[ground]") {
   auto p = testdata::exercise_problem();
   p.ground_sigma << 0.5, 0.5, 0.5;
   const auto r = resection::solve(p, testdata::exercise_approximation());
@@ -346,8 +359,8 @@ TEST_CASE("weighted ground control matches full normal equations with the ground
     CHECK((g.residual - (full.x.segment<3>(6 + 3 * i) - p.points[std::size_t(i)].ground)).norm() <
           1e-5);
     for (int c = 0; c < 3; ++c)
-      CHECK_THAT(g.std_dev(c), WithinRel(std::sqrt(s02 * full.Q(6 + 3 * i + c, 6 + 3 * i + c)),
-                                         1e-4));
+      CHECK_THAT(g.std_dev(c),
+                 WithinRel(std::sqrt(s02 * full.Q(6 + 3 * i + c, 6 + 3 * i + c)), 1e-4));
   }
   // The ground coordinates now absorb part of the misfit: vᵀPv drops below the fixed case.
   CHECK(r.precision.vtpv < testdata::Reference::vtpv);
@@ -502,7 +515,8 @@ TEST_CASE("self-calibration of f, x0, y0 and K1 on a non-planar close-range scen
   CHECK(within >= runs / 2);
 }
 
-TEST_CASE("self-calibration of f over flat ground seen vertically is refused", "[self_calibration]") {
+TEST_CASE("self-calibration of f over flat ground seen vertically is refused",
+          "[self_calibration]") {
   auto s = testdata::near_vertical(20, 5, 0.005, Eigen::Vector3d(3000, 5000, 400), 1500, 0.0);
   s.truth.omega = s.truth.phi = 0;
   // Re-project vertically so that f and Z0 are exactly one.
@@ -530,8 +544,7 @@ TEST_CASE("OpenCV's k1 k2 p1 p2 k3 converted to this library's distortion", "[di
   auto s = close_range(InteriorOrientation<double>{conv.interior.f, 0, 0}, 0, 1, 0);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> U(-1, 1);
-  const Eigen::Matrix3d M =
-      resection::rotation_matrix(s.truth.omega, s.truth.phi, s.truth.kappa);
+  const Eigen::Matrix3d M = resection::rotation_matrix(s.truth.omega, s.truth.phi, s.truth.kappa);
   Problem<double> p;
   p.interior = conv.interior;
   p.image_sigma.setConstant(0.5 * ps);  // half a pixel

@@ -222,8 +222,7 @@ TEST_CASE("camera and observation keywords", "[io]") {
     CHECK_FALSE(p.estimate[resection::kK2]);
   }
   SECTION("columns, per-point weights and use") {
-    const auto r = parse_observations(H +
-                                          "columns id x y X Y Z sx sy rxy sX sY sZ use\n"
+    const auto r = parse_observations(H + "columns id x y X Y Z sx sy rxy sX sY sZ use\n"
                                           "1 57.880 3.726 3027.941 4629.186 920.184 0.3 0.5 0.2 "
                                           "0.1 0.1 0.2 control\n"
                                           "2 76.097 48.110 2953.797 5222.251 903.042 - - - - - - "
@@ -313,8 +312,8 @@ TEST_CASE("the same scene in pixels and in mm gives the same answer", "[io][solv
   mm.precision(17);
   px.precision(17);
   head << "f " << io.f << "\npp " << io.x0 << " " << io.y0 << "\nradial " << io.K1
-       << "\ndecentering " << io.P1 << " 0\napprox " << s.approximation.position.transpose()
-       << " " << resection::rad_to_deg(s.approximation.omega) << " "
+       << "\ndecentering " << io.P1 << " 0\napprox " << s.approximation.position.transpose() << " "
+       << resection::rad_to_deg(s.approximation.omega) << " "
        << resection::rad_to_deg(s.approximation.phi) << " "
        << resection::rad_to_deg(s.approximation.kappa) << "\n";
   mm << head.str() << "sigma 0.004\n";
@@ -337,5 +336,6 @@ TEST_CASE("the same scene in pixels and in mm gives the same answer", "[io][solv
   CHECK_THAT(ra.precision.vtpv, Catch::Matchers::WithinRel(rb.precision.vtpv, 1e-6));
   CHECK((ra.precision.std_dev - rb.precision.std_dev).cwiseAbs().maxCoeff() < 1e-6);
   // And it is the truth within the noise.
-  CHECK((ra.estimate.position - s.truth.position).norm() < 5 * ra.precision.std_dev.head<3>().norm());
+  CHECK((ra.estimate.position - s.truth.position).norm() <
+        5 * ra.precision.std_dev.head<3>().norm());
 }

@@ -101,8 +101,7 @@ inline ClosedFormResult closed_form_start(const Problem<double>& problem,
   if (io.distorted()) {  // the start is computed on the ideal (undistorted) photo points
     Problem<double> pinhole = problem;
     pinhole.check_points.clear();
-    for (auto& p : pinhole.points)
-      p.image = Eigen::Vector2d(io.x0, io.y0) + undistort(io, p.image);
+    for (auto& p : pinhole.points) p.image = Eigen::Vector2d(io.x0, io.y0) + undistort(io, p.image);
     pinhole.interior = InteriorOrientation<double>{io.f, io.x0, io.y0};
     return closed_form_start(pinhole, options);
   }

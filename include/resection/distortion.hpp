@@ -113,8 +113,8 @@ bool distort(const InteriorOrientation<Scalar>& io, const Eigen::Matrix<Scalar, 
 ///   b' = b(1 + k1ρ² + k2ρ⁴ + k3ρ⁶) + p1(ρ² + 2b²) + 2p2·ab
 ///   u = fx·a' + cx,  v = fy·b' + cy  [px, integer values at pixel centres]
 struct OpenCvCamera {
-  double fx = 0, fy = 0;  ///< focal lengths [px]
-  double cx = 0, cy = 0;  ///< principal point [px]
+  double fx = 0, fy = 0;                          ///< focal lengths [px]
+  double cx = 0, cy = 0;                          ///< principal point [px]
   double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;  ///< distortion, in OpenCV's order
 
   /// The distorted pixel (u, v) of the normalised ideal point (a, b).

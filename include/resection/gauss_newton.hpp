@@ -238,9 +238,10 @@ namespace detail {
 template <class Model, class Vector, class = void>
 struct has_step_local : std::false_type {};
 template <class Model, class Vector>
-struct has_step_local<Model, Vector,
-                      std::void_t<decltype(std::declval<const Model&>().step_local(
-                          std::declval<const Vector&>()))>> : std::true_type {};
+struct has_step_local<
+    Model, Vector,
+    std::void_t<decltype(std::declval<const Model&>().step_local(std::declval<const Vector&>()))>>
+    : std::true_type {};
 }  // namespace detail
 
 /// Why the adjuster stopped.
@@ -370,7 +371,8 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
     out.x += dx;
     ++out.iterations;
     bool local_converged = true;
-    if constexpr (detail::has_step_local<Model, Vector>::value) local_converged = model.step_local(dx);
+    if constexpr (detail::has_step_local<Model, Vector>::value)
+      local_converged = model.step_local(dx);
     if (local_converged && (dx.cwiseAbs().array() <= tolerance.array()).all()) {
       // Converged: keep N of x_{k−1} (see GaussNewtonSummary), take vᵀPv at x_k.
       out.vtpv = model.vtpv(out.x);

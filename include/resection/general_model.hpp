@@ -6,8 +6,8 @@
 ///
 /// Full parameter vector θ (16): X0 − gX, Y0 − gY, Z0 − gZ [m], ω, φ, κ [rad], then the
 /// interior orientation f x0 y0 [mm], K1 K2 K3, P1 P2, B1 B2 (IopIndex); g is the centroid of the
-/// ground points. The adjusted vector x holds the free entries of θ in that order (ParameterLayout);
-/// the others stay at their start.
+/// ground points. The adjusted vector x holds the free entries of θ in that order
+/// (ParameterLayout); the others stay at their start.
 ///
 /// Observations and their weights (σ0 = 1):
 ///   photo point i:   F_i(θ, G_i) − (x, y)_i, P_i = weight_i·Σ_i⁻¹, F_i = (x0, y0) + u with
@@ -63,8 +63,8 @@ template <typename Scalar>
 ParameterLayout parameter_layout(const Problem<Scalar>& problem) {
   ParameterLayout l;
   for (int k = 0; k < kNumTheta; ++k) {
-    const bool free = k < kNumEop ? !problem.fixed[std::size_t(k)]
-                                  : problem.estimate[std::size_t(k - kNumEop)];
+    const bool free =
+        k < kNumEop ? !problem.fixed[std::size_t(k)] : problem.estimate[std::size_t(k - kNumEop)];
     l.position[std::size_t(k)] = free ? int(l.theta.size()) : -1;
     if (free) l.theta.push_back(k);
   }
@@ -164,13 +164,13 @@ class GeneralModel {
   /// One point's linearisation at θ: the design blocks of the adjusted parameters and of its
   /// ground point, the residual and the weight.
   struct PointBlock {
-    Row2 Jx;                                        ///< ∂F/∂x (2×u)
-    Eigen::Matrix<Scalar, 2, 3> Jg;                 ///< ∂F/∂G (2×3), fixed coordinates zeroed
-    Vector2<Scalar> r = Vector2<Scalar>::Zero();    ///< F − observed [mm]
-    Matrix2<Scalar> P = Matrix2<Scalar>::Zero();    ///< weight·Σ⁻¹
-    Vector3<Scalar> pg = Vector3<Scalar>::Zero();   ///< diag of P_G (0: fixed coordinate)
-    Vector3<Scalar> rg = Vector3<Scalar>::Zero();   ///< G − G_observed [m]
-    Scalar depth = Scalar(0);                       ///< Qz [m]
+    Row2 Jx;                                       ///< ∂F/∂x (2×u)
+    Eigen::Matrix<Scalar, 2, 3> Jg;                ///< ∂F/∂G (2×3), fixed coordinates zeroed
+    Vector2<Scalar> r = Vector2<Scalar>::Zero();   ///< F − observed [mm]
+    Matrix2<Scalar> P = Matrix2<Scalar>::Zero();   ///< weight·Σ⁻¹
+    Vector3<Scalar> pg = Vector3<Scalar>::Zero();  ///< diag of P_G (0: fixed coordinate)
+    Vector3<Scalar> rg = Vector3<Scalar>::Zero();  ///< G − G_observed [m]
+    Scalar depth = Scalar(0);                      ///< Qz [m]
     bool ok = false;
   };
 
@@ -244,8 +244,8 @@ class GeneralModel {
       row.setZero();
       row(layout_.position[std::size_t(j)]) = Scalar(1);
       const Eigen::Matrix<Scalar, 1, 1> e(prior_residual(t, j));
-      const Eigen::Matrix<Scalar, 1, 1> w(Scalar(1) / (problem_.prior_sigma(j) *
-                                                       problem_.prior_sigma(j)));
+      const Eigen::Matrix<Scalar, 1, 1> w(Scalar(1) /
+                                          (problem_.prior_sigma(j) * problem_.prior_sigma(j)));
       acc.add_diagonal(row, e, w);
     }
     return -1;

@@ -108,9 +108,8 @@ inline constexpr const char* kKeywords[] = {
     "image", "sigma_ground", "prior", "prior_sigma", "fix",    "estimate",    "columns"};
 
 /// The column names `columns` accepts.
-inline constexpr const char* kColumnNames[] = {"id", "x",  "y",  "X",  "Y",  "Z",  "sx",
+inline constexpr const char* kColumnNames[] = {"id", "x",   "y",  "X",  "Y",  "Z",  "sx",
                                                "sy", "rxy", "sX", "sY", "sZ", "use"};
-
 
 namespace detail {
 
@@ -204,8 +203,8 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
   std::unordered_map<std::string, int> id_lines;  // id -> line of first use
   std::vector<std::string> columns = {"id", "x", "y", "X", "Y", "Z"};
   int first_row_line = 0;
-  Eigen::Matrix<double, 6, 1> prior = Eigen::Matrix<double, 6, 1>::Constant(
-      std::numeric_limits<double>::quiet_NaN());
+  Eigen::Matrix<double, 6, 1> prior =
+      Eigen::Matrix<double, 6, 1>::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Matrix<double, 6, 1> prior_sigma = prior;
   int line_no = 0;
   std::size_t pos = 0;
@@ -305,9 +304,10 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
     } else if (key == "sigma") {
       if (!(err = once(out.line_sigma, "sigma")).empty()) return fail(line_no, err);
       if (nvalues != 1 && nvalues != 2)
-        return fail(line_no, "`sigma` takes 1 value (σx = σy) or 2 (σx σy) [mm, or px with "
-                             "`image`], not " +
-                                 std::to_string(nvalues));
+        return fail(line_no,
+                    "`sigma` takes 1 value (σx = σy) or 2 (σx σy) [mm, or px with "
+                    "`image`], not " +
+                        std::to_string(nvalues));
       if (!(err = numbers("`sigma`")).empty()) return fail(line_no, err);
       if (nvalues == 1) v[1] = v[0];
       if (!(v[0] > 0) || !(v[1] > 0)) return fail(line_no, "a standard deviation must be > 0 [mm]");
@@ -324,8 +324,9 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
           ExteriorOrientation<double>::from_degrees(v[0], v[1], v[2], v[3], v[4], v[5]);
     } else if (key == "radial" || key == "decentering" || key == "affinity") {
       const bool radial = key == "radial";
-      int& where = radial ? out.line_radial : key == "decentering" ? out.line_decentering
-                                                                   : out.line_affinity;
+      int& where = radial                 ? out.line_radial
+                   : key == "decentering" ? out.line_decentering
+                                          : out.line_affinity;
       const std::string name(key);
       if (!(err = once(where, name.c_str())).empty()) return fail(line_no, err);
       if (!(err = radial ? count("radial", 1, 3, "K1 [K2 [K3]], mm^-2 mm^-4 mm^-6")
@@ -393,16 +394,14 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
         int found = -1;
         const int count_names = fix ? kNumEop : kNumIop;
         for (int j = 0; j < count_names; ++j)
-          if (tokens[k] == (fix ? eop_names[std::size_t(j)] : iop_names[std::size_t(j)]))
-            found = j;
+          if (tokens[k] == (fix ? eop_names[std::size_t(j)] : iop_names[std::size_t(j)])) found = j;
         if (found < 0)
-          return fail(line_no, "`" + name + "`: unknown parameter `" + std::string(tokens[k]) +
-                                   "` (known: " +
-                                   (fix ? "X0 Y0 Z0 omega phi kappa"
-                                        : "f x0 y0 K1 K2 K3 P1 P2 B1 B2") +
-                                   ")");
-        auto& flag = fix ? out.problem.fixed[std::size_t(found)]
-                         : out.problem.estimate[std::size_t(found)];
+          return fail(
+              line_no,
+              "`" + name + "`: unknown parameter `" + std::string(tokens[k]) + "` (known: " +
+                  (fix ? "X0 Y0 Z0 omega phi kappa" : "f x0 y0 K1 K2 K3 P1 P2 B1 B2") + ")");
+        auto& flag =
+            fix ? out.problem.fixed[std::size_t(found)] : out.problem.estimate[std::size_t(found)];
         if (flag)
           return fail(line_no, "`" + name + "`: `" + std::string(tokens[k]) + "` is named twice");
         flag = true;
@@ -438,15 +437,14 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
     } else {
       const std::string id(key);
       if (tokens.size() != columns.size()) {
-        std::string msg =
-            "a point row has " + std::to_string(columns.size()) + " fields (" +
-            [&] {
-              std::string c;
-              for (const auto& name : columns) c += (c.empty() ? "" : " ") + name;
-              return c;
-            }() +
-            "); `" + id + "` is followed by " + std::to_string(nvalues) +
-            (nvalues == 1 ? " value" : " values");
+        std::string msg = "a point row has " + std::to_string(columns.size()) + " fields (" +
+                          [&] {
+                            std::string c;
+                            for (const auto& name : columns) c += (c.empty() ? "" : " ") + name;
+                            return c;
+                          }() +
+                          "); `" + id + "` is followed by " + std::to_string(nvalues) +
+                          (nvalues == 1 ? " value" : " values");
         std::string best;
         std::size_t best_d = 3;
         for (const char* kw : kKeywords) {
@@ -497,8 +495,7 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
           return fail(line_no, "point " + id + ": " + c + " must be >= 0 [m] (0: fixed), not " +
                                    std::string(t));
         if (c == "rxy" && !std::isnan(value) && !(std::abs(value) < 1))
-          return fail(line_no,
-                      "point " + id + ": rxy must lie in (-1, 1), not " + std::string(t));
+          return fail(line_no, "point " + id + ": rxy must lie in (-1, 1), not " + std::string(t));
         if (c == "sx") p.sigma << value, value;  // sy, when a column, overrides
         if (c == "sy") p.sigma(1) = value;
         if (c == "rxy") p.rho = std::isnan(value) ? 0.0 : value;
@@ -567,7 +564,6 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
                   " observations < 6 unknowns, underdetermined)");
   return result;
 }
-
 
 /// Reads a whole stream and parses it; `source` names it in messages.
 inline ReadResult read_observations(std::istream& in, const std::string& source) {

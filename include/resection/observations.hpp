@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -60,8 +60,7 @@ struct Problem {
   /// Priors (GNSS/IMU) on X0 Y0 Z0 [m] (ground frame) and ω φ κ [rad], as pseudo-observations
   /// with std devs prior_sigma [m, rad]; NaN in either: no prior on that parameter.
   Vector6<Scalar> prior = Vector6<Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
-  Vector6<Scalar> prior_sigma =
-      Vector6<Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
+  Vector6<Scalar> prior_sigma = Vector6<Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
   /// Exterior-orientation parameters (EopIndex) held at the approximation.
   std::array<bool, kNumEop> fixed = {};
   /// Interior-orientation parameters (IopIndex) estimated with the exterior orientation

@@ -236,10 +236,14 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   const ExteriorOrientation<Scalar>* start = approximation;
   Options<Scalar> o = options;
   o.store_residuals = true;
-  const Vector2<Scalar> sigma = problem.image_sigma;
+  // σx, σy of point i of the current subproblem (its own, or the problem's).
+  auto sigma_of = [](const Problem<Scalar>& pb, std::size_t i) -> Vector2<Scalar> {
+    return image_covariance(pb, pb.points[i]).diagonal().cwiseSqrt();
+  };
   // u_i of the current weighted adjustment: the larger |v|/σ of the point, and its coordinate.
   auto standardised = [&](std::size_t i, int* coordinate) {
-    const Vector2<Scalar> u = s.report.residuals[i].cwiseAbs().cwiseQuotient(sigma);
+    const Vector2<Scalar> u =
+        s.report.residuals[i].cwiseAbs().cwiseQuotient(sigma_of(s.problem, i));
     if (coordinate != nullptr) *coordinate = u(1) > u(0) ? 1 : 0;
     return u.maxCoeff();
   };
@@ -286,7 +290,7 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
       rej.index = i;
       rej.id = problem.points[i].id;
       rej.coordinate = k;
-      rej.statistic = s.report.residuals[i](k) / sigma(k);
+      rej.statistic = s.report.residuals[i](k) / sigma_of(s.problem, i)(k);
       s.rejected.push_back(rej);
     } else {
       keep.push_back(i);
@@ -305,7 +309,7 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   // the critical value, tested as a check point (v/√(σ² + (A·Q·Aᵀ)_kk)), was only pulled out by
   // the blunders' influence on the weighted solution; it goes back in.
   {
-    const Collinearity<Scalar> cam(s.report.estimate, problem.interior);
+    const Collinearity<Scalar> cam(s.report.estimate, s.report.interior);
     const Matrix6<Scalar>& Q = s.report.precision.covariance_apriori;
     std::vector<Rejection<Scalar>> still;
     bool readmitted = false;
@@ -313,7 +317,8 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
       const auto& pt = problem.points[rej.index];
       Matrix26<Scalar> A;
       const Vector2<Scalar> v = cam.project(pt.ground, A) - pt.image;
-      const Vector2<Scalar> var = sigma.cwiseAbs2() + (A * Q * A.transpose()).diagonal();
+      const Vector2<Scalar> var =
+          sigma_of(problem, rej.index).cwiseAbs2() + (A * Q * A.transpose()).diagonal();
       const Scalar u = v.cwiseAbs().cwiseQuotient(var.cwiseSqrt()).maxCoeff();
       if (u <= critical) {
         keep.push_back(rej.index);

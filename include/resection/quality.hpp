@@ -216,7 +216,8 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
       // ∇x = Q·Bᵀ·P·e_k·∇, its exterior part.
       pq.external.col(k).setZero();
       for (int a = 0; a < u; ++a)
-        if (idx[std::size_t(a)] < kNumEop) pq.external(idx[std::size_t(a)], k) = gain(a, k) * pq.mdb(k);
+        if (idx[std::size_t(a)] < kNumEop)
+          pq.external(idx[std::size_t(a)], k) = gain(a, k) * pq.mdb(k);
       const Scalar t = options.tau_test ? pq.tau(k) : pq.w(k);
       if (abs(t) > q.critical) pq.flagged = true;
       if (abs(t) > worst) {
@@ -260,8 +261,7 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
     Eigen::Matrix<Scalar, Eigen::Dynamic, 1> vp(m);
     for (int a = 0; a < m; ++a) {
       vp(a) = report.prior_residuals(which[std::size_t(a)]);
-      for (int b = 0; b < m; ++b)
-        Qvv(a, b) = -Q(pri[std::size_t(a)], pri[std::size_t(b)]);
+      for (int b = 0; b < m; ++b) Qvv(a, b) = -Q(pri[std::size_t(a)], pri[std::size_t(b)]);
       const Scalar sp = problem.prior_sigma(which[std::size_t(a)]);
       Qvv(a, a) += sp * sp;
     }

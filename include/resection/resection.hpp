@@ -4,7 +4,9 @@
 /// equations, Gauss–Markov model La = F(Xa)) with its precision. See README.md.
 
 #include "collinearity.hpp"
+#include "distortion.hpp"
 #include "gauss_newton.hpp"
+#include "general_model.hpp"
 #include "io.hpp"
 #include "observations.hpp"
 #include "orientation.hpp"
@@ -13,7 +15,5 @@
 #include "quality.hpp"
 #include "rotation.hpp"
 #include "solve.hpp"
-#include "distortion.hpp"
-#include "general_model.hpp"
 #include "statistics.hpp"
 #include "version.hpp"

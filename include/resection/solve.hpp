@@ -406,8 +406,12 @@ bool precheck(const Problem<Scalar>& problem, const Options<Scalar>& options,
   };
   const Validation settings = validate_settings(problem);
   if (!settings.ok)
-    return fail(problem.points.size() < 3 || 2 * problem.points.size() + std::size_t(num_priors(problem)) < std::size_t(num_unknowns(problem)) ? Status::too_few_points : Status::invalid_input,
-                settings);
+    return fail(
+        problem.points.size() < 3 || 2 * problem.points.size() + std::size_t(num_priors(problem)) <
+                                         std::size_t(num_unknowns(problem))
+            ? Status::too_few_points
+            : Status::invalid_input,
+        settings);
   if (!is_plain(problem)) {
     const Validation v = validate(problem);
     if (!v.ok) return fail(Status::invalid_input, v);
@@ -623,15 +627,22 @@ void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
   const int u = layout.size();
   // Tolerances: m, rad, and the photo-coordinate effect of the interior parameters.
   const Scalar r = image_radius(problem) + Scalar(1e-3);
-  const Scalar effect[kNumIop] = {Scalar(1), Scalar(1), Scalar(1), r * r * r,
-                                  r * r * r * r * r, r * r * r * r * r * r * r,
-                                  Scalar(3) * r * r, Scalar(3) * r * r, r, r};
+  const Scalar effect[kNumIop] = {Scalar(1),
+                                  Scalar(1),
+                                  Scalar(1),
+                                  r * r * r,
+                                  r * r * r * r * r,
+                                  r * r * r * r * r * r * r,
+                                  Scalar(3) * r * r,
+                                  Scalar(3) * r * r,
+                                  r,
+                                  r};
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> tol(u);
   for (int j = 0; j < u; ++j) {
     const int k = layout.theta[std::size_t(j)];
-    tol(j) = k < 3               ? options.position_tolerance
-             : k < kNumEop       ? options.angle_tolerance
-                                 : options.interior_tolerance / effect[k - kNumEop];
+    tol(j) = k < 3         ? options.position_tolerance
+             : k < kNumEop ? options.angle_tolerance
+                           : options.interior_tolerance / effect[k - kNumEop];
   }
   auto gn = gauss_newton(model, model.initial(), tol, options.gauss_newton);
   report.history.clear();
@@ -640,7 +651,8 @@ void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
     h.number = it.number;
     h.correction.setZero();
     for (int j = 0; j < u; ++j)
-      if (layout.theta[std::size_t(j)] < kNumEop) h.correction(layout.theta[std::size_t(j)]) = it.correction(j);
+      if (layout.theta[std::size_t(j)] < kNumEop)
+        h.correction(layout.theta[std::size_t(j)]) = it.correction(j);
     h.vtpv_before = it.vtpv_before;
     h.vtpv_after = it.vtpv_after;
     report.history.push_back(h);
@@ -653,8 +665,8 @@ void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
   report.interior = InteriorOrientation<Scalar>::from_vector(t.template tail<kNumIop>());
   report.rcond = gn.rcond;
   report.parameter_index = layout.theta;
-  report.parameters = compute_precision<Scalar, Eigen::Dynamic>(gn.inverse, gn.vtpv,
-                                                                report.precision.redundancy);
+  report.parameters =
+      compute_precision<Scalar, Eigen::Dynamic>(gn.inverse, gn.vtpv, report.precision.redundancy);
   exterior_precision(report);
   conclude(problem, options, model, gn, report);
 
@@ -698,8 +710,8 @@ void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
       report.message =
           std::string("self-calibration refused: ") + theta_name(layout.theta[std::size_t(wa)]) +
           " and " + theta_name(layout.theta[std::size_t(wb)]) + " correlate at ρ = " +
-          format_number(double(report.parameters.correlation(wa, wb)), "%.6f") +
-          " (limit " + format_number(double(options.max_iop_correlation), "%g") +
+          format_number(double(report.parameters.correlation(wa, wb)), "%.6f") + " (limit " +
+          format_number(double(options.max_iop_correlation), "%g") +
           "): the geometry cannot tell them apart; fix one of them, or add control points at "
           "other depths or an oblique view";
     }
@@ -756,7 +768,6 @@ void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
   }
   evaluate_check_points(problem, scan.centroid, report);
 }
-
 
 /// Scale of the scene [m] (for comparing poses): the largest distance from the first point.
 template <typename Scalar>

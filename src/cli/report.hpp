@@ -66,6 +66,132 @@ inline double report_units(int i, double v) {
   return i < 3 ? v : resection::rad_to_deg(v);
 }
 
+/// Input lines of the camera and observation model beyond the seed's (distortion, pixels,
+/// weighted ground, priors, fixed and estimated parameters); nothing for the seed's model.
+inline void print_model_input(std::ostream& os, const resection::ObservationFile& data) {
+  using resection::rad_to_deg;
+  const auto& pb = data.problem;
+  const auto& io = pb.interior;
+  if (io.distorted())
+    os << fmt(
+        "  distortion                    K1 = %.6g, K2 = %.6g, K3 = %.6g, P1 = %.6g, "
+        "P2 = %.6g, B1 = %.6g, B2 = %.6g\n",
+        io.K1, io.K2, io.K3, io.P1, io.P2, io.B1, io.B2);
+  if (data.pixels)
+    os << fmt("  pixel coordinates             image %g × %g px of %g mm; σ and rows in px\n",
+              data.pixels->width, data.pixels->height, data.pixels->pixel_size);
+  int own_sigma = 0, weighted_ground = 0;
+  for (const auto& p : pb.points) {
+    own_sigma += !std::isnan(p.sigma(0)) || p.rho != 0;
+    weighted_ground += !resection::ground_fixed(pb, p);
+  }
+  if (own_sigma > 0) os << fmt("  own std devs of (x, y)        %d point(s)\n", own_sigma);
+  if (weighted_ground > 0)
+    os << fmt("  weighted ground control       %d point(s); default σX σY σZ = %g %g %g m\n",
+              weighted_ground, pb.ground_sigma(0), pb.ground_sigma(1), pb.ground_sigma(2));
+  if (resection::num_priors(pb) > 0) {
+    os << "  priors (± σ)                 ";
+    for (int j = 0; j < 6; ++j)
+      if (resection::has_prior(pb, j))
+        os << fmt(" %s = %.6g ± %.3g%s", resection::eop_names[std::size_t(j)],
+                  report_units(j, pb.prior(j)), report_units(j, pb.prior_sigma(j)),
+                  j < 3 ? " m" : "°");
+    os << "\n";
+  }
+  std::string fixed, estimated;
+  for (int j = 0; j < 6; ++j)
+    if (pb.fixed[std::size_t(j)]) fixed += std::string(" ") + resection::eop_names[std::size_t(j)];
+  for (int j = 0; j < resection::kNumIop; ++j)
+    if (pb.estimate[std::size_t(j)])
+      estimated += std::string(" ") + resection::iop_names[std::size_t(j)];
+  if (!fixed.empty()) os << "  fixed at the approximation   " << fixed << "\n";
+  if (!estimated.empty()) os << "  self-calibration of          " << estimated << "\n";
+  if (!pb.check_points.empty() || !data.off_points.empty())
+    os << fmt("  check points                  %zu (not adjusted); points off: %zu\n",
+              pb.check_points.size(), data.off_points.size());
+}
+
+/// The adjusted interior orientation and the correlations of all parameters (self-calibration).
+inline void print_interior(std::ostream& os, const resection::ObservationFile& data,
+                           const resection::Report<double>& r) {
+  const auto& pb = data.problem;
+  bool any = false;
+  for (bool e : pb.estimate) any = any || e;
+  if (!any) return;
+  os << "\nAdjusted interior orientation (± a-posteriori standard deviation; mm, mm⁻², ...)\n";
+  const auto v = r.interior.to_vector();
+  for (int k = 0; k < resection::kNumIop; ++k)
+    if (pb.estimate[std::size_t(k)])
+      os << fmt("  %-3s = %16.9g  ± %.4g\n", resection::iop_names[std::size_t(k)], v(k),
+                r.iop_std_dev(k));
+  os << "\nCorrelations of all adjusted parameters\n      ";
+  for (int a : r.parameter_index) os << fmt(" %7s", resection::theta_name(a));
+  os << "\n";
+  for (std::size_t a = 0; a < r.parameter_index.size(); ++a) {
+    os << fmt("  %-5s", resection::theta_name(r.parameter_index[a]));
+    for (std::size_t b = 0; b < r.parameter_index.size(); ++b)
+      os << fmt(" %7.3f", r.parameters.correlation(Eigen::Index(a), Eigen::Index(b)));
+    os << "\n";
+  }
+}
+
+/// Weighted ground points: adjusted coordinates, residuals and standard deviations.
+inline void print_ground_points(std::ostream& os, const Outcome& out) {
+  const auto& r = out.screening.report;
+  if (r.ground.empty()) return;
+  os << "\nWeighted ground points: adjusted [m], v = adjusted − observed [m], σ a posteriori [m]\n";
+  os << "  id                   X              Y            Z       vX      vY      vZ      σX"
+        "      σY      σZ\n";
+  for (const auto& g : r.ground) {
+    const auto& pt = out.screening.problem.points[g.index];
+    os << fmt("  %-12s %14.4f %14.4f %12.4f %7.4f %7.4f %7.4f %7.4f %7.4f %7.4f\n", pt.id.c_str(),
+              g.adjusted(0), g.adjusted(1), g.adjusted(2), g.residual(0), g.residual(1),
+              g.residual(2), g.std_dev(0), g.std_dev(1), g.std_dev(2));
+  }
+}
+
+/// Check points: projected minus measured, and their RMS.
+inline void print_check_points(std::ostream& os, const resection::ObservationFile& data,
+                               const resection::Report<double>& r) {
+  if (r.check_points.empty()) return;
+  const auto& pb = data.problem;
+  os << "\nCheck points (not adjusted): d = projected − measured [mm]"
+     << (data.pixels ? " and [px]" : "") << "\n";
+  for (const auto& c : r.check_points) {
+    os << fmt("  %-12s dx = %9.4f  dy = %9.4f", pb.check_points[c.index].id.c_str(),
+              c.difference(0), c.difference(1));
+    if (data.pixels) {
+      const Eigen::Vector2d px = data.pixels->pixel_difference(c.difference);
+      os << fmt("   (%.3f, %.3f) px", px(0), px(1));
+    }
+    os << "\n";
+  }
+  os << fmt("  RMS: x %.4f mm, y %.4f mm over %zu check point(s)", r.check_rms(0), r.check_rms(1),
+            r.check_points.size());
+  if (data.pixels)
+    os << fmt(" (%.3f px, %.3f px)", r.check_rms(0) / data.pixels->pixel_size,
+              r.check_rms(1) / data.pixels->pixel_size);
+  os << "\n";
+}
+
+/// The priors' residuals and their test against the image data.
+inline void print_priors(std::ostream& os, const resection::ObservationFile& data,
+                         const Outcome& out) {
+  const auto& pb = data.problem;
+  if (resection::num_priors(pb) == 0) return;
+  const auto& r = out.screening.report;
+  const auto& t = out.screening.quality.prior;
+  os << "\nPriors: v = adjusted − prior, w = v/σ_v\n";
+  for (int j = 0; j < 6; ++j)
+    if (resection::has_prior(pb, j))
+      os << fmt("  %-6s v = %12.6f %s   w = %8.3f\n", resection::eop_names[std::size_t(j)],
+                report_units(j, r.prior_residuals(j)), j < 3 ? "m" : "°", t.w(j));
+  if (t.defined)
+    os << fmt("  test of the priors against the image data: T = %.4f, χ²(%d) bound %.3f: %s\n",
+              t.statistic, t.dof, t.critical,
+              t.passed ? "passed" : "FAILED (the prior disagrees with the image data)");
+}
+
 /// The quality-control section: global test, points, flags, correlations, screening.
 inline void print_quality(std::ostream& os, const resection::ObservationFile& data,
                           const Outcome& out) {
@@ -88,7 +214,7 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
   os << fmt("  id             r_x    r_y     %s_x     %s_y    ∇x [mm]  ∇y [mm]  ext [σ]%s\n", stat,
             stat, out.mode == Outcome::Mode::robust ? "  weight" : "");
   const auto idx = final_index(out, pb.points.size());
-  const resection::Collinearity<double> cam(r.estimate, pb.interior);
+  const resection::Collinearity<double> cam(r.estimate, r.interior);
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
     const std::string weight =
@@ -122,8 +248,8 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
         "--robust\n",
         flagged);
   for (const auto& f : q.high_correlations)
-    os << fmt("  high correlation ρ(%s, %s) = %.4f: ", resection::eop_names[std::size_t(f.i)],
-              resection::eop_names[std::size_t(f.j)], f.rho)
+    os << fmt("  high correlation ρ(%s, %s) = %.4f: ", resection::theta_name(f.i),
+              resection::theta_name(f.j), f.rho)
        << f.why << "\n";
   if (out.mode != Outcome::Mode::plain) {
     os << "\n"
@@ -168,17 +294,20 @@ inline void print_text_report(std::ostream& os, const std::string& name,
               pb.image_sigma(0), pb.image_sigma(1));
   else
     os << "  a-priori std dev of (x, y)    none given: unit weights, the precision is relative\n";
+  print_model_input(os, data);
   os << fmt("  control points                %zu", pb.points.size());
   if (final_problem.points.size() != pb.points.size())
     os << fmt(", %zu after screening", final_problem.points.size());
   os << fmt(" (n = %d observations, u = %d unknowns, redundancy r = %d)\n", r.num_observations,
             r.num_parameters, r.precision.redundancy);
   const auto& a = r.approximation;
-  const char* source = r.approximation_source == resection::ApproximationSource::given
-                           ? "given"
-                           : (r.approximation_source == resection::ApproximationSource::closed_form
-                                  ? "closed-form start (P3P + RANSAC), none given"
-                                  : "closed-form start, after the given one failed");
+  using Source = resection::ApproximationSource;
+  const char* source = r.approximation_source == Source::given ? "given"
+                       : r.approximation_source == Source::closed_form
+                           ? "closed-form start (P3P + RANSAC), none given"
+                       : r.approximation_source == Source::prior
+                           ? "the prior (none given)"
+                           : "closed-form start, after the given one failed";
   os << fmt("  approximation                 %s\n", source);
   if (a.to_vector().allFinite()) {
     os << fmt("                                X0 = %.3f m, Y0 = %.3f m, Z0 = %.3f m,\n",
@@ -191,6 +320,13 @@ inline void print_text_report(std::ostream& os, const std::string& name,
       "(at most %d iterations)\n\n",
       options.position_tolerance, rad_to_deg(options.angle_tolerance),
       options.gauss_newton.max_iterations);
+  if (resection::num_unknowns(pb) > 0)
+    for (bool e : pb.estimate)
+      if (e) {
+        os << fmt("  (interior parameters: each correction moves the image by <= %g mm)\n\n",
+                  options.interior_tolerance);
+        break;
+      }
 
   os << "Iterations: corrections dX0 dY0 dZ0 [m], dω dφ dκ [°]; vᵀPv after each correction\n";
   os << "   k          dX0          dY0          dZ0            dω            dφ            dκ"
@@ -218,12 +354,18 @@ inline void print_text_report(std::ostream& os, const std::string& name,
   const double v[6] = {e.position(0), e.position(1), e.position(2), e.omega, e.phi, e.kappa};
   os << "\nAdjusted exterior orientation (± a-posteriori standard deviation)\n";
   for (int i = 0; i < 3; ++i)
-    os << fmt("  %s = %14.4f m          ± %9.4f m\n", kSymbols[i], v[i], p.std_dev(i));
+    os << (pb.fixed[std::size_t(i)]
+               ? fmt("  %s = %14.4f m          (fixed)\n", kSymbols[i], v[i])
+               : fmt("  %s = %14.4f m          ± %9.4f m\n", kSymbols[i], v[i], p.std_dev(i)));
   for (int i = 3; i < 6; ++i) {
     const double deg = rad_to_deg(v[i]), sd = rad_to_deg(p.std_dev(i));
-    os << fmt("  %s = %14.7f° = %s  ± %9.6f° = %s\n", kSymbols[i], deg,
-              pad_left(dms(deg), 16).c_str(), sd, dms(sd, 1).c_str());
+    if (pb.fixed[std::size_t(i)])
+      os << fmt("  %s = %14.7f° = %s  (fixed)\n", kSymbols[i], deg, pad_left(dms(deg), 16).c_str());
+    else
+      os << fmt("  %s = %14.7f° = %s  ± %9.6f° = %s\n", kSymbols[i], deg,
+                pad_left(dms(deg), 16).c_str(), sd, dms(sd, 1).c_str());
   }
+  print_interior(os, data, r);
 
   for (std::size_t k = 0; k < r.alternatives.size(); ++k) {
     const auto& alt = r.alternatives[k];
@@ -259,15 +401,25 @@ inline void print_text_report(std::ostream& os, const std::string& name,
     os << "\n";
   }
 
-  os << "\nResiduals v = F(Xa) − Lb and adjusted photo coordinates [mm]\n";
-  os << "  id                 x          y         vx         vy      x adj      y adj\n";
+  os << "\nResiduals v = F(Xa) − Lb and adjusted photo coordinates [mm]"
+     << (data.pixels ? "; v in pixels (column, row)" : "") << "\n";
+  os << "  id                 x          y         vx         vy      x adj      y adj"
+     << (data.pixels ? "   vx [px]   vy [px]" : "") << "\n";
   for (std::size_t i = 0; i < final_problem.points.size(); ++i) {
     const auto& pt = final_problem.points[i];
     const auto& res = r.residuals[i];
     const auto adjusted = r.adjusted_observation(final_problem, i);
-    os << fmt("  %-12s %10.3f %10.3f %10.4f %10.4f %10.4f %10.4f\n", pt.id.c_str(), pt.image(0),
+    os << fmt("  %-12s %10.3f %10.3f %10.4f %10.4f %10.4f %10.4f", pt.id.c_str(), pt.image(0),
               pt.image(1), res(0), res(1), adjusted(0), adjusted(1));
+    if (data.pixels) {
+      const Eigen::Vector2d px = data.pixels->pixel_difference(res);
+      os << fmt(" %9.3f %9.3f", px(0), px(1));
+    }
+    os << "\n";
   }
+  print_ground_points(os, out);
+  print_check_points(os, data, r);
+  print_priors(os, data, out);
   print_quality(os, data, out);
 }
 
@@ -343,6 +495,69 @@ inline nlohmann::ordered_json json_report(const std::string& name,
     alternatives.push_back({{"eop", eop_json(alt.eop.to_vector())}, {"vtpv", alt.vtpv}});
   j["alternatives"] = alternatives;
   j["notes"] = r.notes;
+  // Interior orientation as used (adjusted when estimated), and the estimated ones' std devs.
+  const auto iov = r.interior.to_vector();
+  json iop = json::object(), std_iop = json::object();
+  for (int k = 0; k < resection::kNumIop; ++k) {
+    iop[resection::iop_names[std::size_t(k)]] = iov(k);
+    if (pb.estimate[std::size_t(k)])
+      std_iop[resection::iop_names[std::size_t(k)]] = ok ? json(r.iop_std_dev(k)) : json(nullptr);
+  }
+  j["iop"] = iop;
+  j["std_iop"] = std_iop;
+  json names = json::array();
+  for (int a : r.parameter_index) names.push_back(resection::theta_name(a));
+  j["parameters"] = names;
+  auto dyn = [&](const Eigen::MatrixXd& m) {
+    if (!ok || m.size() == 0 || !m.allFinite()) return json(nullptr);
+    json rows = json::array();
+    for (Eigen::Index a = 0; a < m.rows(); ++a) {
+      json row = json::array();
+      for (Eigen::Index b = 0; b < m.cols(); ++b) row.push_back(m(a, b));
+      rows.push_back(row);
+    }
+    return rows;
+  };
+  j["covariance_all"] = dyn(r.parameters.covariance);
+  j["correlation_all"] = dyn(r.parameters.correlation);
+  if (!pb.check_points.empty()) {
+    json cps = json::array();
+    for (const auto& c : r.check_points) {
+      json o = {
+          {"id", pb.check_points[c.index].id}, {"dx", c.difference(0)}, {"dy", c.difference(1)}};
+      if (data.pixels) {
+        const Eigen::Vector2d px = data.pixels->pixel_difference(c.difference);
+        o["dx_px"] = px(0);
+        o["dy_px"] = px(1);
+      }
+      cps.push_back(o);
+    }
+    j["check_points"] = {{"rms_x", ok ? json(r.check_rms(0)) : json(nullptr)},
+                         {"rms_y", ok ? json(r.check_rms(1)) : json(nullptr)},
+                         {"points", cps}};
+  } else {
+    j["check_points"] = nullptr;
+  }
+  if (resection::num_priors(pb) > 0) {
+    json pr = json::object(), w = json::object();
+    for (int k = 0; k < 6; ++k) {
+      const bool has = resection::has_prior(pb, k) && ok;
+      pr[resection::eop_names[std::size_t(k)]] =
+          has ? json(report_units(k, r.prior_residuals(k))) : json(nullptr);
+      w[resection::eop_names[std::size_t(k)]] =
+          has && q.computed ? json(q.prior.w(k)) : json(nullptr);
+    }
+    j["prior_residuals"] = pr;
+    j["prior_test"] = q.computed && q.prior.defined ? json{{"statistic", q.prior.statistic},
+                                                           {"dof", q.prior.dof},
+                                                           {"critical", q.prior.critical},
+                                                           {"passed", q.prior.passed},
+                                                           {"w", w}}
+                                                    : json(nullptr);
+  } else {
+    j["prior_residuals"] = nullptr;
+    j["prior_test"] = nullptr;
+  }
   if (q.computed) {
     j["global_test"] = {{"statistic", q.global.statistic}, {"dof", q.global.dof},
                         {"lower", q.global.lower},         {"upper", q.global.upper},
@@ -354,10 +569,10 @@ inline nlohmann::ordered_json json_report(const std::string& name,
                  {"delta0", q.delta0}};
     json flags = json::array();
     for (const auto& f : q.high_correlations)
-      flags.push_back({{"parameters", json::array({resection::eop_names[std::size_t(f.i)],
-                                                   resection::eop_names[std::size_t(f.j)]})},
-                       {"rho", f.rho},
-                       {"why", f.why}});
+      flags.push_back(
+          {{"parameters", json::array({resection::theta_name(f.i), resection::theta_name(f.j)})},
+           {"rho", f.rho},
+           {"why", f.why}});
     j["high_correlations"] = flags;
   } else {
     j["global_test"] = nullptr;
@@ -380,12 +595,32 @@ inline nlohmann::ordered_json json_report(const std::string& name,
   j["rejected"] = rejected;
   json pts = json::array();
   const auto idx = final_index(out, pb.points.size());
-  const resection::Collinearity<double> cam(r.estimate, pb.interior);
+  const resection::Collinearity<double> cam(r.estimate, r.interior);
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
-    json o = {{"id", pt.id},       {"line", pt.line},   {"x", pt.image(0)},  {"y", pt.image(1)},
-              {"X", pt.ground(0)}, {"Y", pt.ground(1)}, {"Z", pt.ground(2)}, {"used", idx[i] >= 0}};
+    json o = {{"id", pt.id},       {"line", pt.line},     {"x", pt.image(0)},
+              {"y", pt.image(1)},  {"X", pt.ground(0)},   {"Y", pt.ground(1)},
+              {"Z", pt.ground(2)}, {"used", idx[i] >= 0}, {"use", "control"}};
     const std::size_t k = std::size_t(idx[i]);
+    if (data.pixels) {
+      const bool have = ok && idx[i] >= 0 && k < r.residuals.size();
+      const Eigen::Vector2d px =
+          have ? data.pixels->pixel_difference(r.residuals[k]) : Eigen::Vector2d::Zero();
+      o["vx_px"] = have ? json(px(0)) : json(nullptr);
+      o["vy_px"] = have ? json(px(1)) : json(nullptr);
+    }
+    for (const auto& g : r.ground)
+      if (ok && idx[i] >= 0 && g.index == k) {
+        o["X_adjusted"] = g.adjusted(0);
+        o["Y_adjusted"] = g.adjusted(1);
+        o["Z_adjusted"] = g.adjusted(2);
+        o["vX"] = g.residual(0);
+        o["vY"] = g.residual(1);
+        o["vZ"] = g.residual(2);
+        o["sX"] = g.std_dev(0);
+        o["sY"] = g.std_dev(1);
+        o["sZ"] = g.std_dev(2);
+      }
     if (ok && idx[i] >= 0 && k < r.residuals.size()) {
       const auto adjusted = r.adjusted_observation(sc.problem, k);
       o["vx"] = r.residuals[k](0);
@@ -424,6 +659,18 @@ inline nlohmann::ordered_json json_report(const std::string& name,
       o["weight"] = sc.weights.empty() ? json(nullptr) : json(sc.weights[i]);
     pts.push_back(o);
   }
+  // Check and off points, with their use (their differences are under check_points).
+  for (const auto* list : {&pb.check_points, &data.off_points})
+    for (const auto& pt : *list)
+      pts.push_back({{"id", pt.id},
+                     {"line", pt.line},
+                     {"x", pt.image(0)},
+                     {"y", pt.image(1)},
+                     {"X", pt.ground(0)},
+                     {"Y", pt.ground(1)},
+                     {"Z", pt.ground(2)},
+                     {"used", false},
+                     {"use", list == &pb.check_points ? "check" : "off"}});
   j["points"] = pts;
   return j;
 }

@@ -97,3 +97,27 @@ resection_cli_test(no_file_argument EXIT 2 ARGS)
 # A file that cannot be read: exit 3.
 resection_cli_test(unreadable EXIT 3 ARGS "${_data}/no_such_file.txt" STDERR "no_such_file\\.txt: cannot open")
 resection_cli_test(directory EXIT 3 ARGS "${_data}" STDERR "is a directory")
+
+# Issue 5: the camera and observation model.
+resection_cli_test(ground EXIT 0 ARGS "${_data}/exercise_ground.txt"
+  STDOUT "weighted ground control +7 point\\(s\\).*redundancy r = 8.*Weighted ground points.*\n  4 +1731\\.[0-9]+ +5061\\.[0-9]+")
+resection_cli_test(ground_json EXIT 0 ARGS --json "${_data}/exercise_ground.txt"
+  STDOUT "\"X_adjusted\": [0-9.]+,.*\"vX\": [-0-9.e]+,.*\"sZ\": 0\\.3[0-9]+")
+resection_cli_test(check_points EXIT 0 ARGS "${_data}/exercise_check.txt"
+  STDOUT "control points +6 .*Check points \\(not adjusted\\).*\n  7 +dx = .*RMS: x [0-9.]+ mm, y [0-9.]+ mm over 1 check point")
+resection_cli_test(check_points_json EXIT 0 ARGS --json "${_data}/exercise_check.txt"
+  STDOUT "\"check_points\": {[^}]*\"rms_x\": [0-9.]+,.*\"id\": \"7\",[^}]*\"dx\":.*\"use\": \"check\"")
+resection_cli_test(prior EXIT 0 ARGS "${_data}/exercise_prior.txt"
+  STDOUT "priors .*X0 = 2431\\.3 ± 5 m.*Priors: v = adjusted − prior.*test of the priors against the image data: T = [0-9.]+, χ²\\(6\\) bound 12\\.592: passed")
+resection_cli_test(prior_json EXIT 0 ARGS --json "${_data}/exercise_prior.txt"
+  STDOUT "\"prior_residuals\": {[^}]*\"X0\": -[0-9.]+,.*\"prior_test\": {[^}]*\"statistic\": [0-9.e-]+,[^}]*\"dof\": 6,")
+resection_cli_test(selfcal_pixels EXIT 0 ARGS "${_data}/selfcal_pixels.txt"
+  STDOUT "self-calibration of +f x0 y0 K1.*Adjusted interior orientation.*\n  f += +35\\.[12][0-9]+ +± .*Correlations of all adjusted parameters.*vx \\[px\\].*Check points.*RMS: x [0-9.]+ mm, y [0-9.]+ mm over 6 check point\\(s\\) \\([0-9.]+ px")
+resection_cli_test(selfcal_pixels_json EXIT 0 ARGS --json "${_data}/selfcal_pixels.txt"
+  STDOUT "\"iop\": {[^}]*\"f\": 35\\.[12][0-9]*,[^}]*\"K1\": [0-9.e-]+,.*\"std_iop\": {[^}]*\"f\": [0-9.e-]+,[^}]*\"K1\": [0-9.e-]+[^}]*}.*\"vx_px\": [-0-9.e]+,[^}]*\"vy_px\"")
+resection_cli_test(selfcal_refused EXIT 1 ARGS "${_data}/flat_selfcal.txt"
+  STDERR "undetermined_parameters: self-calibration refused: (Z0 and f|f and Z0) cannot be separated")
+resection_cli_test(fix_no_approx EXIT 2 ARGS "${_bad}/fix_no_approx.txt"
+  STDERR "fix_no_approx\\.txt:3: `fix` holds parameters at the approximation")
+resection_cli_test(bad_use EXIT 2 ARGS "${_bad}/bad_use.txt"
+  STDERR "bad_use\\.txt:5: point 2: `use` is `control`, `check` or `off`, not `maybe`")
