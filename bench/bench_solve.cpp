@@ -85,6 +85,41 @@ int main() {
     std::printf("%-34s %8.1f / %.1f us   (ratio %.2f)\n", label, with_us, without_us,
                 without_us / with_us);
   }
+  // The general model (general_model.hpp): weighted ground points eliminated by the Schur
+  // complement, and self-calibration of f x0 y0 K1; the cost per point should stay constant.
+  for (int n : {1000, 10000, 100000}) {
+    auto scene = testdata::near_vertical(n, 78, 0.005);
+    auto weighted = scene.problem;
+    weighted.ground_sigma << 0.05, 0.05, 0.05;
+    auto selfcal = scene.problem;
+    for (int k : {resection::kF, resection::kPpx, resection::kPpy, resection::kK1})
+      selfcal.estimate[std::size_t(k)] = true;
+    const int batch = n <= 1000 ? 50 : (n <= 10000 ? 5 : 1);
+    const auto rp = resection::solve(scene.problem, scene.approximation);
+    const auto rw = resection::solve(weighted, scene.approximation);
+    const auto rs = resection::solve(selfcal, scene.approximation);
+    if (!rw.usable() || !rs.usable()) {
+      std::printf("general model, n = %d failed: %s / %s\n", n, rw.message.c_str(),
+                  rs.message.c_str());
+      return 1;
+    }
+    const double plain_us = median_us(9, batch, [&] {
+      const auto rep = resection::solve(scene.problem, scene.approximation);
+      sink = sink + rep.precision.std_dev(0);
+    });
+    const double w_us = median_us(9, batch, [&] {
+      const auto rep = resection::solve(weighted, scene.approximation);
+      sink = sink + rep.precision.std_dev(0);
+    });
+    const double s_us = median_us(9, batch, [&] {
+      const auto rep = resection::solve(selfcal, scene.approximation);
+      sink = sink + rep.precision.std_dev(0);
+    });
+    char label[64];
+    std::snprintf(label, sizeof label, "n = %d: seed / ground / selfcal", n);
+    std::printf("%-34s %.3f / %.3f / %.3f us per point (%d / %d / %d it.)\n", label, plain_us / n,
+                w_us / n, s_us / n, rp.iterations, rw.iterations, rs.iterations);
+  }
   {
     const int n = 1000000;
     const auto scene = testdata::near_vertical(n, 2024, 0.005);

@@ -270,7 +270,9 @@ namespace {
 // Jacobian, the projection of reference_solver.hpp and a dense inverse.
 struct FullResult {
   Eigen::VectorXd x;
-  Eigen::MatrixXd Q;
+  Eigen::MatrixXd Q;  // N⁻¹ (6 + 3n)
+  Eigen::MatrixXd A;  // design (5n × (6 + 3n)) at x
+  Eigen::VectorXd w;  // diagonal of P
   double vtpv = 0;
 };
 
@@ -315,6 +317,8 @@ FullResult full_normal_equations(const Problem<double>& p, const Eigen::Matrix<d
   const Eigen::VectorXd r = residuals(x);
   out.vtpv = r.dot(w.cwiseProduct(r));
   out.Q = (A.transpose() * w.asDiagonal() * A).inverse();
+  out.A = A;
+  out.w = w;
   return out;
 }
 
@@ -364,6 +368,22 @@ TEST_CASE(
   }
   // The ground coordinates now absorb part of the misfit: vᵀPv drops below the fixed case.
   CHECK(r.precision.vtpv < testdata::Reference::vtpv);
+  // Quality control through the Schur complement: the redundancy numbers and w of the photo
+  // coordinates equal the dense Qvv = P⁻¹ − A·N⁻¹·Aᵀ of the full model.
+  const auto q = resection::assess(p, r);
+  REQUIRE(q.computed);
+  const Eigen::MatrixXd Qvv = Eigen::MatrixXd(full.w.cwiseInverse().asDiagonal()) -
+                              full.A * full.Q * full.A.transpose();
+  double sum_r = 0;
+  for (int k = 0; k < 5 * n; ++k) sum_r += Qvv(k, k) * full.w(k);
+  CHECK_THAT(sum_r, WithinAbs(8.0, 1e-6));
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 2; ++c) {
+      const int k = 2 * i + c;
+      CHECK_THAT(q.points[std::size_t(i)].redundancy(c), WithinAbs(Qvv(k, k) * full.w(k), 1e-5));
+      CHECK_THAT(q.points[std::size_t(i)].w(c),
+                 WithinAbs(r.residuals[std::size_t(i)](c) / std::sqrt(Qvv(k, k)), 1e-4));
+    }
 }
 
 TEST_CASE("a ground point with a very large σ stops mattering", "[ground]") {

@@ -68,7 +68,7 @@ class NormalEquations {
     const auto Pr = (P * r).eval();  // k
     if (lower_pending_) normal_matrix();
     N_.noalias() += J.transpose().lazyProduct(PJ);
-    g_.noalias() += J.transpose() * Pr;
+    g_.noalias() += J.transpose().lazyProduct(Pr);
     vtpv_ += r.dot(Pr);
   }
 
@@ -206,10 +206,10 @@ class ScaledCholesky {
         Linv(i, j) = a * inv_diag_(i);
       }
     }
-    const Matrix Ns_inv = Linv.transpose() * Linv;
+    const Matrix Ns_inv = Linv.transpose().lazyProduct(Linv);  // (lazy: no GEMM kernel)
     if (rcond != nullptr) {
       const Matrix Ltri = L_.template triangularView<Eigen::Lower>();
-      const Matrix Ns = Ltri * Ltri.transpose();
+      const Matrix Ns = Ltri.lazyProduct(Ltri.transpose());
       *rcond = Scalar(1) / (Ns.cwiseAbs().colwise().sum().maxCoeff() *
                             Ns_inv.cwiseAbs().colwise().sum().maxCoeff());
     }

@@ -208,7 +208,7 @@ class GeneralModel {
     Matrix3<Scalar> Ngg = JgtP * b.Jg;
     for (int c = 0; c < 3; ++c) Ngg(c, c) += b.pg(c) > Scalar(0) ? b.pg(c) : Scalar(1);
     Ngg_inv = Ngg.inverse();
-    K = Ngg_inv * (JgtP * b.Jx);
+    K = Ngg_inv.lazyProduct(JgtP.lazyProduct(b.Jx));  // lazy: no GEMM kernel instantiated
     k = Ngg_inv * (JgtP * b.r + b.pg.cwiseProduct(b.rg));
   }
 
@@ -226,10 +226,10 @@ class GeneralModel {
         continue;
       }
       eliminate(b, Ninv, K, k);
-      const Eigen::Matrix<Scalar, 3, Eigen::Dynamic> Ngx = b.Jg.transpose() * b.P * b.Jx;
-      const Matrix JtP = b.Jx.transpose() * b.P;
-      const Matrix Nred = JtP * b.Jx - Ngx.transpose() * K;
-      const Vector gred = JtP * b.r - Ngx.transpose() * k;
+      const Eigen::Matrix<Scalar, 3, Eigen::Dynamic> Ngx = (b.Jg.transpose() * b.P).lazyProduct(b.Jx);
+      const Matrix JtP = b.Jx.transpose().lazyProduct(b.P);
+      const Matrix Nred = JtP.lazyProduct(b.Jx) - Ngx.transpose().lazyProduct(K);
+      const Vector gred = JtP.lazyProduct(b.r) - Ngx.transpose().lazyProduct(k);
       acc.add_normal(Nred, gred, b.r.dot(b.P * b.r) + b.rg.dot(b.pg.cwiseProduct(b.rg)));
       const auto m = local_[i];
       Ngg_inv_[std::size_t(m)] = Ninv;
@@ -298,7 +298,8 @@ class GeneralModel {
     using std::abs;
     for (std::size_t m = 0; m < ground_.size(); ++m) {
       const Vector3<Scalar> dG =
-          -(k_.segment(3 * Eigen::Index(m), 3) + K_.middleRows(3 * Eigen::Index(m), 3) * dx);
+          -(k_.segment(3 * Eigen::Index(m), 3) +
+            K_.middleRows(3 * Eigen::Index(m), 3).lazyProduct(dx));
       ground_[m] += dG;
       small = small && dG.cwiseAbs().maxCoeff() <= ground_tolerance_;
     }
@@ -360,7 +361,7 @@ PointDesign<Scalar> point_design(const GeneralModel<Scalar>& model, const Vector
     Eigen::Matrix<Scalar, 3, Eigen::Dynamic> K(3, model.num_params());
     Vector3<Scalar> k;
     GeneralModel<Scalar>::eliminate(b, Ninv, K, k);
-    d.B -= b.Jg * K;
+    d.B -= b.Jg.lazyProduct(K);
     d.ground_term = b.Jg * Ninv * b.Jg.transpose();
   }
   return d;

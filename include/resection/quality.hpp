@@ -199,8 +199,8 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
     auto& pq = q.points[i];
     const auto d = detail::point_design(model, theta, i);
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> QBt = Q * d.B.transpose();
-    const Matrix2<Scalar> Qvv = d.Sigma - d.B * QBt - d.ground_term;
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> QBt = Q.lazyProduct(d.B.transpose());
+    const Matrix2<Scalar> Qvv = d.Sigma - d.B.lazyProduct(QBt) - d.ground_term;
     const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> gain = QBt * d.P;  // Q·Bᵀ·P
     const Vector2<Scalar>& v = report.residuals[i];
     for (int k = 0; k < 2; ++k) {
@@ -265,12 +265,12 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
       const Scalar sp = problem.prior_sigma(which[std::size_t(a)]);
       Qvv(a, a) += sp * sp;
     }
-    const Eigen::LLT<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> llt(Qvv);
+    ScaledCholesky<Scalar, Eigen::Dynamic> chol(m);
     q.prior.dof = m;
     q.prior.critical = Scalar(stats::chi2_quantile(1 - double(options.alpha), m));
-    if (llt.info() == Eigen::Success && vp.allFinite()) {
+    if (chol.compute(Qvv) && chol.min_pivot() > Scalar(1e-12) && vp.allFinite()) {
       q.prior.defined = true;
-      q.prior.statistic = vp.dot(llt.solve(vp));
+      q.prior.statistic = vp.dot(chol.solve(vp));
       q.prior.passed = q.prior.statistic <= q.prior.critical;
       for (int a = 0; a < m; ++a)
         q.prior.w(which[std::size_t(a)]) = Qvv(a, a) > Scalar(0) ? vp(a) / sqrt(Qvv(a, a)) : nan;

@@ -729,7 +729,8 @@ void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
     if (report.parameters.covariance_apriori.allFinite()) {
       const auto K = model.K(i);
       const Matrix3<Scalar> Qgg =
-          model.Ngg_inv(i) + K * report.parameters.covariance_apriori * K.transpose();
+          model.Ngg_inv(i) +
+          K.lazyProduct(report.parameters.covariance_apriori).lazyProduct(K.transpose());
       const Vector3<Scalar> s = ground_sigma(problem, problem.points[i]);
       Vector3<Scalar> q = Qgg.diagonal();
       for (int c = 0; c < 3; ++c) q(c) = s(c) > Scalar(0) ? q(c) : Scalar(0);

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
       "  resect data/exercise_noapprox.txt   no approx line: a closed-form start is computed\n"
       "  resect --snooping FILE              remove blunders one point at a time (w-test)\n"
       "  resect --robust danish FILE         robust estimation, then a plain adjustment\n"
+      "  resect data/selfcal_pixels.txt      pixels, distortion, self-calibration, check points\n"
+      "  resect data/exercise_ground.txt     weighted ground control (sigma_ground)\n"
       "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
       "3 the file cannot be read.");
   std::string file;
