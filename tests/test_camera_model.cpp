@@ -372,8 +372,8 @@ TEST_CASE(
   // coordinates equal the dense Qvv = P⁻¹ − A·N⁻¹·Aᵀ of the full model.
   const auto q = resection::assess(p, r);
   REQUIRE(q.computed);
-  const Eigen::MatrixXd Qvv = Eigen::MatrixXd(full.w.cwiseInverse().asDiagonal()) -
-                              full.A * full.Q * full.A.transpose();
+  const Eigen::MatrixXd Qvv =
+      Eigen::MatrixXd(full.w.cwiseInverse().asDiagonal()) - full.A * full.Q * full.A.transpose();
   double sum_r = 0;
   for (int k = 0; k < 5 * n; ++k) sum_r += Qvv(k, k) * full.w(k);
   CHECK_THAT(sum_r, WithinAbs(8.0, 1e-6));

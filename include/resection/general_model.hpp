@@ -226,7 +226,8 @@ class GeneralModel {
         continue;
       }
       eliminate(b, Ninv, K, k);
-      const Eigen::Matrix<Scalar, 3, Eigen::Dynamic> Ngx = (b.Jg.transpose() * b.P).lazyProduct(b.Jx);
+      const Eigen::Matrix<Scalar, 3, Eigen::Dynamic> Ngx =
+          (b.Jg.transpose() * b.P).lazyProduct(b.Jx);
       const Matrix JtP = b.Jx.transpose().lazyProduct(b.P);
       const Matrix Nred = JtP.lazyProduct(b.Jx) - Ngx.transpose().lazyProduct(K);
       const Vector gred = JtP.lazyProduct(b.r) - Ngx.transpose().lazyProduct(k);
@@ -297,9 +298,8 @@ class GeneralModel {
     bool small = true;
     using std::abs;
     for (std::size_t m = 0; m < ground_.size(); ++m) {
-      const Vector3<Scalar> dG =
-          -(k_.segment(3 * Eigen::Index(m), 3) +
-            K_.middleRows(3 * Eigen::Index(m), 3).lazyProduct(dx));
+      const Vector3<Scalar> dG = -(k_.segment(3 * Eigen::Index(m), 3) +
+                                   K_.middleRows(3 * Eigen::Index(m), 3).lazyProduct(dx));
       ground_[m] += dG;
       small = small && dG.cwiseAbs().maxCoeff() <= ground_tolerance_;
     }
