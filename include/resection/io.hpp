@@ -275,19 +275,19 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
       where = line_no;
       return {};
     };
+    // "`name` takes lo [to hi] value(s) (what), not N" unless lo ≤ N ≤ hi.
     auto count = [&](const char* name, std::size_t lo, std::size_t hi,
                      const char* what) -> std::string {
       if (nvalues >= lo && nvalues <= hi) return {};
       return std::string("`") + name + "` takes " +
              (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) +
-             " values (" + what + "), not " + std::to_string(nvalues);
+             (hi == 1 ? " value (" : " values (") + what + "), not " + std::to_string(nvalues);
     };
     std::string err;
     if (key == "f") {
       if (!(err = once(out.line_f, "f")).empty()) return fail(line_no, err);
-      if (nvalues != 1)
-        return fail(line_no, "`f` takes 1 value (the principal distance [mm]), not " +
-                                 std::to_string(nvalues));
+      if (!(err = count("f", 1, 1, "the principal distance [mm]")).empty())
+        return fail(line_no, err);
       if (!(err = numbers("`f`")).empty()) return fail(line_no, err);
       if (!(v[0] > 0))
         return fail(line_no,
@@ -296,8 +296,7 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
       have_f = true;
     } else if (key == "pp") {
       if (!(err = once(out.line_pp, "pp")).empty()) return fail(line_no, err);
-      if (nvalues != 2)
-        return fail(line_no, "`pp` takes 2 values (x0 y0 [mm]), not " + std::to_string(nvalues));
+      if (!(err = count("pp", 2, 2, "x0 y0 [mm]")).empty()) return fail(line_no, err);
       if (!(err = numbers("`pp`")).empty()) return fail(line_no, err);
       out.problem.interior.x0 = v[0];
       out.problem.interior.y0 = v[1];
@@ -315,10 +314,8 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
       out.problem.sigma_given = true;
     } else if (key == "approx") {
       if (!(err = once(out.line_approx, "approx")).empty()) return fail(line_no, err);
-      if (nvalues != 6)
-        return fail(line_no,
-                    "`approx` takes 6 values (X0 Y0 Z0 [m], omega phi kappa [degrees]), not " +
-                        std::to_string(nvalues));
+      if (!(err = count("approx", 6, 6, "X0 Y0 Z0 [m], omega phi kappa [degrees]")).empty())
+        return fail(line_no, err);
       if (!(err = numbers("`approx`")).empty()) return fail(line_no, err);
       out.approximation =
           ExteriorOrientation<double>::from_degrees(v[0], v[1], v[2], v[3], v[4], v[5]);

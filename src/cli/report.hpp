@@ -8,6 +8,7 @@
 #include <ostream>
 #include <resection/resection.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace resect {
@@ -43,6 +44,11 @@ inline std::string dms(double deg, int decimals = 2) {
 }
 
 inline const char* const kSymbols[6] = {"X0", "Y0", "Z0", "ω ", "φ ", "κ "};
+
+/// JSON keys of a weighted ground point's adjusted coordinates, residuals and std devs.
+inline const char* const kAdjustedKeys[3] = {"X_adjusted", "Y_adjusted", "Z_adjusted"};
+inline const char* const kResidualKeys[3] = {"vX", "vY", "vZ"};
+inline const char* const kStdKeys[3] = {"sX", "sY", "sZ"};
 
 /// What resect computed: the final adjustment (plain, after data snooping, or after robust
 /// estimation) of the points it kept, with its quality control.
@@ -611,15 +617,10 @@ inline nlohmann::ordered_json json_report(const std::string& name,
     }
     for (const auto& g : r.ground)
       if (ok && idx[i] >= 0 && g.index == k) {
-        o["X_adjusted"] = g.adjusted(0);
-        o["Y_adjusted"] = g.adjusted(1);
-        o["Z_adjusted"] = g.adjusted(2);
-        o["vX"] = g.residual(0);
-        o["vY"] = g.residual(1);
-        o["vZ"] = g.residual(2);
-        o["sX"] = g.std_dev(0);
-        o["sY"] = g.std_dev(1);
-        o["sZ"] = g.std_dev(2);
+        const std::pair<const char* const*, const Eigen::Vector3d*> fields[] = {
+            {kAdjustedKeys, &g.adjusted}, {kResidualKeys, &g.residual}, {kStdKeys, &g.std_dev}};
+        for (const auto& [keys, value] : fields)
+          for (int c = 0; c < 3; ++c) o[keys[c]] = (*value)(c);
       }
     if (ok && idx[i] >= 0 && k < r.residuals.size()) {
       const auto adjusted = r.adjusted_observation(sc.problem, k);
