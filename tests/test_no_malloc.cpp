@@ -16,7 +16,6 @@ TEST_CASE("the seed's fixed-size adjustment makes no Eigen heap allocation",
   resection::Report<double> r;
   resection::detail::PointScan<double> scan;
   REQUIRE(resection::detail::precheck(problem, options, r, &scan));
-  resection::detail::describe_problem(problem, r);
   r.residuals.reserve(problem.points.size());
   Eigen::internal::set_is_malloc_allowed(false);
   resection::detail::adjust_plain(problem, scan, approx, options, r);

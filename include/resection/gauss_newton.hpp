@@ -127,10 +127,13 @@ class NormalEquations {
   Scalar vtpv_ = Scalar(0);
 };
 
-/// A Cholesky factorisation Ns = L·Lᵀ of the Jacobi-scaled normal matrix Ns = D·N·D with
+/// A Cholesky factorisation of the Jacobi-scaled normal matrix Ns = D·N·D with
 /// D = diag(1/√N_ii), which makes the conditioning tests independent of the parameters' units
-/// (metres against radians). Written out (not Eigen::LLT) so that the fixed-size path is
-/// unrolled and its inverse needs no blocked triangular solve.
+/// (metres against radians), computed in its square-root-free form Ns = L·diag(p)·Lᵀ (L unit
+/// lower triangular; p_j = ℓ_jj², the squared diagonal of the Cholesky factor ℓ = L·diag(√p)).
+/// Written out (not Eigen::LDLT, which pivots) so that the fixed-size path is unrolled, keeps
+/// the dependency chain of the pivots free of square roots, and its inverse needs no blocked
+/// triangular solve.
 template <typename Scalar, int NumParams>
 class ScaledCholesky {
  public:
@@ -138,38 +141,43 @@ class ScaledCholesky {
   using Vector = Eigen::Matrix<Scalar, NumParams, 1>;
 
   explicit ScaledCholesky(int num_params)
-      : d_(num_params), inv_diag_(num_params), L_(num_params, num_params) {}
+      : d_(num_params), pivot_(num_params), inv_pivot_(num_params), L_(num_params, num_params) {}
 
   /// Factorises N. False when a diagonal entry is not finite and > 0, or a pivot of the
-  /// factorisation is not > 0. min_pivot() is then min_j L_jj² ∈ [λmin(Ns), 1] (0 on failure).
+  /// factorisation is not > 0. min_pivot() is then min_j p_j ∈ [λmin(Ns), 1] (0 on failure).
   bool compute(const Matrix& N) {
     using std::isfinite;
     using std::sqrt;
     const Eigen::Index u = N.rows();
     min_pivot_ = Scalar(0);
-    failed_pivot_ = -1;
     for (Eigen::Index i = 0; i < u; ++i) {
       const Scalar n = N(i, i);
-      failed_pivot_ = i;
-      if (!(n > Scalar(0)) || !isfinite(n)) return false;
+      if (!(n > Scalar(0)) || !isfinite(n)) {
+        failed_pivot_ = i;
+        return false;
+      }
       d_(i) = Scalar(1) / sqrt(n);
     }
-    Scalar min_pivot = Scalar(1);
+    // Strict lower triangle of L_: first the scaled Ns, then L; its strict upper triangle holds
+    // L_jk·p_k (row k, column j) for the updates.
     for (Eigen::Index j = 0; j < u; ++j)
       for (Eigen::Index i = j + 1; i < u; ++i) L_(i, j) = N(i, j) * d_(i) * d_(j);
+    Scalar min_pivot = Scalar(1);
     for (Eigen::Index j = 0; j < u; ++j) {
       Scalar pivot = Scalar(1);  // (D·N·D)_jj
-      for (Eigen::Index k = 0; k < j; ++k) pivot -= L_(j, k) * L_(j, k);
-      failed_pivot_ = j;
-      if (!(pivot > Scalar(0)) || !isfinite(pivot)) return false;
+      for (Eigen::Index k = 0; k < j; ++k) pivot -= L_(j, k) * L_(k, j);
+      if (!(pivot > Scalar(0)) || !isfinite(pivot)) {
+        failed_pivot_ = j;
+        return false;
+      }
       if (pivot < min_pivot) min_pivot = pivot, smallest_pivot_ = j;
-      const Scalar Ljj = sqrt(pivot);
-      const Scalar inv = Scalar(1) / Ljj;
-      L_(j, j) = Ljj;
-      inv_diag_(j) = inv;
+      const Scalar inv = Scalar(1) / pivot;
+      pivot_(j) = pivot;
+      inv_pivot_(j) = inv;
       for (Eigen::Index i = j + 1; i < u; ++i) {
         Scalar a = L_(i, j);
-        for (Eigen::Index k = 0; k < j; ++k) a -= L_(i, k) * L_(j, k);
+        for (Eigen::Index k = 0; k < j; ++k) a -= L_(i, k) * L_(k, j);
+        L_(j, i) = a;  // L_ij·p_j
         L_(i, j) = a * inv;
       }
     }
@@ -182,41 +190,40 @@ class ScaledCholesky {
   Vector solve(const Vector& b) const {
     const Eigen::Index u = b.size();
     Vector z = d_.cwiseProduct(b);
-    for (Eigen::Index i = 0; i < u; ++i) {  // L·y = D·b
+    for (Eigen::Index i = 0; i < u; ++i)  // L·y = D·b
       for (Eigen::Index k = 0; k < i; ++k) z(i) -= L_(i, k) * z(k);
-      z(i) *= inv_diag_(i);
-    }
-    for (Eigen::Index i = u - 1; i >= 0; --i) {  // Lᵀ·w = y
+    z = z.cwiseProduct(inv_pivot_);
+    for (Eigen::Index i = u - 1; i >= 0; --i)  // Lᵀ·w = diag(p)⁻¹·y
       for (Eigen::Index k = i + 1; k < u; ++k) z(i) -= L_(k, i) * z(k);
-      z(i) *= inv_diag_(i);
-    }
     return d_.cwiseProduct(z);
   }
 
-  /// N⁻¹ = D·L⁻ᵀ·L⁻¹·D, the cofactor matrix of the parameters; *rcond (when not null) receives
-  /// the reciprocal 1-norm condition number 1/(‖Ns‖₁·‖Ns⁻¹‖₁) of the scaled matrix.
+  /// N⁻¹ = D·L⁻ᵀ·diag(p)⁻¹·L⁻¹·D, the cofactor matrix of the parameters; *rcond (when not null)
+  /// receives the reciprocal 1-norm condition number 1/(‖Ns‖₁·‖Ns⁻¹‖₁) of the scaled matrix.
   Matrix inverse(Scalar* rcond = nullptr) const {
     const Eigen::Index u = d_.size();
-    Matrix Linv = Matrix::Zero(u, u);
+    Matrix Linv = Matrix::Zero(u, u);  // L⁻¹, unit lower triangular
     for (Eigen::Index j = 0; j < u; ++j) {
-      Linv(j, j) = inv_diag_(j);
+      Linv(j, j) = Scalar(1);
       for (Eigen::Index i = j + 1; i < u; ++i) {
-        Scalar a = Scalar(0);
-        for (Eigen::Index k = j; k < i; ++k) a -= L_(i, k) * Linv(k, j);
-        Linv(i, j) = a * inv_diag_(i);
+        Scalar a = -L_(i, j);
+        for (Eigen::Index k = j + 1; k < i; ++k) a -= L_(i, k) * Linv(k, j);
+        Linv(i, j) = a;
       }
     }
-    const Matrix Ns_inv = Linv.transpose().lazyProduct(Linv);  // (lazy: no GEMM kernel)
+    const Matrix Ns_inv =
+        Linv.transpose().lazyProduct(inv_pivot_.asDiagonal() * Linv);  // (lazy: no GEMM)
     if (rcond != nullptr) {
-      const Matrix Ltri = L_.template triangularView<Eigen::Lower>();
-      const Matrix Ns = Ltri.lazyProduct(Ltri.transpose());
+      Matrix Lunit = L_.template triangularView<Eigen::StrictlyLower>();
+      Lunit.diagonal().setOnes();
+      const Matrix Ns = Lunit.lazyProduct(pivot_.asDiagonal() * Lunit.transpose());
       *rcond = Scalar(1) / (Ns.cwiseAbs().colwise().sum().maxCoeff() *
                             Ns_inv.cwiseAbs().colwise().sum().maxCoeff());
     }
     return d_.asDiagonal() * Ns_inv * d_.asDiagonal();
   }
 
-  /// min_j L_jj² of the last successful compute(): a cheap bound, λmin(Ns) ≤ min_pivot ≤ 1.
+  /// min_j p_j of the last successful compute(): a cheap bound, λmin(Ns) ≤ min_pivot ≤ 1.
   Scalar min_pivot() const { return min_pivot_; }
   /// The parameter whose pivot failed in the last compute() (−1 when it succeeded): it depends
   /// linearly on the parameters before it.
@@ -225,9 +232,10 @@ class ScaledCholesky {
   Eigen::Index smallest_pivot() const { return smallest_pivot_; }
 
  private:
-  Vector d_;         // D = diag(1/√N_ii)
-  Vector inv_diag_;  // 1/L_jj
-  Matrix L_;         // lower triangle: the factor; strict upper triangle: unused
+  Vector d_;          // D = diag(1/√N_ii)
+  Vector pivot_;      // p
+  Vector inv_pivot_;  // 1/p
+  Matrix L_;          // strict lower triangle: L; strict upper: L·diag(p) transposed
   Scalar min_pivot_ = Scalar(0);
   Eigen::Index failed_pivot_ = -1;
   Eigen::Index smallest_pivot_ = 0;
@@ -267,6 +275,8 @@ struct GaussNewtonOptions {
   /// matrix D·N·D at the final estimate, or the smallest Cholesky pivot of D·N·D during the
   /// iterations, is below this.
   Scalar min_rcond = Scalar(1e-12);
+  /// Keep the history of the corrections (one heap allocation per adjustment); false: none.
+  bool record_history = true;
 };
 
 /// One iteration: the correction applied and vᵀPv before and after it.
@@ -326,7 +336,9 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
   out.x = x0;
   out.normal_matrix.setConstant(u, u, nan);
   out.inverse.setConstant(u, u, nan);
-  out.history.reserve(static_cast<std::size_t>(std::min(std::max(options.max_iterations, 0), 16)));
+  if (options.record_history)
+    out.history.reserve(
+        static_cast<std::size_t>(std::min(std::max(options.max_iterations, 0), 16)));
 
   NormalEquations<Scalar, U> ne(u);
   ScaledCholesky<Scalar, U> chol(u);
@@ -377,7 +389,7 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
       // Converged: keep N of x_{k−1} (see GaussNewtonSummary), take vᵀPv at x_k.
       out.vtpv = model.vtpv(out.x);
       it.vtpv_after = out.vtpv;
-      out.history.push_back(it);
+      if (options.record_history) out.history.push_back(it);
       if (!isfinite(out.vtpv)) {
         out.status = GaussNewtonStatus::non_finite;
         return out;
@@ -387,7 +399,7 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
     }
     const bool finite = linearize();
     it.vtpv_after = out.vtpv;
-    out.history.push_back(it);
+    if (options.record_history) out.history.push_back(it);
     if (!finite) return out;
     increases =
         out.vtpv > it.vtpv_before * (Scalar(1) + options.divergence_margin) ? increases + 1 : 0;

@@ -3,6 +3,7 @@
 /// Umbrella header: photogrammetric space resection by the parametric method (collinearity
 /// equations, Gauss–Markov model La = F(Xa)) with its precision. See README.md.
 
+#include "batch.hpp"
 #include "collinearity.hpp"
 #include "distortion.hpp"
 #include "gauss_newton.hpp"

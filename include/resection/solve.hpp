@@ -114,6 +114,16 @@ struct Options {
   /// Fill Report::residuals (one pass over the points, 2 scalars each); false keeps the memory
   /// of a solve independent of n.
   bool store_residuals = true;
+  /// Fill Report::history (one small allocation per solve); false: a solve of the seed's model
+  /// makes no heap allocation at all (with store_residuals = false too).
+  bool store_history = true;
+  /// With at least subsample_min_points points (0: never), the first iterations run on a
+  /// subsample of about subsample_size points (every k-th, k = n / subsample_size) until they
+  /// converge; the adjustment then continues on all points from there. The answer is the same
+  /// (it converges on all points, to the same tolerances); only the first corrections are
+  /// cheaper, so that a solve of many points costs about two passes over them.
+  int subsample_min_points = 20000;
+  int subsample_size = 2000;
   /// With an approximation: try the closed-form start too when the adjustment from the
   /// approximation fails, or ends with vᵀPv > fallback_vtpv_factor·χ²(r; 0.999).
   bool closed_form_fallback = true;
@@ -177,30 +187,27 @@ struct CheckResult {
   Vector2<Scalar> difference = detail::not_computed<Vector2<Scalar>>();  ///< dx, dy [mm]
 };
 
-/// Everything solve() found. Fields not computed stay NaN (or empty); check usable() first.
+/// The fixed-size part of a resection's result: status, estimate and precision of the exterior
+/// orientation. It holds no heap memory, so that many of them (solve_batch()) cost no
+/// allocation; Report extends it. Fields not computed stay NaN; check usable() first.
 template <typename Scalar = double>
-struct Report {
+struct Solution {
   static constexpr Scalar nan() { return std::numeric_limits<Scalar>::quiet_NaN(); }
 
   Status status = Status::invalid_input;  ///< why the solver stopped
-  std::string message = "not solved";     ///< a sentence for a human, naming the point if any
   int iterations = 0;                     ///< corrections applied
-  /// Corrections (X0 Y0 Z0 [m], ω φ κ [rad]) and vᵀPv before and after each of them.
-  std::vector<GaussNewtonIteration<Scalar, kNumEop>> history;
   /// The adjusted exterior orientation (X0 Y0 Z0 in the input ground frame [m]; angles [rad],
   /// each wrapped into (−π, π]).
   ExteriorOrientation<Scalar> estimate =
       ExteriorOrientation<Scalar>::from_vector(Vector6<Scalar>::Constant(nan()));
   int num_points = 0;            ///< control points used
-  int num_observations = 0;      ///< n = 2 × points
+  int num_observations = 0;      ///< n = 2 × points (+ pseudo-observations)
   int num_parameters = kNumEop;  ///< u
   /// σ̂0², vᵀPv, redundancy, both covariances (m, rad; order X0 Y0 Z0 ω φ κ), std devs, ρ.
   Precision<Scalar, kNumEop> precision;
   /// Reciprocal 1-norm condition number of the Jacobi-scaled normal matrix D·N·D at the
   /// estimate, D = diag(1/√N_ii) (on singular_normal_matrix: the smallest Cholesky pivot, or 0).
   Scalar rcond = nan();
-  /// v = F(Xa) − Lb [mm] per point, in input order (empty unless Options::store_residuals).
-  std::vector<Vector2<Scalar>> residuals;
   /// Index of the point a failure concerns (numerical_failure, point_behind_camera,
   /// invalid_input), else −1.
   std::ptrdiff_t point = -1;
@@ -210,6 +217,24 @@ struct Report {
   ApproximationSource approximation_source = ApproximationSource::given;
   ExteriorOrientation<Scalar> approximation =
       ExteriorOrientation<Scalar>::from_vector(Vector6<Scalar>::Constant(nan()));
+
+  /// True only when the adjustment converged, well-conditioned, with every point in front of the
+  /// camera.
+  bool usable() const { return status == Status::converged; }
+};
+
+/// Everything solve() found: the Solution, the message, residuals, history and all that the
+/// models beyond the seed's add. Fields not computed stay NaN (or empty); check usable() first.
+template <typename Scalar = double>
+struct Report : Solution<Scalar> {
+  using Solution<Scalar>::nan;
+
+  std::string message = "not solved";  ///< a sentence for a human, naming the point if any
+  /// Corrections (X0 Y0 Z0 [m], ω φ κ [rad]) and vᵀPv before and after each of them (empty
+  /// with Options::store_history = false).
+  std::vector<GaussNewtonIteration<Scalar, kNumEop>> history;
+  /// v = F(Xa) − Lb [mm] per point, in input order (empty unless Options::store_residuals).
+  std::vector<Vector2<Scalar>> residuals;
   /// Other minima within Options::alternative_vtpv_ratio (or the other exact solutions of 3
   /// points), best first.
   std::vector<Alternative<Scalar>> alternatives;
@@ -237,10 +262,6 @@ struct Report {
   /// Residuals of the priors, adjusted − prior (X0 Y0 Z0 [m], ω φ κ [rad]); NaN without one.
   Vector6<Scalar> prior_residuals = Vector6<Scalar>::Constant(nan());
 
-  /// True only when the adjustment converged, well-conditioned, with every point in front of the
-  /// camera.
-  bool usable() const { return status == Status::converged; }
-
   /// The adjusted photo coordinates La = Lb + v [mm] of point i of `problem` (the problem that
   /// was solved; needs Options::store_residuals).
   Vector2<Scalar> adjusted_observation(const Problem<Scalar>& problem, std::size_t i) const {
@@ -260,21 +281,83 @@ class ResectionModel {
   static constexpr int kNumParams = kNumEop;
   using Vector = Vector6<Scalar>;
 
-  ResectionModel(const Problem<Scalar>& problem, const Vector3<Scalar>& centroid)
+  /// step > 1: the model of the subsample of every step-th point (0, step, 2·step, ...).
+  ResectionModel(const Problem<Scalar>& problem, const Vector3<Scalar>& centroid,
+                 std::size_t step = 1)
       : problem_(problem),
         centroid_(centroid),
-        w_(problem.image_sigma.cwiseAbs2().cwiseInverse()) {}
+        w_(problem.image_sigma.cwiseAbs2().cwiseInverse()),
+        step_(step > 0 ? step : 1) {}
 
   int num_params() const { return kNumParams; }
 
+  /// N, g and vᵀPv at x, accumulated in the image frame. With Q = M·d, d = X − X0, and
+  /// G = s·[1 0 −u; 0 1 −w] = ∂(x, y)/∂Q (s = −f/Qz, u = Qx/Qz, w = Qy/Qz), the collinearity
+  /// Jacobian (collinearity.hpp) factors as J = H·B with
+  ///
+  ///   H = [G, −G·[Q]×] (2×6, per point),   B = diag(−M, T) (6×6, per iteration),
+  ///
+  /// because ∂Q/∂X0 = −M and ∂Q/∂θ = (∂M/∂θ)·Mᵀ·Q = s_θ × Q = −[Q]×·s_θ for θ = ω, φ, κ, where
+  /// s_θ = vee((∂M/∂θ)·Mᵀ) (a skew-symmetric matrix) and T = [s_ω s_φ s_κ]. So
+  /// N = Bᵀ·(Σ HᵀPH)·B and g = Bᵀ·Σ HᵀPr: the per-point work is the few flops of H (two of
+  /// its twelve entries are 0) and the upper triangle of HᵀPH; the rotation of the sums to the
+  /// parameters is done once. Exact (the same J, up to rounding), tested against the
+  /// Jacobian of collinearity.hpp.
   template <class Acc>
   Eigen::Index linearize(const Vector& x, Acc& acc) const {
-    const Collinearity<Scalar> cam(ExteriorOrientation<Scalar>::from_vector(x), problem_.interior);
-    Matrix26<Scalar> J;
-    for (const auto& p : problem_.points) {
-      const Vector2<Scalar> r = cam.project(p.ground - centroid_, J) - p.image;
-      acc.add_diagonal(J, r, (w_ * p.weight).eval());
+    const std::size_t step = step_;
+    const RotationWithDerivatives<Scalar> rot = rotation_with_derivatives(x(3), x(4), x(5));
+    const Matrix3<Scalar>& M = rot.M;
+    const Vector3<Scalar> centre = x.template head<3>();
+    const Scalar f = problem_.interior.f, x0 = problem_.interior.x0, y0 = problem_.interior.y0;
+    Matrix6<Scalar> NH = Matrix6<Scalar>::Zero();  // Σ HᵀPH (upper triangle)
+    Scalar gH[6] = {};                             // Σ HᵀPr
+    Scalar vtpv(0);
+    const auto& points = problem_.points;
+    for (std::size_t i = 0; i < points.size(); i += step) {
+      const auto& p = points[i];
+      const Vector3<Scalar> Q = M * (p.ground - centroid_ - centre);
+      const Scalar iqz = Scalar(1) / Q(2);
+      const Scalar s = -f * iqz;
+      const Scalar a = s * Q(0) * iqz;  // s·u
+      const Scalar b = s * Q(1) * iqz;  // s·w
+      const Scalar rx = x0 + s * Q(0) - p.image(0);
+      const Scalar ry = y0 + s * Q(1) - p.image(1);
+      const Scalar h0[6] = {s, Scalar(0), -a, -a * Q(1), a * Q(0) - f, -s * Q(1)};
+      const Scalar h1[6] = {Scalar(0), s, -b, f - b * Q(1), b * Q(0), s * Q(0)};
+      const Scalar wx = w_(0) * p.weight, wy = w_(1) * p.weight;
+      Scalar wh0[6], wh1[6];
+      for (int k = 0; k < 6; ++k) {
+        wh0[k] = wx * h0[k];
+        wh1[k] = wy * h1[k];
+        gH[k] += wh0[k] * rx + wh1[k] * ry;
+      }
+      for (int c = 0; c < 6; ++c)
+        for (int r = 0; r <= c; ++r) NH(r, c) += h0[r] * wh0[c] + h1[r] * wh1[c];
+      vtpv += wx * rx * rx + wy * ry * ry;
     }
+    NH.template triangularView<Eigen::StrictlyLower>() = NH.transpose();
+    // T = [s_ω s_φ s_κ], s_θ = vee((∂M/∂θ)·Mᵀ).
+    Matrix3<Scalar> T;
+    const Matrix3<Scalar>* dM[3] = {&rot.dM_domega, &rot.dM_dphi, &rot.dM_dkappa};
+    for (int k = 0; k < 3; ++k) {
+      const Matrix3<Scalar> S = dM[k]->lazyProduct(M.transpose());
+      T.col(k) << S(2, 1), S(0, 2), S(1, 0);
+    }
+    // N = Bᵀ·NH·B and g = Bᵀ·gH with B = diag(−M, T), block by block.
+    Matrix6<Scalar> N;
+    const Matrix3<Scalar> N11M = NH.template topLeftCorner<3, 3>().lazyProduct(M);
+    const Matrix3<Scalar> N12T = NH.template topRightCorner<3, 3>().lazyProduct(T);
+    const Matrix3<Scalar> N22T = NH.template bottomRightCorner<3, 3>().lazyProduct(T);
+    N.template topLeftCorner<3, 3>() = M.transpose().lazyProduct(N11M);
+    N.template topRightCorner<3, 3>() = -M.transpose().lazyProduct(N12T);
+    N.template bottomLeftCorner<3, 3>() = N.template topRightCorner<3, 3>().transpose();
+    N.template bottomRightCorner<3, 3>() = T.transpose().lazyProduct(N22T);
+    const Vector3<Scalar> g_pos(gH[0], gH[1], gH[2]), g_rot(gH[3], gH[4], gH[5]);
+    const Vector3<Scalar> Mt_g = M.transpose() * g_pos;
+    Vector6<Scalar> g;
+    g << -Mt_g, T.transpose() * g_rot;
+    acc.add_normal(N, g, vtpv);
     return -1;
   }
 
@@ -288,7 +371,7 @@ class ResectionModel {
     if (out != nullptr) out->resize(problem_.points.size());
     first_behind_ = -1;
     Scalar sum(0);
-    for (std::size_t i = 0; i < problem_.points.size(); ++i) {
+    for (std::size_t i = 0; i < problem_.points.size(); i += step_) {
       const auto& p = problem_.points[i];
       const Vector3<Scalar> Q = cam.image_frame(p.ground - centroid_);
       const Scalar s = -io.f / Q(2);
@@ -319,8 +402,9 @@ class ResectionModel {
  private:
   const Problem<Scalar>& problem_;
   Vector3<Scalar> centroid_;
-  Vector2<Scalar> w_;  // diagonal of P = diag(1/σx², 1/σy²)
-  std::vector<Vector2<Scalar>>* residuals_ = nullptr;
+  Vector2<Scalar> w_;     // diagonal of P = diag(1/σx², 1/σy²)
+  std::size_t step_ = 1;  // every step_-th point (a subsample when > 1)
+  std::vector<Vector2<Scalar>>* residuals_ = nullptr;  // not with step_ > 1
   mutable std::ptrdiff_t first_behind_ = -1;
 };
 
@@ -331,6 +415,9 @@ struct PointScan {
   Scalar spread = Scalar(0);        ///< E2(S)/tr(S)², see Options::collinearity_tolerance
   Scalar image_extent = Scalar(0);  ///< max |(x, y)_i − (x, y)_0| [mm]
   bool finite = true;               ///< every coordinate finite, every weight factor > 0
+  /// is_plain(problem): the seed's model (its conditions on the points found in the same pass)
+  bool plain = true;
+  int weighted_ground = 0;  ///< ground coordinates with σ > 0 (pseudo-observations)
 };
 
 /// Centroid g of the ground points, their spread E2(S)/tr(S)² where S = Σ(X − g)(X − g)ᵀ and
@@ -349,6 +436,7 @@ PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
   Matrix3<Scalar> S = Matrix3<Scalar>::Zero();
   Scalar extent2(0);
   bool weights_positive = true;
+  bool plain_points = true;
   for (const auto& p : problem.points) {
     const Vector3<Scalar> d = p.ground - origin;
     sum += d;
@@ -356,7 +444,13 @@ PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
     const Scalar e2 = (p.image - image0).squaredNorm();
     extent2 = e2 > extent2 ? e2 : extent2;
     weights_positive = weights_positive && p.weight > Scalar(0) && isfinite(p.weight);
+    const bool fixed_ground = ground_fixed(problem, p);
+    plain_points = plain_points && fixed_ground && std::isnan(p.sigma(0)) && p.rho == Scalar(0);
+    if (!fixed_ground)
+      out.weighted_ground += int((ground_sigma(problem, p).array() > Scalar(0)).count());
   }
+  out.plain = plain_points && !problem.interior.distorted() && num_unknowns(problem) == kNumEop &&
+              num_priors(problem) == 0;
   const Scalar n = Scalar(problem.points.size());
   const Vector3<Scalar> m = sum / n;
   out.centroid = origin + m;
@@ -377,68 +471,116 @@ inline std::string format_number(double v, const char* fmt = "%.6g") {
   return buf;
 }
 
-/// The report fields that follow from the problem alone: counts, redundancy, unit weights.
+/// The fields that follow from the problem alone: counts, redundancy, unit weights (the
+/// weighted ground coordinates, one parameter and one pseudo-observation each, from the scan).
 template <typename Scalar>
-void describe_problem(const Problem<Scalar>& problem, Report<Scalar>& report) {
-  report.relative_precision = !problem.sigma_given;
-  report.num_points = static_cast<int>(problem.points.size());
-  int ground = 0;  // weighted ground coordinates: one parameter and one pseudo-observation each
-  for (const auto& p : problem.points)
-    if (!ground_fixed(problem, p)) ground += int((ground_sigma(problem, p).array() > 0).count());
-  report.num_observations = 2 * report.num_points + num_priors(problem) + ground;
-  report.num_parameters = num_unknowns(problem) + ground;
-  report.precision.redundancy = report.num_observations - report.num_parameters;
+void describe_problem(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+                      Solution<Scalar>& out) {
+  out.relative_precision = !problem.sigma_given;
+  out.num_points = static_cast<int>(problem.points.size());
+  out.num_observations = 2 * out.num_points + num_priors(problem) + scan.weighted_ground;
+  out.num_parameters = num_unknowns(problem) + scan.weighted_ground;
+  out.precision.redundancy = out.num_observations - out.num_parameters;
+}
+
+/// describe_problem() for a Report: also the interior orientation and the redundancy of all
+/// parameters.
+template <typename Scalar>
+void describe_problem(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+                      Report<Scalar>& report) {
+  describe_problem(problem, scan, static_cast<Solution<Scalar>&>(report));
   report.parameters.redundancy = report.precision.redundancy;
   report.interior = problem.interior;
 }
 
-/// The checks before any adjustment: returns false, with the report's status and message set,
-/// when the problem cannot be solved; otherwise fills *scan.
+/// The outcome of check_problem(): ok (status converged), or the status and what is wrong.
+struct ProblemCheck {
+  Status status = Status::converged;
+  Validation validation;  ///< the message and the point when not ok
+  bool ok() const { return status == Status::converged; }
+};
+
+/// The checks before any adjustment; fills *scan. Makes no heap allocation when it passes.
 template <typename Scalar>
-bool precheck(const Problem<Scalar>& problem, const Options<Scalar>& options,
-              Report<Scalar>& report, PointScan<Scalar>* scan) {
-  describe_problem(problem, report);
-  auto fail = [&report](Status status, const Validation& v) {
-    report.status = status;
-    report.message = v.message;
-    report.point = v.point == static_cast<std::size_t>(-1) ? -1 : std::ptrdiff_t(v.point);
-    return false;
+ProblemCheck check_problem(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                           PointScan<Scalar>* scan) {
+  ProblemCheck c;
+  auto fail = [&c](Status status, Validation v) {
+    c.status = status;
+    c.validation = std::move(v);
+    return c;
   };
-  const Validation settings = validate_settings(problem);
+  Validation settings = validate_settings(problem);
   if (!settings.ok)
     return fail(
         problem.points.size() < 3 || 2 * problem.points.size() + std::size_t(num_priors(problem)) <
                                          std::size_t(num_unknowns(problem))
             ? Status::too_few_points
             : Status::invalid_input,
-        settings);
-  if (!is_plain(problem)) {
-    const Validation v = validate(problem);
-    if (!v.ok) return fail(Status::invalid_input, v);
-  }
+        std::move(settings));
   *scan = scan_points(problem);
+  if (!scan->plain) {
+    Validation v = validate(problem);
+    if (!v.ok) return fail(Status::invalid_input, std::move(v));
+  }
   if (!scan->finite) {
-    const Validation v = validate(problem);  // name the point
-    if (!v.ok) return fail(Status::invalid_input, v);
+    Validation v = validate(problem);  // name the point
+    if (!v.ok) return fail(Status::invalid_input, std::move(v));
     Validation overflow;
     overflow.message = "the coordinates are too large: their sums overflow";
-    return fail(Status::numerical_failure, overflow);
+    return fail(Status::numerical_failure, std::move(overflow));
   }
   if (!(scan->spread > options.collinearity_tolerance)) {
     Validation v;
     v.message =
         "the ground points are collinear (or coincide): the rotation about their line is not "
         "determined; add a control point off the line";
-    return fail(Status::collinear_points, v);
+    return fail(Status::collinear_points, std::move(v));
   }
   if (!(scan->image_extent > options.coincidence_tolerance * problem.interior.f)) {
     Validation v;
     v.message = "all photo points are at one place (within " +
                 format_number(double(scan->image_extent)) +
                 " mm): they determine no orientation; check the photo coordinates";
-    return fail(Status::coincident_image_points, v);
+    return fail(Status::coincident_image_points, std::move(v));
   }
-  return true;
+  return c;
+}
+
+/// check_problem() for a Report: returns false, with the report's status and message set, when
+/// the problem cannot be solved; otherwise fills *scan.
+template <typename Scalar>
+bool precheck(const Problem<Scalar>& problem, const Options<Scalar>& options,
+              Report<Scalar>& report, PointScan<Scalar>* scan) {
+  ProblemCheck c = check_problem(problem, options, scan);
+  describe_problem(problem, *scan, report);
+  if (c.ok()) return true;
+  report.status = c.status;
+  report.message = std::move(c.validation.message);
+  report.point =
+      c.validation.point == static_cast<std::size_t>(-1) ? -1 : std::ptrdiff_t(c.validation.point);
+  return false;
+}
+
+/// True when a usable adjustment fits so poorly that solve() tries the closed-form start too:
+/// vᵀPv > Options::fallback_vtpv_factor·χ²(r; 0.999) (the quantile is computed only when vᵀPv
+/// exceeds factor·r at all, as χ²(r; 0.999) > r).
+template <typename Scalar>
+bool poor_fit(const Options<Scalar>& options, const Solution<Scalar>& s) {
+  const int r = s.precision.redundancy;
+  return s.usable() && r > 0 && s.precision.vtpv > options.fallback_vtpv_factor * r &&
+         s.precision.vtpv > options.fallback_vtpv_factor * stats::chi2_quantile(0.999, r);
+}
+
+/// The status of a converged adjustment: point_behind_camera (*point set), ill_conditioned or
+/// converged.
+template <typename Scalar, class Model, class Summary>
+Status converged_status(const Options<Scalar>& options, const Model& model, const Summary& gn,
+                        std::ptrdiff_t* point) {
+  *point = model.first_behind();  // from the last vtpv() pass
+  if (*point >= 0) return Status::point_behind_camera;
+  if (gn.rcond < options.ill_conditioned_rcond) return Status::ill_conditioned;
+  return Status::converged;
 }
 
 /// The status and message of an adjustment from its Gauss–Newton summary.
@@ -456,15 +598,14 @@ void conclude(const Problem<Scalar>& problem, const Options<Scalar>& options, co
   };
   switch (gn.status) {
     case GaussNewtonStatus::converged: {
-      const std::ptrdiff_t behind = model.first_behind();  // from the last vtpv() pass
-      if (behind >= 0) {
-        report.status = Status::point_behind_camera;
+      std::ptrdiff_t behind = -1;
+      report.status = converged_status(options, model, gn, &behind);
+      if (report.status == Status::point_behind_camera) {
         report.point = behind;
         report.message = describe_point(problem.points[std::size_t(behind)]) +
                          " is behind the camera at the solution (Qz ≥ 0): check the "
                          "approximation, the sign of f and the point's identification";
-      } else if (gn.rcond < options.ill_conditioned_rcond) {
-        report.status = Status::ill_conditioned;
+      } else if (report.status == Status::ill_conditioned) {
         report.message =
             "converged, but the normal matrix is ill-conditioned (condition number " +
             detail::format_number(1.0 / double(gn.rcond), "%.3g") +
@@ -472,7 +613,6 @@ void conclude(const Problem<Scalar>& problem, const Options<Scalar>& options, co
             "the control points with its axis perpendicular to their plane), where the "
             "resection is indeterminate; use other or more control points";
       } else {
-        report.status = Status::converged;
         report.message = "converged after " + std::to_string(gn.iterations) + " iterations";
       }
       break;
@@ -573,28 +713,61 @@ void exterior_precision(Report<Scalar>& report) {
     }
 }
 
-/// The seed's model (is_plain()): fixed-size Gauss–Newton, no heap allocation.
+/// The seed's model (is_plain()): fixed-size Gauss–Newton, no heap allocation. Fills the
+/// estimate, precision, iterations and rcond of `out` and returns the adjuster's summary (the
+/// caller concludes the status); records the residuals into *residuals (when not null) and
+/// the corrections into *history (when not null and Options::store_history). With many points
+/// (Options::subsample_min_points) the first iterations run on a subsample.
 template <typename Scalar>
-void adjust_plain(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
-                  const ExteriorOrientation<Scalar>& approximation, const Options<Scalar>& options,
-                  Report<Scalar>& report) {
+GaussNewtonSummary<Scalar, kNumEop> adjust_plain(
+    const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+    const ExteriorOrientation<Scalar>& approximation, const Options<Scalar>& options,
+    Solution<Scalar>& out, ResectionModel<Scalar>& model,
+    std::vector<GaussNewtonIteration<Scalar, kNumEop>>* history) {
   const Vector3<Scalar> g = scan.centroid;
-  detail::ResectionModel<Scalar> model(problem, g);
-  model.record_residuals(options.store_residuals ? &report.residuals : nullptr);
   Vector6<Scalar> x0 = approximation.to_vector();
   x0.template head<3>() -= g;
   Vector6<Scalar> tol;
   tol << Vector3<Scalar>::Constant(options.position_tolerance),
       Vector3<Scalar>::Constant(options.angle_tolerance);
-  auto gn = gauss_newton(model, x0, tol, options.gauss_newton);
-  report.history = std::move(gn.history);
+  GaussNewtonOptions<Scalar> gno = options.gauss_newton;
+  gno.record_history = options.store_history && history != nullptr;
+  const std::size_t n = problem.points.size();
+  if (options.subsample_min_points > 0 && options.subsample_size > 0 &&
+      n >= std::size_t(options.subsample_min_points)) {
+    // The subsample's start: only a converged, well-conditioned subsample answer replaces x0
+    // (anything else, and the full adjustment starts from the approximation as given).
+    const std::size_t step = n / std::size_t(options.subsample_size);
+    ResectionModel<Scalar> sub(problem, g, step);
+    GaussNewtonOptions<Scalar> so = gno;
+    so.record_history = false;
+    const auto gs = gauss_newton(sub, x0, tol, so);
+    std::ptrdiff_t behind = -1;
+    if (gs.status == GaussNewtonStatus::converged &&
+        converged_status(options, sub, gs, &behind) == Status::converged)
+      x0 = gs.x;
+  }
+  auto gn = gauss_newton(model, x0, tol, gno);
+  if (history != nullptr) *history = std::move(gn.history);
   Vector6<Scalar> x = gn.x;
   x.template head<3>() += g;
   for (int i = kOmega; i <= kKappa; ++i) x(i) = wrap_angle(x(i));  // the same M, in (−π, π]
-  report.estimate = ExteriorOrientation<Scalar>::from_vector(x);
-  report.rcond = gn.rcond;
-  report.precision =
-      compute_precision<Scalar, kNumEop>(gn.inverse, gn.vtpv, report.precision.redundancy);
+  out.estimate = ExteriorOrientation<Scalar>::from_vector(x);
+  out.rcond = gn.rcond;
+  out.iterations = gn.iterations;
+  out.precision = compute_precision<Scalar, kNumEop>(gn.inverse, gn.vtpv, out.precision.redundancy);
+  return gn;
+}
+
+/// adjust_plain() for a Report: residuals, history, status and message.
+template <typename Scalar>
+void adjust_plain(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+                  const ExteriorOrientation<Scalar>& approximation, const Options<Scalar>& options,
+                  Report<Scalar>& report) {
+  ResectionModel<Scalar> model(problem, scan.centroid);
+  model.record_residuals(options.store_residuals ? &report.residuals : nullptr);
+  const auto gn = adjust_plain(problem, scan, approximation, options, report, model,
+                               options.store_history ? &report.history : nullptr);
   conclude(problem, options, model, gn, report);
 }
 
@@ -749,9 +922,9 @@ template <typename Scalar>
 void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
                  const ExteriorOrientation<Scalar>& approximation, const Options<Scalar>& options,
                  Report<Scalar>& report) {
-  describe_problem(problem, report);
+  describe_problem(problem, scan, report);
   report.approximation = approximation;
-  if (is_plain(problem)) {
+  if (scan.plain) {
     adjust_plain(problem, scan, approximation, options, report);
     report.parameter_index = {kX0, kY0, kZ0, kOmega, kPhi, kKappa};
     const auto& e = report.precision;
@@ -891,10 +1064,7 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
         report.status == Status::ill_conditioned ||
         (report.status == Status::singular_normal_matrix && report.iterations == 0);
     const bool failed = !report.usable() && !diagnostic;
-    // χ²(r; 0.999) > r: the quantile is computed only when vᵀPv exceeds factor·r at all.
-    const bool poor_fit =
-        report.usable() && r > 0 && report.precision.vtpv > options.fallback_vtpv_factor * r &&
-        report.precision.vtpv > options.fallback_vtpv_factor * stats::chi2_quantile(0.999, r);
+    const bool poor_fit = detail::poor_fit(options, report);
     bool any_fixed = false;  // a fixed parameter holds the given approximation: no other start
     for (bool f : problem.fixed) any_fixed = any_fixed || f;
     if (options.closed_form_fallback && !any_fixed && (failed || poor_fit || r == 0)) {

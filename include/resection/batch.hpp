@@ -1,0 +1,126 @@
+#pragma once
+/// \file batch.hpp
+/// Many independent resections: solve_compact(), the Solution of solve() without the Report's
+/// heap-allocated parts, and solve_batch(), which runs it over a batch of problems in a pool of
+/// standard-library threads (parallel_for()).
+///
+/// solve_compact() of the seed's model (is_plain()) from an approximation makes no heap
+/// allocation: the checks, the fixed-size Gauss–Newton and the precision run on the stack.
+/// Whatever it cannot settle on that path (another model, an adjustment that fails or fits so
+/// poorly that solve() tries the closed-form start as well, no redundancy) goes through solve()
+/// itself, and the Solution part of its Report is returned: the answer is always solve()'s.
+
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "solve.hpp"
+
+namespace resection {
+
+/// The Solution of solve(problem, approximation, options): status, estimate, iterations and
+/// precision (both covariances) of the exterior orientation, with no message, residuals or
+/// history. No heap allocation for the seed's model when the adjustment converges with a
+/// plausible fit and redundancy > 0.
+template <typename Scalar>
+Solution<Scalar> solve_compact(const Problem<Scalar>& problem,
+                               const ExteriorOrientation<Scalar>& approximation,
+                               const Options<Scalar>& options = {}) {
+  detail::PointScan<Scalar> scan;
+  if (approximation.to_vector().allFinite() &&
+      detail::check_problem(problem, options, &scan).ok() && scan.plain) {
+    Solution<Scalar> s;
+    detail::describe_problem(problem, scan, s);
+    if (s.precision.redundancy > 0) {
+      s.approximation = approximation;
+      detail::ResectionModel<Scalar> model(problem, scan.centroid);
+      const auto gn =
+          detail::adjust_plain(problem, scan, approximation, options, s, model, nullptr);
+      if (gn.status == GaussNewtonStatus::converged) {
+        s.status = detail::converged_status(options, model, gn, &s.point);
+        if (s.usable() && !detail::poor_fit(options, s)) return s;
+      }
+    }
+  }
+  Options<Scalar> o = options;
+  o.store_residuals = false;
+  o.store_history = false;
+  return Solution<Scalar>(solve(problem, approximation, o));
+}
+
+/// Calls f(i) for i = 0 … count − 1 on `threads` threads (≤ 1: on the calling thread), each
+/// taking the next chunk of indices from a shared counter, so that uneven problems balance.
+/// The calls for different i must be independent. An exception thrown by f stops the loop and
+/// is rethrown on the calling thread.
+template <class F>
+void parallel_for(std::size_t count, int threads, F&& f) {
+  if (threads <= 1 || count < 2) {
+    for (std::size_t i = 0; i < count; ++i) f(i);
+    return;
+  }
+  const std::size_t workers = std::min<std::size_t>(std::size_t(threads), count);
+  // Chunks of about count / (16·workers), at least 1: few atomic operations, fine balance.
+  const std::size_t chunk = std::max<std::size_t>(1, count / (16 * workers));
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&]() {
+    try {
+      for (;;) {
+        const std::size_t begin = next.fetch_add(chunk);
+        if (begin >= count || stop.load(std::memory_order_relaxed)) return;
+        const std::size_t end = std::min(count, begin + chunk);
+        for (std::size_t i = begin; i < end; ++i) f(i);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      stop = true;
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(workers - 1);
+  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+/// The number of hardware threads (at least 1).
+inline int hardware_threads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : int(n);
+}
+
+/// solve_compact() of every problem from its approximation (approximations[i] for
+/// problems[i]), on `threads` threads (0: hardware_threads()); results in input order.
+/// An approximation with a non-finite value means "none": that problem is solved from the
+/// closed-form start (solve(problem, options)). The sizes of the two vectors must agree;
+/// otherwise every result is invalid_input.
+template <typename Scalar>
+std::vector<Solution<Scalar>> solve_batch(
+    const std::vector<Problem<Scalar>>& problems,
+    const std::vector<ExteriorOrientation<Scalar>>& approximations,
+    const Options<Scalar>& options = {}, int threads = 1) {
+  std::vector<Solution<Scalar>> out(problems.size());
+  if (approximations.size() != problems.size()) return out;  // each: invalid_input
+  if (threads == 0) threads = hardware_threads();
+  parallel_for(problems.size(), threads, [&](std::size_t i) {
+    if (approximations[i].to_vector().allFinite()) {
+      out[i] = solve_compact(problems[i], approximations[i], options);
+    } else if constexpr (std::is_same<Scalar, double>::value) {
+      Options<Scalar> o = options;
+      o.store_residuals = false;
+      o.store_history = false;
+      out[i] = Solution<Scalar>(solve(problems[i], o));
+    }
+  });
+  return out;
+}
+
+}  // namespace resection
