@@ -22,6 +22,7 @@ project(resection
 option(RESECTION_BUILD_CLI "Build the resect command-line tool" ${RESECTION_TOP_LEVEL})
 option(RESECTION_BUILD_TESTS "Build the tests" ${RESECTION_TOP_LEVEL})
 option(RESECTION_BUILD_BENCH "Build the benchmark programs" ${RESECTION_TOP_LEVEL})
+option(RESECTION_BENCH_PEERS "Benchmark against OpenCV and Ceres when they are found" ON)
 option(RESECTION_INSTALL "Generate the install target" ${RESECTION_TOP_LEVEL})
 
 if(NOT TARGET Eigen3::Eigen)

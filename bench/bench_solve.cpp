@@ -1,22 +1,42 @@
-// resection-bench: times solve() with the whole precision report (a plain steady_clock harness,
-// medians over repetitions). Cases: the seed's exercise from its approximation, and a seeded
-// near-vertical scene of 10⁶ points. Run from a Release build:
+// resection-bench: times resection and, when CMake found them, the peers a user would pick
+// instead (OpenCV solvePnP SOLVEPNP_ITERATIVE, Ceres with an analytic cost and
+// DENSE_NORMAL_CHOLESKY, ceres::TinySolver) on the same problems from the same approximation,
+// and prints each solver's difference from a long-double reference solution next to its time.
+// A plain steady_clock harness: medians over repetitions, one core (but the parallel batch).
+//
 //   cmake --preset release && cmake --build --preset release && build/release/bench/resection-bench
+//   build/release/bench/resection-bench --json      # an array of {case, solver, median_us, ...}
+//   build/release/bench/resection-bench --quick     # smaller cases (a smoke test, seconds)
 
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <resection/batch.hpp>
 #include <resection/resection.hpp>
+#include <string>
 #include <vector>
 
+#include "peers.hpp"
+#include "reference.hpp"
 #include "support/exercise.hpp"
 #include "support/scenes.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using bench::Pose;
+using EO = resection::ExteriorOrientation<double>;
+
+volatile double sink = 0;  // keeps the optimiser from dropping the solves
 
 double peak_rss_mib() {
   rusage u{};
@@ -24,122 +44,375 @@ double peak_rss_mib() {
   return double(u.ru_maxrss) / 1024.0;  // Linux: KiB
 }
 
-// Median over `reps` timings of `batch` calls each, in microseconds per call.
+double current_rss_mib() {
+  long pages = 0, resident = 0;
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return double(resident) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Median over repetitions of the time of one call [µs]: `inner` calls per repetition, chosen so
+// that a repetition lasts about 20 ms, and as many repetitions (3 to 15) as fit in `budget_s`.
 template <class F>
-double median_us(int reps, int batch, F&& f) {
+double median_us(F&& f, double budget_s = 2.0) {
+  auto t0 = Clock::now();
+  f();  // warm-up, and a first estimate
+  const double once = std::max(seconds_since(t0), 1e-8);
+  const int inner = std::max(1, int(0.02 / once));
+  const int reps = std::clamp(int(budget_s / (once * inner)), 3, 15);
   std::vector<double> t;
   for (int r = 0; r < reps; ++r) {
-    const auto t0 = Clock::now();
-    for (int i = 0; i < batch; ++i) f();
-    t.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / batch);
+    t0 = Clock::now();
+    for (int i = 0; i < inner; ++i) f();
+    t.push_back(seconds_since(t0) * 1e6 / inner);
   }
   std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
   return t[t.size() / 2];
 }
 
-volatile double sink = 0;  // keeps the optimiser from dropping the solves
+struct Row {
+  std::string case_name, solver;
+  double median_us = NAN, diff_m = NAN, diff_deg = NAN, peak_rss_mib = NAN, input_rss_mib = NAN;
+  int failures = 0;  // batch: problems without a usable answer
+  int threads = 1;
+};
+
+Pose pose_of(const resection::Solution<double>& s) {
+  Pose p;
+  p.centre = s.estimate.position;
+  p.angles << s.estimate.omega, s.estimate.phi, s.estimate.kappa;
+  p.ok = s.usable();
+  return p;
+}
+
+// A solver of one problem: its answer from the problem (and its peer form) and the start.
+struct Solver {
+  std::string name;
+  std::function<Pose(const resection::Problem<double>&, const bench::PeerProblem&, const EO*)>
+      solve;
+  bool needs_start = true;
+};
+
+std::vector<Solver> solvers() {
+  std::vector<Solver> s;
+  s.push_back({"resection",
+               [](const resection::Problem<double>& p, const bench::PeerProblem&, const EO* a) {
+                 if (a != nullptr) {
+                   const auto r = resection::solve(p, *a);  // the whole Report
+                   sink = sink + r.precision.std_dev(0);
+                   return pose_of(r);
+                 }
+                 const auto r = resection::solve(p);
+                 sink = sink + r.precision.std_dev(0);
+                 return pose_of(r);
+               },
+               false});
+#ifdef RESECTION_BENCH_OPENCV
+  s.push_back({"opencv_iterative",
+               [](const resection::Problem<double>&, const bench::PeerProblem& q, const EO* a) {
+                 return bench::solve_opencv(q, a);
+               },
+               false});
+#endif
+#ifdef RESECTION_BENCH_CERES
+  s.push_back({"ceres_analytic",
+               [](const resection::Problem<double>&, const bench::PeerProblem& q, const EO* a) {
+                 return bench::solve_ceres(q, *a);
+               },
+               true});
+  s.push_back({"ceres_tiny",
+               [](const resection::Problem<double>&, const bench::PeerProblem& q, const EO* a) {
+                 return bench::solve_tiny(q, *a);
+               },
+               true});
+#endif
+  return s;
+}
+
+// Runs `fn` in a child process and returns the Row it produced, with the child's peak RSS
+// (the input the child inherited is resident in it, so peak − input is what the solve added).
+Row in_child(const std::function<Row()>& fn) {
+  int fds[2];
+  if (pipe(fds) != 0) return fn();
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    Row r = fn();
+    r.peak_rss_mib = peak_rss_mib();
+    char buf[512];
+    const int len =
+        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g %.17g %d", r.median_us, r.diff_m,
+                      r.diff_deg, r.peak_rss_mib, r.input_rss_mib, r.failures);
+    if (write(fds[1], buf, std::size_t(len)) != len) _exit(1);
+    _exit(0);
+  }
+  close(fds[1]);
+  Row r;
+  char buf[512] = {};
+  std::size_t got = 0;
+  ssize_t k;
+  while ((k = read(fds[0], buf + got, sizeof buf - 1 - got)) > 0) got += std::size_t(k);
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (std::sscanf(buf, "%lf %lf %lf %lf %lf %d", &r.median_us, &r.diff_m, &r.diff_deg,
+                  &r.peak_rss_mib, &r.input_rss_mib, &r.failures) != 6)
+    r.failures = -1;
+  return r;
+}
+
+// One problem, every solver: median time and difference from the reference.
+void single_case(const std::string& name, const resection::Problem<double>& problem,
+                 const EO* approximation, const EO& reference_start, bool child,
+                 std::vector<Row>& rows) {
+  const Pose ref = bench::reference_solution(problem, reference_start);
+  const bench::PeerProblem peer = bench::prepare(problem);
+  const double budget = problem.points.size() >= 100000 ? 6.0 : 2.0;
+  for (const auto& s : solvers()) {
+    if (approximation == nullptr && s.needs_start) continue;
+    auto run = [&]() {
+      Row r;
+      r.input_rss_mib = current_rss_mib();
+      const Pose p = s.solve(problem, peer, approximation);
+      bench::difference(p, ref, r.diff_m, r.diff_deg);
+      r.median_us = median_us([&] { s.solve(problem, peer, approximation); }, budget);
+      return r;
+    };
+    Row r = child ? in_child(run) : run();
+    r.case_name = name;
+    r.solver = s.name;
+    rows.push_back(r);
+    std::fprintf(stderr, "  %-18s %-18s %12.3f us\n", name.c_str(), s.name.c_str(), r.median_us);
+  }
+}
+
+// A batch of independent problems: mean time per problem over the whole batch.
+void batch_case(const std::vector<resection::Problem<double>>& problems,
+                const std::vector<EO>& approximations, std::vector<Row>& rows) {
+  std::vector<Pose> refs;
+  std::vector<bench::PeerProblem> peers;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    refs.push_back(bench::reference_solution(problems[i], approximations[i]));
+    peers.push_back(bench::prepare(problems[i]));
+  }
+  const double count = double(problems.size());
+  auto finish = [&](Row r, const std::vector<Pose>& poses) {
+    r.diff_m = r.diff_deg = 0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      double dm, dd;
+      bench::difference(poses[i], refs[i], dm, dd);
+      if (!poses[i].ok) ++r.failures;
+      r.diff_m = std::max(r.diff_m, dm);
+      r.diff_deg = std::max(r.diff_deg, dd);
+    }
+    rows.push_back(r);
+    std::fprintf(stderr, "  %-18s %-18s %12.3f us per problem (%d thread(s))\n",
+                 r.case_name.c_str(), r.solver.c_str(), r.median_us, r.threads);
+  };
+  // resection: solve_batch (status, estimate and both covariances of each), 1 and 2 threads,
+  // into an output vector kept from one repetition to the next (a warm-up batch first).
+  std::vector<resection::Solution<double>> out;
+  resection::solve_batch(problems, approximations, out, {}, 1);
+  for (int threads : {1, 2}) {
+    std::vector<double> t;
+    for (int rep = 0; rep < 3; ++rep) {
+      const auto t0 = Clock::now();
+      resection::solve_batch(problems, approximations, out, {}, threads);
+      t.push_back(seconds_since(t0) * 1e6 / count);
+    }
+    std::sort(t.begin(), t.end());
+    Row r;
+    r.case_name = threads == 1 ? "batch" : "batch_parallel";
+    r.solver = "resection";
+    r.threads = threads;
+    r.median_us = t[1];
+    std::vector<Pose> poses;
+    for (const auto& s : out) poses.push_back(pose_of(s));
+    finish(r, poses);
+  }
+  for (const auto& s : solvers()) {
+    if (s.name == "resection") continue;
+    std::vector<Pose> poses(problems.size());
+    const auto t0 = Clock::now();
+    for (std::size_t i = 0; i < problems.size(); ++i)
+      poses[i] = s.solve(problems[i], peers[i], &approximations[i]);
+    Row r;
+    r.case_name = "batch";
+    r.solver = s.name;
+    r.median_us = seconds_since(t0) * 1e6 / count;
+    finish(r, poses);
+  }
+}
+
+// The CLI on a file of n points: `resect --check FILE` (read and validate only) against
+// `resect FILE` (read, solve, report), both to /dev/null; median of 3 runs each [µs].
+void cli_case(int n, std::vector<Row>& rows) {
+#ifdef RESECTION_BENCH_RESECT
+  const auto scene = testdata::near_vertical(n, 99, 0.005);
+  const std::string path = "/tmp/resection-bench-" + std::to_string(getpid()) + ".txt";
+  {
+    std::ofstream out(path);
+    const auto& a = scene.approximation;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "f %.3f\npp %.3f %.3f\nsigma %.4f\napprox %.3f %.3f %.3f %.6f %.6f %.6f\n",
+                  scene.problem.interior.f, scene.problem.interior.x0, scene.problem.interior.y0,
+                  scene.problem.image_sigma(0), a.position.x(), a.position.y(), a.position.z(),
+                  resection::rad_to_deg(a.omega), resection::rad_to_deg(a.phi),
+                  resection::rad_to_deg(a.kappa));
+    out << line;
+    for (const auto& p : scene.problem.points) {
+      std::snprintf(line, sizeof line, "%s %.4f %.4f %.3f %.3f %.3f\n", p.id.c_str(), p.image.x(),
+                    p.image.y(), p.ground.x(), p.ground.y(), p.ground.z());
+      out << line;
+    }
+  }
+  for (const char* mode : {"--check", ""}) {
+    const std::string cmd =
+        std::string("'") + RESECTION_BENCH_RESECT + "' " + mode + " '" + path + "' > /dev/null";
+    std::vector<double> t;
+    for (int rep = 0; rep < 3; ++rep) {
+      const auto t0 = Clock::now();
+      const int rc = std::system(cmd.c_str());
+      t.push_back(seconds_since(t0) * 1e6);
+      if (rc != 0) std::fprintf(stderr, "  %s failed (%d)\n", cmd.c_str(), rc);
+    }
+    std::sort(t.begin(), t.end());
+    Row r;
+    r.case_name = "cli_n" + std::to_string(n);
+    r.solver = *mode != 0 ? "resect_cli_parse_only" : "resect_cli";
+    r.median_us = t[1];
+    rows.push_back(r);
+    std::fprintf(stderr, "  %-18s %-22s %12.0f us\n", r.case_name.c_str(), r.solver.c_str(),
+                 r.median_us);
+  }
+  std::remove(path.c_str());
+#else
+  (void)n;
+  (void)rows;
+#endif
+}
+
+void print_json(const std::vector<Row>& rows) {
+  auto num = [](double v) {
+    if (!std::isfinite(v)) return std::string("null");
+    char b[64];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  std::printf("[\n");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    std::printf(
+        "  {\"case\": \"%s\", \"solver\": \"%s\", \"median_us\": %s, \"diff_m\": %s, "
+        "\"diff_deg\": %s",
+        r.case_name.c_str(), r.solver.c_str(), num(r.median_us).c_str(), num(r.diff_m).c_str(),
+        num(r.diff_deg).c_str());
+    if (std::isfinite(r.peak_rss_mib))
+      std::printf(", \"peak_rss_mib\": %s, \"input_rss_mib\": %s", num(r.peak_rss_mib).c_str(),
+                  num(r.input_rss_mib).c_str());
+    if (r.case_name.rfind("batch", 0) == 0)
+      std::printf(", \"failures\": %d, \"threads\": %d", r.failures, r.threads);
+    std::printf("}%s\n", i + 1 < rows.size() ? "," : "");
+  }
+  std::printf("]\n");
+}
+
+void print_table(const std::vector<Row>& rows) {
+  std::printf(
+      "resection %s benchmark: median time of one solve (batch: mean per problem), and\n"
+      "the largest difference from a long-double reference solution\n\n",
+      resection::version_string);
+  std::printf("%-18s %-22s %13s %10s %10s %10s %14s\n", "case", "solver", "time [us]", "diff [m]",
+              "diff [deg]", "peak RSS", "resection is");
+  for (const Row& r : rows) {
+    double ours = NAN;
+    for (const Row& o : rows)
+      if (o.case_name == r.case_name && o.solver == "resection") ours = o.median_us;
+    if (r.case_name == "batch" && r.solver != "resection")
+      for (const Row& o : rows)
+        if (o.case_name == "batch" && o.solver == "resection") ours = o.median_us;
+    char ratio[32] = "";
+    if (r.solver != "resection" && std::isfinite(ours) && r.solver.rfind("resect_cli", 0) != 0)
+      std::snprintf(ratio, sizeof ratio, "%.1fx faster", r.median_us / ours);
+    char rss[32] = "";
+    if (std::isfinite(r.peak_rss_mib)) std::snprintf(rss, sizeof rss, "%.0f MiB", r.peak_rss_mib);
+    std::printf("%-18s %-22s %13.3f %10.2g %10.2g %10s %14s", r.case_name.c_str(), r.solver.c_str(),
+                r.median_us, r.diff_m, r.diff_deg, rss, ratio);
+    if (std::isfinite(r.peak_rss_mib)) std::printf("  (input %.0f MiB)", r.input_rss_mib);
+    if (r.failures > 0) std::printf("  %d failed", r.failures);
+    std::printf("\n");
+  }
+  for (const Row& r : rows)
+    if (r.case_name == "batch_parallel") {
+      double one = NAN;
+      for (const Row& o : rows)
+        if (o.case_name == "batch" && o.solver == "resection") one = o.median_us;
+      std::printf("\nbatch: %.0f solves/s on one thread, %.0f on %d threads (%.2fx)\n", 1e6 / one,
+                  1e6 / r.median_us, r.threads, one / r.median_us);
+    }
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i)
+    if (rows[i].solver == "resect_cli_parse_only" && rows[i + 1].solver == "resect_cli")
+      std::printf("%s: read, solve and report = %.2fx reading alone\n", rows[i].case_name.c_str(),
+                  rows[i + 1].median_us / rows[i].median_us);
+}
 
 }  // namespace
 
-int main() {
-  std::printf("resection %s benchmark (median of repetitions; one core)\n\n",
-              resection::version_string);
-  std::printf("%-34s %14s %12s %14s\n", "case", "time", "iterations", "peak RSS");
-
+int main(int argc, char** argv) {
+  bool json = false, quick = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--json") == 0)
+      json = true;
+    else if (std::strcmp(argv[i], "--quick") == 0)
+      quick = true;
+    else {
+      std::fprintf(stderr, "usage: resection-bench [--json] [--quick]\n");
+      return 2;
+    }
+  }
+  const auto t_start = Clock::now();
+  std::vector<Row> rows;
   {
     const auto problem = testdata::exercise_problem();
     const auto approx = testdata::exercise_approximation();
-    const auto r = resection::solve(problem, approx);
-    const double us = median_us(31, 20000, [&] {
-      const auto rep = resection::solve(problem, approx);
-      sink = sink + rep.precision.std_dev(0);
-    });
-    std::printf("%-34s %11.3f us %12d %10.1f MiB\n", "exercise (7 points, full report)", us,
-                r.iterations, peak_rss_mib());
-    const double cf_us = median_us(31, 20000, [&] {
-      const auto cf = resection::closed_form_start(problem);
-      sink = sink + cf.best.cost;
-    });
-    std::printf("%-34s %11.3f us %12s\n", "exercise: closed-form start only", cf_us, "-");
-    const auto rn = resection::solve(problem);
-    const double noapprox_us = median_us(31, 5000, [&] {
-      const auto rep = resection::solve(problem);
-      sink = sink + rep.precision.std_dev(0);
-    });
-    std::printf("%-34s %11.3f us %12d   (%.2fx the solve from the approximation)\n",
-                "exercise without approximation", noapprox_us, rn.iterations, noapprox_us / us);
+    single_case("exercise", problem, &approx, approx, false, rows);
+    single_case("noapprox_exercise", problem, nullptr, approx, false, rows);
   }
-  for (int n : {100, 1000, 10000}) {
-    const auto scene = testdata::near_vertical(n, 77, 0.005);
-    const int batch = n <= 100 ? 2000 : (n <= 1000 ? 200 : 20);
-    const double with_us = median_us(15, batch, [&] {
-      const auto rep = resection::solve(scene.problem, scene.approximation);
-      sink = sink + rep.precision.std_dev(0);
-    });
-    const double without_us = median_us(15, batch, [&] {
-      const auto rep = resection::solve(scene.problem);
-      sink = sink + rep.precision.std_dev(0);
-    });
-    char label[64];
-    std::snprintf(label, sizeof label, "n = %d: with / without approx", n);
-    std::printf("%-34s %8.1f / %.1f us   (ratio %.2f)\n", label, with_us, without_us,
-                without_us / with_us);
-  }
-  // The general model (general_model.hpp): weighted ground points eliminated by the Schur
-  // complement, and self-calibration of f x0 y0 K1; the cost per point should stay constant.
-  for (int n : {1000, 10000, 100000}) {
-    auto scene = testdata::near_vertical(n, 78, 0.005);
-    auto weighted = scene.problem;
-    weighted.ground_sigma << 0.05, 0.05, 0.05;
-    auto selfcal = scene.problem;
-    for (int k : {resection::kF, resection::kPpx, resection::kPpy, resection::kK1})
-      selfcal.estimate[std::size_t(k)] = true;
-    const int batch = n <= 1000 ? 50 : (n <= 10000 ? 5 : 1);
-    const auto rp = resection::solve(scene.problem, scene.approximation);
-    const auto rw = resection::solve(weighted, scene.approximation);
-    const auto rs = resection::solve(selfcal, scene.approximation);
-    if (!rw.usable() || !rs.usable()) {
-      std::printf("general model, n = %d failed: %s / %s\n", n, rw.message.c_str(),
-                  rs.message.c_str());
-      return 1;
-    }
-    const double plain_us = median_us(9, batch, [&] {
-      const auto rep = resection::solve(scene.problem, scene.approximation);
-      sink = sink + rep.precision.std_dev(0);
-    });
-    const double w_us = median_us(9, batch, [&] {
-      const auto rep = resection::solve(weighted, scene.approximation);
-      sink = sink + rep.precision.std_dev(0);
-    });
-    const double s_us = median_us(9, batch, [&] {
-      const auto rep = resection::solve(selfcal, scene.approximation);
-      sink = sink + rep.precision.std_dev(0);
-    });
-    char label[64];
-    std::snprintf(label, sizeof label, "n = %d: seed / ground / selfcal", n);
-    std::printf("%-34s %.3f / %.3f / %.3f us per point (%d / %d / %d it.)\n", label, plain_us / n,
-                w_us / n, s_us / n, rp.iterations, rw.iterations, rs.iterations);
+  const std::vector<int> sizes = quick ? std::vector<int>{7, 100, 1000}
+                                       : std::vector<int>{7, 100, 1000, 10000, 100000, 1000000};
+  for (int n : sizes) {
+    const auto scene = testdata::near_vertical(n, 2024 + unsigned(n), 0.005);
+    single_case("n" + std::to_string(n), scene.problem, &scene.approximation, scene.approximation,
+                n >= 1000000, rows);
   }
   {
-    const int n = 1000000;
-    const auto scene = testdata::near_vertical(n, 2024, 0.005);
-    const double rss_input = peak_rss_mib();
-    for (bool store : {false, true}) {
-      resection::Options<double> o;
-      o.store_residuals = store;
-      const auto r = resection::solve(scene.problem, scene.approximation, o);
-      if (!r.usable()) {
-        std::printf("n = 10^6 failed: %s\n", r.message.c_str());
-        return 1;
-      }
-      const double us = median_us(7, 1, [&] {
-        const auto rep = resection::solve(scene.problem, scene.approximation, o);
-        sink = sink + rep.precision.std_dev(0);
-      });
-      std::printf("%-34s %11.3f ms %12d %10.1f MiB (input alone: %.1f MiB)\n",
-                  store ? "10^6 points, residuals stored" : "10^6 points, no residual vector",
-                  us / 1000.0, r.iterations, peak_rss_mib(), rss_input);
+    // 10⁵ independent near-vertical problems of 7–20 points (seeded).
+    const int count = quick ? 2000 : 100000;
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> points(7, 20);
+    std::vector<resection::Problem<double>> problems;
+    std::vector<EO> approximations;
+    problems.reserve(std::size_t(count));
+    for (int i = 0; i < count; ++i) {
+      auto s = testdata::near_vertical(points(rng), 5000 + unsigned(i), 0.005);
+      problems.push_back(std::move(s.problem));
+      approximations.push_back(s.approximation);
     }
+    batch_case(problems, approximations, rows);
   }
+  cli_case(quick ? 10000 : 1000000, rows);
+  if (json)
+    print_json(rows);
+  else
+    print_table(rows);
+  std::fprintf(stderr, "whole run: %.0f s\n", seconds_since(t_start));
   return 0;
 }

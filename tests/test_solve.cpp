@@ -6,7 +6,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <resection/batch.hpp>
 #include <resection/solve.hpp>
+#include <stdexcept>
 
 #include "support/eigen_matchers.hpp"
 #include "support/exercise.hpp"
@@ -401,4 +403,194 @@ TEST_CASE("solve compiles for float", "[solve]") {
   const auto r = resection::solve(p, testdata::exercise_approximation().cast<float>(), o);
   REQUIRE(r.status == Status::converged);
   CHECK_THAT(double(r.estimate.position.x()), Catch::Matchers::WithinAbs(Reference::X0, 0.05));
+}
+
+// ---- the fixed-size path's normal equations, the subsample start, solve_compact, solve_batch
+
+namespace {
+
+// An accumulator for ResectionModel::linearize() that keeps what the model adds.
+struct Captured {
+  Eigen::Matrix<double, 6, 6> N = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+  double vtpv = 0;
+  template <class A, class B>
+  void add_normal(const Eigen::MatrixBase<A>& Nb, const Eigen::MatrixBase<B>& gb, double e) {
+    N += Nb;
+    g += gb;
+    vtpv += e;
+  }
+};
+
+// A strongly tilted scene (φ = 55°, ω = −35°, any κ) so that every term of T = [s_ω s_φ s_κ]
+// matters.
+resection::Problem<double> tilted_scene(unsigned seed, resection::ExteriorOrientation<double>* eo) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1, 1);
+  resection::Problem<double> p;
+  p.interior.f = 100;
+  p.interior.x0 = 0.3;
+  p.interior.y0 = -0.2;
+  p.image_sigma << 0.004, 0.007;
+  p.sigma_given = true;
+  *eo = resection::ExteriorOrientation<double>::from_degrees(310, -220, 90, -35, 55, 170 * U(rng));
+  const Eigen::Matrix3d M = resection::rotation_matrix(eo->omega, eo->phi, eo->kappa);
+  for (int i = 0; i < 25; ++i) {
+    // Points 200–400 m in front of the camera along its axis (−z of the image frame).
+    const Eigen::Vector3d q(60 * U(rng), 60 * U(rng), -300 + 100 * U(rng));
+    resection::ControlPoint<double> c;
+    c.id = std::to_string(i);
+    c.ground = eo->position + M.transpose() * q;
+    c.image = resection::project(*eo, p.interior, c.ground);
+    c.weight = 1 + 0.5 * (i % 3);
+    p.points.push_back(c);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("the plain model's N = Bᵀ·ΣHᵀPH·B equals Σ JᵀPJ of the collinearity Jacobian",
+          "[solve][normal_equations]") {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    resection::ExteriorOrientation<double> truth;
+    const auto problem = tilted_scene(seed, &truth);
+    const Eigen::Vector3d g(300, -200, 10);  // any reduction point
+    resection::detail::ResectionModel<double> model(problem, g);
+    // Away from the truth, so that the residuals are not 0.
+    Eigen::Matrix<double, 6, 1> x = truth.to_vector();
+    x.head<3>() += Eigen::Vector3d(3, -2, 1) - g;
+    x.tail<3>() += Eigen::Vector3d(0.01, -0.02, 0.015);
+    Captured got;
+    model.linearize(x, got);
+    // Reference: the 2×6 Jacobian of collinearity.hpp, point by point.
+    auto eo = resection::ExteriorOrientation<double>::from_vector(x);
+    Eigen::Matrix<double, 6, 6> N = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+    double vtpv = 0;
+    for (const auto& c : problem.points) {
+      const Eigen::Vector3d X = c.ground - g;
+      const auto J = resection::collinearity_jacobian(eo, problem.interior, X);
+      const Eigen::Vector2d r = resection::project(eo, problem.interior, X) - c.image;
+      const Eigen::Matrix2d P =
+          c.weight * problem.image_sigma.cwiseAbs2().cwiseInverse().asDiagonal().toDenseMatrix();
+      N += J.transpose() * P * J;
+      b += J.transpose() * P * r;
+      vtpv += r.dot(P * r);
+    }
+    CHECK((got.N - N).cwiseAbs().maxCoeff() <= 1e-10 * N.cwiseAbs().maxCoeff());
+    CHECK((got.g - b).cwiseAbs().maxCoeff() <= 1e-10 * b.cwiseAbs().maxCoeff());
+    CHECK(got.vtpv == Approx(vtpv).epsilon(1e-12));
+    CHECK(vtpv > 1.0);  // the point is away from the minimum
+  }
+}
+
+TEST_CASE("the subsampled first iterations give the answer of the adjustment on all points",
+          "[solve][subsample]") {
+  const auto scene = testdata::near_vertical(30000, 31, 0.005);
+  resection::Options<double> all;
+  all.subsample_min_points = 0;
+  resection::Options<double> sub;  // defaults: subsample from 20 000 points
+  REQUIRE(scene.problem.points.size() >= std::size_t(sub.subsample_min_points));
+  const auto a = resection::solve(scene.problem, scene.approximation, all);
+  const auto s = resection::solve(scene.problem, scene.approximation, sub);
+  REQUIRE(a.usable());
+  REQUIRE(s.usable());
+  CHECK(s.iterations < a.iterations);  // the subsample did the first corrections
+  CHECK((s.estimate.position - a.estimate.position).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK((s.estimate.to_vector() - a.estimate.to_vector()).tail<3>().cwiseAbs().maxCoeff() < 1e-10);
+  CHECK(s.precision.vtpv == Approx(a.precision.vtpv).epsilon(1e-9));
+  for (int j = 0; j < 6; ++j)
+    CHECK(s.precision.std_dev_apriori(j) == Approx(a.precision.std_dev_apriori(j)).epsilon(1e-6));
+  // Against the truth: the answer is the adjustment's, not the subsample's.
+  CHECK((s.estimate.position - scene.truth.position).norm() <
+        5 * s.precision.std_dev.head<3>().norm());
+}
+
+namespace {
+void check_same_solution(const resection::Solution<double>& c, const resection::Report<double>& r) {
+  CHECK(c.status == r.status);
+  CHECK(c.iterations == r.iterations);
+  CHECK(c.point == r.point);
+  CHECK(c.approximation_source == r.approximation_source);
+  CHECK(c.num_observations == r.num_observations);
+  CHECK(c.precision.redundancy == r.precision.redundancy);
+  if (!r.usable()) return;
+  CHECK((c.estimate.to_vector() - r.estimate.to_vector()).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((c.precision.covariance - r.precision.covariance).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((c.precision.covariance_apriori - r.precision.covariance_apriori).cwiseAbs().maxCoeff() ==
+        0.0);
+  CHECK(c.precision.vtpv == r.precision.vtpv);
+}
+}  // namespace
+
+TEST_CASE("solve_compact() returns solve()'s answer, on its fast path and off it",
+          "[batch][solve_compact]") {
+  const auto exercise = testdata::exercise_problem();
+  const auto approx = testdata::exercise_approximation();
+  check_same_solution(resection::solve_compact(exercise, approx),
+                      resection::solve(exercise, approx));
+  // Off the fast path: weighted ground (another model), a start that needs the closed form
+  // (κ + 180°), a point behind the camera, too few points.
+  auto ground = exercise;
+  ground.ground_sigma << 0.5, 0.5, 0.5;
+  check_same_solution(resection::solve_compact(ground, approx), resection::solve(ground, approx));
+  auto flipped = approx;
+  flipped.kappa += deg_to_rad(180.0);
+  const auto cf = resection::solve_compact(exercise, flipped);
+  CHECK(cf.approximation_source == resection::ApproximationSource::closed_form_after_given_failed);
+  check_same_solution(cf, resection::solve(exercise, flipped));
+  auto few = exercise;
+  few.points.resize(2);
+  const auto f = resection::solve_compact(few, approx);
+  CHECK(f.status == Status::too_few_points);
+  check_same_solution(f, resection::solve(few, approx));
+}
+
+TEST_CASE("solve_batch() keeps the input order and gives the same answers on any thread count",
+          "[batch]") {
+  std::vector<resection::Problem<double>> problems;
+  std::vector<resection::ExteriorOrientation<double>> approximations;
+  for (unsigned i = 0; i < 300; ++i) {
+    auto s = testdata::near_vertical(7 + int(i % 14), 900 + i, 0.005);
+    problems.push_back(s.problem);
+    approximations.push_back(s.approximation);
+  }
+  approximations[17].omega = std::numeric_limits<double>::quiet_NaN();  // none: closed form
+  problems[42].points.resize(2);                                        // too few points
+  const auto one = resection::solve_batch(problems, approximations, {}, 1);
+  std::vector<resection::Solution<double>> two;
+  resection::solve_batch(problems, approximations, two, {}, 2);
+  const auto all = resection::solve_batch(problems, approximations, {}, 0);
+  REQUIRE(one.size() == problems.size());
+  REQUIRE(two.size() == problems.size());
+  REQUIRE(all.size() == problems.size());
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    INFO("problem " << i);
+    const auto ref =
+        i == 17 ? resection::solve(problems[i]) : resection::solve(problems[i], approximations[i]);
+    check_same_solution(one[i], ref);
+    check_same_solution(two[i], ref);
+    check_same_solution(all[i], ref);
+  }
+  CHECK(one[17].approximation_source == resection::ApproximationSource::closed_form);
+  CHECK(one[17].usable());
+  CHECK(one[42].status == Status::too_few_points);
+  // Mismatched sizes: every result says invalid_input.
+  approximations.pop_back();
+  for (const auto& s : resection::solve_batch(problems, approximations, {}, 2))
+    CHECK(s.status == Status::invalid_input);
+}
+
+TEST_CASE("parallel_for() calls every index once and passes an exception on", "[batch]") {
+  for (int threads : {1, 2, 3}) {
+    std::vector<int> calls(1000, 0);
+    resection::parallel_for(calls.size(), threads, [&](std::size_t i) { ++calls[i]; });
+    CHECK(std::all_of(calls.begin(), calls.end(), [](int c) { return c == 1; }));
+  }
+  CHECK_THROWS_AS(resection::parallel_for(100, 2,
+                                          [](std::size_t i) {
+                                            if (i == 57) throw std::runtime_error("57");
+                                          }),
+                  std::runtime_error);
 }

@@ -38,8 +38,9 @@ Solution<Scalar> solve_compact(const Problem<Scalar>& problem,
     if (s.precision.redundancy > 0) {
       s.approximation = approximation;
       detail::ResectionModel<Scalar> model(problem, scan.centroid);
+      std::vector<GaussNewtonIteration<Scalar, kNumEop>>* no_history = nullptr;
       const auto gn =
-          detail::adjust_plain(problem, scan, approximation, options, s, model, nullptr);
+          detail::adjust_plain(problem, scan, approximation, options, s, model, no_history);
       if (gn.status == GaussNewtonStatus::converged) {
         s.status = detail::converged_status(options, model, gn, &s.point);
         if (s.usable() && !detail::poor_fit(options, s)) return s;
@@ -98,28 +99,45 @@ inline int hardware_threads() {
 }
 
 /// solve_compact() of every problem from its approximation (approximations[i] for
-/// problems[i]), on `threads` threads (0: hardware_threads()); results in input order.
-/// An approximation with a non-finite value means "none": that problem is solved from the
-/// closed-form start (solve(problem, options)). The sizes of the two vectors must agree;
-/// otherwise every result is invalid_input.
+/// problems[i]), on `threads` threads (0: hardware_threads()), into out[i] (resized to the
+/// number of problems; a vector kept from one batch to the next costs no allocation and no
+/// first touch of its memory). An approximation with a non-finite value means "none": that
+/// problem is solved from the closed-form start (solve(problem, options); double only). The
+/// sizes of the two input vectors must agree; otherwise every result is invalid_input.
 template <typename Scalar>
-std::vector<Solution<Scalar>> solve_batch(
-    const std::vector<Problem<Scalar>>& problems,
-    const std::vector<ExteriorOrientation<Scalar>>& approximations,
-    const Options<Scalar>& options = {}, int threads = 1) {
-  std::vector<Solution<Scalar>> out(problems.size());
-  if (approximations.size() != problems.size()) return out;  // each: invalid_input
+void solve_batch(const std::vector<Problem<Scalar>>& problems,
+                 const std::vector<ExteriorOrientation<Scalar>>& approximations,
+                 std::vector<Solution<Scalar>>& out, const Options<Scalar>& options = {},
+                 int threads = 1) {
+  out.resize(problems.size());
+  if (approximations.size() != problems.size()) {
+    std::fill(out.begin(), out.end(), Solution<Scalar>());  // each: invalid_input
+    return;
+  }
   if (threads == 0) threads = hardware_threads();
   parallel_for(problems.size(), threads, [&](std::size_t i) {
     if (approximations[i].to_vector().allFinite()) {
       out[i] = solve_compact(problems[i], approximations[i], options);
-    } else if constexpr (std::is_same<Scalar, double>::value) {
+      return;
+    }
+    out[i] = Solution<Scalar>();
+    if constexpr (std::is_same<Scalar, double>::value) {
       Options<Scalar> o = options;
       o.store_residuals = false;
       o.store_history = false;
       out[i] = Solution<Scalar>(solve(problems[i], o));
     }
   });
+}
+
+/// solve_batch() into a new vector, in input order.
+template <typename Scalar>
+std::vector<Solution<Scalar>> solve_batch(
+    const std::vector<Problem<Scalar>>& problems,
+    const std::vector<ExteriorOrientation<Scalar>>& approximations,
+    const Options<Scalar>& options = {}, int threads = 1) {
+  std::vector<Solution<Scalar>> out;
+  solve_batch(problems, approximations, out, options, threads);
   return out;
 }
 

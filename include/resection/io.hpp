@@ -44,7 +44,6 @@
 #include <string>
 #include <string_view>
 #include <system_error>
-#include <unordered_map>
 #include <vector>
 
 #include "observations.hpp"
@@ -110,6 +109,11 @@ inline constexpr const char* kKeywords[] = {
 /// The column names `columns` accepts.
 inline constexpr const char* kColumnNames[] = {"id", "x",   "y",  "X",  "Y",  "Z",  "sx",
                                                "sy", "rxy", "sX", "sY", "sZ", "use"};
+
+namespace detail {
+/// The columns of kColumnNames, in its order (the ones after Z are optional).
+enum class Column { id, x, y, X, Y, Z, sx, sy, rxy, sX, sY, sZ, use };
+}  // namespace detail
 
 namespace detail {
 
@@ -184,8 +188,36 @@ inline std::size_t utf8_sequence_length(std::string_view s, std::size_t i) {
 
 }  // namespace detail
 
-/// Parses the text of an observation file; `source` names it in messages.
-inline ReadResult parse_observations(std::string_view text, const std::string& source) {
+namespace detail {
+/// An id of a point row and its line (the id points into the file's text).
+struct IdLine {
+  std::string_view id;
+  int line = 0;
+};
+
+/// The first duplicate id in file order, among the rows before line `before`: the id, the line
+/// it was first used on and the line it comes again (0 when there is none). Sorts (O(n log n))
+/// instead of hashing every id as it is read.
+inline IdLine first_duplicate(std::vector<IdLine>& ids, int before, int* first_line) {
+  std::stable_sort(ids.begin(), ids.end(),
+                   [](const IdLine& a, const IdLine& b) { return a.id < b.id; });
+  IdLine dup;
+  for (std::size_t i = 1; i < ids.size(); ++i)
+    if (ids[i].id == ids[i - 1].id && ids[i].line < before &&
+        (dup.line == 0 || ids[i].line < dup.line)) {
+      std::size_t k = i - 1;  // the first use: the smallest line of the equal run
+      while (k > 0 && ids[k - 1].id == ids[i].id) --k;
+      dup = ids[i];
+      *first_line = ids[k].line;
+    }
+  return dup;
+}
+}  // namespace detail
+
+namespace detail {
+/// parse_observations() without the check for duplicate ids, which it collects into `ids`.
+inline ReadResult parse_rows(std::string_view text, const std::string& source,
+                             std::vector<IdLine>& ids) {
   ReadResult result;
   ObservationFile& out = result.data;
   auto fail = [&](int line, std::string message) {
@@ -200,8 +232,8 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
   if (text.empty()) return fail(1, "the file is empty: expected `f`, `approx` and point rows");
 
   bool have_f = false;
-  std::unordered_map<std::string, int> id_lines;  // id -> line of first use
   std::vector<std::string> columns = {"id", "x", "y", "X", "Y", "Z"};
+  std::vector<Column> kinds;  // the columns as indices into kColumnNames
   int first_row_line = 0;
   Eigen::Matrix<double, 6, 1> prior =
       Eigen::Matrix<double, 6, 1>::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -454,16 +486,30 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
           msg += " (a misspelt keyword, or a value missing?)";
         return fail(line_no, msg);
       }
-      if (first_row_line == 0) first_row_line = line_no;
+      if (first_row_line == 0) {
+        first_row_line = line_no;
+        // The column of each field, as an index into kColumnNames (compared once, not per row),
+        // and room for the rows: about one per remaining line.
+        kinds.clear();
+        for (const auto& c : columns)
+          for (std::size_t j = 0; j < std::size(kColumnNames); ++j)
+            if (c == kColumnNames[j]) kinds.push_back(Column(j));
+        const std::size_t rows =
+            std::size_t(std::count(text.begin() + long(pos), text.end(), '\n')) + 1;
+        out.problem.points.reserve(rows);
+        out.uses.reserve(rows);
+        ids.reserve(rows);
+      }
       ControlPoint<double> p;
       p.id = id;
       p.line = line_no;
       PointUse use = PointUse::control;
       for (std::size_t k = 1; k < tokens.size(); ++k) {
+        const Column kind = kinds[k];
         const std::string& c = columns[k];
         const std::string_view t = tokens[k];
-        if (c == "id") continue;
-        if (c == "use") {
+        if (kind == Column::id) continue;
+        if (kind == Column::use) {
           if (t == "control")
             use = PointUse::control;
           else if (t == "check")
@@ -475,40 +521,64 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
                                      std::string(t) + "`");
           continue;
         }
-        const bool optional = c != "x" && c != "y" && c != "X" && c != "Y" && c != "Z";
+        const bool optional = kind > Column::Z;
         double value = std::numeric_limits<double>::quiet_NaN();
         std::string why;
         if (!(optional && t == "-") && !detail::parse_number(t, value, &why))
           return fail(line_no, "value " + std::to_string(k) + " of point " + id + ", `" +
                                    std::string(t) + "`, " + why + " (column " + c + ")");
-        if (c == "x") p.image(0) = value;
-        if (c == "y") p.image(1) = value;
-        if (c == "X") p.ground(0) = value;
-        if (c == "Y") p.ground(1) = value;
-        if (c == "Z") p.ground(2) = value;
-        if ((c == "sx" || c == "sy") && !std::isnan(value) && !(value > 0))
-          return fail(line_no, "point " + id + ": " + c + " must be > 0, not " + std::string(t));
-        if ((c == "sX" || c == "sY" || c == "sZ") && !std::isnan(value) && !(value >= 0))
-          return fail(line_no, "point " + id + ": " + c + " must be >= 0 [m] (0: fixed), not " +
-                                   std::string(t));
-        if (c == "rxy" && !std::isnan(value) && !(std::abs(value) < 1))
-          return fail(line_no, "point " + id + ": rxy must lie in (-1, 1), not " + std::string(t));
-        if (c == "sx") p.sigma << value, value;  // sy, when a column, overrides
-        if (c == "sy") p.sigma(1) = value;
-        if (c == "rxy") p.rho = std::isnan(value) ? 0.0 : value;
-        if (c == "sX") p.ground_sigma << value, value, value;
-        if (c == "sY") p.ground_sigma(1) = value;
-        if (c == "sZ") p.ground_sigma(2) = value;
+        switch (kind) {
+          case Column::x:
+            p.image(0) = value;
+            break;
+          case Column::y:
+            p.image(1) = value;
+            break;
+          case Column::X:
+            p.ground(0) = value;
+            break;
+          case Column::Y:
+            p.ground(1) = value;
+            break;
+          case Column::Z:
+            p.ground(2) = value;
+            break;
+          case Column::sx:
+          case Column::sy:
+            if (!std::isnan(value) && !(value > 0))
+              return fail(line_no,
+                          "point " + id + ": " + c + " must be > 0, not " + std::string(t));
+            if (kind == Column::sx)
+              p.sigma << value, value;  // sy, when a column, overrides
+            else
+              p.sigma(1) = value;
+            break;
+          case Column::sX:
+          case Column::sY:
+          case Column::sZ:
+            if (!std::isnan(value) && !(value >= 0))
+              return fail(line_no, "point " + id + ": " + c + " must be >= 0 [m] (0: fixed), not " +
+                                       std::string(t));
+            if (kind == Column::sX)
+              p.ground_sigma << value, value, value;
+            else
+              p.ground_sigma(kind == Column::sY ? 1 : 2) = value;
+            break;
+          case Column::rxy:
+            if (!std::isnan(value) && !(std::abs(value) < 1))
+              return fail(line_no,
+                          "point " + id + ": rxy must lie in (-1, 1), not " + std::string(t));
+            p.rho = std::isnan(value) ? 0.0 : value;
+            break;
+          default:
+            break;
+        }
       }
       if (std::isnan(p.sigma(0)) != std::isnan(p.sigma(1)))
         return fail(line_no, "point " + id + ": give both sx and sy, or `-` for both");
       if (p.ground_sigma.array().isNaN().any() && !p.ground_sigma.array().isNaN().all())
         return fail(line_no, "point " + id + ": give all of sX sY sZ, or `-` for all");
-      const auto [it, inserted] = id_lines.emplace(id, line_no);
-      if (!inserted)
-        return fail(line_no, "point id `" + id + "` is used twice: first on line " +
-                                 std::to_string(it->second) + ", again on line " +
-                                 std::to_string(line_no));
+      ids.push_back({tokens[0], line_no});
       out.uses.push_back(use);
       if (use == PointUse::control)
         out.problem.points.push_back(std::move(p));
@@ -562,9 +632,33 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
   return result;
 }
 
+}  // namespace detail
+
+/// Parses the text of an observation file; `source` names it in messages.
+inline ReadResult parse_observations(std::string_view text, const std::string& source) {
+  std::vector<detail::IdLine> ids;
+  ReadResult result = detail::parse_rows(text, source, ids);
+  // A duplicate id is an error of the line it comes again on: it wins over any later error.
+  const int before = result.ok() ? std::numeric_limits<int>::max() : result.error.line + 1;
+  int first = 0;
+  const detail::IdLine dup = detail::first_duplicate(ids, before, &first);
+  if (dup.line != 0) {
+    result.data = ObservationFile();
+    result.error.kind = ReadError::Kind::parse;
+    result.error.file = source;
+    result.error.line = dup.line;
+    result.error.message = "point id `" + std::string(dup.id) + "` is used twice: first on line " +
+                           std::to_string(first) + ", again on line " + std::to_string(dup.line);
+  }
+  return result;
+}
+
 /// Reads a whole stream and parses it; `source` names it in messages.
 inline ReadResult read_observations(std::istream& in, const std::string& source) {
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0)
+    text.append(buffer, std::size_t(in.gcount()));
   if (in.bad()) {
     ReadResult r;
     r.error = {ReadError::Kind::io, source, 0, "cannot read the input"};

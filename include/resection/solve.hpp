@@ -306,8 +306,10 @@ class ResectionModel {
   template <class Acc>
   Eigen::Index linearize(const Vector& x, Acc& acc) const {
     const std::size_t step = step_;
-    const RotationWithDerivatives<Scalar> rot = rotation_with_derivatives(x(3), x(4), x(5));
-    const Matrix3<Scalar>& M = rot.M;
+    using std::cos;
+    using std::sin;
+    const Scalar sk = sin(x(5)), ck = cos(x(5));
+    const Matrix3<Scalar> M = rotation_matrix(x(3), x(4), x(5));
     const Vector3<Scalar> centre = x.template head<3>();
     const Scalar f = problem_.interior.f, x0 = problem_.interior.x0, y0 = problem_.interior.y0;
     Matrix6<Scalar> NH = Matrix6<Scalar>::Zero();  // Σ HᵀPH (upper triangle)
@@ -332,18 +334,24 @@ class ResectionModel {
         wh1[k] = wy * h1[k];
         gH[k] += wh0[k] * rx + wh1[k] * ry;
       }
-      for (int c = 0; c < 6; ++c)
-        for (int r = 0; r <= c; ++r) NH(r, c) += h0[r] * wh0[c] + h1[r] * wh1[c];
+      // Upper triangle; h0[1] = h1[0] = 0, so rows 0 and 1 take one term each.
+      NH(0, 0) += h0[0] * wh0[0];
+      NH(1, 1) += h1[1] * wh1[1];
+      for (int c = 2; c < 6; ++c) {
+        NH(0, c) += h0[0] * wh0[c];
+        NH(1, c) += h1[1] * wh1[c];
+        for (int r = 2; r <= c; ++r) NH(r, c) += h0[r] * wh0[c] + h1[r] * wh1[c];
+      }
       vtpv += wx * rx * rx + wy * ry * ry;
     }
     NH.template triangularView<Eigen::StrictlyLower>() = NH.transpose();
-    // T = [s_ω s_φ s_κ], s_θ = vee((∂M/∂θ)·Mᵀ).
+    // T = [s_ω s_φ s_κ], s_θ = vee((∂M/∂θ)·Mᵀ). With M = R(κ)R(φ)R(ω) and R'(θ)R(θ)ᵀ = [−e]×
+    // for each elementary rotation about the axis e: s_ω = −R(κ)R(φ)·e_x = −(first column of
+    // M), s_φ = −R(κ)·e_y = −(sκ, cκ, 0), s_κ = −e_z.
     Matrix3<Scalar> T;
-    const Matrix3<Scalar>* dM[3] = {&rot.dM_domega, &rot.dM_dphi, &rot.dM_dkappa};
-    for (int k = 0; k < 3; ++k) {
-      const Matrix3<Scalar> S = dM[k]->lazyProduct(M.transpose());
-      T.col(k) << S(2, 1), S(0, 2), S(1, 0);
-    }
+    T << -M(0, 0), -sk, Scalar(0),  //
+        -M(1, 0), -ck, Scalar(0),   //
+        -M(2, 0), Scalar(0), Scalar(-1);
     // N = Bᵀ·NH·B and g = Bᵀ·gH with B = diag(−M, T), block by block.
     Matrix6<Scalar> N;
     const Matrix3<Scalar> N11M = NH.template topLeftCorner<3, 3>().lazyProduct(M);
@@ -353,10 +361,11 @@ class ResectionModel {
     N.template topRightCorner<3, 3>() = -M.transpose().lazyProduct(N12T);
     N.template bottomLeftCorner<3, 3>() = N.template topRightCorner<3, 3>().transpose();
     N.template bottomRightCorner<3, 3>() = T.transpose().lazyProduct(N22T);
-    const Vector3<Scalar> g_pos(gH[0], gH[1], gH[2]), g_rot(gH[3], gH[4], gH[5]);
-    const Vector3<Scalar> Mt_g = M.transpose() * g_pos;
-    Vector6<Scalar> g;
-    g << -Mt_g, T.transpose() * g_rot;
+    Vector6<Scalar> g;  // written out: Eigen's packet comma-initialiser trips g++'s -Warray-bounds
+    for (int r = 0; r < 3; ++r) {
+      g(r) = -(M(0, r) * gH[0] + M(1, r) * gH[1] + M(2, r) * gH[2]);
+      g(3 + r) = T(0, r) * gH[3] + T(1, r) * gH[4] + T(2, r) * gH[5];
+    }
     acc.add_normal(N, g, vtpv);
     return -1;
   }

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
       "  resect --robust danish FILE         robust estimation, then a plain adjustment\n"
       "  resect data/selfcal_pixels.txt      pixels, distortion, self-calibration, check points\n"
       "  resect data/exercise_ground.txt     weighted ground control (sigma_ground)\n"
+      "  resect --check FILE                 read and validate the file only\n"
       "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
       "3 the file cannot be read.");
   std::string file;
@@ -46,6 +47,10 @@ int main(int argc, char** argv) {
   double tol_angle_deg = resection::rad_to_deg(options.angle_tolerance);
   app.add_option("FILE", file, "observation file ('-' reads standard input)")->required();
   app.add_flag("--json", json, "print one JSON object instead of the text report");
+  bool check_only = false;
+  app.add_flag("--check", check_only,
+               "read and validate the file only (no adjustment): report the first error, or "
+               "the number of points");
   app.add_option("--max-iterations", options.gauss_newton.max_iterations,
                  "stop after this many iterations")
       ->capture_default_str()
@@ -106,6 +111,16 @@ int main(int argc, char** argv) {
       return read.error.kind == resection::ReadError::Kind::io ? kExitIo : kExitBadInput;
     }
     const auto& data = read.data;
+    if (check_only) {
+      const resection::Validation v = resection::validate(data.problem);
+      if (!v.ok) {
+        std::cerr << "resect: " << name << ": " << v.message << "\n";
+        return kExitBadInput;
+      }
+      std::cout << name << ": " << data.problem.points.size() << " control points, "
+                << data.problem.check_points.size() << " check points: ok\n";
+      return kExitOk;
+    }
     resect::Outcome out;
     if (snooping) {
       out.mode = resect::Outcome::Mode::snooping;
