@@ -656,6 +656,13 @@ inline ReadResult parse_observations(std::string_view text, const std::string& s
 /// Reads a whole stream and parses it; `source` names it in messages.
 inline ReadResult read_observations(std::istream& in, const std::string& source) {
   std::string text;
+  const std::istream::pos_type start = in.tellg();  // a file: its size, read without regrowth
+  if (start != std::istream::pos_type(-1) && in.seekg(0, std::ios::end)) {
+    const std::istream::pos_type end = in.tellg();
+    if (end != std::istream::pos_type(-1) && end > start) text.reserve(std::size_t(end - start));
+    in.seekg(start);
+  }
+  in.clear();
   char buffer[1 << 16];
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0)
     text.append(buffer, std::size_t(in.gcount()));

@@ -308,8 +308,9 @@ class ResectionModel {
     const std::size_t step = step_;
     using std::cos;
     using std::sin;
-    const Scalar sk = sin(x(5)), ck = cos(x(5));
-    const Matrix3<Scalar> M = rotation_matrix(x(3), x(4), x(5));
+    const Scalar sk = sin(x(5)), ck = cos(x(5));  // the sines and cosines once
+    const Matrix3<Scalar> M =
+        detail::rotation_from_sincos(sin(x(3)), cos(x(3)), sin(x(4)), cos(x(4)), sk, ck);
     const Vector3<Scalar> centre = x.template head<3>();
     const Scalar f = problem_.interior.f, x0 = problem_.interior.x0, y0 = problem_.interior.y0;
     Matrix6<Scalar> NH = Matrix6<Scalar>::Zero();  // Σ HᵀPH (upper triangle)

@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
                "Baarda's w");
   app.set_version_flag("--version", "resect " RESECTION_VERSION_STRING);
 
+  std::ios::sync_with_stdio(false);  // the report of 10⁶ points: no per-call sync with stdio
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -140,11 +141,12 @@ int main(int argc, char** argv) {
                           : resection::robust_adjustment(data.problem, options, qoptions, ro);
     } else {
       auto& sc = out.screening;
-      sc.problem = data.problem;
-      for (std::size_t i = 0; i < data.problem.points.size(); ++i) sc.kept.push_back(i);
+      // Plain mode: the final problem is data.problem itself (final_problem_of(); no copy).
+      sc.kept.resize(data.problem.points.size());
+      for (std::size_t i = 0; i < sc.kept.size(); ++i) sc.kept[i] = i;
       sc.report = data.approximation ? resection::solve(data.problem, *data.approximation, options)
                                      : resection::solve(data.problem, options);
-      sc.quality = resection::assess(sc.problem, sc.report, qoptions);
+      sc.quality = resection::assess(data.problem, sc.report, qoptions);
     }
     const auto& report = out.screening.report;
     if (report.status == resection::Status::invalid_input && out.screening.rejected.empty()) {

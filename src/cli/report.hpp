@@ -2,6 +2,7 @@
 // The text and JSON reports of resect. Angles are printed in degrees (and as ° ′ ″); positions
 // in metres; photo coordinates and residuals in millimetres.
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -20,6 +21,46 @@ std::string fmt(const char* format, Args... args) {
   std::snprintf(buf, sizeof buf, format, args...);
   return buf;
 }
+
+/// One line of a per-point table, built with std::to_chars: the same text as printf's "%-Ns"
+/// and "%W.Pf" at a fraction of its cost (the tables of 10⁶ points).
+class Row {
+ public:
+  /// s left-aligned in `width` bytes ("%-Ns"), after `lead` spaces.
+  Row& text(const std::string& s, std::size_t width, std::size_t lead = 0) {
+    line_.append(lead, ' ');
+    line_ += s;
+    if (s.size() < width) line_.append(width - s.size(), ' ');
+    return *this;
+  }
+  /// v right-aligned in `width` characters with `precision` decimals ("%W.Pf"), after one space.
+  Row& num(double v, int width, int precision) {
+    char buf[64];
+    const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision);
+    line_ += ' ';
+    if (res.ec != std::errc()) {  // beyond 64 characters: printf's own way
+      line_ += fmt("%*.*f", width, precision, v);
+      return *this;
+    }
+    const std::size_t len = std::size_t(res.ptr - buf);
+    if (len < std::size_t(width)) line_.append(std::size_t(width) - len, ' ');
+    line_.append(buf, len);
+    return *this;
+  }
+  Row& raw(const std::string& s) {
+    line_ += s;
+    return *this;
+  }
+  /// Writes the line and a newline, and starts the next one.
+  void end(std::ostream& os) {
+    line_ += '\n';
+    os.write(line_.data(), std::streamsize(line_.size()));
+    line_.clear();
+  }
+
+ private:
+  std::string line_;
+};
 
 /// s right-aligned in `width` characters (UTF-8 code points, not bytes).
 inline std::string pad_left(const std::string& s, std::size_t width) {
@@ -58,6 +99,13 @@ struct Outcome {
   resection::RobustOptions<double> robust;  ///< used when mode == robust
   resection::Screening<double> screening;   ///< for plain: all points kept, nothing rejected
 };
+
+/// The problem of the final adjustment: the input's own in plain mode (not copied), the
+/// screened one otherwise.
+inline const resection::Problem<double>& final_problem_of(const resection::ObservationFile& data,
+                                                          const Outcome& out) {
+  return out.mode == Outcome::Mode::plain ? data.problem : out.screening.problem;
+}
 
 /// For every input point, its index in the final adjustment, or −1 when it was removed.
 inline std::vector<std::ptrdiff_t> final_index(const Outcome& out, std::size_t n) {
@@ -142,14 +190,15 @@ inline void print_interior(std::ostream& os, const resection::ObservationFile& d
 }
 
 /// Weighted ground points: adjusted coordinates, residuals and standard deviations.
-inline void print_ground_points(std::ostream& os, const Outcome& out) {
+inline void print_ground_points(std::ostream& os, const resection::ObservationFile& data,
+                                const Outcome& out) {
   const auto& r = out.screening.report;
   if (r.ground.empty()) return;
   os << "\nWeighted ground points: adjusted [m], v = adjusted − observed [m], σ a posteriori [m]\n";
   os << "  id                   X              Y            Z       vX      vY      vZ      σX"
         "      σY      σZ\n";
   for (const auto& g : r.ground) {
-    const auto& pt = out.screening.problem.points[g.index];
+    const auto& pt = final_problem_of(data, out).points[g.index];
     os << fmt("  %-12s %14.4f %14.4f %12.4f %7.4f %7.4f %7.4f %7.4f %7.4f %7.4f\n", pt.id.c_str(),
               g.adjusted(0), g.adjusted(1), g.adjusted(2), g.residual(0), g.residual(1),
               g.residual(2), g.std_dev(0), g.std_dev(1), g.std_dev(2));
@@ -221,6 +270,7 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
             stat, out.mode == Outcome::Mode::robust ? "  weight" : "");
   const auto idx = final_index(out, pb.points.size());
   const resection::Collinearity<double> cam(r.estimate, r.interior);
+  Row row;
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
     const std::string weight =
@@ -233,9 +283,17 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
     }
     const auto& pq = q.points[std::size_t(idx[i])];
     const auto& t = q.tau_test ? pq.tau : pq.w;
-    os << fmt("  %-12s %6.3f %6.3f %8.3f %8.3f %9.4f %8.4f %8.2f%s%s\n", pt.id.c_str(),
-              pq.redundancy(0), pq.redundancy(1), t(0), t(1), pq.mdb(0), pq.mdb(1), pq.external_max,
-              weight.c_str(), pq.flagged ? "  <- beyond critical" : "");
+    row.text(pt.id, 12, 2)
+        .num(pq.redundancy(0), 6, 3)
+        .num(pq.redundancy(1), 6, 3)
+        .num(t(0), 8, 3)
+        .num(t(1), 8, 3)
+        .num(pq.mdb(0), 9, 4)
+        .num(pq.mdb(1), 8, 4)
+        .num(pq.external_max, 8, 2)
+        .raw(weight)
+        .raw(pq.flagged ? "  <- beyond critical" : "")
+        .end(os);
   }
   os << "  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
         "undetected ∇ on a parameter, in units of its a-priori σ)\n";
@@ -246,7 +304,9 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
         "  no observation beyond the critical value; the largest |%s| is %.3f (point %s, "
         "%s)\n",
         stat, std::fabs(q.worst_statistic),
-        q.worst_point >= 0 ? sc.problem.points[std::size_t(q.worst_point)].id.c_str() : "-",
+        q.worst_point >= 0
+            ? final_problem_of(data, out).points[std::size_t(q.worst_point)].id.c_str()
+            : "-",
         q.worst_coordinate == 0 ? "x" : "y");
   else
     os << fmt(
@@ -279,7 +339,7 @@ inline void print_text_report(std::ostream& os, const std::string& name,
                               const resection::Options<double>& options, const Outcome& out) {
   using resection::rad_to_deg;
   const auto& r = out.screening.report;
-  const auto& final_problem = out.screening.problem;
+  const auto& final_problem = final_problem_of(data, out);
   const auto& pb = data.problem;
   os << "resect " << resection::version_string
      << " - space resection by the parametric method (Gauss-Markov, La = F(Xa))\n\n";
@@ -411,19 +471,25 @@ inline void print_text_report(std::ostream& os, const std::string& name,
      << (data.pixels ? "; v in pixels (column, row)" : "") << "\n";
   os << "  id                 x          y         vx         vy      x adj      y adj"
      << (data.pixels ? "   vx [px]   vy [px]" : "") << "\n";
+  Row row;
   for (std::size_t i = 0; i < final_problem.points.size(); ++i) {
     const auto& pt = final_problem.points[i];
     const auto& res = r.residuals[i];
     const auto adjusted = r.adjusted_observation(final_problem, i);
-    os << fmt("  %-12s %10.3f %10.3f %10.4f %10.4f %10.4f %10.4f", pt.id.c_str(), pt.image(0),
-              pt.image(1), res(0), res(1), adjusted(0), adjusted(1));
+    row.text(pt.id, 12, 2)
+        .num(pt.image(0), 10, 3)
+        .num(pt.image(1), 10, 3)
+        .num(res(0), 10, 4)
+        .num(res(1), 10, 4)
+        .num(adjusted(0), 10, 4)
+        .num(adjusted(1), 10, 4);
     if (data.pixels) {
       const Eigen::Vector2d px = data.pixels->pixel_difference(res);
-      os << fmt(" %9.3f %9.3f", px(0), px(1));
+      row.num(px(0), 9, 3).num(px(1), 9, 3);
     }
-    os << "\n";
+    row.end(os);
   }
-  print_ground_points(os, out);
+  print_ground_points(os, data, out);
   print_check_points(os, data, r);
   print_priors(os, data, out);
   print_quality(os, data, out);
@@ -623,7 +689,7 @@ inline nlohmann::ordered_json json_report(const std::string& name,
           for (int c = 0; c < 3; ++c) o[keys[c]] = (*value)(c);
       }
     if (ok && idx[i] >= 0 && k < r.residuals.size()) {
-      const auto adjusted = r.adjusted_observation(sc.problem, k);
+      const auto adjusted = r.adjusted_observation(final_problem_of(data, out), k);
       o["vx"] = r.residuals[k](0);
       o["vy"] = r.residuals[k](1);
       o["x_adjusted"] = adjusted(0);
