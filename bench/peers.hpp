@@ -101,6 +101,18 @@ inline Pose solve_opencv(const PeerProblem& p,
 #endif
 
 #ifdef RESECTION_BENCH_CERES
+// The library's projection at the parameters x = (X0 − g, Y0 − g, Z0 − g [m], ω φ κ [rad]).
+inline resection::Collinearity<double> camera_at(const PeerProblem& p, const double* x) {
+  resection::InteriorOrientation<double> io;
+  io.f = p.f;
+  io.x0 = p.x0;
+  io.y0 = p.y0;
+  return resection::Collinearity<double>(
+      resection::ExteriorOrientation<double>::from_vector(
+          (resection::Vector6<double>() << x[0], x[1], x[2], x[3], x[4], x[5]).finished()),
+      io);
+}
+
 // One point's weighted collinearity residuals ((x, y) − observed)/σ with the library's analytic
 // Jacobian; parameters X0 − g, Y0 − g, Z0 − g [m], ω φ κ [rad].
 class CollinearityCost final : public ceres::SizedCostFunction<2, 6> {
@@ -108,15 +120,8 @@ class CollinearityCost final : public ceres::SizedCostFunction<2, 6> {
   CollinearityCost(const PeerProblem& p, std::size_t i) : p_(p), i_(i) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    const double* x = parameters[0];
-    const auto eo = resection::ExteriorOrientation<double>::from_vector(
-        (resection::Vector6<double>() << x[0], x[1], x[2], x[3], x[4], x[5]).finished());
-    resection::InteriorOrientation<double> io;
-    io.f = p_.f;
-    io.x0 = p_.x0;
-    io.y0 = p_.y0;
     resection::Matrix26<double> J;
-    const Eigen::Vector2d F = resection::Collinearity<double>(eo, io).project(p_.ground[i_], J);
+    const Eigen::Vector2d F = camera_at(p_, parameters[0]).project(p_.ground[i_], J);
     residuals[0] = (F(0) - p_.image[i_](0)) / p_.sx;
     residuals[1] = (F(1) - p_.image[i_](1)) / p_.sy;
     if (jacobians != nullptr && jacobians[0] != nullptr)
@@ -165,13 +170,7 @@ struct TinyFunctor {
   const PeerProblem& p;
   int NumResiduals() const { return 2 * int(p.ground.size()); }
   bool operator()(const double* x, double* residuals, double* jacobian) const {
-    const auto eo = resection::ExteriorOrientation<double>::from_vector(
-        (resection::Vector6<double>() << x[0], x[1], x[2], x[3], x[4], x[5]).finished());
-    resection::InteriorOrientation<double> io;
-    io.f = p.f;
-    io.x0 = p.x0;
-    io.y0 = p.y0;
-    const resection::Collinearity<double> cam(eo, io);
+    const resection::Collinearity<double> cam = camera_at(p, x);
     const Eigen::Index m = NumResiduals();
     resection::Matrix26<double> J;
     for (std::size_t i = 0; i < p.ground.size(); ++i) {

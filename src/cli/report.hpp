@@ -668,6 +668,10 @@ inline nlohmann::ordered_json json_report(const std::string& name,
   json pts = json::array();
   const auto idx = final_index(out, pb.points.size());
   const resection::Collinearity<double> cam(r.estimate, r.interior);
+  // For each point of the final adjustment, its entry in r.ground (−1: none): one lookup each.
+  std::vector<std::ptrdiff_t> ground_of(final_problem_of(data, out).points.size(), -1);
+  for (std::size_t gi = 0; gi < r.ground.size(); ++gi)
+    if (r.ground[gi].index < ground_of.size()) ground_of[r.ground[gi].index] = std::ptrdiff_t(gi);
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
     json o = {{"id", pt.id},       {"line", pt.line},     {"x", pt.image(0)},
@@ -681,13 +685,13 @@ inline nlohmann::ordered_json json_report(const std::string& name,
       o["vx_px"] = have ? json(px(0)) : json(nullptr);
       o["vy_px"] = have ? json(px(1)) : json(nullptr);
     }
-    for (const auto& g : r.ground)
-      if (ok && idx[i] >= 0 && g.index == k) {
-        const std::pair<const char* const*, const Eigen::Vector3d*> fields[] = {
-            {kAdjustedKeys, &g.adjusted}, {kResidualKeys, &g.residual}, {kStdKeys, &g.std_dev}};
-        for (const auto& [keys, value] : fields)
-          for (int c = 0; c < 3; ++c) o[keys[c]] = (*value)(c);
-      }
+    if (ok && idx[i] >= 0 && k < ground_of.size() && ground_of[k] >= 0) {
+      const auto& g = r.ground[std::size_t(ground_of[k])];
+      const std::pair<const char* const*, const Eigen::Vector3d*> fields[] = {
+          {kAdjustedKeys, &g.adjusted}, {kResidualKeys, &g.residual}, {kStdKeys, &g.std_dev}};
+      for (const auto& [keys, value] : fields)
+        for (int c = 0; c < 3; ++c) o[keys[c]] = (*value)(c);
+    }
     if (ok && idx[i] >= 0 && k < r.residuals.size()) {
       const auto adjusted = r.adjusted_observation(final_problem_of(data, out), k);
       o["vx"] = r.residuals[k](0);
