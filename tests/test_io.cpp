@@ -134,6 +134,15 @@ TEST_CASE("every error names its line", "[io]") {
   }
   SECTION("two points with the same id") {
     expect_error(H + P + "2 1 2 3 4 5\n", 7, "`2` is used twice: first on line 5, again on line 7");
+    // The first error in file order wins, whether it is the duplicate or a later/earlier one.
+    expect_error(H + P + "2 1 2 3 4 5\n9 1 2 3 4 x\n", 7, "`2` is used twice");
+    expect_error(H + P + "9 1 2 3 4 x\n2 1 2 3 4 5\n", 7, "value 5 of point 9");
+    expect_error(H + P + "3 1 2 3 4 5\n1 1 2 3 4 5\n", 7,
+                 "`3` is used twice: first on line 6, again on line 7");
+    expect_error(H + P + "2 1 2 3 4 5\n2 1 2 3 4 6\n", 7,
+                 "`2` is used twice: first on line 5, again on line 7");
+    expect_error(H + P + "7 1 2 3 4 5\n2 1 2 3 4 6\n7 1 2 3 4 6\n", 8,
+                 "`2` is used twice: first on line 5, again on line 8");
   }
   SECTION("fewer than 3 points") {
     expect_error(H + "1 1 2 3 4 5\n2 1 2 3 4 6\n", 5, "only 2 points");

@@ -15,6 +15,18 @@
 #include "support/exercise.hpp"
 #include "support/scenes.hpp"
 
+// AddressSanitizer brings its own operator new; the counting one is for the plain builds (the
+// release preset), where it replaces the global one for the whole executable.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RESECTION_TEST_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define RESECTION_TEST_ASAN 1
+#endif
+
+#ifndef RESECTION_TEST_ASAN
 namespace {
 std::atomic<long> allocations{0};  // calls of operator new since the last reset
 }  // namespace
@@ -50,6 +62,8 @@ TEST_CASE("the counting allocator counts", "[no_malloc]") {
   CHECK(allocations.load() == 1);  // the vector's buffer
 }
 
+#endif  // RESECTION_TEST_ASAN
+
 TEST_CASE("the seed's fixed-size adjustment makes no Eigen heap allocation",
           "[gauss_newton][no_malloc]") {
   const auto problem = testdata::exercise_problem();
@@ -66,6 +80,7 @@ TEST_CASE("the seed's fixed-size adjustment makes no Eigen heap allocation",
   CHECK(r.status == resection::Status::converged);
 }
 
+// Under ASan only Eigen's check runs (the sanitizer owns operator new).
 TEST_CASE("solve_compact() of the seed's model makes no heap allocation at all",
           "[batch][no_malloc]") {
   const auto exercise = testdata::exercise_problem();
@@ -73,18 +88,24 @@ TEST_CASE("solve_compact() of the seed's model makes no heap allocation at all",
   const auto big = testdata::near_vertical(30000, 5, 0.005);  // with the subsample start
   for (const auto* c : {&exercise, &big.problem}) {
     const auto& start = c == &exercise ? approx : big.approximation;
+#ifndef RESECTION_TEST_ASAN
     allocations = 0;
+#endif
     Eigen::internal::set_is_malloc_allowed(false);
     const auto s = resection::solve_compact(*c, start);
     Eigen::internal::set_is_malloc_allowed(true);
+#ifndef RESECTION_TEST_ASAN
     const long count = allocations.load();
     CHECK(count == 0);
+#endif
     CHECK(s.status == resection::Status::converged);
     CHECK(s.precision.std_dev.allFinite());
   }
+#ifndef RESECTION_TEST_ASAN
   // The counter is live: solve() (a Report with message, residuals and history) allocates.
   allocations = 0;
   const auto r = resection::solve(exercise, approx);
   CHECK(allocations.load() > 0);
   CHECK(r.usable());
+#endif
 }

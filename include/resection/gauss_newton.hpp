@@ -10,7 +10,8 @@
 ///
 /// so neither the 2n×2n weight matrix nor the 2n×u design matrix is ever formed: the cost of an
 /// iteration grows linearly with the number of blocks and the memory not at all. The correction
-/// is dx = −N⁻¹g (Cholesky factorisation of the Jacobi-scaled N, whose conditioning is checked),
+/// is dx = −N⁻¹g (square-root-free Cholesky factorisation of N, whose conditioning is checked
+/// on the Jacobi-scaled matrix),
 /// and x ← x + dx. Parameter count: the compile-time `Model::kNumParams`, or Eigen::Dynamic with
 /// `model.num_params()`; a fixed count keeps every matrix on the stack (no heap allocation in the
 /// loop).
@@ -127,13 +128,14 @@ class NormalEquations {
   Scalar vtpv_ = Scalar(0);
 };
 
-/// A Cholesky factorisation of the Jacobi-scaled normal matrix Ns = D·N·D with
-/// D = diag(1/√N_ii), which makes the conditioning tests independent of the parameters' units
-/// (metres against radians), computed in its square-root-free form Ns = L·diag(p)·Lᵀ (L unit
-/// lower triangular; p_j = ℓ_jj², the squared diagonal of the Cholesky factor ℓ = L·diag(√p)).
-/// Written out (not Eigen::LDLT, which pivots) so that the fixed-size path is unrolled, keeps
-/// the dependency chain of the pivots free of square roots, and its inverse needs no blocked
-/// triangular solve.
+/// A Cholesky factorisation of the normal matrix in its square-root-free form N = L·diag(p)·Lᵀ
+/// (L unit lower triangular), with the conditioning tests made on the Jacobi-scaled matrix
+/// Ns = D·N·D, D = diag(1/√N_ii), which makes them independent of the parameters' units (metres
+/// against radians). Ns has the same L up to the scaling (L_s = D·L·D⁻¹) and the pivots
+/// p_s,j = p_j/N_jj, the squared diagonal of its Cholesky factor: so neither the scaling nor a
+/// square root is needed while iterating (the square roots of D are taken once, for the
+/// condition number). Written out (not Eigen::LDLT, which pivots) so that the fixed-size path
+/// is unrolled and its inverse needs no blocked triangular solve.
 template <typename Scalar, int NumParams>
 class ScaledCholesky {
  public:
@@ -141,13 +143,12 @@ class ScaledCholesky {
   using Vector = Eigen::Matrix<Scalar, NumParams, 1>;
 
   explicit ScaledCholesky(int num_params)
-      : d_(num_params), pivot_(num_params), inv_pivot_(num_params), L_(num_params, num_params) {}
+      : diag_(num_params), inv_pivot_(num_params), L_(num_params, num_params) {}
 
-  /// Factorises N. False when a diagonal entry is not finite and > 0, or a pivot of the
-  /// factorisation is not > 0. min_pivot() is then min_j p_j ∈ [λmin(Ns), 1] (0 on failure).
+  /// Factorises N. False when a diagonal entry is not finite and > 0, or a scaled pivot is not
+  /// > 0. min_pivot() is then min_j p_j/N_jj ∈ [λmin(Ns), 1] (0 on failure).
   bool compute(const Matrix& N) {
     using std::isfinite;
-    using std::sqrt;
     const Eigen::Index u = N.rows();
     min_pivot_ = Scalar(0);
     for (Eigen::Index i = 0; i < u; ++i) {
@@ -156,23 +157,23 @@ class ScaledCholesky {
         failed_pivot_ = i;
         return false;
       }
-      d_(i) = Scalar(1) / sqrt(n);
+      diag_(i) = n;
     }
-    // Strict lower triangle of L_: first the scaled Ns, then L; its strict upper triangle holds
-    // L_jk·p_k (row k, column j) for the updates.
+    // Strict lower triangle of L_: first N, then L; its strict upper triangle holds L_jk·p_k
+    // (row k, column j) for the updates.
     for (Eigen::Index j = 0; j < u; ++j)
-      for (Eigen::Index i = j + 1; i < u; ++i) L_(i, j) = N(i, j) * d_(i) * d_(j);
+      for (Eigen::Index i = j + 1; i < u; ++i) L_(i, j) = N(i, j);
     Scalar min_pivot = Scalar(1);
     for (Eigen::Index j = 0; j < u; ++j) {
-      Scalar pivot = Scalar(1);  // (D·N·D)_jj
+      Scalar pivot = diag_(j);
       for (Eigen::Index k = 0; k < j; ++k) pivot -= L_(j, k) * L_(k, j);
-      if (!(pivot > Scalar(0)) || !isfinite(pivot)) {
+      const Scalar scaled = pivot / diag_(j);  // the pivot of D·N·D
+      if (!(scaled > Scalar(0)) || !isfinite(scaled)) {
         failed_pivot_ = j;
         return false;
       }
-      if (pivot < min_pivot) min_pivot = pivot, smallest_pivot_ = j;
+      if (scaled < min_pivot) min_pivot = scaled, smallest_pivot_ = j;
       const Scalar inv = Scalar(1) / pivot;
-      pivot_(j) = pivot;
       inv_pivot_(j) = inv;
       for (Eigen::Index i = j + 1; i < u; ++i) {
         Scalar a = L_(i, j);
@@ -189,19 +190,20 @@ class ScaledCholesky {
   /// N⁻¹·b.
   Vector solve(const Vector& b) const {
     const Eigen::Index u = b.size();
-    Vector z = d_.cwiseProduct(b);
-    for (Eigen::Index i = 0; i < u; ++i)  // L·y = D·b
+    Vector z = b;
+    for (Eigen::Index i = 0; i < u; ++i)  // L·y = b
       for (Eigen::Index k = 0; k < i; ++k) z(i) -= L_(i, k) * z(k);
     z = z.cwiseProduct(inv_pivot_);
     for (Eigen::Index i = u - 1; i >= 0; --i)  // Lᵀ·w = diag(p)⁻¹·y
       for (Eigen::Index k = i + 1; k < u; ++k) z(i) -= L_(k, i) * z(k);
-    return d_.cwiseProduct(z);
+    return z;
   }
 
-  /// N⁻¹ = D·L⁻ᵀ·diag(p)⁻¹·L⁻¹·D, the cofactor matrix of the parameters; *rcond (when not null)
-  /// receives the reciprocal 1-norm condition number 1/(‖Ns‖₁·‖Ns⁻¹‖₁) of the scaled matrix.
+  /// N⁻¹ = L⁻ᵀ·diag(p)⁻¹·L⁻¹, the cofactor matrix of the parameters; *rcond (when not null)
+  /// receives the reciprocal 1-norm condition number 1/(‖Ns‖₁·‖Ns⁻¹‖₁) of the scaled matrix
+  /// Ns = D·N·D (Ns⁻¹ = D⁻¹·N⁻¹·D⁻¹).
   Matrix inverse(Scalar* rcond = nullptr) const {
-    const Eigen::Index u = d_.size();
+    const Eigen::Index u = diag_.size();
     Matrix Linv = Matrix::Zero(u, u);  // L⁻¹, unit lower triangular
     for (Eigen::Index j = 0; j < u; ++j) {
       Linv(j, j) = Scalar(1);
@@ -211,19 +213,23 @@ class ScaledCholesky {
         Linv(i, j) = a;
       }
     }
-    const Matrix Ns_inv =
+    const Matrix N_inv =
         Linv.transpose().lazyProduct(inv_pivot_.asDiagonal() * Linv);  // (lazy: no GEMM)
     if (rcond != nullptr) {
+      const Vector s = diag_.cwiseSqrt();  // D⁻¹
       Matrix Lunit = L_.template triangularView<Eigen::StrictlyLower>();
       Lunit.diagonal().setOnes();
-      const Matrix Ns = Lunit.lazyProduct(pivot_.asDiagonal() * Lunit.transpose());
+      const Matrix N =
+          Lunit.lazyProduct(inv_pivot_.cwiseInverse().asDiagonal() * Lunit.transpose());
+      const Matrix Ns = s.cwiseInverse().asDiagonal() * N * s.cwiseInverse().asDiagonal();
+      const Matrix Ns_inv = s.asDiagonal() * N_inv * s.asDiagonal();
       *rcond = Scalar(1) / (Ns.cwiseAbs().colwise().sum().maxCoeff() *
                             Ns_inv.cwiseAbs().colwise().sum().maxCoeff());
     }
-    return d_.asDiagonal() * Ns_inv * d_.asDiagonal();
+    return N_inv;
   }
 
-  /// min_j p_j of the last successful compute(): a cheap bound, λmin(Ns) ≤ min_pivot ≤ 1.
+  /// min_j p_j/N_jj of the last successful compute(): a cheap bound, λmin(Ns) ≤ min_pivot ≤ 1.
   Scalar min_pivot() const { return min_pivot_; }
   /// The parameter whose pivot failed in the last compute() (−1 when it succeeded): it depends
   /// linearly on the parameters before it.
@@ -232,8 +238,7 @@ class ScaledCholesky {
   Eigen::Index smallest_pivot() const { return smallest_pivot_; }
 
  private:
-  Vector d_;          // D = diag(1/√N_ii)
-  Vector pivot_;      // p
+  Vector diag_;       // N_ii
   Vector inv_pivot_;  // 1/p
   Matrix L_;          // strict lower triangle: L; strict upper: L·diag(p) transposed
   Scalar min_pivot_ = Scalar(0);

@@ -375,7 +375,8 @@ class ResectionModel {
   /// at x the residuals v = F(x) − Lb [mm] (into the vector given to record_residuals(), if any)
   /// and the index of the first point with Qz ≥ 0, on or behind the camera (first_behind()).
   Scalar vtpv(const Vector& x) const {
-    const Collinearity<Scalar> cam(ExteriorOrientation<Scalar>::from_vector(x), problem_.interior);
+    const Matrix3<Scalar> M = rotation_matrix(x(3), x(4), x(5));  // no derivatives needed
+    const Vector3<Scalar> centre = x.template head<3>();
     const auto& io = problem_.interior;
     std::vector<Vector2<Scalar>>* out = residuals_;
     if (out != nullptr) out->resize(problem_.points.size());
@@ -383,7 +384,7 @@ class ResectionModel {
     Scalar sum(0);
     for (std::size_t i = 0; i < problem_.points.size(); i += step_) {
       const auto& p = problem_.points[i];
-      const Vector3<Scalar> Q = cam.image_frame(p.ground - centroid_);
+      const Vector3<Scalar> Q = M * (p.ground - centroid_ - centre);
       const Scalar s = -io.f / Q(2);
       const Vector2<Scalar> v(io.x0 + s * Q(0) - p.image(0), io.y0 + s * Q(1) - p.image(1));
       sum += p.weight * v.dot(w_.cwiseProduct(v));

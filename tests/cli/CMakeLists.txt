@@ -85,6 +85,11 @@ resection_cli_test(behind_camera EXIT 1 ARGS "${_data}/behind_camera.txt"
 # Bad input: exit 2 and FILE:LINE: what is wrong.
 resection_cli_test(missing_f EXIT 2 ARGS "${_bad}/missing_f.txt" STDERR "missing_f\\.txt:5: .*`f VALUE`")
 resection_cli_test(misspelt EXIT 2 ARGS "${_bad}/misspelt.txt" STDERR "misspelt\\.txt:2: .*did you mean `sigma`")
+# --check: read and validate only.
+resection_cli_test(check EXIT 0 ARGS --check "${_data}/exercise.txt"
+  STDOUT "exercise\\.txt: 7 control points, 0 check points: ok")
+resection_cli_test(check_bad EXIT 2 ARGS --check "${_bad}/duplicate_id.txt"
+  STDERR "duplicate_id\\.txt:6: point id `2` is used twice")
 resection_cli_test(duplicate_id EXIT 2 ARGS "${_bad}/duplicate_id.txt"
   STDERR "duplicate_id\\.txt:6: point id `2` is used twice: first on line 4, again on line 6")
 resection_cli_test(nan_value EXIT 2 ARGS "${_bad}/nan_value.txt" STDERR "nan_value\\.txt:4: value 2 of point 2, `nan`")
