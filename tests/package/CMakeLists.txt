@@ -10,4 +10,7 @@ add_test(NAME "package: find_package and add_subdirectory"
     -DGENERATOR=${CMAKE_GENERATOR}
     -DDATA=${PROJECT_SOURCE_DIR}/data/exercise.txt
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
-set_tests_properties("package: find_package and add_subdirectory" PROPERTIES TIMEOUT 300)
+# COST: the longest test (about a minute) starts first, so that it overlaps the others under
+# `ctest -j`.
+set_tests_properties("package: find_package and add_subdirectory" PROPERTIES TIMEOUT 300
+  COST 1000)
