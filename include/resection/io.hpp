@@ -529,19 +529,13 @@ inline ReadResult parse_rows(std::string_view text, const std::string& source,
                                    std::string(t) + "`, " + why + " (column " + c + ")");
         switch (kind) {
           case Column::x:
-            p.image(0) = value;
-            break;
-          case Column::y:
-            p.image(1) = value;
+          case Column::y:  // x y: the photo coordinates, in Column's order
+            p.image(int(kind) - int(Column::x)) = value;
             break;
           case Column::X:
-            p.ground(0) = value;
-            break;
           case Column::Y:
-            p.ground(1) = value;
-            break;
-          case Column::Z:
-            p.ground(2) = value;
+          case Column::Z:  // X Y Z: the ground coordinates, in Column's order
+            p.ground(int(kind) - int(Column::X)) = value;
             break;
           case Column::sx:
           case Column::sy:
