@@ -20,6 +20,23 @@ if(RESECTION_BUILD_CLI)
   add_subdirectory(cli)
 endif()
 
+# Fuzz targets, when the compiler has libFuzzer (clang: the asan and fuzz presets).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-fsanitize=fuzzer")
+  set(CMAKE_REQUIRED_LINK_OPTIONS "-fsanitize=fuzzer")
+  check_cxx_source_compiles([[
+#include <cstddef>
+#include <cstdint>
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return 0; }
+]] RESECTION_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_FLAGS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(RESECTION_HAVE_LIBFUZZER)
+    add_subdirectory(fuzz)
+  endif()
+endif()
+
 if(RESECTION_INSTALL)
   add_subdirectory(package)
 endif()

@@ -175,6 +175,17 @@ TEST_CASE("every error names its line", "[io]") {
   }
 }
 
+TEST_CASE("the last line needs no line feed, even when it is the first point row", "[io]") {
+  // Found by fuzz_reader: the reader sized its point vector from the text after the first row
+  // and counted from one byte past the end when that row was the unterminated last line.
+  expect_error(std::string(kHeader) + "1 57.880 3.726 3027.941 4629.186 920.184", 4,
+               "only 1 point");
+  const auto r = parse_observations(std::string(kHeader) + kPoints + "4 1 2 3 4 5", "in.txt");
+  REQUIRE(r.ok());
+  CHECK(r.data.problem.points.size() == 4);
+  CHECK(r.data.problem.points.back().line == 7);
+}
+
 TEST_CASE("UTF-8 point ids are accepted", "[io]") {
   const auto r =
       parse_observations(std::string(kHeader) + "Ponto-\xC3\xA9 1 2 3 4 5\n" + kPoints, "x");

@@ -495,7 +495,9 @@ inline ReadResult parse_rows(std::string_view text, const std::string& source,
           for (std::size_t j = 0; j < std::size(kColumnNames); ++j)
             if (c == kColumnNames[j]) kinds.push_back(Column(j));
         const std::size_t rows =
-            std::size_t(std::count(text.begin() + long(pos), text.end(), '\n')) + 1;
+            std::size_t(
+                std::count(text.begin() + long(std::min(pos, text.size())), text.end(), '\n')) +
+            1;
         out.problem.points.reserve(rows);
         out.uses.reserve(rows);
         ids.reserve(rows);

@@ -126,3 +126,16 @@ resection_cli_test(fix_no_approx EXIT 2 ARGS "${_bad}/fix_no_approx.txt"
   STDERR "fix_no_approx\\.txt:3: `fix` holds parameters at the approximation")
 resection_cli_test(bad_use EXIT 2 ARGS "${_bad}/bad_use.txt"
   STDERR "bad_use\\.txt:5: point 2: `use` is `control`, `check` or `off`, not `maybe`")
+
+# The malformed-input corpus (tests/malformed, written by its make_corpus.py): every error of the
+# file format, each with exit code 2 and `FILE:LINE: message` naming the line it was put on.
+set(_malformed "${PROJECT_SOURCE_DIR}/tests/malformed")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_malformed}/MANIFEST")
+file(STRINGS "${_malformed}/MANIFEST" _cases REGEX "^[^#]")
+foreach(_case IN LISTS _cases)
+  string(REGEX MATCH "^([^ ]+) ([0-9]+) (.*)$" _m "${_case}")
+  set(_name "${CMAKE_MATCH_1}")
+  string(REPLACE "." "\\." _name_re "${_name}")
+  resection_cli_test("malformed ${_name}" EXIT 2 ARGS "${_malformed}/${_name}"
+    STDERR "^resect: [^\n]*/${_name_re}:${CMAKE_MATCH_2}: [^\n]*${CMAKE_MATCH_3}")
+endforeach()

@@ -1,0 +1,200 @@
+#!/usr/bin/env python3
+"""Writes the malformed-input corpus: one file per error of the observation-file format, and
+MANIFEST, whose lines are `NAME LINE FRAGMENT`: `resect NAME` must exit with 2 and print
+`NAME:LINE: ` followed by a message containing FRAGMENT (a CMake regex).
+
+The expected line of each case is written here by hand, from where the error was put; it is
+never taken from the program's output. Run from this directory: python3 make_corpus.py
+"""
+
+HEAD = [b"f 153.010", b"pp 0 0", b"sigma 0.40", b"approx 2400 4200 2800 0 0 30"]
+ROWS = [
+    b"1  57.880    3.726  3027.941  4629.186  920.184",
+    b"2  76.097   48.110  2953.797  5222.251  903.042",
+    b"3 -15.803   58.601  1903.811  4765.178  905.396",
+    b"4 -14.876   86.594  1730.967  5061.563  911.622",
+    b"5 -53.442  -28.298  2039.821  3603.992  918.265",
+    b"6 -104.090   6.251  1298.400  3665.744  935.397",
+    b"7  17.817  -77.461  3102.065  3517.488  915.447",
+]
+GOOD = HEAD + ROWS  # lines 1-4 the keywords, 5-11 the points
+
+
+def text(lines, end=b"\n"):
+    return end.join(lines) + end
+
+
+def replace(line, new, base=GOOD):
+    """The good file with 1-based line `line` replaced by `new` (a list of lines)."""
+    out = list(base)
+    out[line - 1 : line] = new if isinstance(new, list) else [new]
+    return out
+
+
+def insert(line, new, base=GOOD):
+    """The good file with `new` inserted so that it becomes 1-based line `line`."""
+    out = list(base)
+    out[line - 1 : line - 1] = [new]
+    return out
+
+
+CASES = []  # (name, bytes, line, fragment)
+
+
+def case(name, data, line, fragment):
+    CASES.append((name, data, line, fragment))
+
+
+# Characters and line structure.
+case("empty.txt", b"", 1, "the file is empty")
+case("only_bom.txt", b"\xef\xbb\xbf", 1, "the file is empty")
+case("only_comments.txt", b"# a comment\n\n   # another\n", 3, "without the principal distance")
+case("lone_cr.txt", text(replace(3, b"sigma 0.40\rpp 1 1")), 3, "carriage return")
+case("cr_line_ends.txt", text(GOOD, b"\r"), 1, "carriage return")
+case("nul_byte.txt", text(replace(6, b"2  76.097\x00  48.110  2953.797  5222.251  903.042")), 6,
+     "NUL byte")
+case("control_char.txt", text(replace(2, b"pp 0 \x07 0")), 2, "control character \\(0x07\\)")
+case("delete_char.txt", text(replace(9, b"5 -53.442 \x7f -28.298 2039.821 3603.992 918.265")), 9,
+     "control character \\(0x7F\\)")
+case("invalid_utf8.txt", text(replace(8, b"4 -14.876 86.594 1730.967 5061.563 911.622 # \xff")),
+     8, "not valid UTF-8")
+case("overlong_utf8.txt", text(insert(5, b"# \xc0\xaf overlong slash")), 5, "not valid UTF-8")
+case("surrogate_utf8.txt", text(insert(3, b"# \xed\xa0\x80 surrogate")), 3, "not valid UTF-8")
+case("truncated_utf8.txt", text(GOOD) + b"# Ressec\xc3", 12, "not valid UTF-8")
+case("long_line.txt", text(insert(7, b"# " + b"x" * 5000)), 7, "longer than 4096 bytes \\(5002\\)")
+case("megabyte_line.txt", text(insert(2, b"1" * (1 << 20))), 2, "longer than 4096 bytes")
+case("binary.bin", bytes(range(256)) * 4, 1, "NUL byte")
+
+# Truncated files.
+case("truncated_in_row.txt", text(GOOD[:-1]) + b"7  17.817  -77.461  3102.0", 11,
+     "a point row has 6 fields .*`7` is followed by 3 values")
+case("truncated_in_number.txt", text(GOOD[:-1]) + b"7  17.817  -77.461  3102.065  3517.488  9.1e",
+     11, "value 5 of point 7, `9\\.1e`, is not a number")
+case("truncated_in_keyword.txt", b"f 153.010\npp 0 0\nsigma 0.40\napprox 2400 4200 28", 4,
+     "`approx` takes 6 values")
+case("truncated_after_header.txt", text(HEAD), 4, "without any point rows")
+case("truncated_two_rows.txt", text(HEAD + ROWS[:2]), 6, "only 2 points")
+
+# Numbers.
+case("digits_400.txt", text(replace(5, b"1 57.880 3.726 " + b"9" * 400 + b" 4629.186 920.184")), 5,
+     "value 3 of point 1, `9+`, is out of the range")
+case("tiny_400.txt", text(replace(10, b"6 -104.090 6.251 1298.400 0." + b"0" * 400 + b"1 935.397")),
+     10, "value 4 of point 6, .*is out of the range")
+case("nan.txt", text(replace(7, b"3 -15.803 nan 1903.811 4765.178 905.396")), 7,
+     "value 2 of point 3, `nan`, is not a finite number")
+case("infinity.txt", text(replace(1, b"f inf")), 1, "`inf`, is not a finite number")
+case("two_separators.txt", text(replace(11, b"7 17.817 -77.461 3102.065 3.517,488 915.447")), 11,
+     "more than one decimal separator")
+case("hex_number.txt", text(replace(2, b"pp 0x10 0")), 2, "`0x10`, is not a number")
+case("letters.txt", text(replace(8, b"4 -14.876 86.594 1730.967 5061.563 nine")), 8,
+     "value 5 of point 4, `nine`, is not a number \\(column Z\\)")
+case("double_sign.txt", text(replace(4, b"approx 2400 4200 2800 0 --1 30")), 4,
+     "value 5 of `approx`, `--1`, is not a number")
+
+# Keywords.
+case("f_zero.txt", text(replace(1, b"f 0")), 1, "must be > 0")
+case("f_negative.txt", text(replace(1, b"f -153.010")), 1, "must be > 0")
+case("f_no_value.txt", text(replace(1, b"f")), 1, "`f` takes 1 value")
+case("f_two_values.txt", text(replace(1, b"f 153 154")), 1, "`f` takes 1 value .*not 2")
+case("f_twice.txt", text(insert(3, b"f 152")), 3, "`f` is given twice \\(first on line 1\\)")
+case("f_missing.txt", text(GOOD[1:]), 10, "without the principal distance")
+case("pp_one_value.txt", text(replace(2, b"pp 0")), 2, "`pp` takes 2 values")
+case("sigma_three.txt", text(replace(3, b"sigma 1 2 3")), 3, "`sigma` takes 1 value .* not 3")
+case("sigma_negative.txt", text(replace(3, b"sigma -0.4")), 3, "must be > 0")
+case("sigma_zero.txt", text(replace(3, b"sigma 0.4 0")), 3, "must be > 0")
+case("approx_five.txt", text(replace(4, b"approx 2400 4200 2800 0 0")), 4,
+     "`approx` takes 6 values .*not 5")
+case("approx_twice.txt", text(insert(6, b"approx 2400 4200 2800 0 0 30")), 6,
+     "`approx` is given twice \\(first on line 4\\)")
+case("radial_four.txt", text(insert(3, b"radial 1e-5 0 0 0")), 3, "`radial` takes 1 to 3 values")
+case("decentering_one.txt", text(insert(3, b"decentering 1e-6")), 3,
+     "`decentering` takes 2 values")
+case("affinity_three.txt", text(insert(3, b"affinity 1 2 3")), 3, "`affinity` takes 2 values")
+case("image_two.txt", text(insert(3, b"image 4000 3000")), 3, "`image` takes 3 values")
+case("image_zero_pixel.txt", text(insert(3, b"image 4000 3000 0")), 3, "must be > 0")
+case("sigma_ground_two.txt", text(insert(4, b"sigma_ground 0.1 0.2")), 4,
+     "`sigma_ground` takes 1 value .* not 2")
+case("sigma_ground_negative.txt", text(insert(4, b"sigma_ground -0.1")), 4, "must be >= 0")
+case("prior_five.txt", text(insert(5, b"prior 2400 4200 2800 0 0")), 5, "`prior` takes 6 values")
+case("prior_sigma_zero.txt",
+     text(insert(6, b"prior_sigma 0 1 1 - - -", insert(5, b"prior 2400 4200 2800 - - -"))), 6,
+     "standard deviation of X0 must be > 0")
+case("prior_without_sigma.txt", text(insert(5, b"prior 2400 4200 2800 0 0 30")), 5,
+     "`prior` needs `prior_sigma`")
+case("prior_sigma_without_prior.txt", text(insert(5, b"prior_sigma 1 1 1 0.1 0.1 0.1")), 5,
+     "`prior_sigma` without `prior`")
+case("prior_half.txt",
+     text(insert(6, b"prior_sigma 1 1 1 - - -", insert(5, b"prior 2400 4200 2800 0 - -"))), 5,
+     "the prior on omega needs both a value and a std dev")
+case("fix_unknown.txt", text(insert(5, b"fix X0 yaw")), 5, "`fix`: unknown parameter `yaw`")
+case("fix_twice.txt", text(insert(5, b"fix kappa kappa")), 5, "`kappa` is named twice")
+case("fix_empty.txt", text(insert(5, b"fix")), 5, "`fix` takes the names of parameters")
+case("fix_no_approx.txt", text(insert(4, b"fix kappa", GOOD[:3] + ROWS)), 4,
+     "`fix` holds parameters at the approximation: add an `approx` line")
+case("estimate_unknown.txt", text(insert(5, b"estimate f K4")), 5,
+     "`estimate`: unknown parameter `K4`")
+case("estimate_empty.txt", text(insert(5, b"estimate")), 5, "`estimate` takes the names")
+case("misspelt_keyword.txt", text(replace(4, b"aprox 2400 4200 2800 0 0 30")), 4,
+     "did you mean `approx`")
+
+# Columns and point rows.
+case("columns_unknown.txt", text(insert(5, b"columns id x y X Y Z sigma")), 5,
+     "unknown column `sigma`")
+case("columns_twice.txt", text(insert(5, b"columns id x y X Y Z x")), 5, "`x` is named twice")
+case("columns_missing_Z.txt", text(insert(5, b"columns id x y X Y")), 5, "must name `Z`")
+case("columns_after_rows.txt", text(insert(8, b"columns id x y X Y Z")), 8,
+     "must come before the point rows \\(the first is on line 5\\)")
+case("columns_sy_alone.txt", text(insert(5, b"columns id x y X Y Z sy")), 5, "`sy` needs `sx`")
+case("columns_rxy_alone.txt", text(insert(5, b"columns id x y X Y Z rxy")), 5,
+     "`rxy` needs `sx`")
+case("columns_sZ_alone.txt", text(insert(5, b"columns id x y X Y Z sZ")), 5,
+     "`sY` and `sZ` need `sX`")
+case("columns_given_twice.txt",
+     text(insert(6, b"columns id x y X Y Z", insert(5, b"columns id x y X Y Z"))), 6,
+     "`columns` is given twice")
+WITH_SIGMA = [b"columns id x y X Y Z sx sy rxy sX sY sZ use"] + [
+    r + b" 0.4 0.4 0 - - - control" for r in ROWS]
+case("row_sx_zero.txt", text(HEAD + replace(4, ROWS[2] + b" 0 0.4 0 - - - control", WITH_SIGMA)),
+     8, "point 3: sx must be > 0")
+case("row_rxy_one.txt", text(HEAD + replace(6, ROWS[4] + b" 0.4 0.4 1 - - - control", WITH_SIGMA)),
+     10, "point 5: rxy must lie in \\(-1, 1\\)")
+case("row_sX_negative.txt",
+     text(HEAD + replace(2, ROWS[0] + b" 0.4 0.4 0 -1 1 1 control", WITH_SIGMA)), 6,
+     "point 1: sX must be >= 0")
+case("row_sx_half.txt", text(HEAD + replace(3, ROWS[1] + b" 0.4 - 0 - - - control", WITH_SIGMA)),
+     7, "point 2: give both sx and sy")
+case("row_sXYZ_half.txt",
+     text(HEAD + replace(8, ROWS[6] + b" 0.4 0.4 0 1 - 1 control", WITH_SIGMA)), 12,
+     "point 7: give all of sX sY sZ")
+case("row_use_bad.txt", text(HEAD + replace(5, ROWS[3] + b" 0.4 0.4 0 - - - maybe", WITH_SIGMA)),
+     9, "point 4: `use` is `control`, `check` or `off`, not `maybe`")
+case("row_five_fields.txt", text(replace(9, b"5 -53.442 -28.298 2039.821 3603.992")), 9,
+     "a point row has 6 fields .*`5` is followed by 4 values")
+case("row_seven_fields.txt", text(replace(10, ROWS[5] + b" 1.0")), 10,
+     "`6` is followed by 6 values")
+case("duplicate_id.txt", text(replace(10, b"2 -104.090 6.251 1298.400 3665.744 935.397")), 10,
+     "point id `2` is used twice: first on line 6, again on line 10")
+case("duplicate_before_error.txt",
+     text(replace(11, b"7 17.817 x 3102.065 3517.488 915.447",
+                  replace(8, b"1 -14.876 86.594 1730.967 5061.563 911.622"))), 8,
+     "point id `1` is used twice")
+case("no_control_points.txt",
+     text(HEAD + [b"columns id x y X Y Z use"] + [r + b" check" for r in ROWS]), 12,
+     "without any point rows used as control")
+case("two_control_points.txt",
+     text(HEAD + [b"columns id x y X Y Z use"] + [r + (b" control" if i < 2 else b" off")
+                                                 for i, r in enumerate(ROWS)]), 12,
+     "only 2 points used as control")
+
+
+def main():
+    with open("MANIFEST", "w", encoding="ascii") as manifest:
+        manifest.write("# NAME LINE FRAGMENT (written by make_corpus.py)\n")
+        for name, data, line, fragment in CASES:
+            with open(name, "wb") as f:
+                f.write(data)
+            manifest.write(f"{name} {line} {fragment}\n")
+
+
+if __name__ == "__main__":
+    main()
