@@ -5,7 +5,7 @@ add_library(resection_catch_main STATIC support/catch_main.cpp)
 target_link_libraries(resection_catch_main PUBLIC Catch2::Catch2)
 
 set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve io no_malloc
-  statistics quality outliers closed_form camera_model)
+  statistics quality outliers closed_form camera_model reliability)
 foreach(name IN LISTS RESECTION_UNIT_TESTS)
   add_executable(test_${name} test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE resection::resection resection_catch_main)

@@ -100,51 +100,6 @@ TEST_CASE("angles from the rotation matrix round-trip", "[closed_form]") {
 
 namespace {
 
-// A random scene: 0 near-vertical aerial, 1 oblique (tilt up to 80°), 2 close range (non-planar,
-// any viewing direction); κ uniform; n points; noise 0.005 mm.
-testdata::Scene random_scene(int kind, int n, std::mt19937& rng) {
-  std::uniform_real_distribution<double> U(-1, 1);
-  std::normal_distribution<double> G;
-  testdata::Scene s;
-  auto& pb = s.problem;
-  pb.interior = {kind == 2 ? 35.0 : 150.0, 0.01, -0.02};
-  pb.image_sigma << 0.005, 0.005;
-  pb.sigma_given = true;
-  auto& eo = s.truth;
-  if (kind == 0) {
-    eo.omega = deg_to_rad(3 * U(rng));
-    eo.phi = deg_to_rad(3 * U(rng));
-  } else if (kind == 1) {
-    eo.omega = deg_to_rad(80 * U(rng));
-    eo.phi = deg_to_rad(30 * U(rng));
-  } else {
-    eo.omega = deg_to_rad(180 * U(rng));
-    eo.phi = deg_to_rad(85 * U(rng));
-  }
-  eo.kappa = deg_to_rad(180 * U(rng));
-  eo.position << 1000 + 500 * U(rng), 2000 + 500 * U(rng), kind == 2 ? 10 * U(rng) : 1500.0;
-  const Eigen::Matrix3d M = resection::rotation_matrix(eo.omega, eo.phi, eo.kappa);
-  while (int(pb.points.size()) < n) {
-    resection::ControlPoint<double> c;
-    c.id = std::to_string(pb.points.size() + 1);
-    const double depth = kind == 2 ? 5 + 10 * (U(rng) + 1) : 1500.0;
-    const Eigen::Vector3d ray =
-        M.transpose() * Eigen::Vector3d(0.5 * U(rng), 0.5 * U(rng), -1).normalized();
-    if (kind == 2) {
-      c.ground = eo.position + depth * ray;
-    } else {  // terrain Z = ±60 m
-      if (ray.z() > -1e-3) continue;
-      const double scale = (60 * U(rng) - eo.position.z()) / ray.z();
-      if (scale > 20000) continue;
-      c.ground = eo.position + scale * ray;
-    }
-    c.image =
-        resection::project(eo, pb.interior, c.ground) + 0.005 * Eigen::Vector2d(G(rng), G(rng));
-    pb.points.push_back(c);
-  }
-  return s;
-}
-
 bool same_answer(const resection::Report<double>& a, const resection::Report<double>& b) {
   return a.usable() && b.usable() &&
          (a.estimate.position - b.estimate.position).norm() <=
@@ -160,7 +115,7 @@ TEST_CASE("without approximations: 10 000 random scenes end at the optimum",
   int total = 0, good = 0;
   for (int t = 0; t < 10000; ++t) {
     const int kind = t % 3;
-    const auto s = random_scene(kind, 4 + int(rng() % 30), rng);
+    const auto s = testdata::random_scene(kind, 4 + int(rng() % 30), rng);
     resection::Options<double> o;
     o.closed_form_fallback = false;
     const auto from_truth = resection::solve(s.problem, s.truth, o);
@@ -184,7 +139,7 @@ TEST_CASE("with 30 percent gross outliers RANSAC still finds the optimum",
   std::uniform_real_distribution<double> U(-1, 1);
   int total = 0, good = 0, clean_start = 0;
   for (int t = 0; t < 1000; ++t) {
-    auto s = random_scene(t % 3, 20, rng);
+    auto s = testdata::random_scene(t % 3, 20, rng);
     std::vector<bool> outlier(20, false);
     for (int k = 0; k < 6; ++k) {  // 30 %: photo coordinates moved by 1–10 mm
       std::size_t i;

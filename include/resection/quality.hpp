@@ -205,8 +205,10 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
     const Vector2<Scalar>& v = report.residuals[i];
     for (int k = 0; k < 2; ++k) {
       const Scalar qvv = Qvv(k, k) > Scalar(0) ? Qvv(k, k) : Scalar(0);
-      // r_k = (Qvv·P)_kk; with a diagonal P that is Qvv_kk/σ_k².
-      const Scalar r = (Qvv * d.P)(k, k);
+      // r_k = (Qvv·P)_kk; with a diagonal P that is Qvv_kk/σ_k². It lies in [0, 1]; the
+      // difference Σ − B·Q·Bᵀ cancels to rounding where r ≈ 0 or 1 (found by fuzz_solve:
+      // −1e-6 with r = 0 and weighted ground points), so it is clamped into that range.
+      const Scalar r = std::min(Scalar(1), std::max(Scalar(0), Scalar((Qvv * d.P)(k, k))));
       pq.redundancy(k) = r;
       pq.w(k) = qvv > Scalar(0) ? v(k) / sqrt(qvv) : nan;
       pq.tau(k) = qvv > Scalar(0) ? v(k) / (sigma0_hat * sqrt(qvv)) : nan;

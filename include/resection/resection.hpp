@@ -15,6 +15,7 @@
 #include "precision.hpp"
 #include "quality.hpp"
 #include "rotation.hpp"
+#include "simulation.hpp"
 #include "solve.hpp"
 #include "statistics.hpp"
 #include "version.hpp"

@@ -48,6 +48,10 @@ enum class Status {
   /// self-calibration: the geometry does not determine an estimated interior parameter (it is
   /// singular with, or correlates beyond Options::max_iop_correlation with, another parameter)
   undetermined_parameters,
+  /// the adjustment ended singular or ill-conditioned with φ within
+  /// Options::gimbal_lock_tolerance of ±90°, where ω and κ turn about the same axis: the ω-φ-κ
+  /// angles are singular there (the attitude is not, but these angles cannot express it)
+  gimbal_lock,
 };
 
 /// A stable lower-case name for a status ("converged", "max_iterations", ...).
@@ -79,6 +83,8 @@ inline const char* to_string(Status s) {
       return "invalid_input";
     case Status::undetermined_parameters:
       return "undetermined_parameters";
+    case Status::gimbal_lock:
+      return "gimbal_lock";
   }
   return "unknown";
 }
@@ -111,6 +117,11 @@ struct Options {
   /// ill_conditioned when the reciprocal condition number of the Jacobi-scaled N at the
   /// solution is below this (the singular limit is gauss_newton.min_rcond).
   Scalar ill_conditioned_rcond = Scalar(1e-8);
+  /// gimbal_lock instead of singular_normal_matrix or ill_conditioned when |cos φ| ≤ this at
+  /// the end of the adjustment (0.01: φ within 0.57° of ±90°). There ∂F/∂ω and ∂F/∂κ become
+  /// parallel (at φ = ±90°, R(κ)·R(φ)·R(ω) depends on ω ∓ κ only), so N loses rank: the status
+  /// names the cause instead of blaming the control points.
+  Scalar gimbal_lock_tolerance = Scalar(0.01);
   /// Fill Report::residuals (one pass over the points, 2 scalars each); false keeps the memory
   /// of a solve independent of n.
   bool store_residuals = true;
@@ -929,6 +940,29 @@ void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
 
 /// The adjustment from one start, after precheck(): Gauss–Newton, precision, status, check
 /// points.
+/// A singular or ill-conditioned end of an adjustment with φ within gimbal_lock_tolerance of ±90°
+/// becomes gimbal_lock (see Status), with a message saying why and what to do.
+template <typename Scalar>
+void mark_gimbal_lock(const Options<Scalar>& options, Report<Scalar>& report) {
+  using std::abs;
+  using std::cos;
+  if (report.status != Status::singular_normal_matrix && report.status != Status::ill_conditioned)
+    return;
+  const Scalar phi = report.estimate.phi;
+  if (!(abs(cos(phi)) <= options.gimbal_lock_tolerance)) return;
+  report.status = Status::gimbal_lock;
+  report.message =
+      "phi = " + format_number(double(rad_to_deg(phi)), "%.6f") + "° is within " +
+      format_number(double(rad_to_deg(abs(abs(phi) - pi<Scalar>() / 2))), "%.3g") +
+      "° of ±90°, where omega and kappa turn about the same axis: the omega-phi-kappa angles "
+      "are singular there (gimbal lock), so the normal matrix is " +
+      (report.iterations == 0 ? std::string("singular at the approximation")
+                              : std::string("(nearly) singular")) +
+      ". The image's attitude itself is determined; only these angles cannot express it. "
+      "Rotate the ground coordinates (e.g. by 90° about Z: X' = Y, Y' = −X) so that phi is "
+      "far from ±90°";
+}
+
 template <typename Scalar>
 void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
                  const ExteriorOrientation<Scalar>& approximation, const Options<Scalar>& options,
@@ -951,6 +985,7 @@ void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
   } else {
     adjust_general(problem, scan, approximation, options, report);
   }
+  mark_gimbal_lock(options, report);
   evaluate_check_points(problem, scan.centroid, report);
 }
 
@@ -1072,7 +1107,7 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
     // Singular at the approximation itself, or ill-conditioned at convergence, is a diagnostic
     // of the geometry there (kept); singular on the way is a failure of the start.
     const bool diagnostic =
-        report.status == Status::ill_conditioned ||
+        report.status == Status::ill_conditioned || report.status == Status::gimbal_lock ||
         (report.status == Status::singular_normal_matrix && report.iterations == 0);
     const bool failed = !report.usable() && !diagnostic;
     const bool poor_fit = detail::poor_fit(options, report);

@@ -39,13 +39,31 @@ int main(int argc, char** argv) {
       "  resect data/selfcal_pixels.txt      pixels, distortion, self-calibration, check points\n"
       "  resect data/exercise_ground.txt     weighted ground control (sigma_ground)\n"
       "  resect --check FILE                 read and validate the file only\n"
+      "  resect simulate --runs 10000 FILE   how precise will it be? Monte-Carlo of its setup\n"
       "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
       "3 the file cannot be read.");
   std::string file;
   bool json = false;
   resection::Options<double> options;
   double tol_angle_deg = resection::rad_to_deg(options.angle_tolerance);
-  app.add_option("FILE", file, "observation file ('-' reads standard input)")->required();
+  app.add_option("FILE", file, "observation file ('-' reads standard input)");
+  // `resect simulate FILE`: predicted against empirical precision of the file's configuration.
+  CLI::App* sim = app.add_subcommand(
+      "simulate",
+      "Monte-Carlo simulation of FILE's configuration: adjusts FILE, takes the result as the "
+      "truth, draws the noise its sigma (and sigma_ground, prior_sigma) say, adjusts every "
+      "realisation and prints the predicted against the empirical precision");
+  std::string sim_file;
+  resection::SimulationOptions<double> sim_options;
+  sim->add_option("FILE", sim_file, "observation file ('-' reads standard input)")->required();
+  sim->add_option("--runs", sim_options.runs, "noisy realisations")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 100000000));
+  sim->add_option("--seed", sim_options.seed, "seed of the generator")->capture_default_str();
+  sim->add_option("-j,--threads", sim_options.threads, "threads (0: all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.require_subcommand(0, 1);
   app.add_flag("--json", json, "print one JSON object instead of the text report");
   bool check_only = false;
   app.add_flag("--check", check_only,
@@ -102,6 +120,13 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   options.angle_tolerance = resection::deg_to_rad(tol_angle_deg);
+  const bool simulating = sim->parsed();
+  if (simulating) {
+    file = sim_file;
+  } else if (file.empty()) {
+    std::cerr << "resect: FILE is required\nRun with --help for more information.\n";
+    return kExitBadInput;
+  }
 
   try {
     const std::string name = file == "-" ? std::string("<stdin>") : file;
@@ -120,6 +145,28 @@ int main(int argc, char** argv) {
       }
       std::cout << name << ": " << data.problem.points.size() << " control points, "
                 << data.problem.check_points.size() << " check points: ok\n";
+      return kExitOk;
+    }
+    if (simulating) {
+      const auto report = data.approximation
+                              ? resection::solve(data.problem, *data.approximation, options)
+                              : resection::solve(data.problem, options);
+      if (!report.usable()) {
+        std::cerr << "resect: " << name << ": the adjustment is not usable ("
+                  << resection::to_string(report.status) << ": " << report.message
+                  << "); simulate takes its orientation as the truth\n";
+        return report.status == resection::Status::invalid_input ? kExitBadInput : kExitUnusable;
+      }
+      resection::Problem<double> truth = data.problem;
+      truth.interior = report.interior;  // self-calibration: the adjusted interior as the truth
+      sim_options.alpha = qoptions.alpha;
+      const auto s = resection::simulate(truth, report.estimate, sim_options, options);
+      if (!s.ok()) {
+        std::cerr << "resect: " << name << ": " << resection::to_string(s.status) << ": "
+                  << s.message << "\n";
+        return kExitUnusable;
+      }
+      resect::print_simulation(std::cout, name, data, sim_options, s);
       return kExitOk;
     }
     resect::Outcome out;

@@ -139,3 +139,15 @@ foreach(_case IN LISTS _cases)
   resection_cli_test("malformed ${_name}" EXIT 2 ARGS "${_malformed}/${_name}"
     STDERR "^resect: [^\n]*/${_name_re}:${CMAKE_MATCH_2}: [^\n]*${CMAKE_MATCH_3}")
 endforeach()
+
+# resect simulate (issue 7): the predicted σ of X0 is the a-priori one of the seed's answer,
+# 10.6189 m / σ̂0 = 10.6189 / √0.557436 = 14.2227 m; the empirical one must agree within 4 %.
+resection_cli_test(simulate EXIT 0 ARGS simulate --runs 4000 --seed 3 -j 2 "${_data}/exercise.txt"
+  STDOUT "4000 noisy realisations \\(seed 3\\).*usable adjustments: 4000 of 4000.*\n  X0 +m +14\\.22[0-9]* +1[34]\\.[0-9]+ +(0\\.9[6-9]|1\\.0[0-4])[0-9]*.*mean σ̂0² = (0\\.9[5-9]|1\\.0[0-5])[0-9]* \\(expected 1; r = 8\\)")
+resection_cli_test(simulate_bad EXIT 2 ARGS simulate "${_bad}/nan_value.txt"
+  STDERR "nan_value\\.txt:4: ")
+resection_cli_test(simulate_unusable EXIT 1 ARGS simulate "${_data}/collinear.txt"
+  STDERR "not usable \\(collinear_points.*simulate takes its orientation as the truth")
+resection_cli_test(simulate_runs EXIT 2 ARGS simulate --runs 1 "${_data}/exercise.txt"
+  STDERR "--runs")
+resection_cli_test(no_file EXIT 2 ARGS --json STDERR "FILE is required")

@@ -5,6 +5,7 @@
 #include <random>
 #include <resection/collinearity.hpp>
 #include <resection/observations.hpp>
+#include <resection/rotation.hpp>
 #include <string>
 
 namespace testdata {
@@ -53,6 +54,52 @@ inline Scene near_vertical(int n, unsigned seed, double noise_mm,
   s.approximation.omega += resection::deg_to_rad(1.0);
   s.approximation.phi -= resection::deg_to_rad(1.0);
   s.approximation.kappa += resection::deg_to_rad(2.0);
+  return s;
+}
+
+// A random scene: 0 near-vertical aerial, 1 oblique (tilt up to 80°), 2 close range (non-planar,
+// any viewing direction); κ uniform; n points; noise σ = noise_mm (0: noise-free), weights of
+// σ = 0.005 mm.
+inline Scene random_scene(int kind, int n, std::mt19937& rng, double noise_mm = 0.005) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::normal_distribution<double> G;
+  Scene s;
+  auto& pb = s.problem;
+  pb.interior = {kind == 2 ? 35.0 : 150.0, 0.01, -0.02};
+  pb.image_sigma << 0.005, 0.005;
+  pb.sigma_given = true;
+  auto& eo = s.truth;
+  if (kind == 0) {
+    eo.omega = resection::deg_to_rad(3 * U(rng));
+    eo.phi = resection::deg_to_rad(3 * U(rng));
+  } else if (kind == 1) {
+    eo.omega = resection::deg_to_rad(80 * U(rng));
+    eo.phi = resection::deg_to_rad(30 * U(rng));
+  } else {
+    eo.omega = resection::deg_to_rad(180 * U(rng));
+    eo.phi = resection::deg_to_rad(85 * U(rng));
+  }
+  eo.kappa = resection::deg_to_rad(180 * U(rng));
+  eo.position << 1000 + 500 * U(rng), 2000 + 500 * U(rng), kind == 2 ? 10 * U(rng) : 1500.0;
+  const Eigen::Matrix3d M = resection::rotation_matrix(eo.omega, eo.phi, eo.kappa);
+  while (int(pb.points.size()) < n) {
+    resection::ControlPoint<double> c;
+    c.id = std::to_string(pb.points.size() + 1);
+    const double depth = kind == 2 ? 5 + 10 * (U(rng) + 1) : 1500.0;
+    const Eigen::Vector3d ray =
+        M.transpose() * Eigen::Vector3d(0.5 * U(rng), 0.5 * U(rng), -1).normalized();
+    if (kind == 2) {
+      c.ground = eo.position + depth * ray;
+    } else {  // terrain Z = ±60 m
+      if (ray.z() > -1e-3) continue;
+      const double scale = (60 * U(rng) - eo.position.z()) / ray.z();
+      if (scale > 20000) continue;
+      c.ground = eo.position + scale * ray;
+    }
+    c.image =
+        resection::project(eo, pb.interior, c.ground) + noise_mm * Eigen::Vector2d(G(rng), G(rng));
+    pb.points.push_back(c);
+  }
   return s;
 }
 

@@ -1,0 +1,60 @@
+// The translation unit clang-tidy checks (.clang-tidy, run by .ci/run): it includes every
+// library header and instantiates the public templates for double (and the basic ones for
+// float), so that the checks see the code users compile. It is an ordinary program (it solves
+// the seed's exercise every way the library offers), and clang-tidy compiles it: it cannot rot.
+
+#include <cstdio>
+#include <resection/resection.hpp>
+#include <resection/simulation.hpp>
+
+namespace {
+
+template <typename Scalar>
+void basics() {
+  const auto eo = resection::ExteriorOrientation<Scalar>::from_degrees(
+      Scalar(2400), Scalar(4200), Scalar(2800), Scalar(0), Scalar(0), Scalar(30));
+  resection::InteriorOrientation<Scalar> io;
+  io.f = Scalar(153.01);
+  const resection::Vector3<Scalar> X(Scalar(3027.941), Scalar(4629.186), Scalar(920.184));
+  const auto xy = resection::project(eo, io, X);
+  const auto J = resection::collinearity_jacobian(eo, io, X);
+  resection::Vector2<Scalar> u;
+  resection::distort(io, xy, u);
+  (void)resection::undistort(io, u);
+  (void)J;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  basics<float>();
+  basics<double>();
+  const char* path = argc > 1 ? argv[1] : RESECTION_DATA_DIR "/exercise.txt";
+  const resection::ReadResult read = resection::read_observation_file(path);
+  if (!read.ok()) {
+    std::fprintf(stderr, "%s\n", read.error.what().c_str());
+    return 2;
+  }
+  const auto& pb = read.data.problem;
+  const auto& approx = *read.data.approximation;
+  const auto r = resection::solve(pb, approx);
+  const auto r0 = resection::solve(pb);
+  const auto q = resection::assess(pb, r);
+  const auto snoop = resection::data_snooping(pb, approx);
+  const auto robust = resection::robust_adjustment(pb, approx);
+  const auto compact = resection::solve_compact(pb, approx);
+  const auto batch = resection::solve_batch(
+      std::vector<resection::Problem<double>>{pb, pb},
+      std::vector<resection::ExteriorOrientation<double>>{approx, approx}, {}, 2);
+  resection::SimulationOptions<double> so;
+  so.runs = 100;
+  const auto sim = resection::simulate(pb, r.estimate, so);
+  const auto cf = resection::closed_form_start(pb);
+  const auto cv =
+      resection::from_opencv(resection::OpenCvCamera{4000, 4000, 2000, 1500}, 4000, 3000, 0.006);
+  const bool ok = r.usable() && r0.usable() && q.computed && snoop.report.usable() &&
+                  robust.report.usable() && compact.usable() && batch[1].usable() && sim.ok() &&
+                  cf.ok && cv.interior.f > 0;
+  std::printf("%s: X0 = %.4f m\n", ok ? "ok" : "FAILED", r.estimate.position.x());
+  return ok ? 0 : 1;
+}
