@@ -46,6 +46,18 @@ function(resection_warnings target)
   endif()
 endfunction()
 
+# The library's heaviest templates instantiated once for the project's own programs (see
+# src/instantiations/instantiations.hpp); linking this target force-includes its header.
+if(RESECTION_BUILD_CLI OR RESECTION_BUILD_TESTS)
+  add_library(resection_instantiations STATIC src/instantiations/instantiations.cpp)
+  target_link_libraries(resection_instantiations PUBLIC resection::resection)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(resection_instantiations INTERFACE
+      -include "${CMAKE_CURRENT_SOURCE_DIR}/src/instantiations/instantiations.hpp")
+  endif()
+  resection_warnings(resection_instantiations)
+endif()
+
 if(RESECTION_BUILD_CLI)
   add_subdirectory(src/cli)
 endif()

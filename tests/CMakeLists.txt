@@ -9,6 +9,9 @@ set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve io n
 foreach(name IN LISTS RESECTION_UNIT_TESTS)
   add_executable(test_${name} test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE resection::resection resection_catch_main)
+  if(NOT name STREQUAL "no_malloc")  # it compiles Eigen with EIGEN_RUNTIME_NO_MALLOC: its own
+    target_link_libraries(test_${name} PRIVATE resection_instantiations)
+  endif()
   target_include_directories(test_${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_${name} PRIVATE
     RESECTION_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -43,7 +46,7 @@ endif()
 
 # The README's example program, run as a test.
 add_executable(example_readme example_readme.cpp)
-target_link_libraries(example_readme PRIVATE resection::resection)
+target_link_libraries(example_readme PRIVATE resection::resection resection_instantiations)
 resection_warnings(example_readme)
 add_test(NAME "example: README library program" COMMAND example_readme)
 set_tests_properties("example: README library program" PROPERTIES

@@ -163,6 +163,8 @@ TEST_CASE("every error names its line", "[io]") {
     expect_error("sigmaa 0.40\n", 1, "did you mean `sigma`?");
     expect_error("aprox 2400 4200 2800 0 0 30\n", 1, "did you mean `approx`?");
     expect_error("F 153.01\n", 1, "did you mean `f`?");
+    expect_error(std::string(kHeader) + "2 76.097 48.110 2953.797 5222.251\n", 4,
+                 "is followed by 4 values (a misspelt keyword, or a value missing?)");
     expect_error("focal 153.01\n", 1, "is followed by 1 value (a misspelt keyword");
   }
   SECTION("binary data, control characters, lone CR, invalid UTF-8, long lines") {
@@ -358,4 +360,88 @@ TEST_CASE("the same scene in pixels and in mm gives the same answer", "[io][solv
   // And it is the truth within the noise.
   CHECK((ra.estimate.position - s.truth.position).norm() <
         5 * ra.precision.std_dev.head<3>().norm());
+}
+
+TEST_CASE("a file of several images: photo blocks, shared lines, overrides", "[io][images]") {
+  const std::string shared = "f 153.010\nsigma 0.40\n";                                 // lines 1-2
+  const std::string rows = kPoints;                                                     // 3 rows
+  const std::string text = shared + "photo A\napprox 2400 4200 2800 0 0 30\n" + rows +  // 3-7
+                           "photo B  # the second image\nsigma 0.8\n" + rows +          // 8-12
+                           "photo C\n" + rows;                                          // 13-16
+  const auto r = resection::parse_images(text, "f.txt");
+  REQUIRE(r.ok());
+  REQUIRE(r.images.size() == 3);
+  CHECK(r.images[0].name == "A");
+  CHECK(r.images[0].line == 3);
+  CHECK(r.images[1].name == "B");
+  CHECK(r.images[1].line == 8);
+  CHECK(r.images[2].line == 13);
+  for (const auto& img : r.images) REQUIRE(img.read.ok());
+  const auto& a = r.images[0].read.data;
+  CHECK(a.approximation.has_value());
+  CHECK(a.problem.image_sigma(0) == 0.40);
+  CHECK(a.problem.points.front().line == 5);
+  // Each image is what the file of that image alone gives (lines aside).
+  const auto alone = parse_observations(shared + "approx 2400 4200 2800 0 0 30\n" + rows, "a");
+  REQUIRE(alone.ok());
+  REQUIRE(a.problem.points.size() == alone.data.problem.points.size());
+  for (std::size_t i = 0; i < a.problem.points.size(); ++i) {
+    CHECK(a.problem.points[i].image == alone.data.problem.points[i].image);
+    CHECK(a.problem.points[i].ground == alone.data.problem.points[i].ground);
+  }
+  const auto& b = r.images[1].read.data;
+  CHECK(b.problem.image_sigma(0) == 0.8);  // the block's override
+  CHECK_FALSE(b.approximation.has_value());
+  CHECK(b.problem.points.back().line == 12);
+  CHECK(r.images[2].read.data.problem.image_sigma(0) == 0.40);  // not B's
+
+  SECTION("a file without photo lines is one image") {
+    const auto one = resection::parse_images(std::string(kHeader) + kPoints, "one.txt");
+    REQUIRE(one.ok());
+    REQUIRE(one.images.size() == 1);
+    CHECK(one.images[0].line == 0);
+    CHECK(one.images[0].name == "one.txt");
+  }
+  SECTION("a bad block is that image's error; the others are read") {
+    const std::string bad =
+        shared + "photo A\n" + rows + "photo B\n1 2 3\n" + rows + "photo C\n" + "1 1 2 3 4 5\n";
+    const auto m = resection::parse_images(bad, "m.txt");
+    REQUIRE(m.ok());
+    REQUIRE(m.images.size() == 3);
+    CHECK(m.images[0].read.ok());
+    REQUIRE_FALSE(m.images[1].read.ok());
+    CHECK(m.images[1].read.error.line == 8);
+    CHECK(m.images[1].read.error.message.find("a point row has 6 fields") != std::string::npos);
+    REQUIRE_FALSE(m.images[2].read.ok());
+    CHECK(m.images[2].read.error.line == 13);
+    CHECK(m.images[2].read.error.message.find("only 1 point") != std::string::npos);
+  }
+  SECTION("errors of the file as a whole") {
+    auto whole = [](const std::string& t, int line, const std::string& words) {
+      const auto m = resection::parse_images(t, "w.txt");
+      INFO(t << "\n-> " << m.error.what());
+      REQUIRE_FALSE(m.ok());
+      CHECK(m.images.empty());
+      CHECK(m.error.line == line);
+      CHECK(m.error.message.find(words) != std::string::npos);
+    };
+    whole(shared + "photo A\n" + rows + "photo A\n" + rows, 7, "photo `A` is given twice");
+    whole(shared + "photo\n" + rows, 3, "`photo` takes 1 value");
+    whole(shared + "photo A B\n" + rows, 3, "`photo` takes 1 value");
+    whole("f 0\nphoto A\n" + rows, 1, "must be > 0");
+    whole(shared + "approx 2400 4200 2800 0 0 30\nphoto A\n" + rows, 3,
+          "`approx` belongs to an image");
+    whole(shared + rows + "photo A\n" + rows, 3, "a point row (`1` …) belongs to an image");
+    whole(shared + "photo A\x01\n" + rows, 3, "control character");
+  }
+  SECTION("ids are unique within an image, not across images") {
+    const auto m = resection::parse_images(
+        shared + "photo A\n" + rows + "photo B\n" + rows + "3 1 2 3 4 5\n", "d.txt");
+    REQUIRE(m.ok());
+    CHECK(m.images[0].read.ok());
+    REQUIRE_FALSE(m.images[1].read.ok());
+    CHECK(m.images[1].read.error.line == 11);
+    CHECK(m.images[1].read.error.message.find("`3` is used twice: first on line 10") !=
+          std::string::npos);
+  }
 }

@@ -193,7 +193,7 @@ class ScaledCholesky {
     Vector z = b;
     for (Eigen::Index i = 0; i < u; ++i)  // L·y = b
       for (Eigen::Index k = 0; k < i; ++k) z(i) -= L_(i, k) * z(k);
-    z = z.cwiseProduct(inv_pivot_);
+    z.array() *= inv_pivot_.array();
     for (Eigen::Index i = u - 1; i >= 0; --i)  // Lᵀ·w = diag(p)⁻¹·y
       for (Eigen::Index k = i + 1; k < u; ++k) z(i) -= L_(k, i) * z(k);
     return z;
@@ -213,7 +213,7 @@ class ScaledCholesky {
         Linv(i, j) = a;
       }
     }
-    Matrix N_inv =  // not const: returned by move
+    const Matrix N_inv =
         Linv.transpose().lazyProduct(inv_pivot_.asDiagonal() * Linv);  // (lazy: no GEMM)
     if (rcond != nullptr) {
       const Vector s = diag_.cwiseSqrt();  // D⁻¹

@@ -2,7 +2,8 @@ find_package(CLI11 2 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 add_executable(resect main.cpp)
-target_link_libraries(resect PRIVATE resection::resection CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(resect PRIVATE resection::resection resection_instantiations CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 resection_warnings(resect)
 # build/<preset>/resect, the path the README's quick start runs.
 set_target_properties(resect PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

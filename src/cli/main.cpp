@@ -1,11 +1,16 @@
-// resect: space resection of one image from an observation file (see README.md).
+// resect: space resection of the images of one or more observation files (see README.md).
 //
 // Exit codes: 0 converged and usable; 1 not converged, singular or otherwise unusable;
-// 2 bad input or usage; 3 the file cannot be read.
+// 2 bad input or usage; 3 a file cannot be read. With several images: the worst of them.
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <iostream>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <resection/resection.hpp>
 #include <string>
@@ -18,6 +23,96 @@ constexpr int kExitOk = 0;
 constexpr int kExitUnusable = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitIo = 3;
+
+/// One image to resect: where it came from, what was read, and (after solving) its outcome.
+struct Job {
+  std::string file;   ///< the file's name as given ("<stdin>" for -)
+  std::string image;  ///< the `photo` name; empty for a file without photo lines
+  int line = 0;       ///< the photo line
+  const resection::ObservationFile* data = nullptr;  ///< null when it could not be read
+  resection::ReadError error;                        ///< why not
+  resect::Outcome out;
+  int exit = kExitOk;
+  /// "FILE" or "FILE, photo NAME": how the reports name the image.
+  std::string label() const { return image.empty() ? file : file + ", photo " + image; }
+};
+
+/// Solves one image the way the options say (plain, snooping or robust); sets job.exit.
+void solve_job(Job& job, const resection::Options<double>& options,
+               const resection::QualityOptions<double>& qoptions, bool snooping,
+               const std::string& robust) {
+  const auto& data = *job.data;
+  resect::Outcome& out = job.out;
+  if (snooping) {
+    out.mode = resect::Outcome::Mode::snooping;
+    out.screening = data.approximation ? resection::data_snooping(data.problem, *data.approximation,
+                                                                  options, qoptions)
+                                       : resection::data_snooping(data.problem, options, qoptions);
+  } else if (!robust.empty()) {
+    out.mode = resect::Outcome::Mode::robust;
+    resection::RobustOptions<double> ro;
+    ro.function =
+        robust == "huber" ? resection::RobustFunction::huber : resection::RobustFunction::danish;
+    out.robust = ro;
+    out.screening =
+        data.approximation
+            ? resection::robust_adjustment(data.problem, *data.approximation, options, qoptions, ro)
+            : resection::robust_adjustment(data.problem, options, qoptions, ro);
+  } else {
+    auto& sc = out.screening;
+    // Plain mode: the final problem is data.problem itself (final_problem_of(); no copy).
+    sc.kept.resize(data.problem.points.size());
+    for (std::size_t i = 0; i < sc.kept.size(); ++i) sc.kept[i] = i;
+    sc.report = data.approximation ? resection::solve(data.problem, *data.approximation, options)
+                                   : resection::solve(data.problem, options);
+    sc.quality = resection::assess(data.problem, sc.report, qoptions);
+  }
+  const auto& report = out.screening.report;
+  if (report.status == resection::Status::invalid_input && out.screening.rejected.empty())
+    job.exit = kExitBadInput;
+  else
+    job.exit = report.usable() ? kExitOk : kExitUnusable;
+}
+
+/// The table of all images: one row each (status, σ̂0, the EOP, the largest |w| or |τ|, the
+/// RMS of the check points), in input order.
+void print_summary(std::ostream& os, const std::vector<Job>& all) {
+  using resect::fmt;
+  int usable = 0;
+  for (const Job& j : all) usable += j.exit == kExitOk ? 1 : 0;
+  os << "\n==== Summary: " << all.size() << " images, " << usable << " usable ====\n";
+  os << "  (σ̂0: a-posteriori std dev of unit weight; X0 Y0 Z0 [m]; ω φ κ [°]; max |w|: the\n"
+        "  largest test statistic of a photo coordinate; check RMS x, y [mm])\n";
+  std::size_t width = 5;
+  for (const Job& j : all) width = std::max(width, (j.image.empty() ? j.file : j.image).size());
+  os << fmt("  %-*s %-22s %8s %14s %14s %11s %11s %11s %11s %7s %15s\n", int(width), "image",
+            "status", "σ̂0", "X0", "Y0", "Z0", "ω", "φ", "κ", "max|w|", "check RMS");
+  for (const Job& j : all) {
+    const std::string name = j.image.empty() ? j.file : j.image;
+    if (j.data == nullptr) {
+      os << fmt("  %-*s %-22s  %s\n", int(width), name.c_str(), "unreadable",
+                j.error.what().c_str());
+      continue;
+    }
+    const auto& r = j.out.screening.report;
+    const auto& q = j.out.screening.quality;
+    if (!r.usable()) {
+      os << fmt("  %-*s %-22s\n", int(width), name.c_str(), resection::to_string(r.status));
+      continue;
+    }
+    const auto& e = r.estimate;
+    const double s0 =
+        r.precision.redundancy > 0 ? std::sqrt(r.precision.sigma0_squared) : std::nan("");
+    const std::string check = r.check_points.empty()
+                                  ? std::string("-")
+                                  : fmt("%.4f %.4f", r.check_rms.x(), r.check_rms.y());
+    os << fmt("  %-*s %-22s %8.4f %14.4f %14.4f %11.4f %11.6f %11.6f %11.6f %7.3f %15s\n",
+              int(width), name.c_str(), resection::to_string(r.status), s0, e.position.x(),
+              e.position.y(), e.position.z(), resection::rad_to_deg(e.omega),
+              resection::rad_to_deg(e.phi), resection::rad_to_deg(e.kappa),
+              q.computed ? std::abs(q.worst_statistic) : std::nan(""), check.c_str());
+  }
+}
 
 }  // namespace
 
@@ -39,14 +134,22 @@ int main(int argc, char** argv) {
       "  resect data/selfcal_pixels.txt      pixels, distortion, self-calibration, check points\n"
       "  resect data/exercise_ground.txt     weighted ground control (sigma_ground)\n"
       "  resect --check FILE                 read and validate the file only\n"
+      "  resect -j 2 flight.txt more/*.txt   many images (photo blocks, several files) in 2\n"
+      "                                      threads, then a summary table of all of them\n"
       "  resect simulate --runs 10000 FILE   how precise will it be? Monte-Carlo of its setup\n"
       "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
       "3 the file cannot be read.");
-  std::string file;
+  std::vector<std::string> files;
   bool json = false;
   resection::Options<double> options;
   double tol_angle_deg = resection::rad_to_deg(options.angle_tolerance);
-  app.add_option("FILE", file, "observation file ('-' reads standard input)");
+  app.add_option("FILE", files,
+                 "observation files ('-' reads standard input); a file may hold several images, "
+                 "each in a block that starts with a line `photo NAME`");
+  int jobs = 1;
+  app.add_option("-j,--jobs", jobs, "solve the images in this many threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   // `resect simulate FILE`: predicted against empirical precision of the file's configuration.
   CLI::App* sim = app.add_subcommand(
       "simulate",
@@ -122,37 +225,65 @@ int main(int argc, char** argv) {
   options.angle_tolerance = resection::deg_to_rad(tol_angle_deg);
   const bool simulating = sim->parsed();
   if (simulating) {
-    file = sim_file;
-  } else if (file.empty()) {
+    files = {sim_file};
+  } else if (files.empty()) {
     std::cerr << "resect: FILE is required\nRun with --help for more information.\n";
     return kExitBadInput;
   }
 
   try {
-    const std::string name = file == "-" ? std::string("<stdin>") : file;
-    const resection::ReadResult read = file == "-" ? resection::read_observations(std::cin, name)
-                                                   : resection::read_observation_file(file);
-    if (!read.ok()) {
-      std::cerr << "resect: " << read.error.what() << "\n";
-      return read.error.kind == resection::ReadError::Kind::io ? kExitIo : kExitBadInput;
+    // Read every file; each yields its images (one for a file without `photo` lines).
+    std::vector<resection::ImagesResult> reads;
+    reads.reserve(files.size());
+    std::vector<Job> all;
+    bool blocks = false;  // some file holds `photo` blocks
+    for (const auto& f : files) {
+      const std::string name = f == "-" ? std::string("<stdin>") : f;
+      reads.push_back(f == "-" ? resection::read_images(std::cin, name)
+                               : resection::read_image_file(f));
+      const auto& r = reads.back();
+      if (!r.ok()) {
+        Job j;
+        j.file = name;
+        j.error = r.error;
+        j.exit = r.error.kind == resection::ReadError::Kind::io ? kExitIo : kExitBadInput;
+        all.push_back(std::move(j));
+        continue;
+      }
+      for (const auto& img : r.images) {
+        Job j;
+        j.file = name;
+        j.image = img.line > 0 ? img.name : std::string();
+        j.line = img.line;
+        blocks = blocks || img.line > 0;
+        if (img.read.ok()) {
+          j.data = &img.read.data;
+        } else {
+          j.error = img.read.error;
+          j.exit = kExitBadInput;
+        }
+        all.push_back(std::move(j));
+      }
     }
-    const auto& data = read.data;
-    if (check_only) {
-      const resection::Validation v = resection::validate(data.problem);
-      if (!v.ok) {
-        std::cerr << "resect: " << name << ": " << v.message << "\n";
+    const bool single = all.size() == 1 && !blocks;
+
+    if (simulating) {
+      Job& job = all.front();
+      if (all.size() != 1) {
+        std::cerr << "resect: " << job.file << ": simulate takes a file of one image, not "
+                  << all.size() << "\n";
         return kExitBadInput;
       }
-      std::cout << name << ": " << data.problem.points.size() << " control points, "
-                << data.problem.check_points.size() << " check points: ok\n";
-      return kExitOk;
-    }
-    if (simulating) {
+      if (job.data == nullptr) {
+        std::cerr << "resect: " << job.error.what() << "\n";
+        return job.exit;
+      }
+      const auto& data = *job.data;
       const auto report = data.approximation
                               ? resection::solve(data.problem, *data.approximation, options)
                               : resection::solve(data.problem, options);
       if (!report.usable()) {
-        std::cerr << "resect: " << name << ": the adjustment is not usable ("
+        std::cerr << "resect: " << job.file << ": the adjustment is not usable ("
                   << resection::to_string(report.status) << ": " << report.message
                   << "); simulate takes its orientation as the truth\n";
         return report.status == resection::Status::invalid_input ? kExitBadInput : kExitUnusable;
@@ -162,55 +293,103 @@ int main(int argc, char** argv) {
       sim_options.alpha = qoptions.alpha;
       const auto s = resection::simulate(truth, report.estimate, sim_options, options);
       if (!s.ok()) {
-        std::cerr << "resect: " << name << ": " << resection::to_string(s.status) << ": "
+        std::cerr << "resect: " << job.file << ": " << resection::to_string(s.status) << ": "
                   << s.message << "\n";
         return kExitUnusable;
       }
-      resect::print_simulation(std::cout, name, data, sim_options, s);
+      resect::print_simulation(std::cout, job.file, data, sim_options, s);
       return kExitOk;
     }
-    resect::Outcome out;
-    if (snooping) {
-      out.mode = resect::Outcome::Mode::snooping;
-      out.screening =
-          data.approximation
-              ? resection::data_snooping(data.problem, *data.approximation, options, qoptions)
-              : resection::data_snooping(data.problem, options, qoptions);
-    } else if (!robust.empty()) {
-      out.mode = resect::Outcome::Mode::robust;
-      resection::RobustOptions<double> ro;
-      ro.function =
-          robust == "huber" ? resection::RobustFunction::huber : resection::RobustFunction::danish;
-      out.robust = ro;
-      out.screening = data.approximation
-                          ? resection::robust_adjustment(data.problem, *data.approximation, options,
-                                                         qoptions, ro)
-                          : resection::robust_adjustment(data.problem, options, qoptions, ro);
-    } else {
-      auto& sc = out.screening;
-      // Plain mode: the final problem is data.problem itself (final_problem_of(); no copy).
-      sc.kept.resize(data.problem.points.size());
-      for (std::size_t i = 0; i < sc.kept.size(); ++i) sc.kept[i] = i;
-      sc.report = data.approximation ? resection::solve(data.problem, *data.approximation, options)
-                                     : resection::solve(data.problem, options);
-      sc.quality = resection::assess(data.problem, sc.report, qoptions);
+
+    int worst = kExitOk;
+    if (check_only) {
+      for (Job& job : all) {
+        if (job.data != nullptr) {
+          const resection::Validation v = resection::validate(job.data->problem);
+          if (!v.ok) {
+            job.error = {resection::ReadError::Kind::parse, job.label(), 0, v.message};
+            job.exit = kExitBadInput;
+          }
+        }
+        if (job.exit != kExitOk) {
+          std::cerr << "resect: "
+                    << (job.data ? job.error.file + ": " + job.error.message : job.error.what())
+                    << "\n";
+        } else {
+          std::cout << job.label() << ": " << job.data->problem.points.size() << " control points, "
+                    << job.data->problem.check_points.size() << " check points: ok\n";
+        }
+        worst = std::max(worst, job.exit);
+      }
+      return worst;
     }
-    const auto& report = out.screening.report;
-    if (report.status == resection::Status::invalid_input && out.screening.rejected.empty()) {
-      std::cerr << "resect: " << name << ": " << report.message << "\n";
-      return kExitBadInput;
+
+    // Solve every readable image, in `jobs` threads (the library's parallel_for()); the output
+    // keeps the input order. A progress bar on a terminal's stderr for many images.
+    const bool progress = all.size() > 300 && isatty(STDERR_FILENO) != 0;
+    std::atomic<std::size_t> done{0};
+    std::mutex progress_mutex;
+    resection::parallel_for(
+        all.size(), jobs == 0 ? resection::hardware_threads() : jobs, [&](std::size_t i) {
+          if (all[i].data != nullptr) solve_job(all[i], options, qoptions, snooping, robust);
+          const std::size_t d = ++done;
+          if (progress && (d % 50 == 0 || d == all.size())) {
+            std::lock_guard<std::mutex> lock(progress_mutex);
+            const int w = int(40 * d / all.size());
+            std::fprintf(stderr, "\rresect: [%-40.*s] %zu/%zu images", w,
+                         "########################################", d, all.size());
+            if (d == all.size()) std::fputc('\n', stderr);
+          }
+        });
+
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      const Job& job = all[k];
+      worst = std::max(worst, job.exit);
+      if (job.data == nullptr) {  // unreadable: the file or the image's block
+        std::cerr << "resect: " << job.error.what() << "\n";
+        if (json && !single) {
+          nlohmann::ordered_json j;
+          j["file"] = job.file;
+          j["image"] = job.image.empty() ? nlohmann::ordered_json(nullptr)
+                                         : nlohmann::ordered_json(job.image);
+          j["status"] = "invalid_input";
+          j["usable"] = false;
+          j["error"] = job.error.what();
+          std::cout << j.dump() << "\n";
+        }
+        continue;
+      }
+      const auto& report = job.out.screening.report;
+      if (job.exit == kExitBadInput) {
+        std::cerr << "resect: " << job.label() << ": " << report.message << "\n";
+        if (single) return kExitBadInput;
+      }
+      if (json) {
+        auto j = resect::json_report(job.label(), *job.data, job.out);
+        if (single) {
+          std::cout << j.dump(2) << "\n";
+        } else {
+          nlohmann::ordered_json line;
+          line["file"] = job.file;
+          line["image"] = job.image.empty() ? nlohmann::ordered_json(nullptr)
+                                            : nlohmann::ordered_json(job.image);
+          for (auto it = j.begin(); it != j.end(); ++it) line[it.key()] = it.value();
+          std::cout << line.dump() << "\n";
+        }
+      } else {
+        if (!single)
+          std::cout << (k > 0 ? "\n" : "") << "==== Image " << k + 1 << " of " << all.size() << ": "
+                    << job.label()
+                    << (job.line > 0 ? " (line " + std::to_string(job.line) + ")" : "")
+                    << " ====\n\n";
+        resect::print_text_report(std::cout, job.label(), *job.data, options, job.out);
+      }
+      if (job.exit == kExitUnusable)
+        std::cerr << "resect: " << job.label() << ": " << resection::to_string(report.status)
+                  << ": " << report.message << "\n";
     }
-    if (json) {
-      std::cout << resect::json_report(name, data, out).dump(2) << "\n";
-    } else {
-      resect::print_text_report(std::cout, name, data, options, out);
-    }
-    if (!report.usable()) {
-      std::cerr << "resect: " << name << ": " << resection::to_string(report.status) << ": "
-                << report.message << "\n";
-      return kExitUnusable;
-    }
-    return kExitOk;
+    if (!single && !json) print_summary(std::cout, all);
+    return worst;
   } catch (const std::bad_alloc&) {
     std::cerr << "resect: out of memory\n";
     return kExitIo;

@@ -151,3 +151,20 @@ resection_cli_test(simulate_unusable EXIT 1 ARGS simulate "${_data}/collinear.tx
 resection_cli_test(simulate_runs EXIT 2 ARGS simulate --runs 1 "${_data}/exercise.txt"
   STDERR "--runs")
 resection_cli_test(no_file EXIT 2 ARGS --json STDERR "FILE is required")
+
+# Many images (issue 8): photo blocks, several files, -j, JSON Lines, a broken image among good
+# ones. The numbers are the seed's (40-digit reference); `east` is the exercise moved 1000 m east
+# (X0 + 1000 m); `wide` has σ doubled, so σ̂0 halves (0.7466 / 2) and the EOP stay.
+resection_cli_test(flight EXIT 0 ARGS "${_data}/flight.txt"
+  STDOUT "^==== Image 1 of 3: [^\n]*flight\\.txt, photo exercise \\(line 10\\) ====\n\n.*X0 = +2429\\.3484 m +± +10\\.6189 m.*==== Image 3 of 3: [^\n]*photo east \\(line 31\\).*==== Summary: 3 images, 3 usable ====.*\n  exercise +converged +0\\.7466 +2429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +2\\.103 +-\n  blunder +converged +[0-9.]+ .* 7\\.42[0-9] +-\n  east +converged +0\\.7466 +3429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +2\\.103 +-\n$")
+resection_cli_test(flight_json_lines EXIT 0 ARGS --json -j 2 "${_data}/flight.txt"
+  STDOUT "^{\"file\":\"[^\n]*flight\\.txt\",\"image\":\"exercise\",\"status\":\"converged\"[^\n]*\"eop\":{\"X0\":2429\\.3484[^\n]*}\n{[^\n]*\"image\":\"blunder\"[^\n]*}\n{[^\n]*\"image\":\"east\"[^\n]*\"eop\":{\"X0\":3429\\.3484[^\n]*}\n$")
+resection_cli_test(images_broken EXIT 2 ARGS -j 2 "${_data}/flight_broken.txt" "${_data}/exercise.txt"
+  STDOUT "==== Summary: 4 images, 3 usable ====.*\n  good +converged +0\\.7466 +2429\\.3484 [^\n]*\n  broken +unreadable +[^\n]*flight_broken\\.txt:19: a point row has 6 fields[^\n]*\n  wide +converged +0\\.3733 +2429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +1\\.051 [^\n]*\n  [^\n]*exercise\\.txt +converged +0\\.7466 +2429\\.3484"
+  STDERR "flight_broken\\.txt:19: a point row has 6 fields")
+resection_cli_test(images_unreadable EXIT 3 ARGS "${_data}/exercise.txt" "${_data}/no_such_file.txt"
+  STDOUT "Summary: 2 images, 1 usable.*no_such_file\\.txt: cannot open the file"
+  STDERR "no_such_file\\.txt: cannot open")
+resection_cli_test(images_check EXIT 2 ARGS --check "${_data}/flight_broken.txt"
+  STDOUT "flight_broken\\.txt, photo good: 7 control points, 0 check points: ok\n[^\n]*photo wide: 7 control points"
+  STDERR "flight_broken\\.txt:19: ")

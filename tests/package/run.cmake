@@ -20,7 +20,7 @@ endif()
 foreach(mode find_package add_subdirectory)
   set(b "${WORK_DIR}/${mode}")
   run(${CMAKE_COMMAND} -S "${CONSUMER_DIR}" -B "${b}" -G "${GENERATOR}"
-      -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release
+      -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=  # no optimisation: the quickest build
       -DCMAKE_PREFIX_PATH=${WORK_DIR}/stage
       -DCONSUMER_MODE=${mode} -DRESECTION_SOURCE_DIR=${RESECTION_SOURCE_DIR})
   run(${CMAKE_COMMAND} --build "${b}")
