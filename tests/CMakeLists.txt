@@ -2,6 +2,10 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 add_library(resection_catch_main STATIC support/catch_main.cpp)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # Catch2's runner needs no optimisation; unoptimised it builds in a fraction of the time.
+  set_source_files_properties(support/catch_main.cpp PROPERTIES COMPILE_OPTIONS "-O0")
+endif()
 target_link_libraries(resection_catch_main PUBLIC Catch2::Catch2)
 
 set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve io no_malloc

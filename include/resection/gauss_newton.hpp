@@ -213,7 +213,7 @@ class ScaledCholesky {
         Linv(i, j) = a;
       }
     }
-    const Matrix N_inv =
+    Matrix N_inv =  // not const: returned by move
         Linv.transpose().lazyProduct(inv_pivot_.asDiagonal() * Linv);  // (lazy: no GEMM)
     if (rcond != nullptr) {
       const Vector s = diag_.cwiseSqrt();  // D⁻¹
