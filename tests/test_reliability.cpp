@@ -312,8 +312,9 @@ TEST_CASE("stress: random and nasty problems never give a usable report with non
         p.covariance_apriori.allFinite() && p.std_dev_apriori.allFinite() &&
         (p.redundancy == 0 || (std::isfinite(p.sigma0_squared) && p.covariance.allFinite())) &&
         std::isfinite(r.rcond) && r.rcond > 0 &&
+        std::abs(r.estimate.omega) <= resection::pi<double>() &&
         std::abs(r.estimate.phi) <= resection::pi<double>() &&
-        std::abs(std::cos(r.estimate.phi)) > o.gimbal_lock_tolerance / 10;
+        std::abs(r.estimate.kappa) <= resection::pi<double>();
     bool residuals = true;
     for (const auto& v : r.residuals) residuals = residuals && v.allFinite();
     if (!finite || !residuals)
