@@ -124,3 +124,71 @@ TEMPLATE_TEST_CASE("dM/d(omega, phi, kappa) against autodiff and central differe
     for (int i = 0; i < 50; ++i) check_derivatives<T>(T(U(rng)), T(U(rng) / 2), T(U(rng)), tol);
   }
 }
+
+// ---- conventions.hpp: quaternion and OpenCV's rvec/tvec, with their covariances
+
+#include <resection/conventions.hpp>
+
+TEST_CASE("conventions: quaternion and OpenCV rvec/tvec round trips", "[conventions]") {
+  using resection::ExteriorOrientation;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int t = 0; t < 1000; ++t) {
+    auto eo = ExteriorOrientation<double>::from_degrees(1000 * U(rng), 2000 * U(rng), 500 * U(rng),
+                                                        179 * U(rng), 89 * U(rng), 179 * U(rng));
+    const Eigen::Matrix3d M = resection::rotation_matrix(eo.omega, eo.phi, eo.kappa);
+    const auto q = resection::quaternion_of(eo);
+    CHECK(q.w() >= 0);
+    CHECK(std::abs(q.norm() - 1) < 1e-14);
+    CHECK((q.toRotationMatrix() - M).cwiseAbs().maxCoeff() < 1e-12);
+    const auto cv = resection::to_opencv(eo);
+    CHECK(cv.rvec.norm() <= resection::pi<double>() + 1e-12);
+    const auto back = resection::from_opencv_pose(cv);
+    CHECK((back.position - eo.position).norm() < 1e-9);
+    const Eigen::Matrix3d M2 = resection::rotation_matrix(back.omega, back.phi, back.kappa);
+    CHECK((M2 - M).cwiseAbs().maxCoeff() < 1e-12);
+    // A ground point in front of the camera is in front (z > 0) in OpenCV's frame.
+    const Eigen::Vector3d X = eo.position + M.transpose() * Eigen::Vector3d(0.1, -0.2, -1.0);
+    const Eigen::Vector3d Xc =
+        Eigen::AngleAxisd(cv.rvec.norm(), cv.rvec.normalized()).toRotationMatrix() * X + cv.tvec;
+    CHECK(Xc.z() == Approx(1.0).epsilon(1e-9));
+    CHECK(Xc.x() == Approx(0.1).epsilon(1e-9));
+    CHECK(Xc.y() == Approx(0.2).epsilon(1e-9));  // y down
+  }
+}
+
+TEST_CASE("conventions: OpenCV numbers written out by hand", "[conventions]") {
+  // ω = 190°, φ = κ = 0: R(ω) = [[1,0,0],[0,c,s],[0,−s,c]] with c = −cos 10°, s = −sin 10°, so
+  // R_cv = diag(1,−1,−1)·R(ω) = [[1,0,0],[0,cos 10°,sin 10°],[0,−sin 10°,cos 10°]], a rotation
+  // by −10° about x: rvec = (−0.17453292519943295, 0, 0); tvec = −R_cv·C.
+  const auto eo = resection::ExteriorOrientation<double>::from_degrees(100, 200, 300, 190, 0, 0);
+  const auto cv = resection::to_opencv(eo);
+  CHECK(cv.rvec(0) == Approx(-0.17453292519943295).epsilon(1e-14));
+  CHECK(std::abs(cv.rvec(1)) < 1e-15);
+  CHECK(std::abs(cv.rvec(2)) < 1e-15);
+  const double c10 = std::cos(resection::deg_to_rad(10.0)),
+               s10 = std::sin(resection::deg_to_rad(10.0));
+  CHECK(cv.tvec(0) == Approx(-100).epsilon(1e-14));
+  CHECK(cv.tvec(1) == Approx(-(200 * c10 + 300 * s10)).epsilon(1e-14));
+  CHECK(cv.tvec(2) == Approx(-(-200 * s10 + 300 * c10)).epsilon(1e-14));
+  // The covariance: ∂tvec/∂C = −R_cv keeps an isotropic position covariance (angles exact);
+  // with the position exact, ∂rvec_x/∂ω = −1: σ(rvec_x) = σω.
+  Eigen::Matrix<double, 6, 6> S = Eigen::Matrix<double, 6, 6>::Zero();
+  S.diagonal() << 0.04, 0.04, 0.04, 0, 0, 0;
+  const auto Cp = resection::opencv_covariance(eo, S);
+  for (int k = 3; k < 6; ++k) CHECK(Cp(k, k) == Approx(0.04).epsilon(1e-6));
+  CHECK(std::abs(Cp(3, 4)) < 1e-9);
+  CHECK(Cp.topLeftCorner<3, 3>().cwiseAbs().maxCoeff() == 0);
+  S.diagonal() << 0, 0, 0, 1e-8, 4e-8, 9e-8;
+  const auto Ca = resection::opencv_covariance(eo, S);
+  CHECK(Ca(0, 0) == Approx(1e-8).epsilon(1e-6));
+  // The seed's R(ω) turns by −ω about x in the usual right-handed sense: M = R_x(−190°) =
+  // R_x(170°), whose quaternion is (cos 85°, sin 85°, 0, 0).
+  const auto q = resection::quaternion_of(eo);
+  CHECK(q.w() == Approx(std::cos(resection::deg_to_rad(85.0))).epsilon(1e-12));
+  CHECK(q.x() == Approx(std::sin(resection::deg_to_rad(85.0))).epsilon(1e-12));
+  // σ of the quaternion: ∂(w, x)/∂ω = ±(x, −w)/2 ⇒ var(w) = x²σω²/4, var(x) = w²σω²/4.
+  const auto Cq = resection::quaternion_covariance(eo, S);
+  CHECK(Cq(0, 0) == Approx(q.x() * q.x() * 1e-8 / 4).epsilon(1e-6));
+  CHECK(Cq(1, 1) == Approx(q.w() * q.w() * 1e-8 / 4).epsilon(1e-6));
+}

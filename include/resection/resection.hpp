@@ -5,6 +5,7 @@
 
 #include "batch.hpp"
 #include "collinearity.hpp"
+#include "conventions.hpp"
 #include "distortion.hpp"
 #include "gauss_newton.hpp"
 #include "general_model.hpp"

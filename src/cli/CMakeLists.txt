@@ -11,4 +11,5 @@ set_target_properties(resect PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINA
 if(RESECTION_INSTALL)
   include(GNUInstallDirs)
   install(TARGETS resect RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+  install(FILES resect.1 DESTINATION "${CMAKE_INSTALL_MANDIR}/man1")
 endif()

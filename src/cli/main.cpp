@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -120,8 +121,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "resect " RESECTION_VERSION_STRING
       ": photogrammetric space resection by the parametric method (collinearity equations,\n"
-      "Gauss-Markov model La = F(Xa)). Reads an observation file and prints the adjusted\n"
-      "exterior orientation X0 Y0 Z0 omega phi kappa with its precision.",
+      "Gauss-Markov model La = F(Xa)). Reads observation files and prints, for every image, the\n"
+      "adjusted exterior orientation X0 Y0 Z0 omega phi kappa with its precision.",
       "resect"};
   app.footer(
       "Examples:\n"
@@ -134,6 +135,7 @@ int main(int argc, char** argv) {
       "  resect data/selfcal_pixels.txt      pixels, distortion, self-calibration, check points\n"
       "  resect data/exercise_ground.txt     weighted ground control (sigma_ground)\n"
       "  resect --check FILE                 read and validate the file only\n"
+      "  resect --csv points.csv FILE        also write the point table as CSV\n"
       "  resect -j 2 flight.txt more/*.txt   many images (photo blocks, several files) in 2\n"
       "                                      threads, then a summary table of all of them\n"
       "  resect simulate --runs 10000 FILE   how precise will it be? Monte-Carlo of its setup\n"
@@ -168,6 +170,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.require_subcommand(0, 1);
   app.add_flag("--json", json, "print one JSON object instead of the text report");
+  std::string csv_file;
+  app.add_option("--csv", csv_file,
+                 "also write the point table of every image to this CSV file: image, id, x, y, "
+                 "vx, vy, r_x, r_y, w_x, w_y, mdb_x, mdb_y, use (mm)");
   bool check_only = false;
   app.add_flag("--check", check_only,
                "read and validate the file only (no adjustment): report the first error, or "
@@ -389,6 +395,17 @@ int main(int argc, char** argv) {
                   << ": " << report.message << "\n";
     }
     if (!single && !json) print_summary(std::cout, all);
+    if (!csv_file.empty()) {
+      std::ofstream csv(csv_file, std::ios::binary);
+      if (csv) csv << resect::kCsvHeader;
+      for (const Job& job : all)
+        if (csv && job.data != nullptr)
+          resect::write_csv_rows(csv, job.image.empty() ? job.file : job.image, *job.data, job.out);
+      if (!csv.flush()) {
+        std::cerr << "resect: " << csv_file << ": cannot write the CSV file\n";
+        worst = std::max(worst, kExitIo);
+      }
+    }
     return worst;
   } catch (const std::bad_alloc&) {
     std::cerr << "resect: out of memory\n";

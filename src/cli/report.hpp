@@ -495,6 +495,43 @@ inline void print_text_report(std::ostream& os, const std::string& name,
   print_quality(os, data, out);
 }
 
+/// A matrix as an array of rows.
+template <typename Derived>
+nlohmann::ordered_json rows_json(const Eigen::MatrixBase<Derived>& m) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(m(i, k));
+    a.push_back(row);
+  }
+  return a;
+}
+
+/// The orientation in other conventions (conventions.hpp): M (object → image, rows), its unit
+/// quaternion (w, x, y, z; w ≥ 0) and OpenCV's rvec [rad] / tvec [m], each with its
+/// a-posteriori and a-priori covariance carried over by the Jacobian of the conversion.
+inline nlohmann::ordered_json rotation_json(const resection::Report<double>& r) {
+  using json = nlohmann::ordered_json;
+  const auto& e = r.estimate;
+  const auto& p = r.precision;
+  const auto q = resection::quaternion_of(e);
+  const auto cv = resection::to_opencv(e);
+  const bool post = p.covariance.allFinite();  // a posteriori: undefined without redundancy
+  json quat = {{"w", q.w()}, {"x", q.x()}, {"y", q.y()}, {"z", q.z()}};
+  quat["covariance"] =
+      post ? rows_json(resection::quaternion_covariance(e, p.covariance)) : json(nullptr);
+  quat["covariance_apriori"] = rows_json(resection::quaternion_covariance(e, p.covariance_apriori));
+  json opencv = {{"rvec", {cv.rvec(0), cv.rvec(1), cv.rvec(2)}},
+                 {"tvec", {cv.tvec(0), cv.tvec(1), cv.tvec(2)}},
+                 {"order", "rvec_x rvec_y rvec_z tvec_x tvec_y tvec_z"}};
+  opencv["covariance"] =
+      post ? rows_json(resection::opencv_covariance(e, p.covariance)) : json(nullptr);
+  opencv["covariance_apriori"] = rows_json(resection::opencv_covariance(e, p.covariance_apriori));
+  return json{{"M", rows_json(resection::rotation_matrix(e.omega, e.phi, e.kappa))},
+              {"quaternion", quat},
+              {"opencv", opencv}};
+}
+
 /// A 6-vector as {"X0": .., ...} in report units (m, degrees).
 inline nlohmann::ordered_json eop_json(const resection::Vector6<double>& v) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
@@ -562,6 +599,7 @@ inline nlohmann::ordered_json json_report(const std::string& name,
   j["covariance"] = ok && p.covariance.allFinite() ? matrix_json(p.covariance) : json(nullptr);
   j["covariance_apriori"] = ok ? matrix_json(p.covariance_apriori) : json(nullptr);
   j["correlation"] = ok ? matrix_json(p.correlation) : json(nullptr);
+  j["rotation"] = ok ? rotation_json(r) : json(nullptr);
   json alternatives = json::array();
   for (const auto& alt : r.alternatives)
     alternatives.push_back({{"eop", eop_json(alt.eop.to_vector())}, {"vtpv", alt.vtpv}});
@@ -744,6 +782,67 @@ inline nlohmann::ordered_json json_report(const std::string& name,
                      {"use", list == &pb.check_points ? "check" : "off"}});
   j["points"] = pts;
   return j;
+}
+
+/// A CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break.
+inline std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+/// The header of the --csv point table (photo coordinates, residuals and ∇ in mm).
+inline const char* const kCsvHeader = "image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use\n";
+
+/// The rows of one image's point table for --csv, in the order control, check, off points:
+/// x y observed [mm]; vx vy = F(Xa) − Lb [mm] (of a removed point: its misclosure against the
+/// final orientation; of a check point: d = projected − measured); r, w (or τ with --tau: the
+/// statistic the flags use is w_x/w_y's place), ∇ [mm] for the points of the final adjustment;
+/// use = control, removed, check or off. Empty fields: not defined for that point.
+inline void write_csv_rows(std::ostream& os, const std::string& image,
+                           const resection::ObservationFile& data, const Outcome& out) {
+  const auto& pb = data.problem;
+  const auto& sc = out.screening;
+  const auto& r = sc.report;
+  const auto& q = sc.quality;
+  const bool ok = r.usable();
+  const auto idx = final_index(out, pb.points.size());
+  const resection::Collinearity<double> cam(r.estimate, r.interior);
+  auto num = [](double v) { return std::isfinite(v) ? fmt("%.9g", v) : std::string(); };
+  const std::string name = csv_field(image);
+  for (std::size_t i = 0; i < pb.points.size(); ++i) {
+    const auto& pt = pb.points[i];
+    const std::size_t k = std::size_t(idx[i]);
+    const bool kept = idx[i] >= 0;
+    Eigen::Vector2d v = Eigen::Vector2d::Constant(std::nan(""));
+    if (ok && kept && k < r.residuals.size())
+      v = r.residuals[k];
+    else if (ok)
+      v = cam(pt.ground) - pt.image;
+    os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
+       << ',' << num(v(0)) << ',' << num(v(1));
+    if (q.computed && kept) {
+      const auto& pq = q.points[k];
+      for (const double x :
+           {pq.redundancy(0), pq.redundancy(1), pq.w(0), pq.w(1), pq.mdb(0), pq.mdb(1)})
+        os << ',' << num(x);
+    } else {
+      os << ",,,,,,";
+    }
+    os << ',' << (kept ? "control" : "removed") << '\n';
+  }
+  std::vector<Eigen::Vector2d> d(pb.check_points.size(), Eigen::Vector2d::Constant(std::nan("")));
+  for (const auto& c : r.check_points)
+    if (c.index < d.size()) d[c.index] = c.difference;
+  for (std::size_t i = 0; i < pb.check_points.size(); ++i) {
+    const auto& pt = pb.check_points[i];
+    os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
+       << ',' << num(d[i](0)) << ',' << num(d[i](1)) << ",,,,,,,check\n";
+  }
+  for (const auto& pt : data.off_points)
+    os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
+       << ",,,,,,,,,off\n";
 }
 
 /// `resect simulate`: predicted against empirical precision of the file's configuration.

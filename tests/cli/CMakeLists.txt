@@ -5,7 +5,7 @@ set(_bad "${CMAKE_CURRENT_SOURCE_DIR}/bad")
 
 # resection_cli_test(NAME EXIT code [STDOUT regex] [STDERR regex] [INPUT file] ARGS args...)
 function(resection_cli_test name)
-  cmake_parse_arguments(T "" "EXIT;STDOUT;STDERR;INPUT" "ARGS" ${ARGN})
+  cmake_parse_arguments(T "" "EXIT;STDOUT;STDERR;INPUT;OUTFILE;OUTFILE_MATCH" "ARGS" ${ARGN})
   # The command travels as one argument with '|' between its words (a ';' would split it).
   string(REPLACE ";" "|" args "${T_ARGS}")
   set(defs "-DCMD=$<TARGET_FILE:resect>|${args}" "-DEXIT=${T_EXIT}")
@@ -17,6 +17,9 @@ function(resection_cli_test name)
   endif()
   if(DEFINED T_INPUT)
     list(APPEND defs "-DINPUT=${T_INPUT}")
+  endif()
+  if(DEFINED T_OUTFILE)
+    list(APPEND defs "-DOUTFILE=${T_OUTFILE}" "-DOUTFILE_MATCH=${T_OUTFILE_MATCH}")
   endif()
   add_test(NAME "cli: ${name}" COMMAND ${CMAKE_COMMAND} ${defs} -P "${_expect}")
 endfunction()
@@ -168,3 +171,22 @@ resection_cli_test(images_unreadable EXIT 3 ARGS "${_data}/exercise.txt" "${_dat
 resection_cli_test(images_check EXIT 2 ARGS --check "${_data}/flight_broken.txt"
   STDOUT "flight_broken\\.txt, photo good: 7 control points, 0 check points: ok\n[^\n]*photo wide: 7 control points"
   STDERR "flight_broken\\.txt:19: ")
+
+# --csv: the point table; the exercise's r, w and ∇ of point 1 are the values the quality tests
+# check against a dense computation; snooping marks the removed point.
+set(_csv "${CMAKE_CURRENT_BINARY_DIR}/points.csv")
+resection_cli_test(csv EXIT 0 ARGS --csv "${_csv}" "${_data}/exercise.txt"
+  OUTFILE "${_csv}" OUTFILE_MATCH "^image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use\n[^,\n]*exercise\\.txt,1,57\\.88,3\\.726,[-0-9.e]+,[-0-9.e]+,0\\.7466[0-9]*,0\\.6268[0-9]*,0\\.2807[0-9]*,-0\\.1578[0-9]*,1\\.912[0-9]*,2\\.087[0-9]*,control\n.*\n[^,\n]*,7,17\\.817,-77\\.461,[^\n]*,control\n$")
+set(_csv2 "${CMAKE_CURRENT_BINARY_DIR}/points_snooping.csv")
+resection_cli_test(csv_images EXIT 0 ARGS --snooping --csv "${_csv2}" "${_data}/exercise_check.txt" "${_data}/flight.txt"
+  OUTFILE "${_csv2}" OUTFILE_MATCH ",7,17\\.817,-77\\.461,[-0-9.e]+,[-0-9.e]+,,,,,,,check\n.*\nblunder,3,-11\\.803,58\\.601,-3\\.[0-9]+,[-0-9.e]+,,,,,,,removed\n.*\neast,7,17\\.817,[^\n]*,control\n$")
+
+# The man page names every option that --help lists (so that the two cannot drift apart).
+add_test(NAME "cli: man page covers --help"
+  COMMAND ${CMAKE_COMMAND} "-DRESECT=$<TARGET_FILE:resect>"
+    "-DMAN=${PROJECT_SOURCE_DIR}/src/cli/resect.1" -P "${CMAKE_CURRENT_SOURCE_DIR}/man_page.cmake")
+
+# Other conventions in JSON (conventions.hpp): M and OpenCV's tvec from the seed's 40-digit answer
+# (m11 = cos φ cos κ = 0.8653228, m12 = 0.5012025, tvec_x = −M row 1 · C = −4230.0786 m).
+resection_cli_test(rotation_json EXIT 0 ARGS --json "${_data}/exercise.txt"
+  STDOUT "\"rotation\": {\n +\"M\": \\[\n +\\[\n +0\\.8653228[0-9]*,\n +0\\.5012024[0-9]*,.*\"quaternion\": {\n +\"w\": 0\\.96574[0-9]*,.*\"opencv\": {\n +\"rvec\": \\[.*\"tvec\": \\[\n +-4230\\.078[0-9]*,")

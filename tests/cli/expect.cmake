@@ -4,7 +4,12 @@
 #   -DSTDOUT=regex        optional, must match standard output
 #   -DSTDERR=regex        optional, must match standard error
 #   -DINPUT=file          optional, fed to standard input
+#   -DOUTFILE=file        optional, a file the command writes (removed first) ...
+#   -DOUTFILE_MATCH=regex ... whose contents must match
 string(REPLACE "|" ";" CMD "${CMD}")
+if(DEFINED OUTFILE)
+  file(REMOVE "${OUTFILE}")
+endif()
 if(DEFINED INPUT)
   execute_process(COMMAND ${CMD} INPUT_FILE "${INPUT}" RESULT_VARIABLE rc
     OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -19,5 +24,14 @@ if(DEFINED STDOUT AND NOT out MATCHES "${STDOUT}")
 endif()
 if(DEFINED STDERR AND NOT err MATCHES "${STDERR}")
   message(FATAL_ERROR "stderr does not match '${STDERR}':\n${err}")
+endif()
+if(DEFINED OUTFILE)
+  if(NOT EXISTS "${OUTFILE}")
+    message(FATAL_ERROR "${OUTFILE} was not written")
+  endif()
+  file(READ "${OUTFILE}" written)
+  if(NOT written MATCHES "${OUTFILE_MATCH}")
+    message(FATAL_ERROR "${OUTFILE} does not match '${OUTFILE_MATCH}':\n${written}")
+  endif()
 endif()
 message(STATUS "ok: exit ${rc}")

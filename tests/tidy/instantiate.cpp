@@ -50,11 +50,18 @@ int main(int argc, char** argv) {
   so.runs = 100;
   const auto sim = resection::simulate(pb, r.estimate, so);
   const auto cf = resection::closed_form_start(pb);
+  const auto cvpose = resection::to_opencv(r.estimate);
+  const auto back = resection::from_opencv_pose(cvpose);
+  const auto qcov = resection::quaternion_covariance(r.estimate, r.precision.covariance);
+  const auto cvcov = resection::opencv_covariance(r.estimate, r.precision.covariance);
+  const bool conventions = (back.position - r.estimate.position).norm() < 1e-6 &&
+                           qcov.allFinite() && cvcov.allFinite() &&
+                           resection::quaternion_of(r.estimate).w() > 0;
   const auto cv =
       resection::from_opencv(resection::OpenCvCamera{4000, 4000, 2000, 1500}, 4000, 3000, 0.006);
   const bool ok = r.usable() && r0.usable() && q.computed && snoop.report.usable() &&
                   robust.report.usable() && compact.usable() && batch[1].usable() && sim.ok() &&
-                  cf.ok && cv.interior.f > 0;
+                  cf.ok && cv.interior.f > 0 && conventions;
   std::printf("%s: X0 = %.4f m\n", ok ? "ok" : "FAILED", r.estimate.position.x());
   return ok ? 0 : 1;
 }
