@@ -335,12 +335,15 @@ int main(int argc, char** argv) {
     const bool progress = all.size() > 300 && isatty(STDERR_FILENO) != 0;
     std::atomic<std::size_t> done{0};
     std::mutex progress_mutex;
+    std::size_t shown = 0;  // the count last drawn (threads finish out of order: never go back)
     resection::parallel_for(
         all.size(), jobs == 0 ? resection::hardware_threads() : jobs, [&](std::size_t i) {
           if (all[i].data != nullptr) solve_job(all[i], options, qoptions, snooping, robust);
           const std::size_t d = ++done;
           if (progress && (d % 50 == 0 || d == all.size())) {
             std::lock_guard<std::mutex> lock(progress_mutex);
+            if (d <= shown) return;
+            shown = d;
             const int w = int(40 * d / all.size());
             std::fprintf(stderr, "\rresect: [%-40.*s] %zu/%zu images", w,
                          "########################################", d, all.size());
