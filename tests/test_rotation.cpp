@@ -192,3 +192,59 @@ TEST_CASE("conventions: OpenCV numbers written out by hand", "[conventions]") {
   CHECK(Cq(0, 0) == Approx(q.x() * q.x() * 1e-8 / 4).epsilon(1e-6));
   CHECK(Cq(1, 1) == Approx(q.w() * q.w() * 1e-8 / 4).epsilon(1e-6));
 }
+
+TEST_CASE("conventions: heading, pitch, roll round trips and hand-derived values",
+          "[conventions]") {
+  using resection::ExteriorOrientation;
+  using resection::rad_to_deg;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int t = 0; t < 1000; ++t) {
+    const auto eo =
+        ExteriorOrientation<double>::from_degrees(0, 0, 0, 179 * U(rng), 89 * U(rng), 179 * U(rng));
+    const auto h = resection::heading_pitch_roll(eo);
+    CHECK(h.heading >= 0);
+    CHECK(h.heading < 2 * resection::pi<double>());
+    CHECK(std::abs(h.pitch) <= resection::pi<double>() / 2);
+    double o = 0, p = 0, k = 0;
+    resection::angles_from_heading_pitch_roll(h, o, p, k);
+    const Eigen::Matrix3d M = resection::rotation_matrix(eo.omega, eo.phi, eo.kappa);
+    CHECK((resection::rotation_matrix(o, p, k) - M).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK(std::abs(o - eo.omega) < 1e-12);  // |φ| < 90°: the same angles come back
+    CHECK(std::abs(p - eo.phi) < 1e-12);
+    CHECK(std::abs(k - eo.kappa) < 1e-12);
+  }
+  // Written out from R_nb = P·Mᵀ·P (conventions.hpp): M = R(κ) alone gives R_nb = R_z(−κ), so
+  // κ = 30° is heading 330° (the image's +y axis, row 2 of M = (−sin 30°, cos 30°, 0) in
+  // east-north-up, points 30° west of north); M = R(ω) gives R_nb = R_y(ω): ω = 10° is pitch
+  // +10°; M = R(φ) gives R_x(φ): φ = 10° is roll +10°.
+  auto hpr_deg = [&](double om, double ph, double ka) {
+    const auto h = resection::heading_pitch_roll(
+        ExteriorOrientation<double>::from_degrees(0, 0, 0, om, ph, ka));
+    return Eigen::Vector3d(rad_to_deg(h.heading), rad_to_deg(h.pitch), rad_to_deg(h.roll));
+  };
+  CHECK((hpr_deg(0, 0, 30) - Eigen::Vector3d(330, 0, 0)).norm() < 1e-12);
+  CHECK((hpr_deg(10, 0, 0) - Eigen::Vector3d(0, 10, 0)).norm() < 1e-12);
+  CHECK((hpr_deg(0, 10, 0) - Eigen::Vector3d(0, 0, 10)).norm() < 1e-12);
+  CHECK((hpr_deg(0, 0, -90) - Eigen::Vector3d(90, 0, 0)).norm() < 1e-12);
+  CHECK(hpr_deg(0, 0, 0).norm() == 0);
+  // Covariance: R_nb = R_y(ω)·R_x(φ)·R_z(−κ), so at ω = φ = 0 a small (dω, dφ, dκ) is the rotation
+  // vector (dφ, dω, −dκ) in NED, and (dρ, dθ) = R_z(ψ)ᵀ(dφ, dω), dψ = −dκ. With ψ = 330°:
+  // var θ = sin²ψ σφ² + cos²ψ σω², var ρ = cos²ψ σφ² + sin²ψ σω², var ψ = σκ²; position exact.
+  const auto eo = ExteriorOrientation<double>::from_degrees(500, 600, 700, 0, 0, 30);
+  Eigen::Matrix<double, 6, 6> S = Eigen::Matrix<double, 6, 6>::Zero();
+  S.diagonal() << 4, 4, 4, 1e-8, 4e-8, 9e-8;
+  const Eigen::Matrix3d C = resection::heading_pitch_roll_covariance(eo, S);
+  CHECK(C(0, 0) == Approx(9e-8).epsilon(1e-6));
+  CHECK(C(1, 1) == Approx(0.25 * 4e-8 + 0.75 * 1e-8).epsilon(1e-6));
+  CHECK(C(2, 2) == Approx(0.75 * 4e-8 + 0.25 * 1e-8).epsilon(1e-6));
+  // cov(θ, ρ) = sψ·cψ·(σω² − σφ²), from θ = −sψ·dφ + cψ·dω and ρ = cψ·dφ + sψ·dω.
+  const double s = std::sin(resection::deg_to_rad(330.0)),
+               c = std::cos(resection::deg_to_rad(330.0));
+  CHECK(C(1, 2) == Approx(-s * c * 4e-8 + c * s * 1e-8).epsilon(1e-6));
+  CHECK(std::abs(C(0, 1)) < 1e-15);
+  // No jump at heading 0 = 360°: the covariance at κ = 0 is σκ² too.
+  const auto C0 = resection::heading_pitch_roll_covariance(
+      ExteriorOrientation<double>::from_degrees(0, 0, 0, 0, 0, 0), S);
+  CHECK(C0(0, 0) == Approx(9e-8).epsilon(1e-6));
+}

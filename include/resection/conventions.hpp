@@ -1,8 +1,8 @@
 #pragma once
 /// \file conventions.hpp
-/// The exterior orientation in other conventions: the unit quaternion of M, and OpenCV's
-/// rvec/tvec; each with its covariance carried over from that of X0 Y0 Z0 ω φ κ by the Jacobian
-/// of the conversion, Σ_y = J·Σ·Jᵀ.
+/// The exterior orientation in other conventions: the unit quaternion of M, OpenCV's rvec/tvec
+/// and heading/pitch/roll; each with its covariance carried over from that of X0 Y0 Z0 ω φ κ by the
+/// Jacobian of the conversion, Σ_y = J·Σ·Jᵀ.
 ///
 /// Conventions (the seed's, rotation.hpp): M = R(κ)R(φ)R(ω) rotates object (ground) vectors into
 /// the image frame, whose z axis points from the image towards the projection centre (a point in
@@ -14,6 +14,23 @@
 ///    tvec = −R_cv·C [m], rvec = θ·a the axis-angle (Rodrigues) vector of R_cv [rad], |rvec| ≤ π.
 ///    Then X_cam = R_cv·X + tvec, as cv::solvePnP and cv::projectPoints use them (with
 ///    fx = fy = f / pixel size and cx, cy the principal point in pixels; image y grows downwards).
+///  - heading, pitch, roll (yaw-pitch-roll, aerospace z-y-x order) of the camera as a vehicle:
+///    its body frame b has x forward = the image's +y axis (the flight direction of an aerial
+///    photo), y right = the image's +x axis, z down = the viewing direction (the image's −z);
+///    the navigation frame n is north-east-down, taking the ground frame as a local east-north-up
+///    system (X east, Y north, Z up; with map-projection coordinates such as UTM the heading is
+///    grid heading: the meridian convergence is not applied). With P = [[0,1,0],[1,0,0],[0,0,−1]]
+///    (which maps both frames' axes: ENU ↔ NED and image ↔ body),
+///        R_nb = P·Mᵀ·P = R_z(ψ)·R_y(θ)·R_x(ρ)   (body → NED),
+///    R_z(ψ) = [[cψ, −sψ, 0], [sψ, cψ, 0], [0, 0, 1]], R_y(θ) = [[cθ, 0, sθ], [0, 1, 0],
+///    [−sθ, 0, cθ]], R_x(ρ) = [[1, 0, 0], [0, cρ, −sρ], [0, sρ, cρ]]; so
+///        ψ = atan2(r21, r11) ∈ [0, 2π)  heading: azimuth of the image's +y axis, clockwise
+///                                        from north;
+///        θ = asin(−r31) ∈ [−π/2, π/2]    pitch: positive nose (image +y) up;
+///        ρ = atan2(r32, r33) ∈ (−π, π]   roll: positive right wing (image +x) down.
+///    A vertical photo with ω = φ = 0 has pitch = roll = 0 and heading = −κ (mod 2π); for a
+///    camera looking at the horizon (terrestrial, oblique beyond 90°) the pitch is near ±90°,
+///    where heading and roll turn about the same axis (as ω and κ do at φ = ±90°).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -78,6 +95,54 @@ ExteriorOrientation<Scalar> from_opencv_pose(const OpenCvPose<Scalar>& p) {
   return eo;
 }
 
+/// Heading ψ, pitch θ, roll ρ [rad] of the camera (see the file comment).
+template <typename Scalar>
+struct HeadingPitchRoll {
+  Scalar heading = Scalar(0);  ///< ψ ∈ [0, 2π): azimuth of the image's +y axis, from north
+  Scalar pitch = Scalar(0);    ///< θ ∈ [−π/2, π/2]: nose (image +y) up
+  Scalar roll = Scalar(0);     ///< ρ ∈ (−π, π]: right wing (image +x) down
+};
+
+/// P·A·P with P = [[0,1,0],[1,0,0],[0,0,−1]]: ENU ↔ NED on the left, image ↔ body on the right.
+template <typename Scalar>
+Matrix3<Scalar> swap_enu_ned(const Matrix3<Scalar>& A) {
+  Matrix3<Scalar> P = Matrix3<Scalar>::Zero();
+  P(0, 1) = P(1, 0) = Scalar(1);
+  P(2, 2) = Scalar(-1);
+  return P * A * P;
+}
+
+/// Heading, pitch and roll of the orientation's M: R_nb = P·Mᵀ·P = R_z(ψ)R_y(θ)R_x(ρ).
+template <typename Scalar>
+HeadingPitchRoll<Scalar> heading_pitch_roll(const ExteriorOrientation<Scalar>& eo) {
+  using std::asin;
+  using std::atan2;
+  using std::max;
+  using std::min;
+  const Matrix3<Scalar> R =
+      swap_enu_ned(Matrix3<Scalar>(rotation_matrix(eo.omega, eo.phi, eo.kappa).transpose()));
+  HeadingPitchRoll<Scalar> h;
+  h.heading = atan2(R(1, 0), R(0, 0));
+  if (h.heading < Scalar(0)) h.heading += Scalar(2) * pi<Scalar>();
+  if (h.heading >= Scalar(2) * pi<Scalar>()) h.heading = Scalar(0);  // −0.0…01 + 2π rounds up
+  h.pitch = asin(max(Scalar(-1), min(Scalar(1), -R(2, 0))));
+  h.roll = atan2(R(2, 1), R(2, 2));
+  return h;
+}
+
+/// M(ω, φ, κ) of a heading, pitch and roll: M = P·R_nbᵀ·P; the angles as angles_from_rotation()
+/// gives them (φ ∈ [−π/2, π/2]).
+template <typename Scalar>
+void angles_from_heading_pitch_roll(const HeadingPitchRoll<Scalar>& h, Scalar& omega, Scalar& phi,
+                                    Scalar& kappa) {
+  using AA = Eigen::AngleAxis<Scalar>;
+  const Matrix3<Scalar> Rnb =
+      (AA(h.heading, Vector3<Scalar>::UnitZ()) * AA(h.pitch, Vector3<Scalar>::UnitY()) *
+       AA(h.roll, Vector3<Scalar>::UnitX()))
+          .toRotationMatrix();
+  angles_from_rotation(swap_enu_ned(Matrix3<Scalar>(Rnb.transpose())), omega, phi, kappa);
+}
+
 /// J·Σ·Jᵀ for a conversion y = g(X0 Y0 Z0 ω φ κ) of `eo`, J by central differences (steps of
 /// 1e-6 m and 1e-7 rad, which keep the truncation and the rounding error below 1e-9 relative
 /// for the conversions here); Σ in m, rad.
@@ -126,6 +191,24 @@ Matrix6<Scalar> opencv_covariance(const ExteriorOrientation<Scalar>& eo,
     Vector6<Scalar> y;
     y << p.rvec, p.tvec;
     return y;
+  });
+}
+
+/// The covariance of (heading, pitch, roll) [rad²] from that of the orientation (m, rad); the
+/// heading differenced on the branch of the estimate (no jump at 0 = 2π).
+template <typename Scalar>
+Matrix3<Scalar> heading_pitch_roll_covariance(const ExteriorOrientation<Scalar>& eo,
+                                              const Matrix6<Scalar>& covariance) {
+  const HeadingPitchRoll<Scalar> h0 = heading_pitch_roll(eo);
+  return propagate<3>(eo, covariance, [&](const ExteriorOrientation<Scalar>& e) {
+    const HeadingPitchRoll<Scalar> h = heading_pitch_roll(e);
+    auto unwrap = [](Scalar a, Scalar ref) {
+      const Scalar two_pi = Scalar(2) * pi<Scalar>();
+      while (a - ref > pi<Scalar>()) a -= two_pi;
+      while (a - ref < -pi<Scalar>()) a += two_pi;
+      return a;
+    };
+    return Vector3<Scalar>(unwrap(h.heading, h0.heading), h.pitch, unwrap(h.roll, h0.roll));
   });
 }
 

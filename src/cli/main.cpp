@@ -16,6 +16,7 @@
 #include <resection/resection.hpp>
 #include <string>
 
+#include "plot.hpp"
 #include "report.hpp"
 
 namespace {
@@ -76,29 +77,41 @@ void solve_job(Job& job, const resection::Options<double>& options,
 }
 
 /// The table of all images: one row each (status, σ̂0, the EOP, the largest |w| or |τ|, the
-/// RMS of the check points), in input order.
+/// RMS of the check points), in input order; angles in the --angles unit.
 void print_summary(std::ostream& os, const std::vector<Job>& all) {
   using resect::fmt;
+  using resect::tr;
   int usable = 0;
   for (const Job& j : all) usable += j.exit == kExitOk ? 1 : 0;
-  os << "\n==== Summary: " << all.size() << " images, " << usable << " usable ====\n";
-  os << "  (σ̂0: a-posteriori std dev of unit weight; X0 Y0 Z0 [m]; ω φ κ [°]; max |w|: the\n"
-        "  largest test statistic of a photo coordinate; check RMS x, y [mm])\n";
+  os << fmt(tr("\n==== Summary: %zu images, %d usable ====\n"), all.size(), usable);
+  os << fmt(
+      tr("  (σ̂0: a-posteriori std dev of unit weight; X0 Y0 Z0 [m]; ω φ κ [%s]; max |w|: the\n"
+         "  largest test statistic of a photo coordinate; check RMS x, y [mm])\n"),
+      resect::angle_unit());
   std::size_t width = 5;
   for (const Job& j : all) width = std::max(width, (j.image.empty() ? j.file : j.image).size());
-  os << fmt("  %-*s %-22s %8s %14s %14s %11s %11s %11s %11s %7s %15s\n", int(width), "image",
-            "status", "σ̂0", "X0", "Y0", "Z0", "ω", "φ", "κ", "max|w|", "check RMS");
+  const int aw = resect::style().angles == resect::Style::Angles::dms ? 16 : 11;
+  auto left = [](const std::string& s, std::size_t w) {  // "%-*s" in code points, not bytes
+    std::size_t chars = 0;
+    for (const char c : s) chars += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+    return chars >= w ? s : s + std::string(w - chars, ' ');
+  };
+  os << "  " << left(tr("image"), width) << " " << left(tr("status"), 24)
+     << fmt(" %8s %14s %14s %11s", "σ̂0", "X0", "Y0", "Z0")
+     << resect::pad_left("ω", std::size_t(aw + 1)) << resect::pad_left("φ", std::size_t(aw + 1))
+     << resect::pad_left("κ", std::size_t(aw + 1)) << fmt(" %7s %15s\n", "max|w|", tr("check RMS"));
   for (const Job& j : all) {
     const std::string name = j.image.empty() ? j.file : j.image;
     if (j.data == nullptr) {
-      os << fmt("  %-*s %-22s  %s\n", int(width), name.c_str(), "unreadable",
-                j.error.what().c_str());
+      os << "  " << left(name, width) << " " << left(tr("unreadable"), 24) << "  " << j.error.what()
+         << "\n";
       continue;
     }
     const auto& r = j.out.screening.report;
     const auto& q = j.out.screening.quality;
+    const std::string status = left(tr(resection::to_string(r.status)), 24);
     if (!r.usable()) {
-      os << fmt("  %-*s %-22s\n", int(width), name.c_str(), resection::to_string(r.status));
+      os << "  " << left(name, width) << " " << status << "\n";
       continue;
     }
     const auto& e = r.estimate;
@@ -107,11 +120,12 @@ void print_summary(std::ostream& os, const std::vector<Job>& all) {
     const std::string check = r.check_points.empty()
                                   ? std::string("-")
                                   : fmt("%.4f %.4f", r.check_rms.x(), r.check_rms.y());
-    os << fmt("  %-*s %-22s %8.4f %14.4f %14.4f %11.4f %11.6f %11.6f %11.6f %7.3f %15s\n",
-              int(width), name.c_str(), resection::to_string(r.status), s0, e.position.x(),
-              e.position.y(), e.position.z(), resection::rad_to_deg(e.omega),
-              resection::rad_to_deg(e.phi), resection::rad_to_deg(e.kappa),
-              q.computed ? std::abs(q.worst_statistic) : std::nan(""), check.c_str());
+    os << "  " << left(name, width) << " " << status
+       << fmt(" %8.4f %14.4f %14.4f %11.4f", s0, e.position.x(), e.position.y(), e.position.z())
+       << " " << resect::angle_field(e.omega, aw, 6) << " " << resect::angle_field(e.phi, aw, 6)
+       << " " << resect::angle_field(e.kappa, aw, 6)
+       << fmt(" %7.3f %15s\n", q.computed ? std::abs(q.worst_statistic) : std::nan(""),
+              check.c_str());
   }
 }
 
@@ -138,6 +152,9 @@ int main(int argc, char** argv) {
       "  resect --csv points.csv FILE        also write the point table as CSV\n"
       "  resect -j 2 flight.txt more/*.txt   many images (photo blocks, several files) in 2\n"
       "                                      threads, then a summary table of all of them\n"
+      "  resect --plot res.svg flight.txt    residual plot of every image (SVG, one page each)\n"
+      "  resect --angles gon FILE            angles in gon (also rad, dms; JSON stays degrees)\n"
+      "  resect --lang pt --decimal-comma FILE  relatório em português, vírgula decimal\n"
       "  resect simulate --runs 10000 FILE   how precise will it be? Monte-Carlo of its setup\n"
       "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
       "3 the file cannot be read.");
@@ -174,6 +191,25 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv_file,
                  "also write the point table of every image to this CSV file: image, id, x, y, "
                  "vx, vy, r_x, r_y, w_x, w_y, mdb_x, mdb_y, use (mm)");
+  std::string angles = "deg", lang = "en", plot_file;
+  app.add_option("--angles", angles,
+                 "unit of the angles in the text report: deg (degrees, with ° ′ ″ beside the "
+                 "EOP), gon, rad or dms (° ′ ″); JSON always gives degrees")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"deg", "gon", "rad", "dms"}));
+  app.add_option("--lang", lang,
+                 "language of the text report: en, or pt (Portuguese, with the terms of the "
+                 "seed: POE, POI, fotocoordenadas, ...); JSON and CSV do not change")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"en", "pt"}));
+  bool decimal_comma = false;
+  app.add_flag("--decimal-comma", decimal_comma,
+               "write the numbers of the text report with a decimal comma (153,010); JSON and "
+               "CSV keep the point");
+  app.add_option("--plot", plot_file,
+                 "also draw the residuals of every image into this SVG file: the image frame, "
+                 "each point with its id and residual vector (scaled, with a scale bar), "
+                 "coloured by |w|; one page per image");
   bool check_only = false;
   app.add_flag("--check", check_only,
                "read and validate the file only (no adjustment): report the first error, or "
@@ -229,6 +265,13 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   options.angle_tolerance = resection::deg_to_rad(tol_angle_deg);
+  auto& style = resect::style();
+  style.angles = angles == "gon"   ? resect::Style::Angles::gon
+                 : angles == "rad" ? resect::Style::Angles::rad
+                 : angles == "dms" ? resect::Style::Angles::dms
+                                   : resect::Style::Angles::deg;
+  style.portuguese = lang == "pt";
+  style.decimal_comma = decimal_comma;
   const bool simulating = sim->parsed();
   if (simulating) {
     files = {sim_file};
@@ -387,9 +430,10 @@ int main(int argc, char** argv) {
         }
       } else {
         if (!single)
-          std::cout << (k > 0 ? "\n" : "") << "==== Image " << k + 1 << " of " << all.size() << ": "
-                    << job.label()
-                    << (job.line > 0 ? " (line " + std::to_string(job.line) + ")" : "")
+          std::cout << (k > 0 ? "\n" : "")
+                    << resect::fmt(resect::tr("==== Image %zu of %zu: %s"), k + 1, all.size(),
+                                   job.label().c_str())
+                    << (job.line > 0 ? resect::fmt(resect::tr(" (line %d)"), job.line) : "")
                     << " ====\n\n";
         resect::print_text_report(std::cout, job.label(), *job.data, options, job.out);
       }
@@ -398,6 +442,17 @@ int main(int argc, char** argv) {
                   << ": " << report.message << "\n";
     }
     if (!single && !json) print_summary(std::cout, all);
+    if (!plot_file.empty()) {
+      std::vector<resect::PlotPage> pages;
+      for (const Job& job : all)
+        pages.push_back({job.label(), job.data, &job.out, job.data ? "" : job.error.what()});
+      std::ofstream svg(plot_file, std::ios::binary);
+      if (svg) resect::write_svg(svg, pages);
+      if (!svg.flush()) {
+        std::cerr << "resect: " << plot_file << ": cannot write the SVG file\n";
+        worst = std::max(worst, kExitIo);
+      }
+    }
     if (!csv_file.empty()) {
       std::ofstream csv(csv_file, std::ios::binary);
       if (csv) csv << resect::kCsvHeader;

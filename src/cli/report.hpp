@@ -1,6 +1,7 @@
 #pragma once
-// The text and JSON reports of resect. Angles are printed in degrees (and as ° ′ ″); positions
-// in metres; photo coordinates and residuals in millimetres.
+// The text, JSON and CSV reports of resect. Positions in metres; photo coordinates and
+// residuals in millimetres; angles of the text report in the --angles unit (text.hpp), of the
+// JSON in degrees.
 
 #include <charconv>
 #include <cmath>
@@ -12,15 +13,9 @@
 #include <utility>
 #include <vector>
 
-namespace resect {
+#include "lang_pt.hpp"
 
-/// printf into a std::string.
-template <typename... Args>
-std::string fmt(const char* format, Args... args) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, args...);
-  return buf;
-}
+namespace resect {
 
 /// One line of a per-point table, built with std::to_chars: the same text as printf's "%-Ns"
 /// and "%W.Pf" at a fraction of its cost (the tables of 10⁶ points).
@@ -42,6 +37,7 @@ class Row {
       line_ += fmt("%*.*f", width, precision, v);
       return *this;
     }
+    comma(buf, res.ptr);
     const std::size_t len = std::size_t(res.ptr - buf);
     if (len < std::size_t(width)) line_.append(std::size_t(width) - len, ' ');
     line_.append(buf, len);
@@ -61,28 +57,6 @@ class Row {
  private:
   std::string line_;
 };
-
-/// s right-aligned in `width` characters (UTF-8 code points, not bytes).
-inline std::string pad_left(const std::string& s, std::size_t width) {
-  std::size_t chars = 0;
-  for (const char c : s) chars += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-  return chars >= width ? s : std::string(width - chars, ' ') + s;
-}
-
-/// Degrees as ±D° MM′ SS.ss″ (decimals: digits of the seconds).
-inline std::string dms(double deg, int decimals = 2) {
-  if (!std::isfinite(deg)) return "nan";
-  const bool negative = deg < 0;
-  const double scale = std::pow(10.0, decimals);
-  // Round once, in units of the last printed digit of the seconds, so 59.999″ carries over.
-  const double total = std::round(std::fabs(deg) * 3600.0 * scale);
-  const double per_degree = 3600.0 * scale, per_minute = 60.0 * scale;
-  const long long d = static_cast<long long>(total / per_degree);
-  const double rest = total - static_cast<double>(d) * per_degree;
-  const long long m = static_cast<long long>(rest / per_minute);
-  const double s = (rest - static_cast<double>(m) * per_minute) / scale;
-  return fmt("%s%lld° %02lld′ %0*.*f″", negative ? "-" : "", d, m, decimals + 3, decimals, s);
-}
 
 inline const char* const kSymbols[6] = {"X0", "Y0", "Z0", "ω ", "φ ", "κ "};
 
@@ -115,41 +89,45 @@ inline std::vector<std::ptrdiff_t> final_index(const Outcome& out, std::size_t n
   return idx;
 }
 
-/// A parameter value in report units: metres for positions, degrees for angles.
+/// A parameter value in the JSON's units: metres for positions, degrees for angles.
 inline double report_units(int i, double v) {
   return i < 3 ? v : resection::rad_to_deg(v);
+}
+
+/// A parameter value of the text report: metres, or the --angles unit, with its unit.
+inline std::string text_value(int i, double v, int decimals) {
+  return i < 3 ? fmt("%.*f m", decimals, v) : angle_text(v, decimals);
 }
 
 /// Input lines of the camera and observation model beyond the seed's (distortion, pixels,
 /// weighted ground, priors, fixed and estimated parameters); nothing for the seed's model.
 inline void print_model_input(std::ostream& os, const resection::ObservationFile& data) {
-  using resection::rad_to_deg;
   const auto& pb = data.problem;
   const auto& io = pb.interior;
   if (io.distorted())
-    os << fmt(
-        "  distortion                    K1 = %.6g, K2 = %.6g, K3 = %.6g, P1 = %.6g, "
-        "P2 = %.6g, B1 = %.6g, B2 = %.6g\n",
-        io.K1, io.K2, io.K3, io.P1, io.P2, io.B1, io.B2);
+    os << fmt(tr("  distortion                    K1 = %.6g, K2 = %.6g, K3 = %.6g, P1 = %.6g, "
+                 "P2 = %.6g, B1 = %.6g, B2 = %.6g\n"),
+              io.K1, io.K2, io.K3, io.P1, io.P2, io.B1, io.B2);
   if (data.pixels)
-    os << fmt("  pixel coordinates             image %g × %g px of %g mm; σ and rows in px\n",
+    os << fmt(tr("  pixel coordinates             image %g × %g px of %g mm; σ and rows in px\n"),
               data.pixels->width, data.pixels->height, data.pixels->pixel_size);
   int own_sigma = 0, weighted_ground = 0;
   for (const auto& p : pb.points) {
     own_sigma += !std::isnan(p.sigma(0)) || p.rho != 0;
     weighted_ground += !resection::ground_fixed(pb, p);
   }
-  if (own_sigma > 0) os << fmt("  own std devs of (x, y)        %d point(s)\n", own_sigma);
+  if (own_sigma > 0) os << fmt(tr("  own std devs of (x, y)        %d point(s)\n"), own_sigma);
   if (weighted_ground > 0)
-    os << fmt("  weighted ground control       %d point(s); default σX σY σZ = %g %g %g m\n",
+    os << fmt(tr("  weighted ground control       %d point(s); default σX σY σZ = %g %g %g m\n"),
               weighted_ground, pb.ground_sigma(0), pb.ground_sigma(1), pb.ground_sigma(2));
   if (resection::num_priors(pb) > 0) {
-    os << "  priors (± σ)                 ";
+    os << tr("  priors (± σ)                 ");
     for (int j = 0; j < 6; ++j)
       if (resection::has_prior(pb, j))
-        os << fmt(" %s = %.6g ± %.3g%s", resection::eop_names[std::size_t(j)],
-                  report_units(j, pb.prior(j)), report_units(j, pb.prior_sigma(j)),
-                  j < 3 ? " m" : "°");
+        os << " " << resection::eop_names[std::size_t(j)] << " = "
+           << (j < 3 ? fmt("%.6g", pb.prior(j)) : angle_short(pb.prior(j), 6)) << " ± "
+           << (j < 3 ? fmt("%.3g m", pb.prior_sigma(j))
+                     : angle_short(pb.prior_sigma(j), 3) + angle_suffix());
     os << "\n";
   }
   std::string fixed, estimated;
@@ -158,10 +136,10 @@ inline void print_model_input(std::ostream& os, const resection::ObservationFile
   for (int j = 0; j < resection::kNumIop; ++j)
     if (pb.estimate[std::size_t(j)])
       estimated += std::string(" ") + resection::iop_names[std::size_t(j)];
-  if (!fixed.empty()) os << "  fixed at the approximation   " << fixed << "\n";
-  if (!estimated.empty()) os << "  self-calibration of          " << estimated << "\n";
+  if (!fixed.empty()) os << tr("  fixed at the approximation   ") << fixed << "\n";
+  if (!estimated.empty()) os << tr("  self-calibration of          ") << estimated << "\n";
   if (!pb.check_points.empty() || !data.off_points.empty())
-    os << fmt("  check points                  %zu (not adjusted); points off: %zu\n",
+    os << fmt(tr("  check points                  %zu (not adjusted); points off: %zu\n"),
               pb.check_points.size(), data.off_points.size());
 }
 
@@ -172,13 +150,13 @@ inline void print_interior(std::ostream& os, const resection::ObservationFile& d
   bool any = false;
   for (bool e : pb.estimate) any = any || e;
   if (!any) return;
-  os << "\nAdjusted interior orientation (± a-posteriori standard deviation; mm, mm⁻², ...)\n";
+  os << tr("\nAdjusted interior orientation (± a-posteriori standard deviation; mm, mm⁻², ...)\n");
   const auto v = r.interior.to_vector();
   for (int k = 0; k < resection::kNumIop; ++k)
     if (pb.estimate[std::size_t(k)])
       os << fmt("  %-3s = %16.9g  ± %.4g\n", resection::iop_names[std::size_t(k)], v(k),
                 r.iop_std_dev(k));
-  os << "\nCorrelations of all adjusted parameters\n      ";
+  os << tr("\nCorrelations of all adjusted parameters\n") << "      ";
   for (int a : r.parameter_index) os << fmt(" %7s", resection::theta_name(a));
   os << "\n";
   for (std::size_t a = 0; a < r.parameter_index.size(); ++a) {
@@ -194,7 +172,8 @@ inline void print_ground_points(std::ostream& os, const resection::ObservationFi
                                 const Outcome& out) {
   const auto& r = out.screening.report;
   if (r.ground.empty()) return;
-  os << "\nWeighted ground points: adjusted [m], v = adjusted − observed [m], σ a posteriori [m]\n";
+  os << tr(
+      "\nWeighted ground points: adjusted [m], v = adjusted − observed [m], σ a posteriori [m]\n");
   os << "  id                   X              Y            Z       vX      vY      vZ      σX"
         "      σY      σZ\n";
   for (const auto& g : r.ground) {
@@ -210,8 +189,8 @@ inline void print_check_points(std::ostream& os, const resection::ObservationFil
                                const resection::Report<double>& r) {
   if (r.check_points.empty()) return;
   const auto& pb = data.problem;
-  os << "\nCheck points (not adjusted): d = projected − measured [mm]"
-     << (data.pixels ? " and [px]" : "") << "\n";
+  os << tr("\nCheck points (not adjusted): d = projected − measured [mm]")
+     << (data.pixels ? tr(" and [px]") : "") << "\n";
   for (const auto& c : r.check_points) {
     os << fmt("  %-12s dx = %9.4f  dy = %9.4f", pb.check_points[c.index].id.c_str(),
               c.difference(0), c.difference(1));
@@ -221,8 +200,8 @@ inline void print_check_points(std::ostream& os, const resection::ObservationFil
     }
     os << "\n";
   }
-  os << fmt("  RMS: x %.4f mm, y %.4f mm over %zu check point(s)", r.check_rms(0), r.check_rms(1),
-            r.check_points.size());
+  os << fmt(tr("  RMS: x %.4f mm, y %.4f mm over %zu check point(s)"), r.check_rms(0),
+            r.check_rms(1), r.check_points.size());
   if (data.pixels)
     os << fmt(" (%.3f px, %.3f px)", r.check_rms(0) / data.pixels->pixel_size,
               r.check_rms(1) / data.pixels->pixel_size);
@@ -236,15 +215,18 @@ inline void print_priors(std::ostream& os, const resection::ObservationFile& dat
   if (resection::num_priors(pb) == 0) return;
   const auto& r = out.screening.report;
   const auto& t = out.screening.quality.prior;
-  os << "\nPriors: v = adjusted − prior, w = v/σ_v\n";
+  os << tr("\nPriors: v = adjusted − prior, w = v/σ_v\n");
   for (int j = 0; j < 6; ++j)
     if (resection::has_prior(pb, j))
-      os << fmt("  %-6s v = %12.6f %s   w = %8.3f\n", resection::eop_names[std::size_t(j)],
-                report_units(j, r.prior_residuals(j)), j < 3 ? "m" : "°", t.w(j));
+      os << fmt("  %-6s v = %s   w = %8.3f\n", resection::eop_names[std::size_t(j)],
+                (j < 3 ? fmt("%12.6f m", r.prior_residuals(j))
+                       : angle_field(r.prior_residuals(j), 12, 6) + " " + angle_unit())
+                    .c_str(),
+                t.w(j));
   if (t.defined)
-    os << fmt("  test of the priors against the image data: T = %.4f, χ²(%d) bound %.3f: %s\n",
+    os << fmt(tr("  test of the priors against the image data: T = %.4f, χ²(%d) bound %.3f: %s\n"),
               t.statistic, t.dof, t.critical,
-              t.passed ? "passed" : "FAILED (the prior disagrees with the image data)");
+              t.passed ? tr("passed") : tr("FAILED (the prior disagrees with the image data)"));
 }
 
 /// The quality-control section: global test, points, flags, correlations, screening.
@@ -254,22 +236,23 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
   const auto& q = sc.quality;
   const auto& r = sc.report;
   const auto& pb = data.problem;
-  os << "\nQuality control\n";
+  os << tr("\nQuality control\n");
   const auto& g = q.global;
   if (g.defined)
-    os << fmt("  global test: vᵀPv/σ0² = %.4f, χ²(%d) bounds at α = %g: [%.3f, %.3f]: %s\n",
-              g.statistic, g.dof, g.alpha, g.lower, g.upper, g.passed ? "passed" : "FAILED");
+    os << fmt(tr("  global test: vᵀPv/σ0² = %.4f, χ²(%d) bounds at α = %g: [%.3f, %.3f]: %s\n"),
+              g.statistic, g.dof, g.alpha, g.lower, g.upper,
+              g.passed ? tr("passed") : tr("FAILED"));
   else
-    os << "  global test: no redundancy, nothing to test\n";
+    os << tr("  global test: no redundancy, nothing to test\n");
   const char* stat = q.tau_test ? "τ" : "w";
-  os << fmt(
-      "  %s-test of every observation: critical value %.3f (α0 = %g); minimal detectable "
-      "bias with δ0 = %.4f (β = %g)\n",
-      q.tau_test ? "Pope's τ" : "Baarda's w", q.critical, q.alpha0, q.delta0, q.beta);
+  os << fmt(tr("  %s-test of every observation: critical value %.3f (α0 = %g); minimal detectable "
+               "bias with δ0 = %.4f (β = %g)\n"),
+            q.tau_test ? tr("Pope's τ") : tr("Baarda's w"), q.critical, q.alpha0, q.delta0, q.beta);
   os << fmt("  id             r_x    r_y     %s_x     %s_y    ∇x [mm]  ∇y [mm]  ext [σ]%s\n", stat,
-            stat, out.mode == Outcome::Mode::robust ? "  weight" : "");
+            stat, out.mode == Outcome::Mode::robust ? tr("  weight") : "");
   const auto idx = final_index(out, pb.points.size());
   const resection::Collinearity<double> cam(r.estimate, r.interior);
+  const char* beyond = tr("  <- beyond critical");
   Row row;
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
@@ -277,7 +260,7 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
         out.mode == Outcome::Mode::robust ? fmt("  %6.3f", sc.weights[i]) : std::string();
     if (idx[i] < 0) {
       const Eigen::Vector2d v = cam(pt.ground) - pt.image;
-      os << fmt("  %-12s  removed: v = (%.4f, %.4f) mm from the final orientation%s\n",
+      os << fmt(tr("  %-12s  removed: v = (%.4f, %.4f) mm from the final orientation%s\n"),
                 pt.id.c_str(), v(0), v(1), weight.c_str());
       continue;
     }
@@ -292,184 +275,236 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
         .num(pq.mdb(1), 8, 4)
         .num(pq.external_max, 8, 2)
         .raw(weight)
-        .raw(pq.flagged ? "  <- beyond critical" : "")
+        .raw(pq.flagged ? beyond : "")
         .end(os);
   }
-  os << "  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
-        "undetected ∇ on a parameter, in units of its a-priori σ)\n";
+  os << tr(
+      "  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
+      "undetected ∇ on a parameter, in units of its a-priori σ)\n");
   std::size_t flagged = 0;
   for (const auto& pq : q.points) flagged += pq.flagged;
   if (flagged == 0)
-    os << fmt(
-        "  no observation beyond the critical value; the largest |%s| is %.3f (point %s, "
-        "%s)\n",
-        stat, std::fabs(q.worst_statistic),
-        q.worst_point >= 0
-            ? final_problem_of(data, out).points[std::size_t(q.worst_point)].id.c_str()
-            : "-",
-        q.worst_coordinate == 0 ? "x" : "y");
+    os << fmt(tr("  no observation beyond the critical value; the largest |%s| is %.3f (point %s, "
+                 "%s)\n"),
+              stat, std::fabs(q.worst_statistic),
+              q.worst_point >= 0
+                  ? final_problem_of(data, out).points[std::size_t(q.worst_point)].id.c_str()
+                  : "-",
+              q.worst_coordinate == 0 ? "x" : "y");
   else
-    os << fmt(
-        "  %zu point(s) beyond the critical value: a blunder is likely; try --snooping or "
-        "--robust\n",
-        flagged);
+    os << fmt(tr("  %zu point(s) beyond the critical value: a blunder is likely; try --snooping or "
+                 "--robust\n"),
+              flagged);
   for (const auto& f : q.high_correlations)
-    os << fmt("  high correlation ρ(%s, %s) = %.4f: ", resection::theta_name(f.i),
+    os << fmt(tr("  high correlation ρ(%s, %s) = %.4f: "), resection::theta_name(f.i),
               resection::theta_name(f.j), f.rho)
-       << f.why << "\n";
+       << comma_text(tr(f.why.c_str())) << "\n";
   if (out.mode != Outcome::Mode::plain) {
     os << "\n"
-       << (out.mode == Outcome::Mode::snooping ? "Data snooping" : "Robust estimation") << ": "
-       << sc.message << "\n";
+       << (out.mode == Outcome::Mode::snooping ? tr("Data snooping") : tr("Robust estimation"))
+       << ": " << comma_text(sc.message) << "\n";
     for (const auto& rej : sc.rejected)
-      os << fmt("  %s point %s: %s_%s = %.3f\n",
-                out.mode == Outcome::Mode::snooping ? "removed" : "rejected", rej.id.c_str(),
-                out.mode == Outcome::Mode::snooping ? stat : "v/σ", rej.coordinate == 0 ? "x" : "y",
-                rej.statistic);
+      os << fmt(tr("  %s point %s: %s_%s = %.3f\n"),
+                out.mode == Outcome::Mode::snooping ? tr("removed") : tr("rejected"),
+                rej.id.c_str(), out.mode == Outcome::Mode::snooping ? stat : "v/σ",
+                rej.coordinate == 0 ? "x" : "y", rej.statistic);
     if (out.mode == Outcome::Mode::robust)
-      os << fmt("  weight function %s, c = %g (in units of σ)\n",
+      os << fmt(tr("  weight function %s, c = %g (in units of σ)\n"),
                 resection::to_string(out.robust.function),
                 out.robust.function == resection::RobustFunction::huber ? out.robust.huber_c
                                                                         : out.robust.danish_c);
   }
 }
 
+/// The status line: the library's message in English; in Portuguese the status's own words
+/// (and the library's message after them when the adjustment is not usable).
+inline std::string status_text(const resection::Report<double>& r) {
+  if (!style().portuguese)
+    return r.usable() ? comma_text(r.message)
+                      : std::string(resection::to_string(r.status)) + ": " + comma_text(r.message);
+  std::string s = tr(resection::to_string(r.status));
+  if (r.usable()) return s + fmt(tr(" after %d iteration(s)"), r.iterations);
+  return s + " (" + resection::to_string(r.status) + "): " + comma_text(r.message);
+}
+
+/// Heading, pitch and roll (conventions.hpp) with their a-posteriori standard deviations.
+inline void print_heading_pitch_roll(std::ostream& os, const resection::Report<double>& r) {
+  const auto h = resection::heading_pitch_roll(r.estimate);
+  const Eigen::Matrix3d C =
+      resection::heading_pitch_roll_covariance(r.estimate, r.precision.covariance);
+  os << tr(
+      "\nHeading, pitch, roll (yaw-pitch-roll z-y-x of the camera as a vehicle: forward = "
+      "image +y,\n  right = image +x, down = the viewing direction; ground frame taken as "
+      "east-north-up)\n");
+  const char* names[3] = {tr("heading"), tr("pitch  "), tr("roll   ")};
+  const double v[3] = {h.heading, h.pitch, h.roll};
+  for (int i = 0; i < 3; ++i) {
+    const double sd = std::sqrt(C(i, i));
+    os << "  " << names[i] << " = "
+       << angle_field(v[i], style().angles == Style::Angles::dms ? 17 : 14, 7) << angle_suffix()
+       << "  ± " << (std::isfinite(sd) ? angle_field(sd, 9, 6) + angle_suffix() : std::string("-"))
+       << "\n";
+  }
+}
+
 inline void print_text_report(std::ostream& os, const std::string& name,
                               const resection::ObservationFile& data,
                               const resection::Options<double>& options, const Outcome& out) {
-  using resection::rad_to_deg;
   const auto& r = out.screening.report;
   const auto& final_problem = final_problem_of(data, out);
   const auto& pb = data.problem;
   os << "resect " << resection::version_string
-     << " - space resection by the parametric method (Gauss-Markov, La = F(Xa))\n\n";
+     << tr(" - space resection by the parametric method (Gauss-Markov, La = F(Xa))\n\n");
   const auto& g = out.screening.quality.global;
   if (out.screening.quality.computed && g.defined && !g.passed)
-    os << fmt(
-        "WARNING: the global test fails: vᵀPv/σ0² = %.4f is outside [%.3f, %.3f] "
-        "(χ²(%d), α = %g): %s\n\n",
-        g.statistic, g.lower, g.upper, g.dof, g.alpha,
-        g.statistic > g.upper
-            ? "the residuals are larger than σ predicts (a blunder, or σ too small)"
-            : "the residuals are smaller than σ predicts (σ too large?)");
-  os << "Input: " << name << "\n";
-  os << fmt("  principal distance f          %.3f mm\n", pb.interior.f);
-  os << fmt("  principal point x0, y0        %.3f mm, %.3f mm\n", pb.interior.x0, pb.interior.y0);
+    os << fmt(tr("WARNING: the global test fails: vᵀPv/σ0² = %.4f is outside [%.3f, %.3f] "
+                 "(χ²(%d), α = %g): %s\n\n"),
+              g.statistic, g.lower, g.upper, g.dof, g.alpha,
+              g.statistic > g.upper
+                  ? tr("the residuals are larger than σ predicts (a blunder, or σ too small)")
+                  : tr("the residuals are smaller than σ predicts (σ too large?)"));
+  os << tr("Input: ") << name << "\n";
+  os << fmt(tr("  principal distance f          %.3f mm\n"), pb.interior.f);
+  os << fmt(tr("  principal point x0, y0        %.3f mm, %.3f mm\n"), pb.interior.x0,
+            pb.interior.y0);
   if (pb.sigma_given)
-    os << fmt("  a-priori std dev of (x, y)    σx = %.3f mm, σy = %.3f mm (σ0 = 1)\n",
+    os << fmt(tr("  a-priori std dev of (x, y)    σx = %.3f mm, σy = %.3f mm (σ0 = 1)\n"),
               pb.image_sigma(0), pb.image_sigma(1));
   else
-    os << "  a-priori std dev of (x, y)    none given: unit weights, the precision is relative\n";
+    os << tr(
+        "  a-priori std dev of (x, y)    none given: unit weights, the precision is relative\n");
   print_model_input(os, data);
-  os << fmt("  control points                %zu", pb.points.size());
+  os << fmt(tr("  control points                %zu"), pb.points.size());
   if (final_problem.points.size() != pb.points.size())
-    os << fmt(", %zu after screening", final_problem.points.size());
-  os << fmt(" (n = %d observations, u = %d unknowns, redundancy r = %d)\n", r.num_observations,
+    os << fmt(tr(", %zu after screening"), final_problem.points.size());
+  os << fmt(tr(" (n = %d observations, u = %d unknowns, redundancy r = %d)\n"), r.num_observations,
             r.num_parameters, r.precision.redundancy);
   const auto& a = r.approximation;
   using Source = resection::ApproximationSource;
-  const char* source = r.approximation_source == Source::given ? "given"
+  const char* source = r.approximation_source == Source::given ? tr("given")
                        : r.approximation_source == Source::closed_form
-                           ? "closed-form start (P3P + RANSAC), none given"
+                           ? tr("closed-form start (P3P + RANSAC), none given")
                        : r.approximation_source == Source::prior
-                           ? "the prior (none given)"
-                           : "closed-form start, after the given one failed";
-  os << fmt("  approximation                 %s\n", source);
+                           ? tr("the prior (none given)")
+                           : tr("closed-form start, after the given one failed");
+  os << fmt(tr("  approximation                 %s\n"), source);
   if (a.to_vector().allFinite()) {
     os << fmt("                                X0 = %.3f m, Y0 = %.3f m, Z0 = %.3f m,\n",
               a.position(0), a.position(1), a.position(2));
-    os << fmt("                                ω = %.6f°, φ = %.6f°, κ = %.6f°\n",
-              rad_to_deg(a.omega), rad_to_deg(a.phi), rad_to_deg(a.kappa));
+    os << "                                ω = " << angle_text(a.omega, 6)
+       << ", φ = " << angle_text(a.phi, 6) << ", κ = " << angle_text(a.kappa, 6) << "\n";
   }
-  os << fmt(
-      "  stopping rule                 |dX0|,|dY0|,|dZ0| <= %g m and |dω|,|dφ|,|dκ| <= %g° "
-      "(at most %d iterations)\n\n",
-      options.position_tolerance, rad_to_deg(options.angle_tolerance),
-      options.gauss_newton.max_iterations);
+  os << fmt(tr("  stopping rule                 |dX0|,|dY0|,|dZ0| <= %g m and |dω|,|dφ|,|dκ| <= %s "
+               "(at most %d iterations)\n\n"),
+            options.position_tolerance,
+            (style().angles == Style::Angles::dms
+                 ? dms(resection::rad_to_deg(options.angle_tolerance), 4)
+                 : fmt("%g", angle_number(options.angle_tolerance)) + angle_suffix())
+                .c_str(),
+            options.gauss_newton.max_iterations);
   if (resection::num_unknowns(pb) > 0)
     for (bool e : pb.estimate)
       if (e) {
-        os << fmt("  (interior parameters: each correction moves the image by <= %g mm)\n\n",
+        os << fmt(tr("  (interior parameters: each correction moves the image by <= %g mm)\n\n"),
                   options.interior_tolerance);
         break;
       }
 
-  os << "Iterations: corrections dX0 dY0 dZ0 [m], dω dφ dκ [°]; vᵀPv after each correction\n";
-  os << "   k          dX0          dY0          dZ0            dω            dφ            dκ"
-        "          vᵀPv\n";
-  if (!r.history.empty()) os << fmt("   0  %90.6f\n", r.history.front().vtpv_before);
+  os << fmt(tr("Iterations: corrections dX0 dY0 dZ0 [m], dω dφ dκ [%s]; vᵀPv after each "
+               "correction\n"),
+            angle_unit());
+  const int aw = style().angles == Style::Angles::dms   ? 17  // width of an angle column
+                 : style().angles == Style::Angles::rad ? 15
+                                                        : 13;
+  os << "   k          dX0          dY0          dZ0" << pad_left("dω", std::size_t(aw + 1))
+     << pad_left("dφ", std::size_t(aw + 1)) << pad_left("dκ", std::size_t(aw + 1))
+     << "          vᵀPv\n";
+  if (!r.history.empty())
+    os << fmt("   0  %*.6f\n", 51 + 3 * (aw + 1), r.history.front().vtpv_before);
   for (const auto& it : r.history) {
     os << fmt("%4d", it.number);
     for (int i = 0; i < 6; ++i)
-      os << (i < 3 ? fmt(" %12.6f", it.correction(i))
-                   : fmt(" %13.9f", rad_to_deg(it.correction(i))));
+      os << (i < 3 ? fmt(" %12.6f", it.correction(i)) : " " + angle_field(it.correction(i), aw, 9));
     os << fmt(" %13.6f\n", it.vtpv_after);
   }
-  if (r.usable())
-    os << "\nStatus: " << r.message << "\n";
-  else
-    os << "\nStatus: " << resection::to_string(r.status) << ": " << r.message << "\n";
-  for (const auto& note : r.notes) os << "Note: " << note << "\n";
+  os << tr("\nStatus: ") << status_text(r) << "\n";
+  for (const auto& note : r.notes) os << tr("Note: ") << comma_text(note) << "\n";
   if (!r.usable()) {
-    if (out.mode != Outcome::Mode::plain) os << out.screening.message << "\n";
+    if (out.mode != Outcome::Mode::plain) os << comma_text(out.screening.message) << "\n";
     return;
   }
 
   const auto& p = r.precision;
   const auto& e = r.estimate;
   const double v[6] = {e.position(0), e.position(1), e.position(2), e.omega, e.phi, e.kappa};
-  os << "\nAdjusted exterior orientation (± a-posteriori standard deviation)\n";
+  os << tr("\nAdjusted exterior orientation (± a-posteriori standard deviation)\n");
+  const char* fixed = tr("(fixed)");
   for (int i = 0; i < 3; ++i)
     os << (pb.fixed[std::size_t(i)]
-               ? fmt("  %s = %14.4f m          (fixed)\n", kSymbols[i], v[i])
+               ? fmt("  %s = %14.4f m          %s\n", kSymbols[i], v[i], fixed)
                : fmt("  %s = %14.4f m          ± %9.4f m\n", kSymbols[i], v[i], p.std_dev(i)));
+  const int ew = style().angles == Style::Angles::dms ? 17 : 14;  // width of an angle
   for (int i = 3; i < 6; ++i) {
-    const double deg = rad_to_deg(v[i]), sd = rad_to_deg(p.std_dev(i));
-    if (pb.fixed[std::size_t(i)])
-      os << fmt("  %s = %14.7f° = %s  (fixed)\n", kSymbols[i], deg, pad_left(dms(deg), 16).c_str());
-    else
-      os << fmt("  %s = %14.7f° = %s  ± %9.6f° = %s\n", kSymbols[i], deg,
-                pad_left(dms(deg), 16).c_str(), sd, dms(sd, 1).c_str());
+    const bool fix = pb.fixed[std::size_t(i)];
+    if (style().angles == Style::Angles::deg) {  // degrees, and ° ′ ″ beside them
+      const double deg = resection::rad_to_deg(v[i]), sd = resection::rad_to_deg(p.std_dev(i));
+      if (fix)
+        os << fmt("  %s = %14.7f° = %s  %s\n", kSymbols[i], deg, pad_left(dms(deg), 16).c_str(),
+                  fixed);
+      else
+        os << fmt("  %s = %14.7f° = %s  ± %9.6f° = %s\n", kSymbols[i], deg,
+                  pad_left(dms(deg), 16).c_str(), sd, dms(sd, 1).c_str());
+    } else {
+      os << "  " << kSymbols[i] << " = " << angle_field(v[i], ew, 7) << angle_suffix() << "  "
+         << (fix ? std::string(fixed) : "± " + angle_field(p.std_dev(i), 9, 6) + angle_suffix())
+         << "\n";
+    }
   }
   print_interior(os, data, r);
 
   for (std::size_t k = 0; k < r.alternatives.size(); ++k) {
     const auto& alt = r.alternatives[k];
-    os << fmt(
-        "  alternative %zu: X0 = %.4f m, Y0 = %.4f m, Z0 = %.4f m, ω = %.7f°, φ = %.7f°, "
-        "κ = %.7f°, vᵀPv = %.6g\n",
-        k + 1, alt.eop.position(0), alt.eop.position(1), alt.eop.position(2),
-        rad_to_deg(alt.eop.omega), rad_to_deg(alt.eop.phi), rad_to_deg(alt.eop.kappa), alt.vtpv);
+    os << fmt(tr("  alternative %zu: X0 = %.4f m, Y0 = %.4f m, Z0 = %.4f m, ω = %s, φ = %s, "
+                 "κ = %s, vᵀPv = %.6g\n"),
+              k + 1, alt.eop.position(0), alt.eop.position(1), alt.eop.position(2),
+              angle_text(alt.eop.omega, 7).c_str(), angle_text(alt.eop.phi, 7).c_str(),
+              angle_text(alt.eop.kappa, 7).c_str(), alt.vtpv);
   }
+  print_heading_pitch_roll(os, r);
 
-  os << "\nVariance factor\n";
-  os << fmt("  vᵀPv = %.6f, redundancy r = n − u = %d\n", p.vtpv, p.redundancy);
+  os << tr("\nVariance factor\n");
+  os << fmt(tr("  vᵀPv = %.6f, redundancy r = n − u = %d\n"), p.vtpv, p.redundancy);
   if (p.redundancy > 0)
-    os << fmt("  σ̂0² = vᵀPv / r = %.6f (σ̂0 = %.6f)\n", p.sigma0_squared,
+    os << fmt(tr("  σ̂0² = vᵀPv / r = %.6f (σ̂0 = %.6f)\n"), p.sigma0_squared,
               std::sqrt(p.sigma0_squared));
   else
-    os << "  σ̂0² undefined: no redundancy\n";
+    os << tr("  σ̂0² undefined: no redundancy\n");
 
-  os << "\nStandard deviations\n";
-  os << "              a posteriori (σ̂0²·N⁻¹)    a priori (σ0²·N⁻¹, σ0 = 1)\n";
+  os << tr("\nStandard deviations\n");
+  os << tr("              a posteriori (σ̂0²·N⁻¹)    a priori (σ0²·N⁻¹, σ0 = 1)\n");
   for (int i = 0; i < 6; ++i) {
-    const char* unit = i < 3 ? "m" : "°";
-    os << fmt("  %s [%s]   %17.6f            %17.6f\n", kSymbols[i], unit,
-              report_units(i, p.std_dev(i)), report_units(i, p.std_dev_apriori(i)));
+    if (i < 3) {
+      os << fmt("  %s [m]   %17.6f            %17.6f\n", kSymbols[i], p.std_dev(i),
+                p.std_dev_apriori(i));
+    } else {
+      os << "  " << kSymbols[i] << " [" << angle_unit() << "]"
+         << (style().angles == Style::Angles::deg ? "   " : " ") << angle_field(p.std_dev(i), 17, 6)
+         << "            " << angle_field(p.std_dev_apriori(i), 17, 6) << "\n";
+    }
   }
   if (r.relative_precision)
-    os << "  (no sigma given: the a-priori column assumes σ = 1 mm and is not meaningful)\n";
+    os << tr("  (no sigma given: the a-priori column assumes σ = 1 mm and is not meaningful)\n");
 
-  os << "\nCorrelation matrix\n        X0       Y0       Z0       ω        φ        κ\n";
+  os << tr("\nCorrelation matrix\n") << "        X0       Y0       Z0       ω        φ        κ\n";
   for (int i = 0; i < 6; ++i) {
     os << "  " << kSymbols[i];
     for (int j = 0; j < 6; ++j) os << fmt(" %8.4f", p.correlation(i, j));
     os << "\n";
   }
 
-  os << "\nResiduals v = F(Xa) − Lb and adjusted photo coordinates [mm]"
-     << (data.pixels ? "; v in pixels (column, row)" : "") << "\n";
-  os << "  id                 x          y         vx         vy      x adj      y adj"
+  os << tr("\nResiduals v = F(Xa) − Lb and adjusted photo coordinates [mm]")
+     << (data.pixels ? tr("; v in pixels (column, row)") : "") << "\n";
+  os << tr("  id                 x          y         vx         vy      x adj      y adj")
      << (data.pixels ? "   vx [px]   vy [px]" : "") << "\n";
   Row row;
   for (std::size_t i = 0; i < final_problem.points.size(); ++i) {
@@ -508,8 +543,9 @@ nlohmann::ordered_json rows_json(const Eigen::MatrixBase<Derived>& m) {
 }
 
 /// The orientation in other conventions (conventions.hpp): M (object → image, rows), its unit
-/// quaternion (w, x, y, z; w ≥ 0) and OpenCV's rvec [rad] / tvec [m], each with its
-/// a-posteriori and a-priori covariance carried over by the Jacobian of the conversion.
+/// quaternion (w, x, y, z; w ≥ 0), OpenCV's rvec [rad] / tvec [m] and heading/pitch/roll
+/// [degrees], each with its a-posteriori and a-priori covariance (rad², m²) carried over by the
+/// Jacobian of the conversion.
 inline nlohmann::ordered_json rotation_json(const resection::Report<double>& r) {
   using json = nlohmann::ordered_json;
   const auto& e = r.estimate;
@@ -527,9 +563,26 @@ inline nlohmann::ordered_json rotation_json(const resection::Report<double>& r) 
   opencv["covariance"] =
       post ? rows_json(resection::opencv_covariance(e, p.covariance)) : json(nullptr);
   opencv["covariance_apriori"] = rows_json(resection::opencv_covariance(e, p.covariance_apriori));
+  const auto h = resection::heading_pitch_roll(e);
+  const Eigen::Matrix3d ch = resection::heading_pitch_roll_covariance(e, p.covariance);
+  json hpr = {{"heading", resection::rad_to_deg(h.heading)},
+              {"pitch", resection::rad_to_deg(h.pitch)},
+              {"roll", resection::rad_to_deg(h.roll)}};
+  hpr["std"] = post ? json{{"heading", resection::rad_to_deg(std::sqrt(ch(0, 0)))},
+                           {"pitch", resection::rad_to_deg(std::sqrt(ch(1, 1)))},
+                           {"roll", resection::rad_to_deg(std::sqrt(ch(2, 2)))}}
+                    : json(nullptr);
+  hpr["covariance"] = post ? rows_json(ch) : json(nullptr);
+  hpr["covariance_apriori"] =
+      rows_json(resection::heading_pitch_roll_covariance(e, p.covariance_apriori));
+  hpr["definition"] =
+      "degrees; R_nb = P*M^T*P = Rz(heading)*Ry(pitch)*Rx(roll), body frame x forward = image +y, "
+      "y right = image +x, z down = viewing direction; navigation frame north-east-down with the "
+      "ground frame taken as east-north-up; P = [[0,1,0],[1,0,0],[0,0,-1]]; covariances in rad^2";
   return json{{"M", rows_json(resection::rotation_matrix(e.omega, e.phi, e.kappa))},
               {"quaternion", quat},
-              {"opencv", opencv}};
+              {"opencv", opencv},
+              {"heading_pitch_roll", hpr}};
 }
 
 /// A 6-vector as {"X0": .., ...} in report units (m, degrees).
@@ -809,7 +862,9 @@ inline void write_csv_rows(std::ostream& os, const std::string& image,
   const bool ok = r.usable();
   const auto idx = final_index(out, pb.points.size());
   const resection::Collinearity<double> cam(r.estimate, r.interior);
-  auto num = [](double v) { return std::isfinite(v) ? fmt("%.9g", v) : std::string(); };
+  auto num = [](double v) {  // CSV: always a decimal point
+    return std::isfinite(v) ? detail::format_all("%.9g", v) : std::string();
+  };
   const std::string name = csv_field(image);
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];

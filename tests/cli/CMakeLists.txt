@@ -5,7 +5,8 @@ set(_bad "${CMAKE_CURRENT_SOURCE_DIR}/bad")
 
 # resection_cli_test(NAME EXIT code [STDOUT regex] [STDERR regex] [INPUT file] ARGS args...)
 function(resection_cli_test name)
-  cmake_parse_arguments(T "" "EXIT;STDOUT;STDERR;INPUT;OUTFILE;OUTFILE_MATCH" "ARGS" ${ARGN})
+  cmake_parse_arguments(T "" "EXIT;STDOUT;STDERR;STDERR_NOT;INPUT;OUTFILE;OUTFILE_MATCH;ENV"
+    "ARGS" ${ARGN})
   # The command travels as one argument with '|' between its words (a ';' would split it).
   string(REPLACE ";" "|" args "${T_ARGS}")
   set(defs "-DCMD=$<TARGET_FILE:resect>|${args}" "-DEXIT=${T_EXIT}")
@@ -18,10 +19,16 @@ function(resection_cli_test name)
   if(DEFINED T_INPUT)
     list(APPEND defs "-DINPUT=${T_INPUT}")
   endif()
+  if(DEFINED T_STDERR_NOT)
+    list(APPEND defs "-DSTDERR_NOT=${T_STDERR_NOT}")
+  endif()
   if(DEFINED T_OUTFILE)
     list(APPEND defs "-DOUTFILE=${T_OUTFILE}" "-DOUTFILE_MATCH=${T_OUTFILE_MATCH}")
   endif()
   add_test(NAME "cli: ${name}" COMMAND ${CMAKE_COMMAND} ${defs} -P "${_expect}")
+  if(DEFINED T_ENV)
+    set_tests_properties("cli: ${name}" PROPERTIES ENVIRONMENT "${T_ENV}")
+  endif()
 endfunction()
 
 # The seed's exercise: the adjusted EOP with its precision (values of the 40-digit reference).
@@ -190,3 +197,87 @@ add_test(NAME "cli: man page covers --help"
 # (m11 = cos φ cos κ = 0.8653228, m12 = 0.5012025, tvec_x = −M row 1 · C = −4230.0786 m).
 resection_cli_test(rotation_json EXIT 0 ARGS --json "${_data}/exercise.txt"
   STDOUT "\"rotation\": {\n +\"M\": \\[\n +\\[\n +0\\.8653228[0-9]*,\n +0\\.5012024[0-9]*,.*\"quaternion\": {\n +\"w\": 0\\.96574[0-9]*,.*\"opencv\": {\n +\"rvec\": \\[.*\"tvec\": \\[\n +-4230\\.078[0-9]*,")
+
+# Heading, pitch, roll (conventions.hpp) of the seed's answer, computed independently from the
+# 40-digit reference's ω φ κ by the axes of M: the image's +y axis is row 2 of M in east-north-up,
+# so heading = atan2(m21, m22) = 329.9198026°, pitch = asin(m23) = 0.1140944°, and roll =
+# atan2(−m13, m33) = −0.2024218°.
+resection_cli_test(heading_pitch_roll EXIT 0 ARGS "${_data}/exercise.txt"
+  STDOUT "\n  heading = +329\\.919802[56]°  ± +0\\.0845[0-9]+°\n  pitch   = +0\\.114094[34]°  ± [^\n]+\n  roll    = +-0\\.202421[89]°")
+resection_cli_test(heading_pitch_roll_json EXIT 0 ARGS --json "${_data}/exercise.txt"
+  STDOUT "\"heading_pitch_roll\": {\n +\"heading\": 329\\.91980[0-9]*,\n +\"pitch\": 0\\.11409[0-9]*,\n +\"roll\": -0\\.20242[0-9]*,\n +\"std\": {\n +\"heading\": 0\\.0845[0-9]*,.*\"definition\": \"degrees; R_nb = P\\*M\\^T\\*P")
+
+# --angles: the seed's answer (κ = 30.0802019°, ω = 0.2001848°) in gon (× 400/360), radians
+# (× π/180) and ° ′ ″ (0.0802019° = 4′ 48.727″).
+resection_cli_test(angles_gon EXIT 0 ARGS --angles gon "${_data}/exercise.txt"
+  STDOUT "dω dφ dκ \\[gon\\].*ω  = +0\\.222427[56] gon  ± .*κ  = +33\\.422446[67] gon  ± .*ω  \\[gon\\] +0\\.3293[0-9]+.*\n  exercise|\n  κ  \\[gon\\]")
+resection_cli_test(angles_rad EXIT 0 ARGS --angles rad "${_data}/exercise.txt"
+  STDOUT "ω = 0\\.00000000 rad, φ = 0\\.00000000 rad, κ = 0\\.52359878 rad.*ω  = +0\\.003493884 rad.*κ  = +0\\.52499856[23] rad")
+resection_cli_test(angles_dms EXIT 0 ARGS --angles dms "${_data}/exercise.txt"
+  STDOUT "κ = 30° 00′ 00\\.00″.*ω  = +0° 12′ 00\\.66[56]″  ± .*κ  = +30° 04′ 48\\.727″  ± +0° 05′ 04\\.[0-9]+″.*heading = +329° 55′ 11\\.2[89][0-9]″")
+resection_cli_test(angles_summary EXIT 0 ARGS --angles gon "${_data}/flight.txt"
+  STDOUT "ω φ κ \\[gon\\].*\n  exercise +converged +0\\.7466 +2429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.22242[78] +-0\\.13108[34] +33\\.422447 ")
+resection_cli_test(angles_bad EXIT 2 ARGS --angles grad "${_data}/exercise.txt" STDERR "--angles")
+resection_cli_test(angles_json_degrees EXIT 0 ARGS --json --angles gon "${_data}/exercise.txt"
+  STDOUT "\"eop\": {[^}]*\"kappa\": 30\\.0802019[0-9]*")
+
+# --lang pt and --decimal-comma: the seed's answer in the seed's terms with decimal commas;
+# RESECT_STRICT_LANG makes resect name on stderr any text that has no Portuguese translation.
+set(_strict "RESECT_STRICT_LANG=1")
+resection_cli_test(portuguese EXIT 0 ENV "${_strict}" STDERR "^$"
+  ARGS --lang pt --decimal-comma "${_data}/exercise.txt"
+  STDOUT "ressecção espacial pelo método paramétrico.*distância focal f +153,010 mm.*POE ajustados: parâmetros de orientação exterior.*X0 = +2429,3484 m +± +10,6189 m.*κ  = +30,0802019° = +30° 04′ 48,73″.*σ̂0² = vᵀPv / r = 0,557436.*fotocoordenadas ajustadas.*\n  4 +-14,876 +86,594 +-0,6765.*teste global: vᵀPv/σ0² = 4,4595, limites χ²\\(8\\) com α = 0,05: \\[2,180, 17,535\\]: aprovado")
+foreach(_case "pixels|--snooping|${_data}/selfcal_pixels.txt" "prior|${_data}/exercise_prior.txt"
+    "ground|${_data}/exercise_ground.txt" "check|${_data}/exercise_check.txt"
+    "robust|--robust|danish|${_data}/exercise_blunder.txt" "blunder|${_data}/exercise_blunder.txt"
+    "noapprox|${_data}/exercise_noapprox.txt" "flight|-j|2|${_data}/flight.txt|${_data}/flight_broken.txt"
+    "collinear|${_data}/collinear.txt" "gon|--angles|dms|${_data}/flat_selfcal.txt")
+  string(REPLACE "|" ";" _words "${_case}")
+  list(POP_FRONT _words _name)
+  resection_cli_test(portuguese_${_name} EXIT "[0-9]" ENV "${_strict}" STDERR_NOT "no Portuguese"
+    ARGS --lang pt ${_words} STDOUT "ressecção espacial")
+endforeach()
+resection_cli_test(decimal_comma_english EXIT 0 ARGS --decimal-comma "${_data}/exercise.txt"
+  STDOUT "Input: [^\n]*exercise\\.txt\n.*X0 = +2429,3484 m.*Residuals v = F\\(Xa\\) − Lb")
+resection_cli_test(decimal_comma_json EXIT 0 ARGS --json --lang pt --decimal-comma "${_data}/exercise.txt"
+  STDOUT "\"status\": \"converged\".*\"X0\": 2429\\.3484")
+set(_csv3 "${CMAKE_CURRENT_BINARY_DIR}/points_comma.csv")
+resection_cli_test(decimal_comma_csv EXIT 0 ARGS --decimal-comma --csv "${_csv3}" "${_data}/exercise.txt"
+  OUTFILE "${_csv3}" OUTFILE_MATCH ",1,57\\.88,3\\.726,[-0-9.e]+,")
+resection_cli_test(lang_bad EXIT 2 ARGS --lang de "${_data}/exercise.txt" STDERR "--lang")
+
+# --plot: the SVG is well-formed XML (xmllint, when found), holds one <g class="point"> per
+# point of the input and one page per image, and renders (rsvg-convert, when found).
+find_program(RESECTION_XMLLINT xmllint)
+find_program(RESECTION_RSVG rsvg-convert)
+function(resection_svg_test name points pages removed)
+  add_test(NAME "cli: plot ${name}" COMMAND ${CMAKE_COMMAND}
+    "-DCMD=$<TARGET_FILE:resect>|${ARGN}" "-DSVG=${CMAKE_CURRENT_BINARY_DIR}/plot_${name}.svg"
+    "-DPOINTS=${points}" "-DPAGES=${pages}" "-DREMOVED=${removed}"
+    "-DXMLLINT=${RESECTION_XMLLINT}" "-DRSVG=${RESECTION_RSVG}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/svg_check.cmake")
+endfunction()
+# The exercise: 7 points; exercise_check: 6 control + 1 check; flight: 3 blocks of 7, with
+# snooping removing the misread point 3 of `blunder`; flight_broken: the unreadable block is a
+# page with its error and no points; selfcal_pixels: its 40 rows (34 control, 6 check).
+resection_svg_test(exercise 7 1 0 "${_data}/exercise.txt")
+resection_svg_test(images 35 5 1 --snooping|${_data}/exercise_check.txt|${_data}/flight.txt|${_data}/exercise.txt)
+resection_svg_test(broken 21 4 0 ${_data}/flight_broken.txt|${_data}/exercise.txt)
+resection_svg_test(pixels 40 1 1 --snooping|--lang|pt|--decimal-comma|${_data}/selfcal_pixels.txt)
+
+# The same answers for an image alone, in a file of three images and among several files (in
+# one and in two threads): the JSON of each image, field by field.
+if(NOT CMAKE_VERSION VERSION_LESS 3.19)  # string(JSON)
+  add_test(NAME "cli: images give the answers of each image alone" COMMAND ${CMAKE_COMMAND}
+    "-DRESECT=$<TARGET_FILE:resect>" "-DDATA=${_data}" "-DEAST=${CMAKE_CURRENT_SOURCE_DIR}/east.txt"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/same_answers.cmake")
+endif()
+
+# The text layer of the CLI (catalogue, decimal comma, angle units, XML escaping).
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+add_executable(test_cli_text test_cli_text.cpp)
+target_link_libraries(test_cli_text PRIVATE resection::resection resection_instantiations
+  resection_catch_main nlohmann_json::nlohmann_json)
+target_include_directories(test_cli_text PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
+resection_warnings(test_cli_text)
+catch_discover_tests(test_cli_text TEST_PREFIX "cli text: ")

@@ -1,8 +1,9 @@
 # Runs one resect command and checks its exit code and output.
 #   -DCMD="exe|arg|..."   the command, '|' between its words
-#   -DEXIT=N              the expected exit code
+#   -DEXIT=N              the expected exit code (a regex: "0|1")
 #   -DSTDOUT=regex        optional, must match standard output
 #   -DSTDERR=regex        optional, must match standard error
+#   -DSTDERR_NOT=regex    optional, must not match standard error
 #   -DINPUT=file          optional, fed to standard input
 #   -DOUTFILE=file        optional, a file the command writes (removed first) ...
 #   -DOUTFILE_MATCH=regex ... whose contents must match
@@ -16,7 +17,7 @@ if(DEFINED INPUT)
 else()
   execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 endif()
-if(NOT "${rc}" STREQUAL "${EXIT}")
+if(NOT "${rc}" MATCHES "^(${EXIT})$")
   message(FATAL_ERROR "exit code ${rc}, expected ${EXIT}\n--- stdout:\n${out}\n--- stderr:\n${err}")
 endif()
 if(DEFINED STDOUT AND NOT out MATCHES "${STDOUT}")
@@ -24,6 +25,9 @@ if(DEFINED STDOUT AND NOT out MATCHES "${STDOUT}")
 endif()
 if(DEFINED STDERR AND NOT err MATCHES "${STDERR}")
   message(FATAL_ERROR "stderr does not match '${STDERR}':\n${err}")
+endif()
+if(DEFINED STDERR_NOT AND err MATCHES "${STDERR_NOT}")
+  message(FATAL_ERROR "stderr matches '${STDERR_NOT}':\n${err}")
 endif()
 if(DEFINED OUTFILE)
   if(NOT EXISTS "${OUTFILE}")

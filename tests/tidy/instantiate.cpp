@@ -54,8 +54,14 @@ int main(int argc, char** argv) {
   const auto back = resection::from_opencv_pose(cvpose);
   const auto qcov = resection::quaternion_covariance(r.estimate, r.precision.covariance);
   const auto cvcov = resection::opencv_covariance(r.estimate, r.precision.covariance);
+  const auto hpr = resection::heading_pitch_roll(r.estimate);
+  const auto hcov = resection::heading_pitch_roll_covariance(r.estimate, r.precision.covariance);
+  double om = 0, ph = 0, ka = 0;
+  resection::angles_from_heading_pitch_roll(hpr, om, ph, ka);
+  const auto hpr_f = resection::heading_pitch_roll(resection::ExteriorOrientation<float>{});
   const bool conventions = (back.position - r.estimate.position).norm() < 1e-6 &&
-                           qcov.allFinite() && cvcov.allFinite() &&
+                           qcov.allFinite() && cvcov.allFinite() && hcov.allFinite() &&
+                           std::abs(ka - r.estimate.kappa) < 1e-9 && hpr_f.heading == 0.0f &&
                            resection::quaternion_of(r.estimate).w() > 0;
   const auto cv =
       resection::from_opencv(resection::OpenCvCamera{4000, 4000, 2000, 1500}, 4000, 3000, 0.006);

@@ -1,0 +1,236 @@
+#pragma once
+// The Portuguese report (--lang pt): every English text of the report with its translation, in
+// the terms of the seed (Ressecção – Método paramétrico): POE, POI, fotocoordenadas,
+// coordenadas geodésicas locais, ressecção espacial, método paramétrico.
+
+#include <cstdio>
+#include <cstdlib>
+#include <string_view>
+#include <unordered_map>
+
+#include "text.hpp"
+
+namespace resect {
+
+/// {English, Portuguese}: the same printf conversions in the same order (tests/cli checks it).
+inline const char* const kPortuguese[][2] = {
+    {"  distortion                    K1 = %.6g, K2 = %.6g, K3 = %.6g, P1 = %.6g, P2 = %.6g, B1 = "
+     "%.6g, B2 = %.6g\n",
+     "  distorção                     K1 = %.6g, K2 = %.6g, K3 = %.6g, P1 = %.6g, P2 = %.6g, B1 = "
+     "%.6g, B2 = %.6g\n"},
+    {"  pixel coordinates             image %g × %g px of %g mm; σ and rows in px\n",
+     "  coordenadas em pixels         imagem de %g × %g px de %g mm; σ e linhas em px\n"},
+    {"  own std devs of (x, y)        %d point(s)\n",
+     "  desvios-padrão próprios (x, y) %d ponto(s)\n"},
+    {"  weighted ground control       %d point(s); default σX σY σZ = %g %g %g m\n",
+     "  pontos de apoio ponderados    %d ponto(s); σX σY σZ padrão = %g %g %g m\n"},
+    {"  priors (± σ)                 ", "  injunções a priori (± σ)     "},
+    {"  fixed at the approximation   ", "  fixos no valor aproximado    "},
+    {"  self-calibration of          ", "  autocalibração de            "},
+    {"  check points                  %zu (not adjusted); points off: %zu\n",
+     "  pontos de verificação         %zu (não ajustados); pontos desativados: %zu\n"},
+    {"\nAdjusted interior orientation (± a-posteriori standard deviation; mm, mm⁻², ...)\n",
+     "\nPOI ajustados: parâmetros de orientação interior (± desvio-padrão a posteriori; mm, mm⁻², "
+     "...)\n"},
+    {"\nCorrelations of all adjusted parameters\n",
+     "\nCorrelações de todos os parâmetros ajustados\n"},
+    {"\nWeighted ground points: adjusted [m], v = adjusted − observed [m], σ a posteriori [m]\n",
+     "\nPontos de apoio ponderados (coordenadas geodésicas locais): ajustadas [m], v = ajustada − "
+     "observada [m], σ a posteriori [m]\n"},
+    {"\nCheck points (not adjusted): d = projected − measured [mm]",
+     "\nPontos de verificação (não ajustados): d = projetada − medida [mm]"},
+    {" and [px]", " e [px]"},
+    {"  RMS: x %.4f mm, y %.4f mm over %zu check point(s)",
+     "  EMQ: x %.4f mm, y %.4f mm em %zu ponto(s) de verificação"},
+    {"\nPriors: v = adjusted − prior, w = v/σ_v\n",
+     "\nInjunções a priori: v = ajustado − a priori, w = v/σ_v\n"},
+    {"  test of the priors against the image data: T = %.4f, χ²(%d) bound %.3f: %s\n",
+     "  teste das injunções contra as fotocoordenadas: T = %.4f, limite χ²(%d) %.3f: %s\n"},
+    {"passed", "aprovado"},
+    {"FAILED (the prior disagrees with the image data)",
+     "REPROVADO (a injunção discorda das fotocoordenadas)"},
+    {"\nQuality control\n", "\nControle de qualidade\n"},
+    {"  global test: vᵀPv/σ0² = %.4f, χ²(%d) bounds at α = %g: [%.3f, %.3f]: %s\n",
+     "  teste global: vᵀPv/σ0² = %.4f, limites χ²(%d) com α = %g: [%.3f, %.3f]: %s\n"},
+    {"FAILED", "REPROVADO"},
+    {"  global test: no redundancy, nothing to test\n",
+     "  teste global: sem redundância, nada a testar\n"},
+    {"  %s-test of every observation: critical value %.3f (α0 = %g); minimal detectable bias with "
+     "δ0 = %.4f (β = %g)\n",
+     "  teste %s de cada observação: valor crítico %.3f (α0 = %g); mínimo erro detectável com δ0 = "
+     "%.4f (β = %g)\n"},
+    {"Pope's τ", "τ de Pope"},
+    {"Baarda's w", "w de Baarda"},
+    {"  weight", "  peso"},
+    {"  <- beyond critical", "  <- além do crítico"},
+    {"  %-12s  removed: v = (%.4f, %.4f) mm from the final orientation%s\n",
+     "  %-12s  removido: v = (%.4f, %.4f) mm pela orientação final%s\n"},
+    {"  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
+     "undetected ∇ on a parameter, in units of its a-priori σ)\n",
+     "  (r: número de redundância; ∇: mínimo erro detectável; ext: o maior efeito de um ∇ não "
+     "detectado sobre um parâmetro, em unidades do seu σ a priori)\n"},
+    {"  no observation beyond the critical value; the largest |%s| is %.3f (point %s, %s)\n",
+     "  nenhuma observação além do valor crítico; o maior |%s| é %.3f (ponto %s, %s)\n"},
+    {"  %zu point(s) beyond the critical value: a blunder is likely; try --snooping or --robust\n",
+     "  %zu ponto(s) além do valor crítico: provável erro grosseiro; tente --snooping ou "
+     "--robust\n"},
+    {"  high correlation ρ(%s, %s) = %.4f: ", "  correlação alta ρ(%s, %s) = %.4f: "},
+    {"Data snooping", "Data snooping (Baarda)"},
+    {"Robust estimation", "Estimação robusta"},
+    {"  %s point %s: %s_%s = %.3f\n", "  %s ponto %s: %s_%s = %.3f\n"},
+    {"removed", "removido"},
+    {"rejected", "rejeitado"},
+    {"  weight function %s, c = %g (in units of σ)\n",
+     "  função de peso %s, c = %g (em unidades de σ)\n"},
+    {" after %d iteration(s)", " após %d iteração(ões)"},
+    {"\nHeading, pitch, roll (yaw-pitch-roll z-y-x of the camera as a vehicle: forward = image "
+     "+y,\n  right = image +x, down = the viewing direction; ground frame taken as "
+     "east-north-up)\n",
+     "\nRumo, arfagem, rolamento (yaw-pitch-roll z-y-x da câmara como veículo: frente = +y da "
+     "imagem,\n  direita = +x da imagem, baixo = a direção de visada; referencial do terreno "
+     "tomado como leste-norte-cima)\n"},
+    {"heading", "rumo     "},
+    {"pitch  ", "arfagem  "},
+    {"roll   ", "rolamento"},
+    {" - space resection by the parametric method (Gauss-Markov, La = F(Xa))\n\n",
+     " - ressecção espacial pelo método paramétrico (Gauss-Markov, La = F(Xa))\n\n"},
+    {"WARNING: the global test fails: vᵀPv/σ0² = %.4f is outside [%.3f, %.3f] (χ²(%d), α = %g): "
+     "%s\n\n",
+     "ATENÇÃO: o teste global é reprovado: vᵀPv/σ0² = %.4f está fora de [%.3f, %.3f] (χ²(%d), α = "
+     "%g): %s\n\n"},
+    {"the residuals are larger than σ predicts (a blunder, or σ too small)",
+     "os resíduos são maiores do que σ prevê (um erro grosseiro, ou σ pequeno demais)"},
+    {"the residuals are smaller than σ predicts (σ too large?)",
+     "os resíduos são menores do que σ prevê (σ grande demais?)"},
+    {"Input: ", "Dados: "},
+    {"  principal distance f          %.3f mm\n", "  distância focal f             %.3f mm\n"},
+    {"  principal point x0, y0        %.3f mm, %.3f mm\n",
+     "  ponto principal x0, y0        %.3f mm, %.3f mm\n"},
+    {"  a-priori std dev of (x, y)    σx = %.3f mm, σy = %.3f mm (σ0 = 1)\n",
+     "  desvio-padrão a priori (x, y) σx = %.3f mm, σy = %.3f mm (σ0 = 1)\n"},
+    {"  a-priori std dev of (x, y)    none given: unit weights, the precision is relative\n",
+     "  desvio-padrão a priori (x, y) não dado: pesos unitários, a precisão é relativa\n"},
+    {"  control points                %zu", "  pontos de apoio               %zu"},
+    {", %zu after screening", ", %zu após a depuração"},
+    {" (n = %d observations, u = %d unknowns, redundancy r = %d)\n",
+     " (n = %d observações, u = %d incógnitas, redundância r = %d)\n"},
+    {"given", "dada"},
+    {"closed-form start (P3P + RANSAC), none given", "solução direta (P3P + RANSAC), nenhuma dada"},
+    {"the prior (none given)", "as injunções a priori (nenhuma dada)"},
+    {"closed-form start, after the given one failed", "solução direta, após falhar a dada"},
+    {"  approximation                 %s\n", "  aproximação dos POE           %s\n"},
+    {"  stopping rule                 |dX0|,|dY0|,|dZ0| <= %g m and |dω|,|dφ|,|dκ| <= %s (at most "
+     "%d iterations)\n\n",
+     "  critério de parada            |dX0|,|dY0|,|dZ0| <= %g m e |dω|,|dφ|,|dκ| <= %s (no máximo "
+     "%d iterações)\n\n"},
+    {"  (interior parameters: each correction moves the image by <= %g mm)\n\n",
+     "  (parâmetros interiores: cada correção move a imagem <= %g mm)\n\n"},
+    {"Iterations: corrections dX0 dY0 dZ0 [m], dω dφ dκ [%s]; vᵀPv after each correction\n",
+     "Iterações: correções dX0 dY0 dZ0 [m], dω dφ dκ [%s]; vᵀPv após cada correção\n"},
+    {"\nStatus: ", "\nEstado: "},
+    {"Note: ", "Nota: "},
+    {"\nAdjusted exterior orientation (± a-posteriori standard deviation)\n",
+     "\nPOE ajustados: parâmetros de orientação exterior (± desvio-padrão a posteriori)\n"},
+    {"(fixed)", "(fixo)"},
+    {"  alternative %zu: X0 = %.4f m, Y0 = %.4f m, Z0 = %.4f m, ω = %s, φ = %s, κ = %s, vᵀPv = "
+     "%.6g\n",
+     "  alternativa %zu: X0 = %.4f m, Y0 = %.4f m, Z0 = %.4f m, ω = %s, φ = %s, κ = %s, vᵀPv = "
+     "%.6g\n"},
+    {"\nVariance factor\n", "\nFator de variância\n"},
+    {"  vᵀPv = %.6f, redundancy r = n − u = %d\n", "  vᵀPv = %.6f, redundância r = n − u = %d\n"},
+    {"  σ̂0² = vᵀPv / r = %.6f (σ̂0 = %.6f)\n", "  σ̂0² = vᵀPv / r = %.6f (σ̂0 = %.6f)\n"},
+    {"  σ̂0² undefined: no redundancy\n", "  σ̂0² indefinido: sem redundância\n"},
+    {"\nStandard deviations\n", "\nDesvios-padrão\n"},
+    {"              a posteriori (σ̂0²·N⁻¹)    a priori (σ0²·N⁻¹, σ0 = 1)\n",
+     "              a posteriori (σ̂0²·N⁻¹)    a priori (σ0²·N⁻¹, σ0 = 1)\n"},
+    {"  (no sigma given: the a-priori column assumes σ = 1 mm and is not meaningful)\n",
+     "  (sem sigma: a coluna a priori supõe σ = 1 mm e não tem significado)\n"},
+    {"\nCorrelation matrix\n", "\nMatriz de correlação\n"},
+    {"\nResiduals v = F(Xa) − Lb and adjusted photo coordinates [mm]",
+     "\nResíduos v = F(Xa) − Lb e fotocoordenadas ajustadas [mm]"},
+    {"; v in pixels (column, row)", "; v em pixels (coluna, linha)"},
+    {"  id                 x          y         vx         vy      x adj      y adj",
+     "  ponto              x          y         vx         vy      x aj.      y aj."},
+    {"\n==== Summary: %zu images, %d usable ====\n",
+     "\n==== Resumo: %zu imagens, %d utilizáveis ====\n"},
+    {"  (σ̂0: a-posteriori std dev of unit weight; X0 Y0 Z0 [m]; ω φ κ [%s]; max |w|: the\n  "
+     "largest test statistic of a photo coordinate; check RMS x, y [mm])\n",
+     "  (σ̂0: desvio-padrão a posteriori da unidade de peso; X0 Y0 Z0 [m]; ω φ κ [%s]; max |w|: a\n "
+     " maior estatística de teste de uma fotocoordenada; EMQ verif. x, y [mm])\n"},
+    {"image", "imagem"},
+    {"status", "estado"},
+    {"check RMS", "EMQ verif."},
+    {"unreadable", "ilegível"},
+    {"==== Image %zu of %zu: %s", "==== Imagem %zu de %zu: %s"},
+    {" (line %d)", " (linha %d)"},
+    {"converged", "convergiu"},
+    {"max_iterations", "máximo de iterações"},
+    {"diverged", "divergiu"},
+    {"singular_normal_matrix", "matriz normal singular"},
+    {"collinear_points", "pontos colineares"},
+    {"numerical_failure", "falha numérica"},
+    {"point_behind_camera", "ponto atrás da câmara"},
+    {"ill_conditioned", "mal condicionado"},
+    {"coincident_image_points", "fotocoord. coincidentes"},
+    {"too_few_points", "pontos insuficientes"},
+    {"no_solution", "sem solução"},
+    {"invalid_input", "entrada inválida"},
+    {"undetermined_parameters", "parâm. indeterminados"},
+    {"gimbal_lock", "gimbal lock (φ = ±90°)"},
+    {"interior-orientation parameters with similar image effects; more points towards the corners "
+     "of the image, or more images, separate them",
+     "parâmetros de orientação interior com efeitos semelhantes na imagem; mais pontos nos cantos "
+     "da imagem, ou mais imagens, os separam"},
+    {"the interior and exterior orientation compensate each other in this geometry; points at more "
+     "depths, or an oblique view, separate them",
+     "as orientações interior e exterior se compensam nesta geometria; pontos em mais "
+     "profundidades, ou uma vista oblíqua, as separam"},
+    {"in a near-vertical image a shift of the projection centre along X moves the image almost as "
+     "a rotation phi about Y does; only the height differences of the control points and the "
+     "angular extent of the image tell them apart",
+     "numa imagem quase vertical um deslocamento do centro de projeção ao longo de X move a imagem "
+     "quase como uma rotação phi em torno de Y; só as diferenças de altitude dos pontos de apoio e "
+     "a extensão angular da imagem os distinguem"},
+    {"in a near-vertical image a shift of the projection centre along Y moves the image almost as "
+     "a rotation omega about X does; only the height differences of the control points and the "
+     "angular extent of the image tell them apart",
+     "numa imagem quase vertical um deslocamento do centro de projeção ao longo de Y move a imagem "
+     "quase como uma rotação omega em torno de X; só as diferenças de altitude dos pontos de apoio "
+     "e a extensão angular da imagem os distinguem"},
+    {"the control points cover too small a part of the image, or too narrow a depth range, to "
+     "separate these parameters",
+     "os pontos de apoio cobrem uma parte pequena demais da imagem, ou um intervalo de "
+     "profundidade estreito demais, para separar estes parâmetros"},
+    {"the geometry of the control points separates these parameters poorly",
+     "a geometria dos pontos de apoio separa mal estes parâmetros"},
+    {"%s; σ̂0 = %s; %zu control points; residuals v = F(Xa) − Lb",
+     "%s; σ̂0 = %s; %zu pontos de apoio; resíduos v = F(Xa) − Lb"},
+    {"undefined (r = 0)", "indefinido (r = 0)"},
+    {"not usable: %s", "não utilizável: %s"},
+    {"image frame %g × %g mm", "quadro da imagem %g × %g mm"},
+    {"extent of the points %g × %g mm (no image line)",
+     "extensão dos pontos %g × %g mm (sem linha image)"},
+    {"residual of %g mm (vectors drawn %.0f× the image scale)",
+     "resíduo de %g mm (vetores desenhados %.0f× a escala da imagem)"},
+    {"|%s| > %.2f (beyond critical)", "|%s| > %.2f (além do crítico)"},
+    {"removed / off", "removido / desativado"},
+    {"check point: d = projected − measured", "ponto de verificação: d = projetada − medida"},
+    {"no test (redundancy number 0)", "sem teste (número de redundância 0)"},
+};
+
+inline const char* tr(const char* english) {
+  if (!style().portuguese) return english;
+  static const std::unordered_map<std::string_view, const char*> table = [] {
+    std::unordered_map<std::string_view, const char*> t;
+    for (const auto& entry : kPortuguese) t.emplace(entry[0], entry[1]);
+    return t;
+  }();
+  const auto it = table.find(english);
+  if (it != table.end()) return it->second;
+  // A text without its translation: say so under RESECT_STRICT_LANG (the tests set it).
+  if (std::getenv("RESECT_STRICT_LANG") != nullptr)
+    std::fprintf(stderr, "resect: no Portuguese text for \"%s\"\n", english);
+  return english;
+}
+
+}  // namespace resect

@@ -1,0 +1,342 @@
+#pragma once
+// resect --plot FILE.svg: the residual plot of every image, written with the standard library.
+//
+// One page per image, stacked top to bottom in one SVG document: the image frame (from the
+// file's `image` line, else the extent of the points), every point with its id, its residual
+// vector v = F(Xa) − Lb scaled up (a scale bar says by how much), control points coloured by
+// their test statistic |w| (or |τ|), removed points crossed out with their misclosure, check
+// points as triangles with d = projected − measured, points switched off as hollow circles.
+// Image coordinates: x to the right, y up (the SVG's y axis points down: it is flipped here).
+// Numbers are written with a decimal point whatever --decimal-comma says (SVG needs it).
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+#include <resection/resection.hpp>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "report.hpp"
+
+namespace resect {
+
+/// One page of the plot: an image, what was read and what came out (data null: unreadable).
+struct PlotPage {
+  std::string label;                                 ///< "FILE" or "FILE, photo NAME"
+  const resection::ObservationFile* data = nullptr;  ///< null when the image could not be read
+  const Outcome* out = nullptr;                      ///< its outcome (data non-null)
+  std::string error;                                 ///< why it could not be read
+};
+
+/// Text for XML character data and attribute values.
+inline std::string xml_escape(const std::string& s) {
+  std::string r;
+  r.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '&':
+        r += "&amp;";
+        break;
+      case '<':
+        r += "&lt;";
+        break;
+      case '>':
+        r += "&gt;";
+        break;
+      case '"':
+        r += "&quot;";
+        break;
+      case '\'':
+        r += "&apos;";
+        break;
+      default:
+        // Control characters are not allowed in XML 1.0 (the reader refuses them anyway).
+        if (static_cast<unsigned char>(c) >= 0x20 || c == '\t') r += c;
+    }
+  }
+  return r;
+}
+
+/// A number for the SVG: always with a decimal point.
+inline std::string svg_num(double v) {
+  return detail::format_all("%.2f", v);
+}
+
+/// 1, 2 or 5 times a power of ten, at most x (x > 0).
+inline double nice_below(double x) {
+  const double p = std::pow(10.0, std::floor(std::log10(x)));
+  const double m = x / p;
+  return (m >= 5 ? 5 : m >= 2 ? 2 : 1) * p;
+}
+
+namespace detail {
+
+constexpr double kPageWidth = 900;  ///< [SVG px]
+constexpr double kPlotWidth = 800;  ///< the largest extent of the frame on the page [px]
+constexpr double kMargin = 50;      ///< left and right of the frame [px]
+constexpr double kHeader = 64;      ///< title lines above the frame [px]
+constexpr double kFooter = 96;      ///< scale bar and legend below the frame [px]
+
+/// Colours of the test-statistic classes and of the other uses.
+inline const char* const kGood = "#1a9850";      ///< |w| below 2 (or below the critical value)
+inline const char* const kWarn = "#f28e2b";      ///< up to the critical value
+inline const char* const kBad = "#d7191c";       ///< beyond the critical value
+inline const char* const kRemoved = "#7f7f7f";   ///< removed by screening, switched off
+inline const char* const kCheck = "#2c7bb6";     ///< check points
+inline const char* const kUntested = "#444444";  ///< no test statistic (redundancy number 0)
+
+/// The height of a page [px] for a frame of w × h mm.
+inline double page_height(double w, double h) {
+  const double s = kPlotWidth / std::max(w, h);
+  return kHeader + h * s + kFooter;
+}
+
+/// Draws one page at vertical offset y0 [px]; returns its height.
+inline double draw_page(std::ostream& os, const PlotPage& page, std::size_t number,
+                        std::size_t total, double y0) {
+  os << "<g class=\"page\" id=\"page-" << number << "\" transform=\"translate(0," << svg_num(y0)
+     << ")\">\n";
+  os << "<title>" << xml_escape(page.label) << "</title>\n";
+  const std::string heading =
+      fmt("%zu/%zu: ", number, total) + page.label;  // numbers here are counts: no comma
+  if (page.data == nullptr) {
+    os << "<text x=\"" << kMargin << "\" y=\"24\" class=\"title\">" << xml_escape(heading)
+       << "</text>\n<text x=\"" << kMargin << "\" y=\"48\" class=\"error\">"
+       << xml_escape(page.error) << "</text>\n</g>\n";
+    return 80;
+  }
+  const auto& data = *page.data;
+  const auto& out = *page.out;
+  const auto& pb = data.problem;
+  const auto& sc = out.screening;
+  const auto& r = sc.report;
+  const auto& q = sc.quality;
+  const bool ok = r.usable();
+
+  // The frame [mm]: the sensor of the `image` line, else the points' extent (10 % margin).
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
+  bool from_image = false;
+  if (data.pixels) {
+    const Eigen::Vector2d a = data.pixels->photo({0, data.pixels->height});
+    const Eigen::Vector2d b = data.pixels->photo({data.pixels->width, 0});
+    x_min = a(0), y_min = a(1), x_max = b(0), y_max = b(1);
+    from_image = true;
+  } else {
+    bool first = true;
+    for (const auto* list : {&pb.points, &pb.check_points, &data.off_points})
+      for (const auto& pt : *list) {
+        if (!pt.image.allFinite()) continue;
+        if (first) {
+          x_min = x_max = pt.image(0), y_min = y_max = pt.image(1);
+          first = false;
+        }
+        x_min = std::min(x_min, pt.image(0)), x_max = std::max(x_max, pt.image(0));
+        y_min = std::min(y_min, pt.image(1)), y_max = std::max(y_max, pt.image(1));
+      }
+    const double pad = 0.1 * std::max({x_max - x_min, y_max - y_min, 1e-9});
+    x_min -= pad, x_max += pad, y_min -= pad, y_max += pad;
+  }
+  const double w = std::max(x_max - x_min, 1e-12), h = std::max(y_max - y_min, 1e-12);
+  const double s = kPlotWidth / std::max(w, h);  // px per mm
+  const double left = kMargin + (kPlotWidth - w * s) / 2, top = kHeader;
+  auto px = [&](double x) { return left + (x - x_min) * s; };
+  auto py = [&](double y) { return top + (y_max - y) * s; };
+
+  // The residuals [mm] of every point, to scale the vectors: the largest of the adjusted and
+  // check points is drawn at 8 % of the frame's larger side; the misclosure of a removed point
+  // (a blunder, often ten times as large) is cut at twice that (its title has the value).
+  const auto idx = final_index(out, pb.points.size());
+  const resection::Collinearity<double> cam(r.estimate, r.interior);
+  std::vector<Eigen::Vector2d> v(pb.points.size(), Eigen::Vector2d::Constant(std::nan("")));
+  double v_max = 0;
+  for (std::size_t i = 0; i < pb.points.size() && ok; ++i) {
+    const std::size_t k = std::size_t(idx[i]);
+    v[i] = idx[i] >= 0 && k < r.residuals.size()
+               ? r.residuals[k]
+               : Eigen::Vector2d(cam(pb.points[i].ground) - pb.points[i].image);
+    if (v[i].allFinite() && idx[i] >= 0) v_max = std::max(v_max, v[i].norm());
+  }
+  std::vector<Eigen::Vector2d> d(pb.check_points.size(), Eigen::Vector2d::Constant(std::nan("")));
+  for (const auto& c : r.check_points)
+    if (c.index < d.size() && ok) d[c.index] = c.difference;
+  for (const auto& di : d)
+    if (di.allFinite()) v_max = std::max(v_max, di.norm());
+  // Residuals of zero (no redundancy: they are rounding noise) are not drawn at all.
+  if (v_max < 1e-9) v_max = 0;
+  const double bar = v_max > 0 ? nice_below(v_max) : 0;            // the scale bar [mm of residual]
+  const double k = v_max > 0 ? 0.08 * std::max(w, h) / v_max : 0;  // drawn mm per residual mm
+
+  // Title lines.
+  const double s0 = r.precision.redundancy > 0 ? std::sqrt(r.precision.sigma0_squared) : 0;
+  os << "<text x=\"" << kMargin << "\" y=\"22\" class=\"title\">" << xml_escape(heading)
+     << "</text>\n";
+  std::string sub =
+      ok ? fmt(tr("%s; σ̂0 = %s; %zu control points; residuals v = F(Xa) − Lb"),
+               tr(resection::to_string(r.status)),
+               (r.precision.redundancy > 0 ? fmt("%.4f", s0) : std::string(tr("undefined (r = 0)")))
+                   .c_str(),
+               pb.points.size())
+         : fmt(tr("not usable: %s"), tr(resection::to_string(r.status)));
+  os << "<text x=\"" << kMargin << "\" y=\"44\">" << xml_escape(sub) << "</text>\n";
+
+  // The frame and its axes through the principal point.
+  os << "<rect class=\"frame" << (from_image ? "" : " extent") << "\" x=\"" << svg_num(left)
+     << "\" y=\"" << svg_num(top) << "\" width=\"" << svg_num(w * s) << "\" height=\""
+     << svg_num(h * s) << "\"/>\n";
+  if (x_min < 0 && x_max > 0)
+    os << "<line class=\"axis\" x1=\"" << svg_num(px(0)) << "\" y1=\"" << svg_num(top) << "\" x2=\""
+       << svg_num(px(0)) << "\" y2=\"" << svg_num(top + h * s) << "\"/>\n";
+  if (y_min < 0 && y_max > 0)
+    os << "<line class=\"axis\" x1=\"" << svg_num(left) << "\" y1=\"" << svg_num(py(0))
+       << "\" x2=\"" << svg_num(left + w * s) << "\" y2=\"" << svg_num(py(0)) << "\"/>\n";
+  os << "<text x=\"" << svg_num(left + w * s - 4) << "\" y=\"" << svg_num(top + h * s - 6)
+     << "\" class=\"note\" text-anchor=\"end\">"
+     << xml_escape(from_image ? fmt(tr("image frame %g × %g mm"), w, h)
+                              : fmt(tr("extent of the points %g × %g mm (no image line)"), w, h))
+     << "</text>\n";
+
+  // The points: one <g class="point"> each (control, check, off), with its id and vector.
+  const double critical = q.computed ? q.critical : 0;
+  const double warn = std::min(2.0, critical);
+  auto vector_line = [&](double x, double y, const Eigen::Vector2d& vv, const char* colour,
+                         bool dashed) {
+    if (!vv.allFinite() || k <= 0) return;
+    const double longest = 2 * 0.08 * std::max(w, h);  // [mm on the page's frame]
+    const Eigen::Vector2d dv = k * vv.norm() > longest ? Eigen::Vector2d(vv * (longest / vv.norm()))
+                                                       : Eigen::Vector2d(k * vv);
+    os << "<line class=\"v" << (dashed ? " dashed" : "") << "\" stroke=\"" << colour << "\" x1=\""
+       << svg_num(px(x)) << "\" y1=\"" << svg_num(py(y)) << "\" x2=\"" << svg_num(px(x + dv(0)))
+       << "\" y2=\"" << svg_num(py(y + dv(1))) << "\" marker-end=\"url(#a" << (colour + 1)
+       << ")\"/>";
+  };
+  bool untested = false;  // some point has no test statistic
+  for (std::size_t i = 0; i < pb.points.size(); ++i) {
+    const auto& pt = pb.points[i];
+    if (!pt.image.allFinite()) continue;
+    const bool kept = idx[i] >= 0;
+    double t = 0;
+    const char* colour = kRemoved;
+    if (kept && q.computed) {
+      const auto& pq = q.points[std::size_t(idx[i])];
+      const auto& tt = q.tau_test ? pq.tau : pq.w;
+      t = std::max(std::abs(tt(0)), std::abs(tt(1)));
+      if (r.precision.redundancy == 0) t = std::nan("");  // nothing to test: w is rounding
+      colour = !std::isfinite(t) ? kUntested : t > critical ? kBad : t > warn ? kWarn : kGood;
+      untested = untested || !std::isfinite(t);
+    } else if (kept) {
+      colour = kGood;
+    }
+    os << "<g class=\"point\" data-use=\"" << (kept ? "control" : "removed") << "\" data-id=\""
+       << xml_escape(pt.id) << "\"><title>"
+       << xml_escape(pt.id +
+                     (v[i].allFinite()
+                          ? detail::format_all(": v = (%.4f, %.4f) mm", v[i](0), v[i](1))
+                          : std::string()) +
+                     (kept && q.computed && std::isfinite(t)
+                          ? detail::format_all(", |%s| = %.3f", q.tau_test ? "τ" : "w", t)
+                          : std::string()))
+       << "</title>";
+    vector_line(pt.image(0), pt.image(1), v[i], colour, !kept);
+    os << "<circle cx=\"" << svg_num(px(pt.image(0))) << "\" cy=\"" << svg_num(py(pt.image(1)))
+       << "\" r=\"4\" fill=\"" << colour << "\"/>";
+    if (!kept)
+      os << "<path class=\"cross\" d=\"M" << svg_num(px(pt.image(0)) - 7) << ","
+         << svg_num(py(pt.image(1)) - 7) << "l14,14m0,-14l-14,14\"/>";
+    os << "<text x=\"" << svg_num(px(pt.image(0)) + 7) << "\" y=\"" << svg_num(py(pt.image(1)) - 7)
+       << "\">" << xml_escape(pt.id) << "</text></g>\n";
+  }
+  for (std::size_t i = 0; i < pb.check_points.size(); ++i) {
+    const auto& pt = pb.check_points[i];
+    if (!pt.image.allFinite()) continue;
+    const double cx = px(pt.image(0)), cy = py(pt.image(1));
+    os << "<g class=\"point\" data-use=\"check\" data-id=\"" << xml_escape(pt.id) << "\"><title>"
+       << xml_escape(pt.id + (d[i].allFinite()
+                                  ? detail::format_all(": d = (%.4f, %.4f) mm", d[i](0), d[i](1))
+                                  : std::string()))
+       << "</title>";
+    vector_line(pt.image(0), pt.image(1), d[i], kCheck, false);
+    os << "<path fill=\"" << kCheck << "\" d=\"M" << svg_num(cx) << "," << svg_num(cy - 6)
+       << "l5.2,9h-10.4z\"/><text x=\"" << svg_num(cx + 7) << "\" y=\"" << svg_num(cy - 7) << "\">"
+       << xml_escape(pt.id) << "</text></g>\n";
+  }
+  for (const auto& pt : data.off_points) {
+    if (!pt.image.allFinite()) continue;
+    os << "<g class=\"point\" data-use=\"off\" data-id=\"" << xml_escape(pt.id) << "\"><title>"
+       << xml_escape(pt.id) << "</title><circle cx=\"" << svg_num(px(pt.image(0))) << "\" cy=\""
+       << svg_num(py(pt.image(1))) << "\" r=\"4\" fill=\"none\" stroke=\"" << kRemoved
+       << "\"/><text x=\"" << svg_num(px(pt.image(0)) + 7) << "\" y=\""
+       << svg_num(py(pt.image(1)) - 7) << "\">" << xml_escape(pt.id) << "</text></g>\n";
+  }
+
+  // The scale bar and the legend.
+  double y = top + h * s + 28;
+  if (bar > 0) {
+    const double len = bar * k * s;
+    os << "<line class=\"bar\" x1=\"" << kMargin << "\" y1=\"" << svg_num(y) << "\" x2=\""
+       << svg_num(kMargin + len) << "\" y2=\"" << svg_num(y) << "\"/>";
+    os << "<text x=\"" << svg_num(kMargin + len + 8) << "\" y=\"" << svg_num(y + 4) << "\">"
+       << xml_escape(fmt(tr("residual of %g mm (vectors drawn %.0f× the image scale)"), bar, k))
+       << "</text>\n";
+  }
+  y += 26;
+  const std::string stat = q.tau_test ? "τ" : "w";
+  const std::pair<const char*, std::string> legend[] = {
+      {kGood, fmt("|%s| ≤ %g", stat.c_str(), warn)},
+      {kWarn, fmt("%g < |%s| ≤ %.2f", warn, stat.c_str(), critical)},
+      {kBad, fmt(tr("|%s| > %.2f (beyond critical)"), stat.c_str(), critical)},
+      {kRemoved, tr("removed / off")},
+      {kCheck, tr("check point: d = projected − measured")},
+      {kUntested, tr("no test (redundancy number 0)")}};
+  double x = kMargin;
+  for (const auto& [colour, text] : legend) {
+    if (colour == kUntested && !untested) continue;
+    const double width = 14 + 7.0 * double(text.size()) * 0.8 + 18;
+    if (x + width > kPageWidth - 10 && x > kMargin) x = kMargin, y += 20;  // the next row
+    os << "<circle cx=\"" << svg_num(x + 5) << "\" cy=\"" << svg_num(y - 4) << "\" r=\"5\" fill=\""
+       << colour << "\"/><text x=\"" << svg_num(x + 14) << "\" y=\"" << svg_num(y) << "\">"
+       << xml_escape(text) << "</text>\n";
+    x += width;
+  }
+  os << "</g>\n";
+  return page_height(w, h);
+}
+
+}  // namespace detail
+
+/// The whole SVG document: every page, one under the other.
+inline void write_svg(std::ostream& os, const std::vector<PlotPage>& pages) {
+  std::string body;
+  double height = 0;
+  {
+    std::ostringstream ss;
+    for (std::size_t i = 0; i < pages.size(); ++i) {
+      height += detail::draw_page(ss, pages[i], i + 1, pages.size(), height);
+      height += 20;
+    }
+    body = ss.str();
+  }
+  os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+     << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << detail::kPageWidth
+     << "\" height=\"" << svg_num(height) << "\" viewBox=\"0 0 " << detail::kPageWidth << " "
+     << svg_num(height) << "\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"12\">\n"
+     << "<title>resect: residual plot</title>\n"
+     << "<defs>\n";
+  // An arrow head in each colour (SVG 1.1 has no context-stroke), named "a" + the colour's hex.
+  for (const char* colour : {detail::kGood, detail::kWarn, detail::kBad, detail::kRemoved,
+                             detail::kCheck, detail::kUntested})
+    os << "<marker id=\"a" << (colour + 1)
+       << "\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" markerWidth=\"6\" "
+          "markerHeight=\"6\" orient=\"auto\"><path d=\"M0,0L10,5L0,10z\" fill=\""
+       << colour << "\"/></marker>\n";
+  os << "<style>.title{font-size:15px;font-weight:bold}.error{fill:#d7191c}"
+        ".frame{fill:#fbfbfb;stroke:#333;stroke-width:1.2}.extent{stroke-dasharray:6 4}"
+        ".axis{stroke:#bbb;stroke-width:0.8}.v{stroke-width:1.8}.dashed{stroke-dasharray:4 3}"
+        ".cross{stroke:#7f7f7f;stroke-width:1.5}.bar{stroke:#000;stroke-width:2.5}"
+        ".note{fill:#666;font-size:11px}</style></defs>\n"
+     << "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n"
+     << body << "</svg>\n";
+}
+
+}  // namespace resect

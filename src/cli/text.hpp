@@ -1,0 +1,239 @@
+#pragma once
+// How resect's text report writes: the language (--lang), the decimal separator
+// (--decimal-comma) and the unit of angles (--angles). The JSON and CSV outputs do not use it:
+// they stay language-neutral, with decimal points and angles in degrees.
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <resection/resection.hpp>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <unordered_map>
+#include <variant>
+#include <vector>
+
+namespace resect {
+
+/// The text report's style; set once by main() before anything is written.
+struct Style {
+  enum class Angles { deg, gon, rad, dms };
+  Angles angles = Angles::deg;  ///< --angles: degrees (with ° ′ ″ beside the EOP), gon, rad, DMS
+  bool decimal_comma = false;  ///< --decimal-comma: 153,010 instead of 153.010
+  bool portuguese = false;     ///< --lang pt
+};
+
+inline Style& style() {
+  static Style s;
+  return s;
+}
+
+/// The decimal point of a formatted number turned into a comma (when --decimal-comma).
+inline void comma(char* first, char* last) {
+  if (style().decimal_comma)
+    for (char* c = first; c != last; ++c)
+      if (*c == '.') *c = ',';
+}
+
+/// In a text not formatted here (the library's messages): every '.' between two digits.
+inline std::string comma_text(std::string s) {
+  if (!style().decimal_comma) return s;
+  for (std::size_t i = 1; i + 1 < s.size(); ++i)
+    if (s[i] == '.' && std::isdigit(static_cast<unsigned char>(s[i - 1])) != 0 &&
+        std::isdigit(static_cast<unsigned char>(s[i + 1])) != 0)
+      s[i] = ',';
+  return s;
+}
+
+namespace detail {
+
+using FmtArg = std::variant<int, long, long long, unsigned, unsigned long, unsigned long long,
+                            double, const char*>;
+
+template <typename T>
+FmtArg fmt_arg(T v) {
+  if constexpr (std::is_floating_point_v<T>)
+    return double(v);
+  else if constexpr (std::is_pointer_v<T>)
+    return static_cast<const char*>(v);
+  else if constexpr (sizeof(T) < sizeof(int))
+    return int(v);  // what the default argument promotions make of char, short, bool
+  else
+    return v;
+}
+
+/// snprintf into a std::string, of any length.
+template <typename... Args>
+std::string format_all(const char* format, Args... args) {
+  char buf[256];
+  const int n = std::snprintf(buf, sizeof buf, format, args...);
+  if (n < 0) return std::string();
+  if (std::size_t(n) < sizeof buf) return std::string(buf, std::size_t(n));
+  std::string s(std::size_t(n) + 1, '\0');
+  std::snprintf(s.data(), s.size(), format, args...);
+  s.resize(std::size_t(n));
+  return s;
+}
+
+/// printf one conversion at a time, so that only the numbers' decimal points become commas
+/// (not those of the literal text, file names or point ids).
+inline std::string format_pieces(const char* format, const std::vector<FmtArg>& args) {
+  std::string out;
+  std::size_t a = 0;
+  auto next_int = [&]() {
+    return a < args.size() ? std::visit(
+                                 [](auto v) {
+                                   if constexpr (std::is_pointer_v<decltype(v)>)
+                                     return 0;
+                                   else
+                                     return int(v);
+                                 },
+                                 args[a++])
+                           : 0;
+  };
+  const char* p = format;
+  while (*p != '\0') {
+    if (*p != '%') {
+      out += *p++;
+      continue;
+    }
+    if (p[1] == '%') {
+      out += '%';
+      p += 2;
+      continue;
+    }
+    const char* q = p + 1;
+    int stars[2] = {0, 0};
+    int num_stars = 0;
+    while (*q != '\0' && std::strchr("-+ #0", *q) != nullptr) ++q;
+    if (*q == '*') {
+      stars[num_stars++] = next_int();
+      ++q;
+    }
+    while (std::isdigit(static_cast<unsigned char>(*q)) != 0) ++q;
+    if (*q == '.') {
+      ++q;
+      if (*q == '*') {
+        stars[num_stars++] = next_int();
+        ++q;
+      }
+      while (std::isdigit(static_cast<unsigned char>(*q)) != 0) ++q;
+    }
+    while (*q != '\0' && std::strchr("hljztL", *q) != nullptr) ++q;
+    if (*q == '\0' || a >= args.size()) break;  // a malformed format: stop there
+    const char conversion = *q++;
+    const std::string spec(p, q);
+    std::string piece = std::visit(
+        [&](auto v) {
+          return num_stars == 0   ? format_all(spec.c_str(), v)
+                 : num_stars == 1 ? format_all(spec.c_str(), stars[0], v)
+                                  : format_all(spec.c_str(), stars[0], stars[1], v);
+        },
+        args[a++]);
+    if (std::strchr("fFeEgGaA", conversion) != nullptr)
+      comma(piece.data(), piece.data() + piece.size());
+    out += piece;
+    p = q;
+  }
+  return out;
+}
+
+}  // namespace detail
+
+/// printf into a std::string; the numbers with the report's decimal separator.
+template <typename... Args>
+std::string fmt(const char* format, Args... args) {
+  if (!style().decimal_comma) return detail::format_all(format, args...);
+  return detail::format_pieces(format, {detail::fmt_arg(args)...});
+}
+
+// ---- Angles: radians inside, the --angles unit in the text report.
+
+/// An angle [rad] as a number of the report's unit (DMS: degrees).
+inline double angle_number(double rad) {
+  switch (style().angles) {
+    case Style::Angles::gon:
+      return rad * 200.0 / resection::pi<double>();
+    case Style::Angles::rad:
+      return rad;
+    default:
+      return resection::rad_to_deg(rad);
+  }
+}
+
+/// The names of the --angles units, in the order of Style::Angles.
+struct AngleUnitNames {
+  const char* suffix;  ///< after a number: "°", " gon", " rad" (DMS: the string has its own)
+  const char* header;  ///< in a table header: "°", "gon", "rad", "° ′ ″"
+};
+
+inline const AngleUnitNames& angle_unit_names() {
+  static const AngleUnitNames names[4] = {
+      {"°", "°"}, {" gon", "gon"}, {" rad", "rad"}, {"", "° ′ ″"}};
+  return names[static_cast<int>(style().angles)];
+}
+
+/// The unit's symbol after a number: "°", " gon", " rad" (DMS: the string carries its own).
+inline const char* angle_suffix() {
+  return angle_unit_names().suffix;
+}
+
+/// The unit as a table header says it: "°", "gon", "rad", "° ′ ″".
+inline const char* angle_unit() {
+  return angle_unit_names().header;
+}
+
+/// Degrees as ±D° MM′ SS.ss″ (decimals: digits of the seconds).
+inline std::string dms(double deg, int decimals = 2) {
+  if (!std::isfinite(deg)) return "nan";
+  const bool negative = deg < 0;
+  const double scale = std::pow(10.0, decimals);
+  // Round once, in units of the last printed digit of the seconds, so 59.999″ carries over.
+  const double total = std::round(std::fabs(deg) * 3600.0 * scale);
+  const double per_degree = 3600.0 * scale, per_minute = 60.0 * scale;
+  const long long d = static_cast<long long>(total / per_degree);
+  const double rest = total - static_cast<double>(d) * per_degree;
+  const long long m = static_cast<long long>(rest / per_minute);
+  const double s = (rest - static_cast<double>(m) * per_minute) / scale;
+  return fmt("%s%lld° %02lld′ %0*.*f″", negative && total > 0 ? "-" : "", d, m, decimals + 3,
+             decimals, s);
+}
+
+/// s right-aligned in `width` characters (UTF-8 code points, not bytes).
+inline std::string pad_left(const std::string& s, std::size_t width) {
+  std::size_t chars = 0;
+  for (const char c : s) chars += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return chars >= width ? s : std::string(width - chars, ' ') + s;
+}
+
+/// An angle [rad] in the report's unit, right-aligned in `width` characters, without the unit:
+/// `decimals` decimals in degrees and gon, two more in radians, DMS with the seconds to
+/// decimals − 4 digits (1″ ≈ 3·10⁻⁴°).
+inline std::string angle_field(double rad, int width, int decimals) {
+  switch (style().angles) {
+    case Style::Angles::rad:
+      return fmt("%*.*f", width, decimals + 2, rad);
+    case Style::Angles::dms:
+      return pad_left(dms(resection::rad_to_deg(rad), std::max(0, decimals - 4)),
+                      std::size_t(width));
+    default:
+      return fmt("%*.*f", width, decimals, angle_number(rad));
+  }
+}
+
+/// An angle [rad] in `digits` significant digits ("%.*g") of the report's unit, without the
+/// unit (DMS: the seconds to two decimals).
+inline std::string angle_short(double rad, int digits) {
+  return style().angles == Style::Angles::dms ? dms(resection::rad_to_deg(rad), 2)
+                                              : fmt("%.*g", digits, angle_number(rad));
+}
+
+/// An angle [rad] with its unit, for running text ("30.0000000°", "33.3333333 gon", ...).
+inline std::string angle_text(double rad, int decimals) {
+  return angle_field(rad, 0, decimals) + angle_suffix();
+}
+
+}  // namespace resect

@@ -1,0 +1,120 @@
+// The CLI's text layer (src/cli/text.hpp, lang_pt.hpp, plot.hpp): the Portuguese catalogue,
+// the decimal comma, the angle units, XML escaping.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "lang_pt.hpp"
+#include "plot.hpp"
+
+namespace {
+
+/// The printf conversions of a format, in order ("%-12s", "%.4f", ...).
+std::vector<std::string> conversions(const std::string& format) {
+  static const std::regex spec(
+      R"(%[-+ #0]*(\*|[0-9]+)?(\.(\*|[0-9]+))?(hh|h|ll|l|j|z|t|L)?[diouxXeEfFgGaAcspn%])");
+  std::vector<std::string> out;
+  for (std::sregex_iterator it(format.begin(), format.end(), spec), end; it != end; ++it)
+    out.push_back(it->str());
+  return out;
+}
+
+/// Sets the style for one test and restores the default after it.
+struct StyleScope {
+  explicit StyleScope(resect::Style s) { resect::style() = s; }
+  ~StyleScope() { resect::style() = resect::Style{}; }
+  StyleScope(const StyleScope&) = delete;
+  StyleScope& operator=(const StyleScope&) = delete;
+};
+
+}  // namespace
+
+TEST_CASE("the Portuguese catalogue keeps every printf conversion, in order", "[cli]") {
+  std::set<std::string> english;
+  for (const auto& entry : resect::kPortuguese) {
+    INFO(entry[0]);
+    CHECK(english.insert(entry[0]).second);  // no English text twice
+    CHECK(conversions(entry[0]) == conversions(entry[1]));
+    CHECK(std::string(entry[1]).size() > 0);
+  }
+  CHECK(english.size() > 100);
+  // Every status the library can report has its Portuguese name (the summary table uses it).
+  for (int k = 0; k <= int(resection::Status::gimbal_lock); ++k)
+    CHECK(english.count(resection::to_string(resection::Status(k))) == 1);
+}
+
+TEST_CASE("tr: English by default, Portuguese with --lang pt", "[cli]") {
+  CHECK(std::string(resect::tr("\nQuality control\n")) == "\nQuality control\n");
+  resect::Style pt;
+  pt.portuguese = true;
+  StyleScope scope(pt);
+  CHECK(std::string(resect::tr("\nQuality control\n")) == "\nControle de qualidade\n");
+  CHECK(std::string(resect::tr("converged")) == "convergiu");
+  CHECK(std::string(resect::tr("not in the catalogue")) == "not in the catalogue");
+}
+
+TEST_CASE("decimal comma: only the numbers of the conversions", "[cli]") {
+  using resect::fmt;
+  CHECK(fmt("point P1.5 at %.3f mm, %d iterations, %s", 153.01, 5, "data/x.txt") ==
+        "point P1.5 at 153.010 mm, 5 iterations, data/x.txt");
+  resect::Style comma;
+  comma.decimal_comma = true;
+  StyleScope scope(comma);
+  CHECK(fmt("point P1.5 at %.3f mm, %d iterations, %s", 153.01, 5, "data/x.txt") ==
+        "point P1.5 at 153,010 mm, 5 iterations, data/x.txt");
+  CHECK(fmt("[%*.*f] [%-8.2f] %zu %g %e %%", 9, 3, -2.5, 1.25, std::size_t(12), 1e-5, 12.5) ==
+        "[   -2,500] [1,25    ] 12 1e-05 1,250000e+01 %");
+  CHECK(fmt("%s%lld° %02lld′", "-", 30LL, 4LL) == "-30° 04′");
+  const std::string long_text(600, 'a');
+  CHECK(fmt("%s %.1f", long_text.c_str(), 0.5) == long_text + " 0,5");  // beyond 256 bytes
+  CHECK(resect::comma_text("converged (|dX| <= 0.001 m), point A.b") ==
+        "converged (|dX| <= 0,001 m), point A.b");
+  CHECK(resect::dms(30.0802019) == "30° 04′ 48,73″");
+  resect::Row row;
+  std::ostringstream os;
+  row.text("P.1", 4).num(-104.09, 10, 3).end(os);
+  CHECK(os.str() == "P.1    -104,090\n");  // "%-4s" then " %10.3f"
+}
+
+TEST_CASE("angles: degrees, gon, radians, degrees-minutes-seconds", "[cli]") {
+  const double kappa = resection::deg_to_rad(30.0802019);
+  CHECK(resect::angle_text(kappa, 7) == "30.0802019°");
+  CHECK(resect::dms(-0.0000001) == "0° 00′ 00.00″");   // no "-0"
+  CHECK(resect::dms(59.9999999) == "60° 00′ 00.00″");  // the seconds carry over
+  CHECK(resect::dms(-0.5, 1) == "-0° 30′ 00.0″");
+  resect::Style s;
+  s.angles = resect::Style::Angles::gon;
+  {
+    StyleScope scope(s);
+    CHECK(resect::angle_number(resection::pi<double>() / 2) == Approx(100).epsilon(1e-15));
+    CHECK(resect::angle_text(kappa, 7) == "33.4224466 gon");  // 30.0802019 · 400/360
+    CHECK(std::string(resect::angle_unit()) == "gon");
+  }
+  s.angles = resect::Style::Angles::rad;
+  {
+    StyleScope scope(s);
+    CHECK(resect::angle_text(kappa, 7) == "0.524998563 rad");  // two more decimals
+  }
+  s.angles = resect::Style::Angles::dms;
+  {
+    StyleScope scope(s);
+    CHECK(resect::angle_text(kappa, 7) == "30° 04′ 48.727″");
+    CHECK(resect::angle_field(kappa, 18, 7) == "   30° 04′ 48.727″");  // width in characters
+  }
+}
+
+TEST_CASE("plot: XML escaping and the scale bar's length", "[cli]") {
+  CHECK(resect::xml_escape("a<b&\"c'd>\x01") == "a&lt;b&amp;&quot;c&apos;d&gt;");
+  CHECK(resect::nice_below(0.37) == Approx(0.2));
+  CHECK(resect::nice_below(7.0) == Approx(5.0));
+  CHECK(resect::nice_below(1.0) == Approx(1.0));
+  CHECK(resect::nice_below(0.002) == Approx(0.002));
+  resect::Style comma;
+  comma.decimal_comma = true;
+  StyleScope scope(comma);
+  CHECK(resect::svg_num(12.345) == "12.35");  // SVG coordinates keep the point
+}
