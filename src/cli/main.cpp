@@ -425,7 +425,7 @@ int main(int argc, char** argv) {
           line["file"] = job.file;
           line["image"] = job.image.empty() ? nlohmann::ordered_json(nullptr)
                                             : nlohmann::ordered_json(job.image);
-          for (auto it = j.begin(); it != j.end(); ++it) line[it.key()] = it.value();
+          for (auto it = j.begin(); it != j.end(); ++it) line[it.key()] = std::move(it.value());
           std::cout << line.dump() << "\n";
         }
       } else {

@@ -693,7 +693,7 @@ inline nlohmann::ordered_json json_report(const std::string& name,
         o["dx_px"] = px(0);
         o["dy_px"] = px(1);
       }
-      cps.push_back(o);
+      cps.push_back(std::move(o));
     }
     j["check_points"] = {{"rms_x", ok ? json(r.check_rms(0)) : json(nullptr)},
                          {"rms_y", ok ? json(r.check_rms(1)) : json(nullptr)},
@@ -819,7 +819,7 @@ inline nlohmann::ordered_json json_report(const std::string& name,
     }
     if (out.mode == Outcome::Mode::robust)
       o["weight"] = sc.weights.empty() ? json(nullptr) : json(sc.weights[i]);
-    pts.push_back(o);
+    pts.push_back(std::move(o));
   }
   // Check and off points, with their use (their differences are under check_points).
   for (const auto* list : {&pb.check_points, &data.off_points})
@@ -833,7 +833,7 @@ inline nlohmann::ordered_json json_report(const std::string& name,
                      {"Z", pt.ground(2)},
                      {"used", false},
                      {"use", list == &pb.check_points ? "check" : "off"}});
-  j["points"] = pts;
+  j["points"] = std::move(pts);
   return j;
 }
 
