@@ -17,47 +17,6 @@
 
 namespace resect {
 
-/// One line of a per-point table, built with std::to_chars: the same text as printf's "%-Ns"
-/// and "%W.Pf" at a fraction of its cost (the tables of 10⁶ points).
-class Row {
- public:
-  /// s left-aligned in `width` bytes ("%-Ns"), after `lead` spaces.
-  Row& text(const std::string& s, std::size_t width, std::size_t lead = 0) {
-    line_.append(lead, ' ');
-    line_ += s;
-    if (s.size() < width) line_.append(width - s.size(), ' ');
-    return *this;
-  }
-  /// v right-aligned in `width` characters with `precision` decimals ("%W.Pf"), after one space.
-  Row& num(double v, int width, int precision) {
-    char buf[64];
-    const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision);
-    line_ += ' ';
-    if (res.ec != std::errc()) {  // beyond 64 characters: printf's own way
-      line_ += fmt("%*.*f", width, precision, v);
-      return *this;
-    }
-    comma(buf, res.ptr);
-    const std::size_t len = std::size_t(res.ptr - buf);
-    if (len < std::size_t(width)) line_.append(std::size_t(width) - len, ' ');
-    line_.append(buf, len);
-    return *this;
-  }
-  Row& raw(const std::string& s) {
-    line_ += s;
-    return *this;
-  }
-  /// Writes the line and a newline, and starts the next one.
-  void end(std::ostream& os) {
-    line_ += '\n';
-    os.write(line_.data(), std::streamsize(line_.size()));
-    line_.clear();
-  }
-
- private:
-  std::string line_;
-};
-
 inline const char* const kSymbols[6] = {"X0", "Y0", "Z0", "ω ", "φ ", "κ "};
 
 /// JSON keys of a weighted ground point's adjusted coordinates, residuals and std devs.

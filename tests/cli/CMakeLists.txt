@@ -274,10 +274,9 @@ if(NOT CMAKE_VERSION VERSION_LESS 3.19)  # string(JSON)
 endif()
 
 # The text layer of the CLI (catalogue, decimal comma, angle units, XML escaping).
-find_package(nlohmann_json 3 REQUIRED CONFIG)
 add_executable(test_cli_text test_cli_text.cpp)
 target_link_libraries(test_cli_text PRIVATE resection::resection resection_instantiations
-  resection_catch_main nlohmann_json::nlohmann_json)
+  resection_catch_main)
 target_include_directories(test_cli_text PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
 resection_warnings(test_cli_text)
 catch_discover_tests(test_cli_text TEST_PREFIX "cli text: ")

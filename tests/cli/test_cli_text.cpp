@@ -1,15 +1,16 @@
-// The CLI's text layer (src/cli/text.hpp, lang_pt.hpp, plot.hpp): the Portuguese catalogue,
+// The CLI's text layer (src/cli/text.hpp, lang_pt.hpp, svg.hpp): the Portuguese catalogue,
 // the decimal comma, the angle units, XML escaping.
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "lang_pt.hpp"
-#include "plot.hpp"
+#include "svg.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
-# Stages an install of the resection build, then configures, builds and runs the consumer
-# project twice: once with find_package(resection), once with add_subdirectory(<source>).
+# Configures, builds and runs the consumer project in one MODE: find_package (against a staged
+# install of the resection build, made here) or add_subdirectory (of the source tree).
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -9,15 +9,17 @@ function(run)
 endfunction()
 
 file(REMOVE_RECURSE "${WORK_DIR}")
-run(${CMAKE_COMMAND} --install "${RESECTION_BUILD_DIR}" --prefix "${WORK_DIR}/stage")
-if(NOT EXISTS "${WORK_DIR}/stage/share/cmake/resection/resectionConfig.cmake")
-  message(FATAL_ERROR "no resectionConfig.cmake in the staged install")
-endif()
-if(NOT EXISTS "${WORK_DIR}/stage/share/cmake/resection/resectionConfigVersion.cmake")
-  message(FATAL_ERROR "no resectionConfigVersion.cmake in the staged install")
+if(MODE STREQUAL "find_package")
+  run(${CMAKE_COMMAND} --install "${RESECTION_BUILD_DIR}" --prefix "${WORK_DIR}/stage")
+  if(NOT EXISTS "${WORK_DIR}/stage/share/cmake/resection/resectionConfig.cmake")
+    message(FATAL_ERROR "no resectionConfig.cmake in the staged install")
+  endif()
+  if(NOT EXISTS "${WORK_DIR}/stage/share/cmake/resection/resectionConfigVersion.cmake")
+    message(FATAL_ERROR "no resectionConfigVersion.cmake in the staged install")
+  endif()
 endif()
 
-foreach(mode find_package add_subdirectory)
+foreach(mode ${MODE})
   set(b "${WORK_DIR}/${mode}")
   run(${CMAKE_COMMAND} -S "${CONSUMER_DIR}" -B "${b}" -G "${GENERATOR}"
       -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=  # no optimisation: the quickest build
