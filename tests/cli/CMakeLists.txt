@@ -280,3 +280,5 @@ target_link_libraries(test_cli_text PRIVATE resection::resection resection_insta
 target_include_directories(test_cli_text PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
 resection_warnings(test_cli_text)
 catch_discover_tests(test_cli_text TEST_PREFIX "cli text: ")
+resection_cli_test(plot_unwritable EXIT 3 ARGS --plot /nonexistent-dir/plot.svg "${_data}/exercise.txt"
+  STDERR "plot\\.svg: cannot write the SVG file")
