@@ -151,6 +151,7 @@ class ScaledCholesky {
     using std::isfinite;
     const Eigen::Index u = N.rows();
     min_pivot_ = Scalar(0);
+    Vector inv_diag(u);  // 1/N_jj, off the factorisation's chain of divisions
     for (Eigen::Index i = 0; i < u; ++i) {
       const Scalar n = N(i, i);
       if (!(n > Scalar(0)) || !isfinite(n)) {
@@ -158,6 +159,7 @@ class ScaledCholesky {
         return false;
       }
       diag_(i) = n;
+      inv_diag(i) = Scalar(1) / n;
     }
     // Strict lower triangle of L_: first N, then L; its strict upper triangle holds L_jk·p_k
     // (row k, column j) for the updates.
@@ -167,7 +169,7 @@ class ScaledCholesky {
     for (Eigen::Index j = 0; j < u; ++j) {
       Scalar pivot = diag_(j);
       for (Eigen::Index k = 0; k < j; ++k) pivot -= L_(j, k) * L_(k, j);
-      const Scalar scaled = pivot / diag_(j);  // the pivot of D·N·D
+      const Scalar scaled = pivot * inv_diag(j);  // the pivot of D·N·D
       if (!(scaled > Scalar(0)) || !isfinite(scaled)) {
         failed_pivot_ = j;
         return false;
@@ -203,6 +205,43 @@ class ScaledCholesky {
   /// receives the reciprocal 1-norm condition number 1/(‖Ns‖₁·‖Ns⁻¹‖₁) of the scaled matrix
   /// Ns = D·N·D (Ns⁻¹ = D⁻¹·N⁻¹·D⁻¹).
   Matrix inverse(Scalar* rcond = nullptr) const {
+    Matrix N_inv = inverse_only();  // not const: returned by move
+    if (rcond != nullptr) {
+      Matrix Lunit = L_.template triangularView<Eigen::StrictlyLower>();
+      Lunit.diagonal().setOnes();
+      const Matrix N =
+          Lunit.lazyProduct(inv_pivot_.cwiseInverse().asDiagonal() * Lunit.transpose());
+      *rcond = scaled_rcond(N, N_inv);
+    }
+    return N_inv;
+  }
+
+  /// The reciprocal 1-norm condition number 1/(‖Ns‖₁·‖Ns⁻¹‖₁) of Ns = D·N·D, D = diag(1/√N_ii),
+  /// from N and N⁻¹ (Ns⁻¹ = D⁻¹·N⁻¹·D⁻¹); NaN when either holds a NaN.
+  static Scalar scaled_rcond(const Matrix& N, const Matrix& N_inv) {
+    using std::abs;
+    const Vector d = N.diagonal().cwiseSqrt();  // D⁻¹
+    const Vector d_inv = d.cwiseInverse();      // D
+    const Eigen::Index u = N.rows();
+    Scalar norm(0), norm_inv(0);
+    for (Eigen::Index j = 0; j < u; ++j) {
+      Scalar c(0), c_inv(0);
+      for (Eigen::Index i = 0; i < u; ++i) {
+        c += abs(N(i, j)) * d_inv(i);
+        c_inv += abs(N_inv(i, j)) * d(i);
+      }
+      c *= d_inv(j);
+      c_inv *= d(j);
+      if (!(c >= Scalar(0) && c_inv >= Scalar(0)))  // NaN
+        return std::numeric_limits<Scalar>::quiet_NaN();
+      norm = c > norm ? c : norm;
+      norm_inv = c_inv > norm_inv ? c_inv : norm_inv;
+    }
+    return Scalar(1) / (norm * norm_inv);
+  }
+
+  /// N⁻¹ alone (see inverse()).
+  Matrix inverse_only() const {
     const Eigen::Index u = diag_.size();
     Matrix Linv = Matrix::Zero(u, u);  // L⁻¹, unit lower triangular
     for (Eigen::Index j = 0; j < u; ++j) {
@@ -213,20 +252,7 @@ class ScaledCholesky {
         Linv(i, j) = a;
       }
     }
-    Matrix N_inv =  // not const: returned by move
-        Linv.transpose().lazyProduct(inv_pivot_.asDiagonal() * Linv);  // (lazy: no GEMM)
-    if (rcond != nullptr) {
-      const Vector s = diag_.cwiseSqrt();  // D⁻¹
-      Matrix Lunit = L_.template triangularView<Eigen::StrictlyLower>();
-      Lunit.diagonal().setOnes();
-      const Matrix N =
-          Lunit.lazyProduct(inv_pivot_.cwiseInverse().asDiagonal() * Lunit.transpose());
-      const Matrix Ns = s.cwiseInverse().asDiagonal() * N * s.cwiseInverse().asDiagonal();
-      const Matrix Ns_inv = s.asDiagonal() * N_inv * s.asDiagonal();
-      *rcond = Scalar(1) / (Ns.cwiseAbs().colwise().sum().maxCoeff() *
-                            Ns_inv.cwiseAbs().colwise().sum().maxCoeff());
-    }
-    return N_inv;
+    return Linv.transpose().lazyProduct(inv_pivot_.asDiagonal() * Linv);  // (lazy: no GEMM)
   }
 
   /// min_j p_j/N_jj of the last successful compute(): a cheap bound, λmin(Ns) ≤ min_pivot ≤ 1.
@@ -414,8 +440,8 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
     }
   }
   out.normal_matrix = ne.normal_matrix();
-  Scalar rcond = Scalar(0);
-  const Matrix inverse = chol.inverse(&rcond);
+  const Matrix inverse = chol.inverse_only();
+  const Scalar rcond = chol.scaled_rcond(out.normal_matrix, inverse);
   out.rcond = rcond;
   if (!(rcond >= options.min_rcond) || !inverse.allFinite()) {
     out.status = GaussNewtonStatus::singular;

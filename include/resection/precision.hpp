@@ -51,8 +51,8 @@ Precision<Scalar, NumParams> compute_precision(const Eigen::Matrix<Scalar, NumPa
   p.covariance = p.sigma0_squared * Q;
   p.std_dev_apriori = p.covariance_apriori.diagonal().cwiseSqrt();
   p.std_dev = p.covariance.diagonal().cwiseSqrt();
-  const auto q = Q.diagonal().cwiseSqrt().eval();
-  p.correlation = Q.array() / (q * q.transpose()).array();
+  const auto q_inv = Q.diagonal().cwiseSqrt().cwiseInverse().eval();  // 1/√Qii
+  p.correlation = q_inv.asDiagonal() * Q * q_inv.asDiagonal();
   return p;
 }
 

@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -194,32 +195,60 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
   theta.template head<3>() -= origin;
   detail::GeneralModel<Scalar> model(problem, origin, theta, Scalar(0));
   for (const auto& g : report.ground) model.set_ground(g.index, g.adjusted - origin);
+  // The seed's model: the same quantities with fixed-size matrices (B = the 2×6 collinearity
+  // Jacobian, Σ_i = diag(σx², σy²)/weight_i, no ground term), no heap allocation per point.
+  const bool fixed_size = u == kNumEop && report.ground.empty() && is_plain(problem);
+  const Matrix6<Scalar> Q6 = fixed_size ? Matrix6<Scalar>(Q) : Matrix6<Scalar>::Zero();
+  ExteriorOrientation<Scalar> eo = report.estimate;
+  eo.position -= origin;
+  const Collinearity<Scalar> cam(eo, report.interior);
+  const Vector2<Scalar> var = problem.image_sigma.cwiseAbs2();  // σx², σy²
+  std::array<bool, kNumEop> adjusted{};                         // the exterior parameters in x
+  for (int a = 0; a < u; ++a)
+    if (idx[std::size_t(a)] < kNumEop) adjusted[std::size_t(idx[std::size_t(a)])] = true;
   q.points.resize(problem.points.size());
   Scalar worst = Scalar(-1);
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
     auto& pq = q.points[i];
-    const auto d = detail::point_design(model, theta, i);
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> QBt = Q.lazyProduct(d.B.transpose());
-    const Matrix2<Scalar> Qvv = d.Sigma - d.B.lazyProduct(QBt) - d.ground_term;
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> gain = QBt * d.P;  // Q·Bᵀ·P
+    Matrix2<Scalar> Sigma, P, Qvv;
+    Eigen::Matrix<Scalar, 6, 2> ext_gain;  // the exterior rows of Q·Bᵀ·P (0: fixed)
+    if (fixed_size) {
+      const auto& pt = problem.points[i];
+      Matrix26<Scalar> J;
+      cam.project(pt.ground - origin, J);
+      Sigma << var(0) / pt.weight, Scalar(0), Scalar(0), var(1) / pt.weight;
+      P << pt.weight / var(0), Scalar(0), Scalar(0), pt.weight / var(1);
+      const Eigen::Matrix<Scalar, 6, 2> QBt = Q6.lazyProduct(J.transpose());
+      Qvv = Sigma - J.lazyProduct(QBt);
+      ext_gain.col(0) = QBt.col(0) * P(0, 0);
+      ext_gain.col(1) = QBt.col(1) * P(1, 1);
+    } else {
+      const auto d = detail::point_design(model, theta, i);
+      const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> QBt = Q.lazyProduct(d.B.transpose());
+      Sigma = d.Sigma;
+      P = d.P;
+      Qvv = d.Sigma - d.B.lazyProduct(QBt) - d.ground_term;
+      const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> gain = QBt * d.P;  // Q·Bᵀ·P
+      ext_gain.setZero();
+      for (int a = 0; a < u; ++a)
+        if (idx[std::size_t(a)] < kNumEop) ext_gain.row(idx[std::size_t(a)]) = gain.row(a);
+    }
     const Vector2<Scalar>& v = report.residuals[i];
     for (int k = 0; k < 2; ++k) {
       const Scalar qvv = Qvv(k, k) > Scalar(0) ? Qvv(k, k) : Scalar(0);
       // r_k = (Qvv·P)_kk; with a diagonal P that is Qvv_kk/σ_k². It lies in [0, 1]; the
       // difference Σ − B·Q·Bᵀ cancels to rounding where r ≈ 0 or 1 (found by fuzz_solve:
       // −1e-6 with r = 0 and weighted ground points), so it is clamped into that range.
-      const Scalar r = std::min(Scalar(1), std::max(Scalar(0), Scalar((Qvv * d.P)(k, k))));
+      const Scalar r = std::min(Scalar(1), std::max(Scalar(0), Scalar((Qvv * P)(k, k))));
       pq.redundancy(k) = r;
       pq.w(k) = qvv > Scalar(0) ? v(k) / sqrt(qvv) : nan;
       pq.tau(k) = qvv > Scalar(0) ? v(k) / (sigma0_hat * sqrt(qvv)) : nan;
-      const Scalar s_k = sqrt(d.Sigma(k, k));
+      const Scalar s_k = sqrt(Sigma(k, k));
       pq.mdb(k) =
           r > Scalar(0) ? q.delta0 * s_k / sqrt(r) : std::numeric_limits<Scalar>::infinity();
       // ∇x = Q·Bᵀ·P·e_k·∇, its exterior part.
-      pq.external.col(k).setZero();
-      for (int a = 0; a < u; ++a)
-        if (idx[std::size_t(a)] < kNumEop)
-          pq.external(idx[std::size_t(a)], k) = gain(a, k) * pq.mdb(k);
+      for (int j = 0; j < kNumEop; ++j)
+        pq.external(j, k) = adjusted[std::size_t(j)] ? ext_gain(j, k) * pq.mdb(k) : Scalar(0);
       const Scalar t = options.tau_test ? pq.tau(k) : pq.w(k);
       if (abs(t) > q.critical) pq.flagged = true;
       if (abs(t) > worst) {

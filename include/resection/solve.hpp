@@ -22,6 +22,7 @@
 
 #include "closed_form.hpp"
 #include "collinearity.hpp"
+#include "detail/image_frame_sums.hpp"
 #include "gauss_newton.hpp"
 #include "general_model.hpp"
 #include "observations.hpp"
@@ -322,62 +323,42 @@ class ResectionModel {
     const Scalar sk = sin(x(5)), ck = cos(x(5));  // the sines and cosines once
     const Matrix3<Scalar> M =
         detail::rotation_from_sincos(sin(x(3)), cos(x(3)), sin(x(4)), cos(x(4)), sk, ck);
-    const Vector3<Scalar> centre = x.template head<3>();
+    // d = (X − g) − (X0 − g): X − g first, exact for UTM-sized X near g (Sterbenz).
+    const Vector3<Scalar> g0 = centroid_, c = x.template head<3>();
     const Scalar f = problem_.interior.f, x0 = problem_.interior.x0, y0 = problem_.interior.y0;
-    Matrix6<Scalar> NH = Matrix6<Scalar>::Zero();  // Σ HᵀPH (upper triangle)
-    Scalar gH[6] = {};                             // Σ HᵀPr
-    Scalar vtpv(0);
+    // Two points at a time (image_frame_sums.hpp), the last one of an odd count alone.
+    using L = Lanes<Scalar>;
+    ImageFrameSums<L> pairs(L::Zero());
+    ImageFrameSums<Scalar> single(Scalar(0));
     const auto& points = problem_.points;
-    for (std::size_t i = 0; i < points.size(); i += step) {
+    const std::size_t n = points.size();
+    std::size_t i = 0;
+    for (; i + step < n; i += 2 * step) {
       const auto& p = points[i];
-      const Vector3<Scalar> Q = M * (p.ground - centroid_ - centre);
-      const Scalar iqz = Scalar(1) / Q(2);
-      const Scalar s = -f * iqz;
-      const Scalar a = s * Q(0) * iqz;  // s·u
-      const Scalar b = s * Q(1) * iqz;  // s·w
-      const Scalar rx = x0 + s * Q(0) - p.image(0);
-      const Scalar ry = y0 + s * Q(1) - p.image(1);
-      const Scalar h0[6] = {s, Scalar(0), -a, -a * Q(1), a * Q(0) - f, -s * Q(1)};
-      const Scalar h1[6] = {Scalar(0), s, -b, f - b * Q(1), b * Q(0), s * Q(0)};
-      const Scalar wx = w_(0) * p.weight, wy = w_(1) * p.weight;
-      Scalar wh0[6], wh1[6];
-      for (int k = 0; k < 6; ++k) {
-        wh0[k] = wx * h0[k];
-        wh1[k] = wy * h1[k];
-        gH[k] += wh0[k] * rx + wh1[k] * ry;
-      }
-      // Upper triangle; h0[1] = h1[0] = 0, so rows 0 and 1 take one term each.
-      NH(0, 0) += h0[0] * wh0[0];
-      NH(1, 1) += h1[1] * wh1[1];
-      for (int c = 2; c < 6; ++c) {
-        NH(0, c) += h0[0] * wh0[c];
-        NH(1, c) += h1[1] * wh1[c];
-        for (int r = 2; r <= c; ++r) NH(r, c) += h0[r] * wh0[c] + h1[r] * wh1[c];
-      }
-      vtpv += wx * rx * rx + wy * ry * ry;
+      const auto& q = points[i + step];
+      const L wx = w_(0) * L(p.weight, q.weight), wy = w_(1) * L(p.weight, q.weight);
+      const L dX = (L(p.ground(0), q.ground(0)) - g0(0)) - c(0);
+      const L dY = (L(p.ground(1), q.ground(1)) - g0(1)) - c(1);
+      const L dZ = (L(p.ground(2), q.ground(2)) - g0(2)) - c(2);
+      accumulate<L, Scalar>(M, f, x0, y0, dX, dY, dZ, L(p.image(0), q.image(0)),
+                            L(p.image(1), q.image(1)), wx, wy, pairs);
     }
-    NH.template triangularView<Eigen::StrictlyLower>() = NH.transpose();
+    if (i < n) {
+      const auto& p = points[i];
+      const Vector3<Scalar> d = p.ground - g0 - c;
+      accumulate<Scalar, Scalar>(M, f, x0, y0, d(0), d(1), d(2), p.image(0), p.image(1),
+                                 w_(0) * p.weight, w_(1) * p.weight, single);
+    }
+    Matrix3<Scalar> A, B, C;  // Σ HᵀPH = [A B; Bᵀ C]
+    Scalar gH[6];             // Σ HᵀPr
+    Scalar vtpv;
+    finish_sums(pairs, single, A, B, C, gH, vtpv);
     // T = [s_ω s_φ s_κ], s_θ = vee((∂M/∂θ)·Mᵀ). With M = R(κ)R(φ)R(ω) and R'(θ)R(θ)ᵀ = [−e]×
     // for each elementary rotation about the axis e: s_ω = −R(κ)R(φ)·e_x = −(first column of
     // M), s_φ = −R(κ)·e_y = −(sκ, cκ, 0), s_κ = −e_z.
-    Matrix3<Scalar> T;
-    T << -M(0, 0), -sk, Scalar(0),  //
-        -M(1, 0), -ck, Scalar(0),   //
-        -M(2, 0), Scalar(0), Scalar(-1);
-    // N = Bᵀ·NH·B and g = Bᵀ·gH with B = diag(−M, T), block by block.
     Matrix6<Scalar> N;
-    const Matrix3<Scalar> N11M = NH.template topLeftCorner<3, 3>().lazyProduct(M);
-    const Matrix3<Scalar> N12T = NH.template topRightCorner<3, 3>().lazyProduct(T);
-    const Matrix3<Scalar> N22T = NH.template bottomRightCorner<3, 3>().lazyProduct(T);
-    N.template topLeftCorner<3, 3>() = M.transpose().lazyProduct(N11M);
-    N.template topRightCorner<3, 3>() = -M.transpose().lazyProduct(N12T);
-    N.template bottomLeftCorner<3, 3>() = N.template topRightCorner<3, 3>().transpose();
-    N.template bottomRightCorner<3, 3>() = T.transpose().lazyProduct(N22T);
-    Vector6<Scalar> g;  // written out: Eigen's packet comma-initialiser trips g++'s -Warray-bounds
-    for (int r = 0; r < 3; ++r) {
-      g(r) = -(M(0, r) * gH[0] + M(1, r) * gH[1] + M(2, r) * gH[2]);
-      g(3 + r) = T(0, r) * gH[3] + T(1, r) * gH[4] + T(2, r) * gH[5];
-    }
+    Vector6<Scalar> g;
+    to_parameters(M, sk, ck, A, B, C, gH, N, g);
     acc.add_normal(N, g, vtpv);
     return -1;
   }
@@ -450,39 +431,83 @@ struct PointScan {
 template <typename Scalar>
 PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
   using std::isfinite;
+  using std::isnan;
   using std::sqrt;
+  using L = Lanes<Scalar>;
   PointScan<Scalar> out;
   const Vector3<Scalar> origin = problem.points.front().ground;
   const Vector2<Scalar> image0 = problem.points.front().image;
-  Vector3<Scalar> sum = Vector3<Scalar>::Zero();
-  Matrix3<Scalar> S = Matrix3<Scalar>::Zero();
-  Scalar extent2(0);
+  // The sums two points at a time (sum of d, the upper triangle of S, the largest squared
+  // image distance), the per-point conditions one by one.
+  L s0 = L::Zero(), s1 = L::Zero(), s2 = L::Zero();
+  L S00 = L::Zero(), S01 = L::Zero(), S02 = L::Zero(), S11 = L::Zero(), S12 = L::Zero(),
+    S22 = L::Zero(), extent2 = L::Zero();
   bool weights_positive = true;
   bool plain_points = true;
-  for (const auto& p : problem.points) {
-    const Vector3<Scalar> d = p.ground - origin;
-    sum += d;
-    S.noalias() += d * d.transpose();
-    const Scalar e2 = (p.image - image0).squaredNorm();
-    extent2 = e2 > extent2 ? e2 : extent2;
-    weights_positive = weights_positive && p.weight > Scalar(0) && isfinite(p.weight);
-    const bool fixed_ground = ground_fixed(problem, p);
-    plain_points = plain_points && fixed_ground && std::isnan(p.sigma(0)) && p.rho == Scalar(0);
+  const bool default_ground_fixed = !(problem.ground_sigma.maxCoeff() > Scalar(0));
+  auto conditions = [&](const ControlPoint<Scalar>& p) {
+    // isfinite and > 0 (NaN fails the first test, ∞ the second)
+    weights_positive =
+        weights_positive && p.weight > Scalar(0) && p.weight <= std::numeric_limits<Scalar>::max();
+    const bool fixed_ground =
+        isnan(p.ground_sigma(0)) ? default_ground_fixed : !(p.ground_sigma.maxCoeff() > Scalar(0));
+    plain_points = plain_points && fixed_ground && isnan(p.sigma(0)) && p.rho == Scalar(0);
     if (!fixed_ground)
       out.weighted_ground += int((ground_sigma(problem, p).array() > Scalar(0)).count());
+  };
+  const auto& points = problem.points;
+  const std::size_t n = points.size();
+  std::size_t i = 0;
+  auto add = [&](const L& dX, const L& dY, const L& dZ, const L& ex, const L& ey) {
+    s0 += dX;
+    s1 += dY;
+    s2 += dZ;
+    S00 += dX * dX;
+    S01 += dX * dY;
+    S02 += dX * dZ;
+    S11 += dY * dY;
+    S12 += dY * dZ;
+    S22 += dZ * dZ;
+    extent2 = extent2.max(ex * ex + ey * ey);
+  };
+  for (; i + 1 < n; i += 2) {
+    const auto& p = points[i];
+    const auto& q = points[i + 1];
+    add(L(p.ground(0), q.ground(0)) - origin(0), L(p.ground(1), q.ground(1)) - origin(1),
+        L(p.ground(2), q.ground(2)) - origin(2), L(p.image(0), q.image(0)) - image0(0),
+        L(p.image(1), q.image(1)) - image0(1));
+    conditions(p);
+    conditions(q);
+  }
+  if (i < n) {  // the last point of an odd count, beside a zero (the first point, d = 0)
+    const auto& p = points[i];
+    const Vector3<Scalar> d = p.ground - origin;
+    const Vector2<Scalar> e = p.image - image0;
+    add(L(d(0), Scalar(0)), L(d(1), Scalar(0)), L(d(2), Scalar(0)), L(e(0), Scalar(0)),
+        L(e(1), Scalar(0)));
+    conditions(p);
   }
   out.plain = plain_points && !problem.interior.distorted() && num_unknowns(problem) == kNumEop &&
               num_priors(problem) == 0;
-  const Scalar n = Scalar(problem.points.size());
-  const Vector3<Scalar> m = sum / n;
+  const Scalar nn = Scalar(n);
+  const Vector3<Scalar> m = Vector3<Scalar>(s0.sum(), s1.sum(), s2.sum()) / nn;
   out.centroid = origin + m;
-  S.noalias() -= n * m * m.transpose();
+  Matrix3<Scalar> S;
+  S(0, 0) = S00.sum();
+  S(0, 1) = S(1, 0) = S01.sum();
+  S(0, 2) = S(2, 0) = S02.sum();
+  S(1, 1) = S11.sum();
+  S(1, 2) = S(2, 1) = S12.sum();
+  S(2, 2) = S22.sum();
+  S.noalias() -= nn * m * m.transpose();
   const Scalar tr = S.trace();
   const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2) +
                     S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
   out.spread = tr > Scalar(0) ? e2 / (tr * tr) : Scalar(0);
-  out.image_extent = sqrt(extent2);
-  out.finite = weights_positive && isfinite(extent2) && isfinite(S.sum()) &&
+  // max of NaN is unspecified for Eigen arrays: a NaN anywhere makes the sum of squares NaN
+  const Scalar ext2 = isfinite(extent2.sum()) ? extent2.maxCoeff() : extent2.sum();
+  out.image_extent = sqrt(ext2);
+  out.finite = weights_positive && isfinite(ext2) && isfinite(S.sum()) &&
                out.centroid.allFinite() && image0.allFinite();
   return out;
 }
