@@ -193,11 +193,15 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
   VectorTheta<Scalar> theta;
   theta << report.estimate.to_vector(), report.interior.to_vector();
   theta.template head<3>() -= origin;
-  detail::GeneralModel<Scalar> model(problem, origin, theta, Scalar(0));
-  for (const auto& g : report.ground) model.set_ground(g.index, g.adjusted - origin);
   // The seed's model: the same quantities with fixed-size matrices (B = the 2×6 collinearity
   // Jacobian, Σ_i = diag(σx², σy²)/weight_i, no ground term), no heap allocation per point.
   const bool fixed_size = u == kNumEop && report.ground.empty() && is_plain(problem);
+  // The general model (its design blocks), built on the problem only when needed (the model
+  // keeps a reference: `none` lives as long as it).
+  const Problem<Scalar> none;
+  detail::GeneralModel<Scalar> model(fixed_size ? none : problem, origin, theta, Scalar(0));
+  if (!fixed_size)
+    for (const auto& g : report.ground) model.set_ground(g.index, g.adjusted - origin);
   const Matrix6<Scalar> Q6 = fixed_size ? Matrix6<Scalar>(Q) : Matrix6<Scalar>::Zero();
   ExteriorOrientation<Scalar> eo = report.estimate;
   eo.position -= origin;
@@ -206,10 +210,12 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
   std::array<bool, kNumEop> adjusted{};                         // the exterior parameters in x
   for (int a = 0; a < u; ++a)
     if (idx[std::size_t(a)] < kNumEop) adjusted[std::size_t(idx[std::size_t(a)])] = true;
-  q.points.resize(problem.points.size());
+  // Each point's record is filled on the stack and appended: the big vector is written once
+  // (resize() would first write every record with its NaN defaults).
+  q.points.reserve(problem.points.size());
   Scalar worst = Scalar(-1);
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
-    auto& pq = q.points[i];
+    PointQuality<Scalar> pq;
     Matrix2<Scalar> Sigma, P, Qvv;
     Eigen::Matrix<Scalar, 6, 2> ext_gain;  // the exterior rows of Q·Bᵀ·P (0: fixed)
     if (fixed_size) {
@@ -266,6 +272,7 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
       for (int k = 0; k < 2; ++k) em = std::max(em, abs(pq.external(j, k)) / sd);
     }
     pq.external_max = em;
+    q.points.push_back(pq);
   }
 
   for (int a = 0; a < u; ++a)
