@@ -33,6 +33,40 @@ inline Style& style() {
   return s;
 }
 
+/// std::to_chars(first, last, v, std::chars_format::fixed, precision), the same characters,
+/// faster for the tables' numbers: |v|·10^p < 10⁹ with p ≤ 8 is rounded as an integer when its
+/// fraction is not within 10⁻⁶ of one half (the product's rounding error is below 1.2·10⁻⁷
+/// there, so it rounds as the exact decimal value does); everything else goes to to_chars.
+inline std::to_chars_result fixed_chars(char* first, char* last, double v, int precision) {
+  static constexpr double kPow10[] = {1, 10, 100, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
+  if (precision >= 0 && precision <= 8 && std::isfinite(v)) {
+    const double a = std::fabs(v) * kPow10[precision];
+    const double whole = std::floor(a);
+    const double frac = a - whole;
+    if (a < 1e9 && std::fabs(frac - 0.5) > 1e-6) {
+      unsigned long long k = static_cast<unsigned long long>(whole) + (frac > 0.5 ? 1 : 0);
+      char digits[24];  // least significant first, at least precision + 1 of them
+      int nd = 0;
+      do {
+        digits[nd++] = char('0' + k % 10);
+        k /= 10;
+      } while (k != 0);
+      while (nd < precision + 1) digits[nd++] = '0';
+      const bool minus = std::signbit(v);  // to_chars keeps the sign of −0.0001 → "-0.000"
+      if (last - first < std::ptrdiff_t(minus) + nd + (precision > 0 ? 1 : 0))
+        return {last, std::errc::value_too_large};
+      char* out = first;
+      if (minus) *out++ = '-';
+      for (int i = nd - 1; i >= 0; --i) {
+        *out++ = digits[i];
+        if (i == precision && precision > 0) *out++ = '.';
+      }
+      return {out, std::errc()};
+    }
+  }
+  return std::to_chars(first, last, v, std::chars_format::fixed, precision);
+}
+
 /// The decimal point of a formatted number turned into a comma (when --decimal-comma).
 inline void comma(char* first, char* last) {
   if (style().decimal_comma)
@@ -166,7 +200,7 @@ class Row {
   /// v right-aligned in `width` characters with `precision` decimals ("%W.Pf"), after one space.
   Row& num(double v, int width, int precision) {
     char buf[64];
-    const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, precision);
+    const auto res = fixed_chars(buf, buf + sizeof buf, v, precision);
     line_ += ' ';
     if (res.ec != std::errc()) {  // beyond 64 characters: printf's own way
       line_ += fmt("%*.*f", width, precision, v);

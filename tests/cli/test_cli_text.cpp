@@ -2,7 +2,9 @@
 // the decimal comma, the angle units, XML escaping.
 
 #include <catch2/catch.hpp>
+#include <charconv>
 #include <cmath>
+#include <random>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -118,4 +120,39 @@ TEST_CASE("plot: XML escaping and the scale bar's length", "[cli]") {
   comma.decimal_comma = true;
   StyleScope scope(comma);
   CHECK(resect::svg_num(12.345) == "12.35");  // SVG coordinates keep the point
+}
+
+TEST_CASE("fixed_chars writes what std::to_chars writes (fixed, 0-8 decimals)", "[cli]") {
+  // The reference is the standard library's correctly rounded conversion; the values cover
+  // every magnitude the fast path takes and leaves, exact ties (0.125, 2.5) and values one ulp
+  // beside them, negative zero and tiny negatives ("-0.000"), and non-finite values.
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-12, 12);
+  std::vector<double> values = {0.0,        -0.0,   0.5,      -0.5,      2.5,         0.125,
+                                1.0005,     0.0125, -0.0001,  1e9,       999999999.5, 1e-9,
+                                123456.789, NAN,    INFINITY, -INFINITY, 1e300,       -1e300};
+  for (int i = 0; i < 50000; ++i) values.push_back(mantissa(rng) * std::pow(10.0, exponent(rng)));
+  for (int p = 0; p <= 8; ++p)
+    for (int d = 0; d < 2000; ++d) {  // ties k/10^p + 5/10^(p+1) and their neighbours
+      const double t = (double(d) + 0.5) / std::pow(10.0, p);
+      values.push_back(t);
+      values.push_back(std::nextafter(t, 0.0));
+      values.push_back(std::nextafter(t, 1e9));
+    }
+  int checked = 0;
+  for (double v : values)
+    for (int p = 0; p <= 8; ++p) {
+      char a[400], b[400];
+      const auto ra = resect::fixed_chars(a, a + sizeof a, v, p);
+      const auto rb = std::to_chars(b, b + sizeof b, v, std::chars_format::fixed, p);
+      REQUIRE(ra.ec == rb.ec);
+      const std::string sa(a, ra.ptr), sb(b, rb.ptr);
+      if (sa != sb) FAIL("v = " << v << ", p = " << p << ": " << sa << " != " << sb);
+      ++checked;
+    }
+  CHECK(checked > 500000);
+  char small[4];  // too short: the same error as to_chars
+  CHECK(resect::fixed_chars(small, small + sizeof small, 123.456, 3).ec ==
+        std::errc::value_too_large);
 }

@@ -88,7 +88,8 @@ EIGEN_ALWAYS_INLINE void accumulate(const Eigen::Matrix<Scalar, 3, 3>& M, const 
   const T ax = s2 * wx, ay = s2 * wy;
   // ĥ0 = (1, 0, h02, h03, h04, h05), ĥ1 = (0, 1, h12, h13, h14, h15)
   const T h02 = -u, h03 = -(u * Qy), h04 = u * Qx + Qz, h05 = -Qy;
-  const T h12 = -w, h13 = -(w * Qy + Qz), h14 = w * Qx, h15 = Qx;
+  const T h12 = -w, h13 = -(w * Qy + Qz), h14 = w * Qx;
+  const T& h15 = Qx;
   const T a2 = ax * h02, a3 = ax * h03, a4 = ax * h04, a5 = ax * h05;  // ax·ĥ0
   const T b2 = ay * h12, b3 = ay * h13, b4 = ay * h14, b5 = ay * h15;  // ay·ĥ1
   S.n00 += ax;
