@@ -46,6 +46,15 @@ function(resection_warnings target)
   endif()
 endfunction()
 
+# Extra compile options of the test programs' own sources and of resect's, after the build
+# type's. The asan preset sets -O0: it halves the instrumented build, and the library code the
+# tests spend their time in is compiled with the build type's flags in resection_instantiations.
+set(RESECTION_TEST_COMPILE_OPTIONS "" CACHE STRING
+  "Compile options of the tests' and resect's own sources (a list), after the build type's")
+function(resection_test_options target)
+  target_compile_options(${target} PRIVATE ${RESECTION_TEST_COMPILE_OPTIONS})
+endfunction()
+
 # The library's heaviest templates instantiated once for the project's own programs (see
 # src/instantiations/instantiations.hpp); linking this target force-includes its header.
 if(RESECTION_BUILD_CLI OR RESECTION_BUILD_TESTS)

@@ -10,6 +10,10 @@ target_link_libraries(resection_catch_main PUBLIC Catch2::Catch2)
 
 set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve io no_malloc
   statistics quality outliers closed_form camera_model reliability)
+# Tests that spend seconds in Monte-Carlo loops: compiled without RESECTION_TEST_COMPILE_OPTIONS,
+# since the linker may keep their copies of the library's inline code (Eigen's, the collinearity
+# function's) for the whole program.
+set(RESECTION_LONG_RUNNING_TESTS reliability closed_form)
 foreach(name IN LISTS RESECTION_UNIT_TESTS)
   add_executable(test_${name} test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE resection::resection resection_catch_main)
@@ -20,6 +24,9 @@ foreach(name IN LISTS RESECTION_UNIT_TESTS)
   target_compile_definitions(test_${name} PRIVATE
     RESECTION_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   resection_warnings(test_${name})
+  if(NOT name IN_LIST RESECTION_LONG_RUNNING_TESTS)
+    resection_test_options(test_${name})
+  endif()
   catch_discover_tests(test_${name} TEST_PREFIX "${name}: ")
 endforeach()
 
@@ -52,6 +59,7 @@ endif()
 add_executable(example_readme example_readme.cpp)
 target_link_libraries(example_readme PRIVATE resection::resection resection_instantiations)
 resection_warnings(example_readme)
+resection_test_options(example_readme)
 add_test(NAME "example: README library program" COMMAND example_readme)
 set_tests_properties("example: README library program" PROPERTIES
   PASS_REGULAR_EXPRESSION "X0 = 2429\\.348 m ± 10\\.619 m, kappa = 30\\.080202 deg")

@@ -92,8 +92,9 @@ inline bool same_pose(const Hypothesis& a, const Hypothesis& b, double scale) {
 
 /// The closed-form start for `problem` (≥ 3 points; with lens distortion, from the undistorted
 /// photo points). Never throws.
-inline ClosedFormResult closed_form_start(const Problem<double>& problem,
-                                          const ClosedFormOptions& options = {}) {
+template <typename Lazy = void>  // a template only so that it is compiled where it is called
+ClosedFormResult closed_form_start(const Problem<double>& problem,
+                                   const ClosedFormOptions& options = {}) {
   ClosedFormResult out;
   const std::size_t n = problem.points.size();
   if (n < 3) return out;

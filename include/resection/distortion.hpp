@@ -141,8 +141,9 @@ struct CameraConversion {
 /// pixel_size, the principal point follows from (cx, cy) + ½ px (OpenCV's pixel centres) and the
 /// seven coefficients are the linear least-squares fit, over a grid of grid × grid points
 /// covering the image, of Δ(u) = p − u (linear in them). The fit's misfit is returned: check it.
-inline CameraConversion from_opencv(const OpenCvCamera& cv, int width, int height,
-                                    double pixel_size, int grid = 41) {
+template <typename Lazy = void>  // a template only so that it is compiled where it is called
+CameraConversion from_opencv(const OpenCvCamera& cv, int width, int height, double pixel_size,
+                             int grid = 41) {
   CameraConversion out;
   auto& io = out.interior;
   io.f = cv.fy * pixel_size;

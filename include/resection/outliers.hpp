@@ -179,9 +179,9 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
 }
 
 /// Iterative data snooping from the closed-form start.
-inline Screening<double> data_snooping(const Problem<double>& problem,
-                                       const Options<double>& options = {},
-                                       const QualityOptions<double>& qoptions = {}) {
+template <typename Lazy = void>  // a template only so that it is compiled where it is called
+Screening<double> data_snooping(const Problem<double>& problem, const Options<double>& options = {},
+                                const QualityOptions<double>& qoptions = {}) {
   return detail::data_snooping<double>(problem, nullptr, options, qoptions);
 }
 
@@ -360,10 +360,11 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
 }
 
 /// Robust estimation from the closed-form start.
-inline Screening<double> robust_adjustment(const Problem<double>& problem,
-                                           const Options<double>& options = {},
-                                           const QualityOptions<double>& qoptions = {},
-                                           const RobustOptions<double>& robust = {}) {
+template <typename Lazy = void>  // a template only so that it is compiled where it is called
+Screening<double> robust_adjustment(const Problem<double>& problem,
+                                    const Options<double>& options = {},
+                                    const QualityOptions<double>& qoptions = {},
+                                    const RobustOptions<double>& robust = {}) {
   return detail::robust_adjustment<double>(problem, nullptr, options, qoptions, robust);
 }
 

@@ -1039,7 +1039,8 @@ bool same_minimum(const ExteriorOrientation<Scalar>& a, const ExteriorOrientatio
 /// of the image frame) and the normal of the plane of the first three ground points; 1 = the
 /// image plane parallel to theirs (a vertical aerial image of level ground, a façade taken
 /// square on), the geometry of most photographs.
-inline double plausibility(const Problem<double>& problem, const ExteriorOrientation<double>& eo) {
+template <typename Lazy = void>  // a template only so that it is compiled where it is called
+double plausibility(const Problem<double>& problem, const ExteriorOrientation<double>& eo) {
   const Eigen::Matrix3d M = rotation_matrix(eo.omega, eo.phi, eo.kappa);
   const auto& P = problem.points;
   const Eigen::Vector3d normal = (P[1].ground - P[0].ground).cross(P[2].ground - P[0].ground);
@@ -1049,10 +1050,10 @@ inline double plausibility(const Problem<double>& problem, const ExteriorOrienta
 /// Adjusts from every distinct closed-form hypothesis (few points only) and keeps the distinct
 /// usable minima whose vᵀPv is within Options::alternative_vtpv_ratio of the best, best first,
 /// as `alternatives` of `report` (which becomes the best of them).
-inline void search_alternatives(const Problem<double>& problem, const PointScan<double>& scan,
-                                const ClosedFormResult& cf, const Options<double>& options,
-                                Report<double>& report,
-                                const ExteriorOrientation<double>* nearest_to) {
+template <typename Lazy = void>  // a template only so that it is compiled where it is called
+void search_alternatives(const Problem<double>& problem, const PointScan<double>& scan,
+                         const ClosedFormResult& cf, const Options<double>& options,
+                         Report<double>& report, const ExteriorOrientation<double>* nearest_to) {
   const double scale = scene_scale(problem);
   std::vector<Report<double>> minima;
   if (report.usable()) minima.push_back(report);
@@ -1178,7 +1179,8 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
 /// Gauss–Newton; with few points (Options::alternatives_max_points) every distinct closed-form
 /// hypothesis is adjusted too, and the other minima within Options::alternative_vtpv_ratio of the
 /// best are listed as `alternatives` (for exactly 3 points: the other exact solutions).
-inline Report<double> solve(const Problem<double>& problem, const Options<double>& options = {}) {
+template <typename Lazy = void>  // a template only so that it is compiled where it is called
+Report<double> solve(const Problem<double>& problem, const Options<double>& options = {}) {
   Report<double> report;
   detail::PointScan<double> scan;
   if (!detail::precheck(problem, options, report, &scan)) return report;

@@ -5,6 +5,7 @@ add_executable(resect main.cpp)
 target_link_libraries(resect PRIVATE resection::resection resection_instantiations CLI11::CLI11
   nlohmann_json::nlohmann_json)
 resection_warnings(resect)
+resection_test_options(resect)
 # build/<preset>/resect, the path the README's quick start runs.
 set_target_properties(resect PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 

@@ -27,6 +27,20 @@ RESECTION_EXTERN template Quality<double> assess<double>(const Problem<double>&,
 RESECTION_EXTERN template SimulationReport<double> simulate<double>(
     const Problem<double>&, const ExteriorOrientation<double>&, const SimulationOptions<double>&,
     const Options<double>&);
+// The double-only functions that are templates only so that they are compiled where called.
+RESECTION_EXTERN template Report<double> solve<void>(const Problem<double>&,
+                                                     const Options<double>&);
+RESECTION_EXTERN template ClosedFormResult closed_form_start<void>(const Problem<double>&,
+                                                                   const ClosedFormOptions&);
+RESECTION_EXTERN template Screening<double> data_snooping<void>(const Problem<double>&,
+                                                                const Options<double>&,
+                                                                const QualityOptions<double>&);
+RESECTION_EXTERN template Screening<double> robust_adjustment<void>(const Problem<double>&,
+                                                                    const Options<double>&,
+                                                                    const QualityOptions<double>&,
+                                                                    const RobustOptions<double>&);
+RESECTION_EXTERN template CameraConversion from_opencv<void>(const OpenCvCamera&, int, int, double,
+                                                             int);
 namespace detail {
 RESECTION_EXTERN template void adjust_from<double>(const Problem<double>&, const PointScan<double>&,
                                                    const ExteriorOrientation<double>&,

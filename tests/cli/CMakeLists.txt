@@ -279,6 +279,7 @@ target_link_libraries(test_cli_text PRIVATE resection::resection resection_insta
   resection_catch_main)
 target_include_directories(test_cli_text PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
 resection_warnings(test_cli_text)
+resection_test_options(test_cli_text)
 catch_discover_tests(test_cli_text TEST_PREFIX "cli text: ")
 resection_cli_test(plot_unwritable EXIT 3 ARGS --plot /nonexistent-dir/plot.svg "${_data}/exercise.txt"
   STDERR "plot\\.svg: cannot write the SVG file")
