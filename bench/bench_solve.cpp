@@ -2,7 +2,9 @@
 // instead (OpenCV solvePnP SOLVEPNP_ITERATIVE, Ceres with an analytic cost and
 // DENSE_NORMAL_CHOLESKY, ceres::TinySolver) on the same problems from the same approximation,
 // and prints each solver's difference from a long-double reference solution next to its time.
-// A plain steady_clock harness: medians over repetitions, one core (but the parallel batch).
+// A plain steady_clock harness: medians over repetitions, the solvers of a problem timed in
+// interleaved rounds (but those of 10⁶ points, each in a child process for its memory), one
+// core (but the parallel batch).
 //
 //   cmake --preset release && cmake --build --preset release && build/release/bench/resection-bench
 //   build/release/bench/resection-bench --json      # an array of {case, solver, median_us, ...}
@@ -74,6 +76,37 @@ double median_us(F&& f, double budget_s = 2.0) {
   }
   std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
   return t[t.size() / 2];
+}
+
+// Medians [µs] of several functions timed in interleaved rounds: each round times every function
+// once (`inner` calls of it, about 20 ms), so that a change of the machine's speed during the
+// run (a virtual machine's neighbours) affects all of them alike and their ratios stay
+// comparable; 3 to 15 rounds, as many as fit in budget_s per function.
+std::vector<double> interleaved_median_us(const std::vector<std::function<void()>>& fs,
+                                          double budget_s = 2.0) {
+  std::vector<int> inner;
+  double round_s = 0;
+  for (const auto& f : fs) {
+    const auto t0 = Clock::now();
+    f();  // warm-up, and a first estimate
+    const double once = std::max(seconds_since(t0), 1e-8);
+    inner.push_back(std::max(1, int(0.02 / once)));
+    round_s += once * inner.back();
+  }
+  const int rounds = std::clamp(int(budget_s * double(fs.size()) / round_s), 3, 15);
+  std::vector<std::vector<double>> t(fs.size());
+  for (int r = 0; r < rounds; ++r)
+    for (std::size_t k = 0; k < fs.size(); ++k) {
+      const auto t0 = Clock::now();
+      for (int i = 0; i < inner[k]; ++i) fs[k]();
+      t[k].push_back(seconds_since(t0) * 1e6 / inner[k]);
+    }
+  std::vector<double> medians;
+  for (auto& tk : t) {
+    std::nth_element(tk.begin(), tk.begin() + tk.size() / 2, tk.end());
+    medians.push_back(tk[tk.size() / 2]);
+  }
+  return medians;
 }
 
 struct Row {
@@ -175,21 +208,42 @@ void single_case(const std::string& name, const resection::Problem<double>& prob
   const Pose ref = bench::reference_solution(problem, reference_start);
   const bench::PeerProblem peer = bench::prepare(problem);
   const double budget = problem.points.size() >= 100000 ? 6.0 : 2.0;
-  for (const auto& s : solvers()) {
-    if (approximation == nullptr && s.needs_start) continue;
-    auto run = [&]() {
+  std::vector<Solver> active;
+  for (const auto& s : solvers())
+    if (approximation != nullptr || !s.needs_start) active.push_back(s);
+  std::vector<Row> out;
+  if (child) {
+    // One child process per solver, for its peak resident memory; timed one after the other.
+    for (const auto& s : active) {
+      Row r = in_child([&]() {
+        Row c;
+        c.input_rss_mib = current_rss_mib();
+        const Pose p = s.solve(problem, peer, approximation);
+        bench::difference(p, ref, c.diff_m, c.diff_deg);
+        c.median_us = median_us([&] { s.solve(problem, peer, approximation); }, budget);
+        return c;
+      });
+      out.push_back(r);
+    }
+  } else {
+    std::vector<std::function<void()>> calls;
+    for (const auto& s : active) {
       Row r;
-      r.input_rss_mib = current_rss_mib();
       const Pose p = s.solve(problem, peer, approximation);
       bench::difference(p, ref, r.diff_m, r.diff_deg);
-      r.median_us = median_us([&] { s.solve(problem, peer, approximation); }, budget);
-      return r;
-    };
-    Row r = child ? in_child(run) : run();
+      out.push_back(r);
+      calls.emplace_back(
+          [&s, &problem, &peer, approximation] { s.solve(problem, peer, approximation); });
+    }
+    const std::vector<double> medians = interleaved_median_us(calls, budget);
+    for (std::size_t k = 0; k < out.size(); ++k) out[k].median_us = medians[k];
+  }
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    Row& r = out[k];
     r.case_name = name;
-    r.solver = s.name;
+    r.solver = active[k].name;
     rows.push_back(r);
-    std::fprintf(stderr, "  %-18s %-18s %12.3f us\n", name.c_str(), s.name.c_str(), r.median_us);
+    std::fprintf(stderr, "  %-18s %-18s %12.3f us\n", name.c_str(), r.solver.c_str(), r.median_us);
   }
 }
 

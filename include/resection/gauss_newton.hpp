@@ -41,6 +41,15 @@
 
 #include "detail/not_computed.hpp"
 
+/// Unrolls the loop that follows (completely when its trip count is a compile-time constant ≤ 8:
+/// the fixed-size 6×6 factorisation, whose nested loops GCC does not unroll by itself; Clang
+/// does).
+#if defined(__GNUC__) && !defined(__clang__)
+#define RESECTION_UNROLL _Pragma("GCC unroll 8")
+#else
+#define RESECTION_UNROLL
+#endif
+
 namespace resection {
 
 /// Accumulates the normal equations N = AᵀPA, g = AᵀPr and vᵀPv = rᵀPr block by block.
@@ -152,6 +161,7 @@ class ScaledCholesky {
     const Eigen::Index u = N.rows();
     min_pivot_ = Scalar(0);
     Vector inv_diag(u);  // 1/N_jj, off the factorisation's chain of divisions
+    RESECTION_UNROLL
     for (Eigen::Index i = 0; i < u; ++i) {
       const Scalar n = N(i, i);
       if (!(n > Scalar(0)) || !isfinite(n)) {
@@ -163,11 +173,16 @@ class ScaledCholesky {
     }
     // Strict lower triangle of L_: first N, then L; its strict upper triangle holds L_jk·p_k
     // (row k, column j) for the updates.
-    for (Eigen::Index j = 0; j < u; ++j)
+    RESECTION_UNROLL
+    for (Eigen::Index j = 0; j < u; ++j) {
+      RESECTION_UNROLL
       for (Eigen::Index i = j + 1; i < u; ++i) L_(i, j) = N(i, j);
+    }
     Scalar min_pivot = Scalar(1);
+    RESECTION_UNROLL
     for (Eigen::Index j = 0; j < u; ++j) {
       Scalar pivot = diag_(j);
+      RESECTION_UNROLL
       for (Eigen::Index k = 0; k < j; ++k) pivot -= L_(j, k) * L_(k, j);
       const Scalar scaled = pivot * inv_diag(j);  // the pivot of D·N·D
       if (!(scaled > Scalar(0)) || !isfinite(scaled)) {
@@ -177,8 +192,10 @@ class ScaledCholesky {
       if (scaled < min_pivot) min_pivot = scaled, smallest_pivot_ = j;
       const Scalar inv = Scalar(1) / pivot;
       inv_pivot_(j) = inv;
+      RESECTION_UNROLL
       for (Eigen::Index i = j + 1; i < u; ++i) {
         Scalar a = L_(i, j);
+        RESECTION_UNROLL
         for (Eigen::Index k = 0; k < j; ++k) a -= L_(i, k) * L_(k, j);
         L_(j, i) = a;  // L_ij·p_j
         L_(i, j) = a * inv;
@@ -193,11 +210,17 @@ class ScaledCholesky {
   Vector solve(const Vector& b) const {
     const Eigen::Index u = b.size();
     Vector z = b;
-    for (Eigen::Index i = 0; i < u; ++i)  // L·y = b
+    RESECTION_UNROLL
+    for (Eigen::Index i = 0; i < u; ++i) {  // L·y = b
+      RESECTION_UNROLL
       for (Eigen::Index k = 0; k < i; ++k) z(i) -= L_(i, k) * z(k);
+    }
     z.array() *= inv_pivot_.array();
-    for (Eigen::Index i = u - 1; i >= 0; --i)  // Lᵀ·w = diag(p)⁻¹·y
+    RESECTION_UNROLL
+    for (Eigen::Index i = u - 1; i >= 0; --i) {  // Lᵀ·w = diag(p)⁻¹·y
+      RESECTION_UNROLL
       for (Eigen::Index k = i + 1; k < u; ++k) z(i) -= L_(k, i) * z(k);
+    }
     return z;
   }
 

@@ -19,11 +19,12 @@ namespace resection {
 
 /// Variance factor, covariances, standard deviations and correlations of an estimate.
 /// Every field is NaN until computed; σ̂0² and the a-posteriori quantities stay NaN when the
-/// redundancy is 0.
-template <typename Scalar, int NumParams>
+/// redundancy is 0. NumParams = Eigen::Dynamic with MaxParams fixed: matrices of up to MaxParams
+/// rows kept inside the object (no heap allocation).
+template <typename Scalar, int NumParams, int MaxParams = NumParams>
 struct Precision {
-  using Matrix = Eigen::Matrix<Scalar, NumParams, NumParams>;
-  using Vector = Eigen::Matrix<Scalar, NumParams, 1>;
+  using Matrix = Eigen::Matrix<Scalar, NumParams, NumParams, 0, MaxParams, MaxParams>;
+  using Vector = Eigen::Matrix<Scalar, NumParams, 1, 0, MaxParams, 1>;
 
   int redundancy = 0;                                                ///< r = n − u
   Scalar vtpv = std::numeric_limits<Scalar>::quiet_NaN();            ///< vᵀPv
@@ -34,6 +35,20 @@ struct Precision {
   Matrix correlation = detail::not_computed<Matrix>();  ///< ρij = Qij/√(Qii·Qjj), Q = N⁻¹
   Vector std_dev = detail::not_computed<Vector>();      ///< √diag(σ̂0²·N⁻¹)
   Vector std_dev_apriori = detail::not_computed<Vector>();  ///< √diag(σ0²·N⁻¹)
+
+  /// The same precision from another storage (e.g. the fixed-size one into a dynamic one).
+  template <int OtherParams, int OtherMax>
+  Precision& operator=(const Precision<Scalar, OtherParams, OtherMax>& other) {
+    redundancy = other.redundancy;
+    vtpv = other.vtpv;
+    sigma0_squared = other.sigma0_squared;
+    covariance = other.covariance;
+    covariance_apriori = other.covariance_apriori;
+    correlation = other.correlation;
+    std_dev = other.std_dev;
+    std_dev_apriori = other.std_dev_apriori;
+    return *this;
+  }
 };
 
 /// The precision from Q = N⁻¹, vᵀPv, the redundancy r = n − u and the a-priori σ0 (1).

@@ -259,7 +259,7 @@ struct Report : Solution<Scalar> {
   std::vector<int> parameter_index;
   /// σ̂0², covariances, std devs and correlations of all adjusted parameters (units: m, rad, mm,
   /// mm⁻², ...). `precision` is its exterior part (a fixed parameter: variance 0, ρ NaN).
-  Precision<Scalar, Eigen::Dynamic> parameters;
+  Precision<Scalar, Eigen::Dynamic, kNumTheta> parameters;
   /// Std devs of the interior orientation in IopIndex order, a posteriori and a priori; NaN for
   /// the parameters not estimated.
   Eigen::Matrix<Scalar, kNumIop, 1> iop_std_dev =
@@ -318,11 +318,9 @@ class ResectionModel {
   template <class Acc>
   Eigen::Index linearize(const Vector& x, Acc& acc) const {
     const std::size_t step = step_;
-    using std::cos;
-    using std::sin;
-    const Scalar sk = sin(x(5)), ck = cos(x(5));  // the sines and cosines once
-    const Matrix3<Scalar> M =
-        detail::rotation_from_sincos(sin(x(3)), cos(x(3)), sin(x(4)), cos(x(4)), sk, ck);
+    const Trig& t = trig(x);  // the sines and cosines once
+    const Scalar sk = t.s[2], ck = t.c[2];
+    const Matrix3<Scalar> M = detail::rotation_from_sincos(t.s[0], t.c[0], t.s[1], t.c[1], sk, ck);
     // d = (X − g) − (X0 − g): X − g first, exact for UTM-sized X near g (Sterbenz).
     const Vector3<Scalar> g0 = centroid_, c = x.template head<3>();
     const Scalar f = problem_.interior.f, x0 = problem_.interior.x0, y0 = problem_.interior.y0;
@@ -367,7 +365,9 @@ class ResectionModel {
   /// at x the residuals v = F(x) − Lb [mm] (into the vector given to record_residuals(), if any)
   /// and the index of the first point with Qz ≥ 0, on or behind the camera (first_behind()).
   Scalar vtpv(const Vector& x) const {
-    const Matrix3<Scalar> M = rotation_matrix(x(3), x(4), x(5));  // no derivatives needed
+    const Trig& t = trig(x);
+    const Matrix3<Scalar> M =
+        detail::rotation_from_sincos(t.s[0], t.c[0], t.s[1], t.c[1], t.s[2], t.c[2]);
     const Vector3<Scalar> centre = x.template head<3>();
     const auto& io = problem_.interior;
     std::vector<Vector2<Scalar>>* out = residuals_;
@@ -403,12 +403,54 @@ class ResectionModel {
   }
 
  private:
+  /// sin and cos of ω, φ, κ.
+  struct Trig {
+    Scalar angle[3], s[3], c[3];
+    bool valid = false;
+  };
+
+  /// sin and cos of the angles of x. An angle within 2⁻⁷ rad of that of the previous call (the
+  /// adjuster's corrections) by the angle-addition formulas, sin(a + δ) = sin a·cos δ + cos a·sin δ
+  /// and cos(a + δ) = cos a·cos δ − sin a·sin δ, with sin δ and cos δ from their Taylor series to
+  /// δ⁷ and δ⁸ (truncation below 10⁻²⁴·|δ|): a few ulp from std::sin/cos at a fifth of the cost;
+  /// any other angle by std::sin/cos. So the model is for one thread at a time.
+  const Trig& trig(const Vector& x) const {
+    using std::abs;
+    using std::cos;
+    using std::sin;
+    Trig& t = trig_;
+    for (int k = 0; k < 3; ++k) {
+      const Scalar a = x(3 + k);
+      const Scalar d = a - t.angle[k];
+      if (t.valid && abs(d) <= Scalar(0.0078125)) {
+        if (d == Scalar(0)) continue;
+        const Scalar d2 = d * d;
+        const Scalar sd =
+            d *
+            (Scalar(1) - d2 * (Scalar(1) / 6 - d2 * (Scalar(1) / 120 - d2 * (Scalar(1) / 5040))));
+        const Scalar cd_minus_1 =
+            -d2 * (Scalar(0.5) -
+                   d2 * (Scalar(1) / 24 - d2 * (Scalar(1) / 720 - d2 * (Scalar(1) / 40320))));
+        const Scalar s0 = t.s[k], c0 = t.c[k];
+        t.s[k] = s0 + (s0 * cd_minus_1 + c0 * sd);
+        t.c[k] = c0 + (c0 * cd_minus_1 - s0 * sd);
+      } else {
+        t.s[k] = sin(a);
+        t.c[k] = cos(a);
+      }
+      t.angle[k] = a;
+    }
+    t.valid = true;
+    return t;
+  }
+
   const Problem<Scalar>& problem_;
   Vector3<Scalar> centroid_;
   Vector2<Scalar> w_;     // diagonal of P = diag(1/σx², 1/σy²)
   std::size_t step_ = 1;  // every step_-th point (a subsample when > 1)
   std::vector<Vector2<Scalar>>* residuals_ = nullptr;  // not with step_ > 1
   mutable std::ptrdiff_t first_behind_ = -1;
+  mutable Trig trig_;  // of the last linearize() or vtpv()
 };
 
 /// What one pass over the points finds before the adjustment.
@@ -997,16 +1039,7 @@ void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
   if (scan.plain) {
     adjust_plain(problem, scan, approximation, options, report);
     report.parameter_index = {kX0, kY0, kZ0, kOmega, kPhi, kKappa};
-    const auto& e = report.precision;
-    auto& a = report.parameters;
-    a.redundancy = e.redundancy;
-    a.vtpv = e.vtpv;
-    a.sigma0_squared = e.sigma0_squared;
-    a.covariance = e.covariance;
-    a.covariance_apriori = e.covariance_apriori;
-    a.correlation = e.correlation;
-    a.std_dev = e.std_dev;
-    a.std_dev_apriori = e.std_dev_apriori;
+    report.parameters = report.precision;
   } else {
     adjust_general(problem, scan, approximation, options, report);
   }
