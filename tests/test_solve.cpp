@@ -485,6 +485,35 @@ TEST_CASE("the plain model's N = Bᵀ·ΣHᵀPH·B equals Σ JᵀPJ of the colli
   }
 }
 
+TEST_CASE("the model's sines and cosines by angle addition agree with std::sin and std::cos",
+          "[solve][normal_equations]") {
+  // One model along a path of small corrections (angle addition) with a few large ones between
+  // (std::sin/cos again), against a fresh model at each point of the path (std::sin/cos alone).
+  resection::ExteriorOrientation<double> truth;
+  const auto problem = tilted_scene(4, &truth);
+  const Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  resection::detail::ResectionModel<double> walker(problem, g);
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> U(-1, 1);
+  Eigen::Matrix<double, 6, 1> x = truth.to_vector();
+  for (int step = 0; step < 60; ++step) {
+    const double size = step % 20 == 19 ? 0.3 : 0.0078;  // every 20th beyond 2⁻⁷ rad
+    for (int k = 3; k < 6; ++k)
+      if (step % 7 != 3 || k != 4) x(k) += size * U(rng);  // sometimes φ unchanged
+    x.head<3>() += Eigen::Vector3d(U(rng), U(rng), U(rng));
+    Captured walked, fresh;
+    walker.linearize(x, walked);
+    resection::detail::ResectionModel<double> direct(problem, g);
+    direct.linearize(x, fresh);
+    INFO("step " << step);
+    CHECK((walked.N - fresh.N).cwiseAbs().maxCoeff() <= 1e-13 * fresh.N.cwiseAbs().maxCoeff());
+    CHECK((walked.g - fresh.g).cwiseAbs().maxCoeff() <= 1e-12 * fresh.g.cwiseAbs().maxCoeff());
+    CHECK(walked.vtpv == Approx(fresh.vtpv).epsilon(1e-12));
+    resection::detail::ResectionModel<double> direct2(problem, g);
+    CHECK(walker.vtpv(x) == Approx(direct2.vtpv(x)).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("the subsampled first iterations give the answer of the adjustment on all points",
           "[solve][subsample]") {
   const auto scene = testdata::near_vertical(30000, 31, 0.005);
