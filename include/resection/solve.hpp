@@ -403,9 +403,11 @@ class ResectionModel {
   }
 
  private:
-  /// sin and cos of ω, φ, κ.
+  /// sin and cos of ω, φ, κ [rad], valid after the first call of trig().
   struct Trig {
-    Scalar angle[3], s[3], c[3];
+    Scalar angle[3] = {Scalar(0), Scalar(0), Scalar(0)};
+    Scalar s[3] = {Scalar(0), Scalar(0), Scalar(0)};
+    Scalar c[3] = {Scalar(1), Scalar(1), Scalar(1)};
     bool valid = false;
   };
 
