@@ -55,6 +55,30 @@ TEST_CASE("snooping reports what it removed and leaves a clean adjustment", "[ou
   CHECK(clean.message.find("nothing removed") != std::string::npos);
 }
 
+TEST_CASE("snooping removes the same points when the quality records are not stored",
+          "[outliers]") {
+  // Two blunders among 20 points: two rounds remove them, a third finds nothing; the rounds'
+  // decisions use the worst statistic alone, so QualityOptions::store_points changes none.
+  auto s = testdata::near_vertical(20, 31, 0.005);
+  s.problem.points[4].image(0) += 0.15;
+  s.problem.points[13].image(1) -= 0.12;
+  resection::QualityOptions<double> lean;
+  lean.store_points = false;
+  const auto a = resection::data_snooping(s.problem, s.approximation);
+  const auto b = resection::data_snooping(s.problem, s.approximation, {}, lean);
+  REQUIRE(a.rejected.size() == 2);
+  CHECK(a.rejected[0].index + a.rejected[1].index == 4 + 13);
+  REQUIRE(b.rejected.size() == a.rejected.size());
+  for (std::size_t i = 0; i < a.rejected.size(); ++i) {
+    CHECK(b.rejected[i].index == a.rejected[i].index);
+    CHECK(b.rejected[i].statistic == a.rejected[i].statistic);
+  }
+  CHECK(b.kept == a.kept);
+  CHECK(b.quality.points.empty());
+  CHECK(a.quality.points.size() == 18);
+  CHECK(b.quality.worst_statistic == a.quality.worst_statistic);
+}
+
 TEST_CASE("snooping refuses to remove anything at redundancy 2", "[outliers]") {
   auto s = testdata::near_vertical(4, 3, 0.005);  // 8 observations, 6 unknowns
   s.problem.points[1].image(0) += 0.2;            // 40σ

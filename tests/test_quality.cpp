@@ -179,3 +179,94 @@ TEST_CASE("false alarms of the w-test on clean scenes: rate alpha0 within 30 per
   CHECK(rate > 0.7 * 0.001);
   CHECK(rate < 1.3 * 0.001);
 }
+
+namespace {
+// a == b, or both NaN.
+bool same(double a, double b) {
+  return a == b || (std::isnan(a) && std::isnan(b));
+}
+template <class M>
+bool same(const M& a, const M& b) {
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    if (!same(a.data()[i], b.data()[i])) return false;
+  return true;
+}
+bool same(const resection::PointQuality<double>& a, const resection::PointQuality<double>& b) {
+  return same(a.redundancy, b.redundancy) && same(a.w, b.w) && same(a.tau, b.tau) &&
+         same(a.mdb, b.mdb) && same(a.external, b.external) &&
+         same(a.external_max, b.external_max) && a.flagged == b.flagged;
+}
+}  // namespace
+
+TEST_CASE("PointAssessor gives assess()'s records one at a time; store_points = false keeps none",
+          "[quality]") {
+  // Scenes of the fixed-size path (the seed's model, w and τ) and of the general one (weighted
+  // ground points), each with a blunder so that some points are flagged.
+  struct Case {
+    const char* name;
+    resection::Problem<double> problem;
+    resection::ExteriorOrientation<double> approximation;
+    bool tau;
+    bool blunder;  // one point 40σ off: flagged
+  };
+  std::vector<Case> cases;
+  {
+    auto s = testdata::near_vertical(30, 11, 0.005);
+    s.problem.points[7].image(1) += 0.2;  // 40σ
+    cases.push_back({"seed's model, w", s.problem, s.approximation, false, true});
+    cases.push_back({"seed's model, tau", s.problem, s.approximation, true, true});
+    s.problem.ground_sigma << 0.05, 0.05, 0.1;
+    cases.push_back({"weighted ground points", s.problem, s.approximation, false, true});
+  }
+  cases.push_back({"the exercise", testdata::exercise_problem(), testdata::exercise_approximation(),
+                   false, false});
+  for (const auto& c : cases) {
+    SECTION(c.name) {
+      const auto report = resection::solve(c.problem, c.approximation);
+      REQUIRE(report.usable());
+      resection::QualityOptions<double> o;
+      o.tau_test = c.tau;
+      const auto q = resection::assess(c.problem, report, o);
+      REQUIRE(q.computed);
+      REQUIRE(q.points.size() == c.problem.points.size());
+      o.store_points = false;
+      const auto lean = resection::assess(c.problem, report, o);
+      CHECK(lean.computed);
+      CHECK(lean.points.empty());
+      CHECK(lean.worst_point == q.worst_point);
+      CHECK(lean.worst_coordinate == q.worst_coordinate);
+      CHECK(same(lean.worst_statistic, q.worst_statistic));
+      CHECK(same(lean.critical, q.critical));
+      CHECK(same(lean.delta0, q.delta0));
+      std::size_t flagged = 0;
+      const resection::PointAssessor<double> assessor(c.problem, report, o);
+      REQUIRE(assessor.valid());
+      for (std::size_t i = 0; i < q.points.size(); ++i) {
+        const auto& pq = q.points[i];
+        // The flag from its definition: |w| (or |τ|) of x or y beyond the critical value.
+        const auto& t = c.tau ? pq.tau : pq.w;
+        const bool beyond = std::abs(t(0)) > q.critical || std::abs(t(1)) > q.critical;
+        CHECK(pq.flagged == beyond);
+        flagged += beyond ? 1 : 0;
+        // external_max from its definition: max_jk |external_jk| / σ_j (a-priori).
+        double em = 0;
+        for (int j = 0; j < 6; ++j)
+          for (int k = 0; k < 2; ++k)
+            em = std::max(em, std::abs(pq.external(j, k)) / report.precision.std_dev_apriori(j));
+        CHECK(pq.external_max == em);
+        CHECK(same(assessor.point(i), pq));
+        const auto tests = assessor.tests(i);
+        CHECK((same(tests.redundancy, pq.redundancy) && same(tests.w, pq.w) &&
+               same(tests.tau, pq.tau) && tests.flagged == pq.flagged));
+      }
+      CHECK((flagged >= 1) == c.blunder);
+      CHECK(q.num_flagged == flagged);
+      CHECK(lean.num_flagged == flagged);
+    }
+  }
+  SECTION("not valid for an unusable report") {
+    const auto problem = testdata::exercise_problem();
+    resection::Report<double> unusable;
+    CHECK_FALSE(resection::PointAssessor<double>(problem, unusable).valid());
+  }
+}

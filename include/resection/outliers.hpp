@@ -125,7 +125,8 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
   while (detail::adjust(s, start, options, qoptions)) {
     const auto& q = s.quality;
     const std::size_t worst = std::size_t(q.worst_point);
-    if (q.worst_point < 0 || !q.points[worst].flagged) break;
+    // the worst point is flagged when its statistic is beyond the critical value
+    if (q.worst_point < 0 || !(std::fabs(q.worst_statistic) > q.critical)) break;
     const int r = s.report.precision.redundancy;
     const auto& pt = s.problem.points[worst];
     const std::string stat = std::string(q.tau_test ? "tau" : "w") + "_" +

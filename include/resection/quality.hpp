@@ -55,6 +55,11 @@ struct QualityOptions {
   bool tau_test = false;
   /// Correlations with |ρ| above this are flagged.
   Scalar correlation_limit = Scalar(0.9);
+  /// Keep every point's record in Quality::points (176 bytes each). false: Quality::points stays
+  /// empty, everything else (the worst statistic, num_flagged) is computed as before, and a
+  /// PointAssessor gives any point's record on demand — for a report of 10⁶ points, where
+  /// writing the records to fresh memory costs several times computing them.
+  bool store_points = true;
 };
 
 /// The global test of the variance factor.
@@ -108,7 +113,9 @@ template <typename Scalar = double>
 struct Quality {
   bool computed = false;
   GlobalTest<Scalar> global;
-  std::vector<PointQuality<Scalar>> points;          ///< in the order of the problem's points
+  /// In the order of the problem's points (empty when QualityOptions::store_points is false).
+  std::vector<PointQuality<Scalar>> points;
+  std::size_t num_flagged = 0;                       ///< points with PointQuality::flagged
   bool tau_test = false;                             ///< the flags use τ (else w)
   Scalar critical = detail::not_computed<Scalar>();  ///< z(1 − α0/2), or τ_crit(r, α0)
   Scalar delta0 = detail::not_computed<Scalar>();    ///< z(1 − α0/2) + z(β)
@@ -150,6 +157,167 @@ inline std::string correlation_reason(int i, int j) {
 
 }  // namespace detail
 
+/// The per-point statistics of assess() (PointQuality), one point at a time: what assess()
+/// stores in Quality::points, bit for bit, for a caller that streams them instead of keeping
+/// 176 bytes per point (QualityOptions::store_points = false). The construction takes the parts
+/// shared by all points (Q = N⁻¹, the camera, δ0, the critical value); point(i) then costs a
+/// few hundred flops and, for the seed's model, no heap allocation. It keeps references to
+/// `problem` and `report`, which must outlive it.
+template <typename Scalar>
+class PointAssessor {
+ public:
+  PointAssessor(const Problem<Scalar>& problem, const Report<Scalar>& report,
+                const QualityOptions<Scalar>& options = {})
+      : problem_(problem),
+        report_(report),
+        options_(options),
+        valid_(report.usable() && !problem.points.empty() &&
+               report.residuals.size() == problem.points.size()),
+        u_(int(report.parameter_index.size())),
+        origin_(valid_ ? problem.points.front().ground : Vector3<Scalar>::Zero()),
+        theta_(reduced_theta(report, origin_)),
+        fixed_size_(valid_ && u_ == kNumEop && report.ground.empty() && is_plain(problem)),
+        model_(fixed_size_ || !valid_ ? none_ : problem, origin_, theta_, Scalar(0)),
+        Q6_(fixed_size_ ? Matrix6<Scalar>(report.parameters.covariance_apriori)
+                        : Matrix6<Scalar>::Zero()),
+        cam_(reduced_estimate(report, origin_), report.interior),
+        var_(problem.image_sigma.cwiseAbs2()) {
+    using std::sqrt;
+    const int dof = report.precision.redundancy;
+    delta0_ = Scalar(stats::baarda_delta0(double(options.alpha0), double(options.beta)));
+    critical_ = options.tau_test ? Scalar(stats::tau_critical(dof, double(options.alpha0)))
+                                 : Scalar(stats::normal_quantile(1 - double(options.alpha0) / 2));
+    sigma0_hat_ =
+        dof > 0 ? sqrt(report.precision.sigma0_squared) : std::numeric_limits<Scalar>::quiet_NaN();
+    if (valid_ && !fixed_size_)
+      for (const auto& g : report.ground) model_.set_ground(g.index, g.adjusted - origin_);
+    for (int a = 0; a < u_; ++a) {
+      const int j = report.parameter_index[std::size_t(a)];
+      if (j < kNumEop) adjusted_[std::size_t(j)] = true;
+    }
+  }
+  PointAssessor(const PointAssessor&) = delete;
+  PointAssessor& operator=(const PointAssessor&) = delete;
+
+  /// False when the report is not usable or its residuals were not stored (point() must then
+  /// not be called).
+  bool valid() const { return valid_; }
+  Scalar delta0() const { return delta0_; }      ///< z(1 − α0/2) + z(β)
+  Scalar critical() const { return critical_; }  ///< z(1 − α0/2), or τ_crit(r, α0)
+
+  /// The statistics of point i of the problem (i < number of points; valid() must be true).
+  PointQuality<Scalar> point(std::size_t i) const { return compute<true>(i); }
+
+  /// point(i) without the minimal detectable biases and the external reliability (mdb,
+  /// external, external_max left NaN): the tests alone, for a pass that looks for the worst.
+  PointQuality<Scalar> tests(std::size_t i) const { return compute<false>(i); }
+
+ private:
+  template <bool kReliability>
+  PointQuality<Scalar> compute(std::size_t i) const {
+    using std::abs;
+    using std::isnan;
+    using std::sqrt;
+    const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+    const auto& idx = report_.parameter_index;
+    PointQuality<Scalar> pq;
+    Matrix2<Scalar> Sigma, P, Qvv;
+    Eigen::Matrix<Scalar, 6, 2> ext_gain;  // the exterior rows of Q·Bᵀ·P (0: fixed)
+    if (fixed_size_) {
+      // The seed's model: B = the 2×6 collinearity Jacobian, Σ_i = diag(σx², σy²)/weight_i, no
+      // ground term; fixed-size matrices.
+      const auto& pt = problem_.points[i];
+      Matrix26<Scalar> J;
+      cam_.project(pt.ground - origin_, J);
+      Sigma << var_(0) / pt.weight, Scalar(0), Scalar(0), var_(1) / pt.weight;
+      P << pt.weight / var_(0), Scalar(0), Scalar(0), pt.weight / var_(1);
+      const Eigen::Matrix<Scalar, 6, 2> QBt = Q6_.lazyProduct(J.transpose());
+      Qvv = Sigma - J.lazyProduct(QBt);
+      ext_gain.col(0) = QBt.col(0) * P(0, 0);
+      ext_gain.col(1) = QBt.col(1) * P(1, 1);
+    } else {
+      const auto& Q = report_.parameters.covariance_apriori;
+      const auto d = detail::point_design(model_, theta_, i);
+      const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> QBt = Q.lazyProduct(d.B.transpose());
+      Sigma = d.Sigma;
+      P = d.P;
+      Qvv = d.Sigma - d.B.lazyProduct(QBt) - d.ground_term;
+      const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> gain = QBt * d.P;  // Q·Bᵀ·P
+      ext_gain.setZero();
+      for (int a = 0; a < u_; ++a)
+        if (idx[std::size_t(a)] < kNumEop) ext_gain.row(idx[std::size_t(a)]) = gain.row(a);
+    }
+    const Vector2<Scalar>& v = report_.residuals[i];
+    for (int k = 0; k < 2; ++k) {
+      const Scalar qvv = Qvv(k, k) > Scalar(0) ? Qvv(k, k) : Scalar(0);
+      // r_k = (Qvv·P)_kk; with a diagonal P that is Qvv_kk/σ_k². It lies in [0, 1]; the
+      // difference Σ − B·Q·Bᵀ cancels to rounding where r ≈ 0 or 1 (found by fuzz_solve:
+      // −1e-6 with r = 0 and weighted ground points), so it is clamped into that range.
+      const Scalar r = std::min(Scalar(1), std::max(Scalar(0), Scalar((Qvv * P)(k, k))));
+      pq.redundancy(k) = r;
+      pq.w(k) = qvv > Scalar(0) ? v(k) / sqrt(qvv) : nan;
+      pq.tau(k) = qvv > Scalar(0) ? v(k) / (sigma0_hat_ * sqrt(qvv)) : nan;
+      const Scalar t = options_.tau_test ? pq.tau(k) : pq.w(k);
+      if (abs(t) > critical_) pq.flagged = true;
+      if constexpr (kReliability) {
+        const Scalar s_k = sqrt(Sigma(k, k));
+        pq.mdb(k) =
+            r > Scalar(0) ? delta0_ * s_k / sqrt(r) : std::numeric_limits<Scalar>::infinity();
+        // ∇x = Q·Bᵀ·P·e_k·∇, its exterior part.
+        for (int j = 0; j < kNumEop; ++j)
+          pq.external(j, k) = adjusted_[std::size_t(j)] ? ext_gain(j, k) * pq.mdb(k) : Scalar(0);
+      }
+    }
+    if constexpr (kReliability) {
+      // max_jk |external_jk|/σ_j (NaN quotients ignored) as max_j (max_k |external_jk|)/σ_j:
+      // the same number (a correctly rounded division is monotonic), one division per parameter.
+      Scalar em(0);
+      for (int a = 0; a < u_; ++a) {
+        const int j = idx[std::size_t(a)];
+        if (j >= kNumEop) continue;
+        const Scalar e0 = abs(pq.external(j, 0)), e1 = abs(pq.external(j, 1));
+        const Scalar e = (e1 > e0 || isnan(e0)) ? e1 : e0;  // the larger; NaN only if both are
+        em = std::max(em, e / report_.precision.std_dev_apriori(j));
+      }
+      pq.external_max = em;
+    }
+    return pq;
+  }
+
+  // θ with the position reduced to the first point (to keep digits).
+  static VectorTheta<Scalar> reduced_theta(const Report<Scalar>& report,
+                                           const Vector3<Scalar>& origin) {
+    VectorTheta<Scalar> theta;
+    theta << report.estimate.to_vector(), report.interior.to_vector();
+    theta.template head<3>() -= origin;
+    return theta;
+  }
+  static ExteriorOrientation<Scalar> reduced_estimate(const Report<Scalar>& report,
+                                                      const Vector3<Scalar>& origin) {
+    ExteriorOrientation<Scalar> eo = report.estimate;
+    eo.position -= origin;
+    return eo;
+  }
+
+  const Problem<Scalar>& problem_;
+  const Report<Scalar>& report_;
+  QualityOptions<Scalar> options_;
+  bool valid_;
+  int u_;  // adjusted parameters
+  Vector3<Scalar> origin_;
+  VectorTheta<Scalar> theta_;
+  bool fixed_size_;  // the seed's model: the fixed-size path
+  // The general model (its design blocks), built on the problem only when needed (the model
+  // keeps a reference: `none_` lives as long as it).
+  const Problem<Scalar> none_;
+  detail::GeneralModel<Scalar> model_;
+  Matrix6<Scalar> Q6_;  // Q of the fixed-size path
+  Collinearity<Scalar> cam_;
+  Vector2<Scalar> var_;                   // σx², σy²
+  std::array<bool, kNumEop> adjusted_{};  // the exterior parameters in x
+  Scalar delta0_, critical_, sigma0_hat_;
+};
+
 /// The quality control of a usable adjustment `report` of `problem` (with its residuals stored).
 template <typename Scalar>
 Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& report,
@@ -179,100 +347,32 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
     q.global.upper = Scalar(stats::chi2_quantile(1 - double(options.alpha) / 2, dof));
     q.global.passed = q.global.lower <= q.global.statistic && q.global.statistic <= q.global.upper;
   }
-  q.delta0 = Scalar(stats::baarda_delta0(double(options.alpha0), double(options.beta)));
-  q.critical = options.tau_test ? Scalar(stats::tau_critical(dof, double(options.alpha0)))
-                                : Scalar(stats::normal_quantile(1 - double(options.alpha0) / 2));
-  const Scalar sigma0_hat = dof > 0 ? sqrt(prec.sigma0_squared) : nan;
 
-  // Per point, with the design at the estimate (reduced to the first point, to keep digits).
+  // Per point.
+  const PointAssessor<Scalar> assessor(problem, report, options);
+  q.delta0 = assessor.delta0();
+  q.critical = assessor.critical();
   const auto& all = report.parameters;
   const auto& idx = report.parameter_index;
   const int u = int(idx.size());
-  const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& Q = all.covariance_apriori;
-  const Vector3<Scalar> origin = problem.points.front().ground;
-  VectorTheta<Scalar> theta;
-  theta << report.estimate.to_vector(), report.interior.to_vector();
-  theta.template head<3>() -= origin;
-  // The seed's model: the same quantities with fixed-size matrices (B = the 2×6 collinearity
-  // Jacobian, Σ_i = diag(σx², σy²)/weight_i, no ground term), no heap allocation per point.
-  const bool fixed_size = u == kNumEop && report.ground.empty() && is_plain(problem);
-  // The general model (its design blocks), built on the problem only when needed (the model
-  // keeps a reference: `none` lives as long as it).
-  const Problem<Scalar> none;
-  detail::GeneralModel<Scalar> model(fixed_size ? none : problem, origin, theta, Scalar(0));
-  if (!fixed_size)
-    for (const auto& g : report.ground) model.set_ground(g.index, g.adjusted - origin);
-  const Matrix6<Scalar> Q6 = fixed_size ? Matrix6<Scalar>(Q) : Matrix6<Scalar>::Zero();
-  ExteriorOrientation<Scalar> eo = report.estimate;
-  eo.position -= origin;
-  const Collinearity<Scalar> cam(eo, report.interior);
-  const Vector2<Scalar> var = problem.image_sigma.cwiseAbs2();  // σx², σy²
-  std::array<bool, kNumEop> adjusted{};                         // the exterior parameters in x
-  for (int a = 0; a < u; ++a)
-    if (idx[std::size_t(a)] < kNumEop) adjusted[std::size_t(idx[std::size_t(a)])] = true;
+  const auto& Q = all.covariance_apriori;
   // Each point's record is filled on the stack and appended: the big vector is written once
   // (resize() would first write every record with its NaN defaults).
-  q.points.reserve(problem.points.size());
+  if (options.store_points) q.points.reserve(problem.points.size());
   Scalar worst = Scalar(-1);
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
-    PointQuality<Scalar> pq;
-    Matrix2<Scalar> Sigma, P, Qvv;
-    Eigen::Matrix<Scalar, 6, 2> ext_gain;  // the exterior rows of Q·Bᵀ·P (0: fixed)
-    if (fixed_size) {
-      const auto& pt = problem.points[i];
-      Matrix26<Scalar> J;
-      cam.project(pt.ground - origin, J);
-      Sigma << var(0) / pt.weight, Scalar(0), Scalar(0), var(1) / pt.weight;
-      P << pt.weight / var(0), Scalar(0), Scalar(0), pt.weight / var(1);
-      const Eigen::Matrix<Scalar, 6, 2> QBt = Q6.lazyProduct(J.transpose());
-      Qvv = Sigma - J.lazyProduct(QBt);
-      ext_gain.col(0) = QBt.col(0) * P(0, 0);
-      ext_gain.col(1) = QBt.col(1) * P(1, 1);
-    } else {
-      const auto d = detail::point_design(model, theta, i);
-      const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> QBt = Q.lazyProduct(d.B.transpose());
-      Sigma = d.Sigma;
-      P = d.P;
-      Qvv = d.Sigma - d.B.lazyProduct(QBt) - d.ground_term;
-      const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> gain = QBt * d.P;  // Q·Bᵀ·P
-      ext_gain.setZero();
-      for (int a = 0; a < u; ++a)
-        if (idx[std::size_t(a)] < kNumEop) ext_gain.row(idx[std::size_t(a)]) = gain.row(a);
-    }
-    const Vector2<Scalar>& v = report.residuals[i];
+    const PointQuality<Scalar> pq = options.store_points ? assessor.point(i) : assessor.tests(i);
     for (int k = 0; k < 2; ++k) {
-      const Scalar qvv = Qvv(k, k) > Scalar(0) ? Qvv(k, k) : Scalar(0);
-      // r_k = (Qvv·P)_kk; with a diagonal P that is Qvv_kk/σ_k². It lies in [0, 1]; the
-      // difference Σ − B·Q·Bᵀ cancels to rounding where r ≈ 0 or 1 (found by fuzz_solve:
-      // −1e-6 with r = 0 and weighted ground points), so it is clamped into that range.
-      const Scalar r = std::min(Scalar(1), std::max(Scalar(0), Scalar((Qvv * P)(k, k))));
-      pq.redundancy(k) = r;
-      pq.w(k) = qvv > Scalar(0) ? v(k) / sqrt(qvv) : nan;
-      pq.tau(k) = qvv > Scalar(0) ? v(k) / (sigma0_hat * sqrt(qvv)) : nan;
-      const Scalar s_k = sqrt(Sigma(k, k));
-      pq.mdb(k) =
-          r > Scalar(0) ? q.delta0 * s_k / sqrt(r) : std::numeric_limits<Scalar>::infinity();
-      // ∇x = Q·Bᵀ·P·e_k·∇, its exterior part.
-      for (int j = 0; j < kNumEop; ++j)
-        pq.external(j, k) = adjusted[std::size_t(j)] ? ext_gain(j, k) * pq.mdb(k) : Scalar(0);
-      const Scalar t = options.tau_test ? pq.tau(k) : pq.w(k);
-      if (abs(t) > q.critical) pq.flagged = true;
-      if (abs(t) > worst) {
-        worst = abs(t);
+      const Scalar t = abs(options.tau_test ? pq.tau(k) : pq.w(k));
+      if (t > worst) {
+        worst = t;
         q.worst_point = std::ptrdiff_t(i);
         q.worst_coordinate = k;
-        q.worst_statistic = t;
+        q.worst_statistic = options.tau_test ? pq.tau(k) : pq.w(k);
       }
     }
-    Scalar em(0);
-    for (int a = 0; a < u; ++a) {
-      const int j = idx[std::size_t(a)];
-      if (j >= kNumEop) continue;
-      const Scalar sd = prec.std_dev_apriori(j);
-      for (int k = 0; k < 2; ++k) em = std::max(em, abs(pq.external(j, k)) / sd);
-    }
-    pq.external_max = em;
-    q.points.push_back(pq);
+    q.num_flagged += pq.flagged ? 1 : 0;
+    if (options.store_points) q.points.push_back(pq);
   }
 
   for (int a = 0; a < u; ++a)

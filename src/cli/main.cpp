@@ -41,10 +41,14 @@ struct Job {
 
 /// Solves one image the way the options say (plain, snooping or robust); sets job.exit.
 void solve_job(Job& job, const resection::Options<double>& options,
-               const resection::QualityOptions<double>& qoptions, bool snooping,
+               const resection::QualityOptions<double>& quality_options, bool snooping,
                const std::string& robust) {
   const auto& data = *job.data;
   resect::Outcome& out = job.out;
+  // The reports compute each point's quality record while writing it (resect::PointRecords).
+  resection::QualityOptions<double> qoptions = quality_options;
+  qoptions.store_points = false;
+  out.quality_options = qoptions;
   if (snooping) {
     out.mode = resect::Outcome::Mode::snooping;
     out.screening = data.approximation ? resection::data_snooping(data.problem, *data.approximation,
@@ -62,9 +66,8 @@ void solve_job(Job& job, const resection::Options<double>& options,
             : resection::robust_adjustment(data.problem, options, qoptions, ro);
   } else {
     auto& sc = out.screening;
-    // Plain mode: the final problem is data.problem itself (final_problem_of(); no copy).
-    sc.kept.resize(data.problem.points.size());
-    for (std::size_t i = 0; i < sc.kept.size(); ++i) sc.kept[i] = i;
+    // Plain mode: the final problem is data.problem itself (final_problem_of(); no copy), and
+    // every point is kept (sc.kept left empty: final_index()).
     sc.report = data.approximation ? resection::solve(data.problem, *data.approximation, options)
                                    : resection::solve(data.problem, options);
     sc.quality = resection::assess(data.problem, sc.report, qoptions);

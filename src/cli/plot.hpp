@@ -73,6 +73,7 @@ inline double draw_page(std::ostream& os, const PlotPage& page, std::size_t numb
   const auto& sc = out.screening;
   const auto& r = sc.report;
   const auto& q = sc.quality;
+  const PointRecords records(data, out);
   const bool ok = r.usable();
 
   // The frame [mm]: the sensor of the `image` line, else the points' extent (10 % margin).
@@ -179,7 +180,7 @@ inline double draw_page(std::ostream& os, const PlotPage& page, std::size_t numb
     double t = 0;
     const char* colour = kRemoved;
     if (kept && q.computed) {
-      const auto& pq = q.points[std::size_t(idx[i])];
+      const auto pq = records[std::size_t(idx[i])];
       const auto& tt = q.tau_test ? pq.tau : pq.w;
       t = std::max(std::abs(tt(0)), std::abs(tt(1)));
       if (r.precision.redundancy == 0) t = std::nan("");  // nothing to test: w is rounding

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <resection/resection.hpp>
 #include <string>
@@ -30,7 +31,11 @@ struct Outcome {
   enum class Mode { plain, snooping, robust };
   Mode mode = Mode::plain;
   resection::RobustOptions<double> robust;  ///< used when mode == robust
-  resection::Screening<double> screening;   ///< for plain: all points kept, nothing rejected
+  /// For plain: all points kept (`kept` left empty: see final_index()), nothing rejected.
+  resection::Screening<double> screening;
+  /// The levels the quality was assessed with; its per-point records are not stored
+  /// (QualityOptions::store_points false) but computed while writing (PointRecords).
+  resection::QualityOptions<double> quality_options;
 };
 
 /// The problem of the final adjustment: the input's own in plain mode (not copied), the
@@ -40,12 +45,49 @@ inline const resection::Problem<double>& final_problem_of(const resection::Obser
   return out.mode == Outcome::Mode::plain ? data.problem : out.screening.problem;
 }
 
-/// For every input point, its index in the final adjustment, or −1 when it was removed.
-inline std::vector<std::ptrdiff_t> final_index(const Outcome& out, std::size_t n) {
-  std::vector<std::ptrdiff_t> idx(n, -1);
-  for (std::size_t j = 0; j < out.screening.kept.size(); ++j)
-    idx[out.screening.kept[j]] = std::ptrdiff_t(j);
-  return idx;
+/// The quality records of the final adjustment's points: Quality::points when they were stored,
+/// else computed one at a time (resection::PointAssessor; the same values) — so that a report of
+/// 10⁶ points does not first write 176 MB of records to fresh memory. Use when
+/// out.screening.quality.computed.
+class PointRecords {
+ public:
+  PointRecords(const resection::ObservationFile& data, const Outcome& out)
+      : quality_(out.screening.quality) {
+    const auto& pb = final_problem_of(data, out);
+    if (quality_.computed && quality_.points.size() != pb.points.size())
+      assessor_.emplace(pb, out.screening.report, out.quality_options);
+  }
+  /// The record of point k of the final adjustment.
+  resection::PointQuality<double> operator[](std::size_t k) const {
+    return assessor_ ? assessor_->point(k) : quality_.points[k];
+  }
+
+ private:
+  const resection::Quality<double>& quality_;
+  std::optional<resection::PointAssessor<double>> assessor_;
+};
+
+/// For every input point, its index in the final adjustment, or −1 when it was removed; in
+/// plain mode the point's own index (all kept: no table is built).
+class FinalIndex {
+ public:
+  FinalIndex(const Outcome& out, std::size_t n) : plain_(out.mode == Outcome::Mode::plain) {
+    if (plain_) return;
+    index_.assign(n, -1);
+    for (std::size_t j = 0; j < out.screening.kept.size(); ++j)
+      index_[out.screening.kept[j]] = std::ptrdiff_t(j);
+  }
+  std::ptrdiff_t operator[](std::size_t i) const { return plain_ ? std::ptrdiff_t(i) : index_[i]; }
+
+ private:
+  bool plain_;
+  std::vector<std::ptrdiff_t> index_;
+};
+
+/// final_index(out, n)[i]: input point i's index in the final adjustment (−1: removed); n is the
+/// number of input points.
+inline FinalIndex final_index(const Outcome& out, std::size_t n) {
+  return FinalIndex(out, n);
 }
 
 /// A parameter value in the JSON's units: metres for positions, degrees for angles.
@@ -212,6 +254,7 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
   const auto idx = final_index(out, pb.points.size());
   const resection::Collinearity<double> cam(r.estimate, r.interior);
   const char* beyond = tr("  <- beyond critical");
+  const PointRecords records(data, out);
   Row row;
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
@@ -223,7 +266,7 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
                 pt.id.c_str(), v(0), v(1), weight.c_str());
       continue;
     }
-    const auto& pq = q.points[std::size_t(idx[i])];
+    const auto pq = records[std::size_t(idx[i])];
     const auto& t = q.tau_test ? pq.tau : pq.w;
     row.text(pt.id, 12, 2)
         .num(pq.redundancy(0), 6, 3)
@@ -240,8 +283,7 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
   os << tr(
       "  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
       "undetected ∇ on a parameter, in units of its a-priori σ)\n");
-  std::size_t flagged = 0;
-  for (const auto& pq : q.points) flagged += pq.flagged;
+  const std::size_t flagged = q.num_flagged;
   if (flagged == 0)
     os << fmt(tr("  no observation beyond the critical value; the largest |%s| is %.3f (point %s, "
                  "%s)\n"),
@@ -569,6 +611,7 @@ inline nlohmann::ordered_json json_report(const std::string& name,
   const auto& sc = out.screening;
   const auto& r = sc.report;
   const auto& q = sc.quality;
+  const PointRecords records(data, out);
   const auto& pb = data.problem;
   const auto& p = r.precision;
   json j;
@@ -758,7 +801,7 @@ inline nlohmann::ordered_json json_report(const std::string& name,
       for (const char* key : {"vx", "vy", "x_adjusted", "y_adjusted"}) o[key] = nullptr;
     }
     if (q.computed && idx[i] >= 0) {
-      const auto& pq = q.points[k];
+      const auto pq = records[k];
       o["r_x"] = pq.redundancy(0);
       o["r_y"] = pq.redundancy(1);
       o["w_x"] = pq.w(0);
@@ -818,6 +861,7 @@ inline void write_csv_rows(std::ostream& os, const std::string& image,
   const auto& sc = out.screening;
   const auto& r = sc.report;
   const auto& q = sc.quality;
+  const PointRecords records(data, out);
   const bool ok = r.usable();
   const auto idx = final_index(out, pb.points.size());
   const resection::Collinearity<double> cam(r.estimate, r.interior);
@@ -837,7 +881,7 @@ inline void write_csv_rows(std::ostream& os, const std::string& image,
     os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
        << ',' << num(v(0)) << ',' << num(v(1));
     if (q.computed && kept) {
-      const auto& pq = q.points[k];
+      const auto pq = records[k];
       for (const double x :
            {pq.redundancy(0), pq.redundancy(1), pq.w(0), pq.w(1), pq.mdb(0), pq.mdb(1)})
         os << ',' << num(x);

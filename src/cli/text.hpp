@@ -7,6 +7,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ostream>
@@ -33,38 +34,127 @@ inline Style& style() {
   return s;
 }
 
-/// std::to_chars(first, last, v, std::chars_format::fixed, precision), the same characters,
-/// faster for the tables' numbers: |v|·10^p < 10⁹ with p ≤ 8 is rounded as an integer when its
-/// fraction is not within 10⁻⁶ of one half (the product's rounding error is below 1.2·10⁻⁷
-/// there, so it rounds as the exact decimal value does); everything else goes to to_chars.
-inline std::to_chars_result fixed_chars(char* first, char* last, double v, int precision) {
-  static constexpr double kPow10[] = {1, 10, 100, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
-  if (precision >= 0 && precision <= 8 && std::isfinite(v)) {
-    const double a = std::fabs(v) * kPow10[precision];
-    const double whole = std::floor(a);
-    const double frac = a - whole;
-    if (a < 1e9 && std::fabs(frac - 0.5) > 1e-6) {
-      unsigned long long k = static_cast<unsigned long long>(whole) + (frac > 0.5 ? 1 : 0);
-      char digits[24];  // least significant first, at least precision + 1 of them
-      int nd = 0;
-      do {
-        digits[nd++] = char('0' + k % 10);
-        k /= 10;
-      } while (k != 0);
-      while (nd < precision + 1) digits[nd++] = '0';
-      const bool minus = std::signbit(v);  // to_chars keeps the sign of −0.0001 → "-0.000"
-      if (last - first < std::ptrdiff_t(minus) + nd + (precision > 0 ? 1 : 0))
-        return {last, std::errc::value_too_large};
-      char* out = first;
-      if (minus) *out++ = '-';
-      for (int i = nd - 1; i >= 0; --i) {
-        *out++ = digits[i];
-        if (i == precision && precision > 0) *out++ = '.';
-      }
-      return {out, std::errc()};
-    }
+namespace detail {
+
+/// The decimal digits of k, at least min_digits of them (leading zeros), written so that the
+/// last one is at end[−1]; returns the first. Two digits per division.
+/// "00" "01" … "99".
+inline constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+inline char* digits_before(char* end, std::uint32_t k, int min_digits) {
+  const char* kPairs = kDigitPairs;
+  char* p = end;
+  while (k >= 100) {
+    const std::uint32_t r = k % 100;
+    k /= 100;
+    p -= 2;
+    p[0] = kPairs[2 * r];
+    p[1] = kPairs[2 * r + 1];
   }
-  return std::to_chars(first, last, v, std::chars_format::fixed, precision);
+  if (k >= 10) {
+    p -= 2;
+    p[0] = kPairs[2 * k];
+    p[1] = kPairs[2 * k + 1];
+  } else {
+    *--p = char('0' + k);
+  }
+  while (end - p < min_digits) *--p = '0';
+  return p;
+}
+
+/// 10^P.
+template <int P>
+constexpr std::uint32_t fixed_scale() {
+  if constexpr (P == 0)
+    return 1;
+  else
+    return 10 * fixed_scale<P - 1>();
+}
+
+/// fixed_before() for a compile-time number of decimals P: k = round(|v|·10^P) < 10⁹ split
+/// into its integer part and P decimals (divisions by constants).
+template <int P>
+char* fixed_digits_before(char* end, std::uint32_t k, char point) {
+  constexpr std::uint32_t kScale = fixed_scale<P>();
+  char* p = end;
+  if constexpr (P > 0) {  // exactly P decimals, two at a time: no data-dependent branch
+    std::uint32_t f = k % kScale;
+    for (int i = 0; i < P / 2; ++i) {
+      const std::uint32_t r = f % 100;
+      f /= 100;
+      p -= 2;
+      p[0] = kDigitPairs[2 * r];
+      p[1] = kDigitPairs[2 * r + 1];
+    }
+    if constexpr (P % 2 == 1) *--p = char('0' + f);
+    *--p = point;
+  }
+  return digits_before(p, k / kScale, 1);
+}
+
+/// The fast path of fixed_chars(): v with `precision` decimals and the decimal separator `point`,
+/// written so that its last character is at end[−1] (at most 20 characters); returns its first
+/// character, or nullptr when v is not for the fast path. |v|·10^p < 10⁹ with p ≤ 8 is rounded
+/// as an integer when its fraction is not within 10⁻⁶ of one half: the product's rounding error
+/// is below 1.2·10⁻⁷ there, so it rounds as the exact decimal value does.
+inline char* fixed_before(char* end, double v, int precision, char point) {
+  static constexpr double kPow10[] = {1, 10, 100, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
+  if (precision < 0 || precision > 8) return nullptr;
+  const double a = std::fabs(v) * kPow10[precision];
+  if (!(a < 1e9)) return nullptr;                    // also NaN and ∞
+  const auto whole = static_cast<std::uint32_t>(a);  // floor: a ≥ 0
+  const double frac = a - double(whole);
+  if (!(std::fabs(frac - 0.5) > 1e-6)) return nullptr;
+  const std::uint32_t k = whole + (frac > 0.5 ? 1 : 0);  // ≤ 10⁹
+  char* p = nullptr;
+  switch (precision) {
+    case 0:
+      p = fixed_digits_before<0>(end, k, point);
+      break;
+    case 1:
+      p = fixed_digits_before<1>(end, k, point);
+      break;
+    case 2:
+      p = fixed_digits_before<2>(end, k, point);
+      break;
+    case 3:
+      p = fixed_digits_before<3>(end, k, point);
+      break;
+    case 4:
+      p = fixed_digits_before<4>(end, k, point);
+      break;
+    case 5:
+      p = fixed_digits_before<5>(end, k, point);
+      break;
+    case 6:
+      p = fixed_digits_before<6>(end, k, point);
+      break;
+    case 7:
+      p = fixed_digits_before<7>(end, k, point);
+      break;
+    default:
+      p = fixed_digits_before<8>(end, k, point);
+      break;
+  }
+  if (std::signbit(v)) *--p = '-';  // to_chars keeps the sign of −0.0001 → "-0.000"
+  return p;
+}
+
+}  // namespace detail
+
+/// std::to_chars(first, last, v, std::chars_format::fixed, precision), the same characters,
+/// faster for the tables' numbers (detail::fixed_before()); everything else goes to to_chars.
+inline std::to_chars_result fixed_chars(char* first, char* last, double v, int precision) {
+  char buf[24];
+  const char* p = detail::fixed_before(buf + sizeof buf, v, precision, '.');
+  if (p == nullptr) return std::to_chars(first, last, v, std::chars_format::fixed, precision);
+  const std::ptrdiff_t len = buf + sizeof buf - p;
+  if (last - first < len) return {last, std::errc::value_too_large};
+  std::memcpy(first, p, std::size_t(len));
+  return {first + len, std::errc()};
 }
 
 /// The decimal point of a formatted number turned into a comma (when --decimal-comma).
@@ -200,6 +290,18 @@ class Row {
   /// v right-aligned in `width` characters with `precision` decimals ("%W.Pf"), after one space.
   Row& num(double v, int width, int precision) {
     char buf[64];
+    char* const end = buf + sizeof buf;
+    std::memset(end - 40, ' ', 40);
+    char* p = detail::fixed_before(end, v, precision, style().decimal_comma ? ',' : '.');
+    if (p != nullptr &&
+        width <= 40) {  // the common case: the space, the padding and the number in one append
+      // (the padding written before the number: spaces under its ≤ 20 characters)
+      const std::ptrdiff_t field = std::max<std::ptrdiff_t>(end - p, width);
+      p = end - field;
+      *--p = ' ';
+      line_.append(p, std::size_t(end - p));
+      return *this;
+    }
     const auto res = fixed_chars(buf, buf + sizeof buf, v, precision);
     line_ += ' ';
     if (res.ec != std::errc()) {  // beyond 64 characters: printf's own way

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <regex>
 #include <set>
@@ -120,6 +121,41 @@ TEST_CASE("plot: XML escaping and the scale bar's length", "[cli]") {
   comma.decimal_comma = true;
   StyleScope scope(comma);
   CHECK(resect::svg_num(12.345) == "12.35");  // SVG coordinates keep the point
+}
+
+TEST_CASE("Row::num writes what printf's \" %W.Pf\" writes, with either decimal separator",
+          "[cli]") {
+  // printf is the reference (correctly rounded by glibc); widths narrower and wider than the
+  // number, values on both sides of the fast path (|v|·10^p < 10⁹), ties and non-finite values.
+  std::mt19937_64 rng(2027);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-6, 11);
+  std::vector<double> values = {0.0,         -0.0,  0.5, -2.5,     0.125,    -0.0001,
+                                999999999.5, 1e300, NAN, INFINITY, -INFINITY};
+  for (int i = 0; i < 20000; ++i) values.push_back(mantissa(rng) * std::pow(10.0, exponent(rng)));
+  int checked = 0;
+  for (const bool decimal_comma : {false, true}) {
+    resect::Style style;
+    style.decimal_comma = decimal_comma;
+    StyleScope scope(style);
+    for (const double v : values)
+      for (const int width : {1, 6, 10, 14, 40, 41, 70})
+        for (const int p : {0, 2, 3, 4, 8}) {
+          resect::Row row;
+          std::ostringstream os;
+          row.num(v, width, p).end(os);
+          char want[512];
+          std::snprintf(want, sizeof want, " %*.*f\n", width, p, v);
+          if (decimal_comma)
+            for (char* c = want; *c != 0; ++c)
+              if (*c == '.') *c = ',';
+          if (os.str() != want)
+            FAIL("v = " << v << ", width " << width << ", p = " << p << ": '" << os.str()
+                        << "' != '" << want << "'");
+          ++checked;
+        }
+  }
+  CHECK(checked == 2 * 20011 * 7 * 5);
 }
 
 TEST_CASE("fixed_chars writes what std::to_chars writes (fixed, 0-8 decimals)", "[cli]") {
