@@ -543,13 +543,22 @@ void check_same_solution(const resection::Solution<double>& c, const resection::
   CHECK(c.point == r.point);
   CHECK(c.approximation_source == r.approximation_source);
   CHECK(c.num_observations == r.num_observations);
+  CHECK(c.num_points == r.num_points);
+  CHECK(c.num_parameters == r.num_parameters);
+  CHECK(c.relative_precision == r.relative_precision);
   CHECK(c.precision.redundancy == r.precision.redundancy);
   if (!r.usable()) return;
   CHECK((c.estimate.to_vector() - r.estimate.to_vector()).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((c.approximation.to_vector() - r.approximation.to_vector()).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(c.rcond == r.rcond);
   CHECK((c.precision.covariance - r.precision.covariance).cwiseAbs().maxCoeff() == 0.0);
   CHECK((c.precision.covariance_apriori - r.precision.covariance_apriori).cwiseAbs().maxCoeff() ==
         0.0);
+  CHECK((c.precision.correlation - r.precision.correlation).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((c.precision.std_dev - r.precision.std_dev).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((c.precision.std_dev_apriori - r.precision.std_dev_apriori).cwiseAbs().maxCoeff() == 0.0);
   CHECK(c.precision.vtpv == r.precision.vtpv);
+  CHECK(c.precision.sigma0_squared == r.precision.sigma0_squared);
 }
 }  // namespace
 
@@ -605,6 +614,19 @@ TEST_CASE("solve_batch() keeps the input order and gives the same answers on any
   CHECK(one[17].approximation_source == resection::ApproximationSource::closed_form);
   CHECK(one[17].usable());
   CHECK(one[42].status == Status::too_few_points);
+  // The output vector kept for another batch (the problems in reverse order, so that each record
+  // held another problem's answer, usable or not): every field replaced.
+  const std::vector<resection::Problem<double>> reversed(problems.rbegin(), problems.rend());
+  const std::vector<resection::ExteriorOrientation<double>> reversed_approx(approximations.rbegin(),
+                                                                            approximations.rend());
+  resection::solve_batch(reversed, reversed_approx, two, {}, 2);
+  REQUIRE(two.size() == problems.size());
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    INFO("reused record " << i);
+    check_same_solution(two[i], problems.size() - 1 - i == 17
+                                    ? resection::solve(reversed[i])
+                                    : resection::solve(reversed[i], reversed_approx[i]));
+  }
   // Mismatched sizes: every result says invalid_input.
   approximations.pop_back();
   for (const auto& s : resection::solve_batch(problems, approximations, {}, 2))

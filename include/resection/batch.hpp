@@ -22,6 +22,65 @@
 
 namespace resection {
 
+namespace detail {
+
+/// The fast path of solve_compact() into s: the seed's model (is_plain()) from a finite
+/// approximation, converged with a plausible fit and redundancy > 0. True when it settled the
+/// problem (then every field of s is written, whatever s held before); false when solve() must
+/// (s then partly written). No heap allocation.
+template <typename Scalar>
+bool solve_compact_plain(const Problem<Scalar>& problem,
+                         const ExteriorOrientation<Scalar>& approximation,
+                         const Options<Scalar>& options, Solution<Scalar>& s) {
+  PointScan<Scalar> scan;
+  if (!approximation.to_vector().allFinite() || !check_problem(problem, options, &scan).ok() ||
+      !scan.plain)
+    return false;
+  describe_problem(problem, scan, s);  // counts, redundancy, relative_precision
+  if (s.precision.redundancy <= 0) return false;
+  s.approximation = approximation;
+  s.approximation_source = ApproximationSource::given;
+  ResectionModel<Scalar> model(problem, scan.centroid);
+  std::vector<GaussNewtonIteration<Scalar, kNumEop>>* no_history = nullptr;
+  // estimate, rcond, iterations and every field of the precision
+  const auto gn = adjust_plain(problem, scan, approximation, options, s, model, no_history);
+  if (gn.status != GaussNewtonStatus::converged) return false;
+  s.status = converged_status(options, model, gn, &s.point);
+  return s.usable() && !poor_fit(options, s);
+}
+
+/// The Solution part of solve()'s Report (no residuals or history kept).
+template <typename Scalar>
+Solution<Scalar> solve_solution(const Problem<Scalar>& problem,
+                                const ExteriorOrientation<Scalar>& approximation,
+                                const Options<Scalar>& options) {
+  Options<Scalar> o = options;
+  o.store_residuals = false;
+  o.store_history = false;
+  return Solution<Scalar>(solve(problem, approximation, o));
+}
+
+/// Asks the processor to start loading into its cache the first 8 KiB of `problem`'s points and
+/// the result record `out` (GCC and Clang; elsewhere nothing). solve_batch() does it for the next
+/// problem while it solves one: a batch far larger than the cache otherwise waits for memory at
+/// the first pass over each problem (the point scan), its slowest part.
+template <typename Scalar>
+void prefetch(const Problem<Scalar>& problem, const Solution<Scalar>& out) {
+#if defined(__GNUC__)
+  const char* p = reinterpret_cast<const char*>(problem.points.data());
+  const std::size_t bytes =
+      std::min<std::size_t>(problem.points.size() * sizeof(ControlPoint<Scalar>), 8192);
+  for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(p + b);
+  const char* o = reinterpret_cast<const char*>(&out);
+  for (std::size_t b = 0; b < sizeof out; b += 64) __builtin_prefetch(o + b, 1);
+#else
+  (void)problem;
+  (void)out;
+#endif
+}
+
+}  // namespace detail
+
 /// The Solution of solve(problem, approximation, options): status, estimate, iterations and
 /// precision (both covariances) of the exterior orientation, with no message, residuals or
 /// history. No heap allocation for the seed's model when the adjustment converges with a
@@ -30,27 +89,9 @@ template <typename Scalar>
 Solution<Scalar> solve_compact(const Problem<Scalar>& problem,
                                const ExteriorOrientation<Scalar>& approximation,
                                const Options<Scalar>& options = {}) {
-  detail::PointScan<Scalar> scan;
-  if (approximation.to_vector().allFinite() &&
-      detail::check_problem(problem, options, &scan).ok() && scan.plain) {
-    Solution<Scalar> s;
-    detail::describe_problem(problem, scan, s);
-    if (s.precision.redundancy > 0) {
-      s.approximation = approximation;
-      detail::ResectionModel<Scalar> model(problem, scan.centroid);
-      std::vector<GaussNewtonIteration<Scalar, kNumEop>>* no_history = nullptr;
-      const auto gn =
-          detail::adjust_plain(problem, scan, approximation, options, s, model, no_history);
-      if (gn.status == GaussNewtonStatus::converged) {
-        s.status = detail::converged_status(options, model, gn, &s.point);
-        if (s.usable() && !detail::poor_fit(options, s)) return s;
-      }
-    }
-  }
-  Options<Scalar> o = options;
-  o.store_residuals = false;
-  o.store_history = false;
-  return Solution<Scalar>(solve(problem, approximation, o));
+  Solution<Scalar> s;
+  if (detail::solve_compact_plain(problem, approximation, options, s)) return s;
+  return detail::solve_solution(problem, approximation, options);
 }
 
 /// Calls f(i) for i = 0 … count − 1 on `threads` threads (≤ 1: on the calling thread), each
@@ -116,8 +157,11 @@ void solve_batch(const std::vector<Problem<Scalar>>& problems,
   }
   if (threads == 0) threads = hardware_threads();
   parallel_for(problems.size(), threads, [&](std::size_t i) {
+    if (i + 1 < problems.size()) detail::prefetch(problems[i + 1], out[i + 1]);
     if (approximations[i].to_vector().allFinite()) {
-      out[i] = solve_compact(problems[i], approximations[i], options);
+      // solve_compact() straight into out[i] (no copy of the record)
+      if (!detail::solve_compact_plain(problems[i], approximations[i], options, out[i]))
+        out[i] = detail::solve_solution(problems[i], approximations[i], options);
       return;
     }
     out[i] = Solution<Scalar>();

@@ -64,7 +64,7 @@ class NormalEquations {
 
   /// Sets N, g and vᵀPv to zero.
   void reset() {
-    N_.setZero();
+    detail::fill(N_, Scalar(0));
     g_.setZero();
     vtpv_ = Scalar(0);
     lower_pending_ = false;
@@ -266,7 +266,8 @@ class ScaledCholesky {
   /// N⁻¹ alone (see inverse()).
   Matrix inverse_only() const {
     const Eigen::Index u = diag_.size();
-    Matrix Linv = Matrix::Zero(u, u);  // L⁻¹, unit lower triangular
+    Matrix Linv(u, u);  // L⁻¹, unit lower triangular
+    detail::fill(Linv, Scalar(0));
     for (Eigen::Index j = 0; j < u; ++j) {
       Linv(j, j) = Scalar(1);
       for (Eigen::Index i = j + 1; i < u; ++i) {
@@ -386,10 +387,12 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
   const int u = model.num_params();
   const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
 
-  Summary out;
+  Summary out;  // fixed-size matrices: NaN already (not_computed)
   out.x = x0;
-  out.normal_matrix.setConstant(u, u, nan);
-  out.inverse.setConstant(u, u, nan);
+  if constexpr (U == Eigen::Dynamic) {
+    out.normal_matrix.setConstant(u, u, nan);
+    out.inverse.setConstant(u, u, nan);
+  }
   if (options.record_history)
     out.history.reserve(
         static_cast<std::size_t>(std::min(std::max(options.max_iterations, 0), 16)));

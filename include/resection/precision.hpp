@@ -51,14 +51,13 @@ struct Precision {
   }
 };
 
-/// The precision from Q = N⁻¹, vᵀPv, the redundancy r = n − u and the a-priori σ0 (1).
+/// Fills every field of p from Q = N⁻¹, vᵀPv, the redundancy r = n − u and the a-priori σ0 (1).
 template <typename Scalar, int NumParams>
-Precision<Scalar, NumParams> compute_precision(const Eigen::Matrix<Scalar, NumParams, NumParams>& Q,
-                                               const Scalar& vtpv, int redundancy,
-                                               const Scalar& sigma0_apriori = Scalar(1)) {
+void compute_precision(Precision<Scalar, NumParams>& p,
+                       const Eigen::Matrix<Scalar, NumParams, NumParams>& Q, const Scalar& vtpv,
+                       int redundancy, const Scalar& sigma0_apriori = Scalar(1)) {
   using std::sqrt;
   const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
-  Precision<Scalar, NumParams> p;
   p.redundancy = redundancy;
   p.vtpv = vtpv;
   p.sigma0_squared = redundancy > 0 ? vtpv / Scalar(redundancy) : nan;
@@ -68,6 +67,15 @@ Precision<Scalar, NumParams> compute_precision(const Eigen::Matrix<Scalar, NumPa
   p.std_dev = p.covariance.diagonal().cwiseSqrt();
   const auto q_inv = Q.diagonal().cwiseSqrt().cwiseInverse().eval();  // 1/√Qii
   p.correlation = q_inv.asDiagonal() * Q * q_inv.asDiagonal();
+}
+
+/// The precision from Q = N⁻¹, vᵀPv, the redundancy r = n − u and the a-priori σ0 (1).
+template <typename Scalar, int NumParams>
+Precision<Scalar, NumParams> compute_precision(const Eigen::Matrix<Scalar, NumParams, NumParams>& Q,
+                                               const Scalar& vtpv, int redundancy,
+                                               const Scalar& sigma0_apriori = Scalar(1)) {
+  Precision<Scalar, NumParams> p;
+  compute_precision(p, Q, vtpv, redundancy, sigma0_apriori);
   return p;
 }
 

@@ -331,21 +331,27 @@ class ResectionModel {
     const auto& points = problem_.points;
     const std::size_t n = points.size();
     std::size_t i = 0;
-    for (; i + step < n; i += 2 * step) {
-      const auto& p = points[i];
-      const auto& q = points[i + step];
-      const L wx = w_(0) * L(p.weight, q.weight), wy = w_(1) * L(p.weight, q.weight);
-      const L dX = (L(p.ground(0), q.ground(0)) - g0(0)) - c(0);
-      const L dY = (L(p.ground(1), q.ground(1)) - g0(1)) - c(1);
-      const L dZ = (L(p.ground(2), q.ground(2)) - g0(2)) - c(2);
-      accumulate<L, Scalar>(M, f, x0, y0, dX, dY, dZ, L(p.image(0), q.image(0)),
-                            L(p.image(1), q.image(1)), wx, wy, pairs);
+    if (n >= 2 * step) {
+      const FrameConstants<L> k(M, f, x0, y0);
+      const L gX = splat<L>(g0(0)), gY = splat<L>(g0(1)), gZ = splat<L>(g0(2));
+      const L cX = splat<L>(c(0)), cY = splat<L>(c(1)), cZ = splat<L>(c(2));
+      const L w0 = splat<L>(w_(0)), w1 = splat<L>(w_(1));
+      for (; i + step < n; i += 2 * step) {
+        const auto& p = points[i];
+        const auto& q = points[i + step];
+        const L weight(p.weight, q.weight);
+        const L dX = (L(p.ground(0), q.ground(0)) - gX) - cX;
+        const L dY = (L(p.ground(1), q.ground(1)) - gY) - cY;
+        const L dZ = (L(p.ground(2), q.ground(2)) - gZ) - cZ;
+        accumulate(k, dX, dY, dZ, L(p.image(0), q.image(0)), L(p.image(1), q.image(1)),
+                   L(w0 * weight), L(w1 * weight), pairs);
+      }
     }
     if (i < n) {
       const auto& p = points[i];
       const Vector3<Scalar> d = p.ground - g0 - c;
-      accumulate<Scalar, Scalar>(M, f, x0, y0, d(0), d(1), d(2), p.image(0), p.image(1),
-                                 w_(0) * p.weight, w_(1) * p.weight, single);
+      accumulate(FrameConstants<Scalar>(M, f, x0, y0), d(0), d(1), d(2), p.image(0), p.image(1),
+                 w_(0) * p.weight, w_(1) * p.weight, single);
     }
     Matrix3<Scalar> A, B, C;  // Σ HᵀPH = [A B; Bᵀ C]
     Scalar gH[6];             // Σ HᵀPr
@@ -846,7 +852,7 @@ GaussNewtonSummary<Scalar, kNumEop> adjust_plain(
   out.estimate = ExteriorOrientation<Scalar>::from_vector(x);
   out.rcond = gn.rcond;
   out.iterations = gn.iterations;
-  out.precision = compute_precision<Scalar, kNumEop>(gn.inverse, gn.vtpv, out.precision.redundancy);
+  compute_precision<Scalar, kNumEop>(out.precision, gn.inverse, gn.vtpv, out.precision.redundancy);
   return gn;
 }
 

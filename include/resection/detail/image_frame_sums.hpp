@@ -19,6 +19,7 @@
 /// needs no auto-vectorisation of the reduction.
 
 #include <Eigen/Core>
+#include <type_traits>
 
 namespace resection {
 namespace detail {
@@ -57,69 +58,96 @@ struct ImageFrameSums {
         e(zero) {}
 };
 
-/// 1/x for a Scalar or a Lanes.
-template <typename Scalar>
-Scalar reciprocal(const Scalar& x) {
-  return Scalar(1) / x;
-}
-template <typename Scalar>
-Lanes<Scalar> reciprocal(const Lanes<Scalar>& x) {
-  return x.inverse();
+/// T(v): a Scalar, or both lanes of a Lanes set to v.
+template <typename T, typename Scalar>
+T splat(const Scalar& v) {
+  if constexpr (std::is_same<T, Scalar>::value)
+    return v;
+  else
+    return T::Constant(v);
 }
 
+/// What accumulate() uses for every point of one linearisation, as lane values (for Lanes: each
+/// scalar in both lanes once, not broadcast again at each pair): the rotation M (object → image,
+/// row-major), −f and the principal point x0, y0 [mm].
+template <typename T>
+struct FrameConstants {
+  T m[9];
+  T minus_f, x0, y0;
+  T one;  // 1 (the reciprocal of Qz)
+  template <typename Scalar>
+  FrameConstants(const Eigen::Matrix<Scalar, 3, 3>& M, const Scalar& f, const Scalar& px,
+                 const Scalar& py)
+      : m{splat<T>(M(0, 0)), splat<T>(M(0, 1)), splat<T>(M(0, 2)),
+          splat<T>(M(1, 0)), splat<T>(M(1, 1)), splat<T>(M(1, 2)),
+          splat<T>(M(2, 0)), splat<T>(M(2, 1)), splat<T>(M(2, 2))},
+        minus_f(splat<T>(Scalar(-f))),
+        x0(splat<T>(px)),
+        y0(splat<T>(py)),
+        one(splat<T>(Scalar(1))) {}
+};
+
 /// Adds the point(s) with d = (dX, dY, dZ) = X − X0 [m], observed photo coordinates (ox, oy)
-/// [mm] and weights (wx, wy) [mm⁻²] to S, for the rotation M (object → image) and the interior
-/// orientation f, x0, y0 [mm].
-template <typename T, typename Scalar>
-EIGEN_ALWAYS_INLINE void accumulate(const Eigen::Matrix<Scalar, 3, 3>& M, const Scalar& f,
-                                    const Scalar& x0, const Scalar& y0, const T& dX, const T& dY,
+/// [mm] and weights (wx, wy) [mm⁻²] to S, for the rotation and interior orientation of k.
+template <typename T>
+EIGEN_ALWAYS_INLINE void accumulate(const FrameConstants<T>& k, const T& dX, const T& dY,
                                     const T& dZ, const T& ox, const T& oy, const T& wx, const T& wy,
                                     ImageFrameSums<T>& S) {
-  const T Qx = M(0, 0) * dX + M(0, 1) * dY + M(0, 2) * dZ;
-  const T Qy = M(1, 0) * dX + M(1, 1) * dY + M(1, 2) * dZ;
-  const T Qz = M(2, 0) * dX + M(2, 1) * dY + M(2, 2) * dZ;
-  const T iqz = reciprocal(Qz);
-  const T s = -f * iqz;
+  const T Qx = k.m[0] * dX + k.m[1] * dY + k.m[2] * dZ;
+  const T Qy = k.m[3] * dX + k.m[4] * dY + k.m[5] * dZ;
+  const T Qz = k.m[6] * dX + k.m[7] * dY + k.m[8] * dZ;
+  const T iqz = k.one / Qz;
+  const T s = k.minus_f * iqz;  // −f/Qz
   const T u = Qx * iqz;
   const T w = Qy * iqz;
-  const T rx = x0 - f * u - ox;
-  const T ry = y0 - f * w - oy;
+  const T rx = k.x0 + k.minus_f * u - ox;
+  const T ry = k.y0 + k.minus_f * w - oy;
   const T s2 = s * s;
   const T ax = s2 * wx, ay = s2 * wy;
-  // ĥ0 = (1, 0, h02, h03, h04, h05), ĥ1 = (0, 1, h12, h13, h14, h15)
-  const T h02 = -u, h03 = -(u * Qy), h04 = u * Qx + Qz, h05 = -Qy;
-  const T h12 = -w, h13 = -(w * Qy + Qz), h14 = w * Qx;
-  const T& h15 = Qx;
-  const T a2 = ax * h02, a3 = ax * h03, a4 = ax * h04, a5 = ax * h05;  // ax·ĥ0
-  const T b2 = ay * h12, b3 = ay * h13, b4 = ay * h14, b5 = ay * h15;  // ay·ĥ1
+  const T cx = s * wx * rx, cy = s * wy * ry;  // HᵀPr = cx·ĥ0 + cy·ĥ1
+  S.e += wx * rx * rx + wy * ry * ry;
   S.n00 += ax;
   S.n11 += ay;
-  S.n0[0] += a2;
-  S.n0[1] += a3;
-  S.n0[2] += a4;
-  S.n0[3] += a5;
-  S.n1[0] += b2;
-  S.n1[1] += b3;
-  S.n1[2] += b4;
-  S.n1[3] += b5;
-  S.n22 += a2 * h02 + b2 * h12;
-  S.n23 += a2 * h03 + b2 * h13;
-  S.n24 += a2 * h04 + b2 * h14;
-  S.n25 += a2 * h05 + b2 * h15;
-  S.n33 += a3 * h03 + b3 * h13;
-  S.n34 += a3 * h04 + b3 * h14;
-  S.n35 += a3 * h05 + b3 * h15;
-  S.n44 += a4 * h04 + b4 * h14;
-  S.n45 += a4 * h05 + b4 * h15;
-  S.n55 += a5 * h05 + b5 * h15;
-  const T cx = s * wx * rx, cy = s * wy * ry;  // HᵀPr = cx·ĥ0 + cy·ĥ1
   S.g[0] += cx;
   S.g[1] += cy;
-  S.g[2] += cx * h02 + cy * h12;
-  S.g[3] += cx * h03 + cy * h13;
-  S.g[4] += cx * h04 + cy * h14;
-  S.g[5] += cx * h05 + cy * h15;
-  S.e += wx * rx * rx + wy * ry * ry;
+  // ĥ0 = (1, 0, −u, −p03, h04, −Qy), ĥ1 = (0, 1, −w, −p13, h14, Qx), the signs taken out of
+  // the products (exactly: negation is exact and rounding symmetric). The sums row by row
+  // (r = 2…5: ax·ĥ0r, ay·ĥ1r, then the row's upper triangle), so that few values are live at
+  // once: SSE2 has 16 registers for the 27 sums and the point's terms.
+  const T p03 = u * Qy, h04 = u * Qx + Qz;
+  const T p13 = w * Qy + Qz, h14 = w * Qx;
+  {
+    const T a2 = ax * u, b2 = ay * w;  // −ax·ĥ02, −ay·ĥ12
+    S.n0[0] -= a2;
+    S.n1[0] -= b2;
+    S.n22 += a2 * u + b2 * w;
+    S.n23 += a2 * p03 + b2 * p13;
+    S.n24 -= a2 * h04 + b2 * h14;
+    S.n25 += a2 * Qy - b2 * Qx;
+    S.g[2] -= cx * u + cy * w;
+  }
+  {
+    const T a3 = ax * p03, b3 = ay * p13;  // −ax·ĥ03, −ay·ĥ13
+    S.n0[1] -= a3;
+    S.n1[1] -= b3;
+    S.n33 += a3 * p03 + b3 * p13;
+    S.n34 -= a3 * h04 + b3 * h14;
+    S.n35 += a3 * Qy - b3 * Qx;
+    S.g[3] -= cx * p03 + cy * p13;
+  }
+  {
+    const T a4 = ax * h04, b4 = ay * h14;
+    S.n0[2] += a4;
+    S.n1[2] += b4;
+    S.n44 += a4 * h04 + b4 * h14;
+    S.n45 += b4 * Qx - a4 * Qy;
+    S.g[4] += cx * h04 + cy * h14;
+  }
+  const T a5 = ax * Qy, b5 = ay * Qx;  // −ax·ĥ05, ay·ĥ15
+  S.n0[3] -= a5;
+  S.n1[3] += b5;
+  S.n55 += a5 * Qy + b5 * Qx;
+  S.g[5] += cy * Qx - cx * Qy;
 }
 
 /// The sum of both lanes of a Lanes, or a Scalar itself.
