@@ -124,10 +124,13 @@ class NormalEquations {
   }
   const Vector& gradient() const { return g_; }  ///< g = AᵀPr (half the gradient of vᵀPv)
   Scalar vtpv() const { return vtpv_; }          ///< vᵀPv = rᵀPr
-  /// True when N, g and vᵀPv are all finite.
+  /// True when N, g and vᵀPv are all finite: x·0 is 0 for a finite x and NaN otherwise, so the
+  /// sum of those products is 0 exactly when all are (it cannot overflow), without a branch per
+  /// entry.
   bool all_finite() const {
-    using std::isfinite;
-    return isfinite(vtpv_) && N_.allFinite() && g_.allFinite();
+    const Scalar zero =
+        (N_.array() * Scalar(0)).sum() + (g_.array() * Scalar(0)).sum() + vtpv_ * Scalar(0);
+    return zero == Scalar(0);
   }
 
  private:

@@ -51,7 +51,11 @@ constexpr Scalar rad_to_deg(const Scalar& rad) {
 /// An angle [rad] wrapped into (−π, π].
 template <typename Scalar>
 Scalar wrap_angle(const Scalar& a) {
+  using std::abs;
   using std::floor;
+  // |a| < 3: the formula below gives a itself (floor of a value in (0.02, 0.98)); the common
+  // case, without the division and floor
+  if (abs(a) < Scalar(3)) return a;
   const Scalar two_pi = Scalar(2) * pi<Scalar>();
   Scalar w = a - two_pi * floor((a + pi<Scalar>()) / two_pi);  // [−π, π)
   if (w <= -pi<Scalar>()) w += two_pi;
