@@ -16,6 +16,7 @@
 #include <string_view>
 #include <type_traits>
 #include <unordered_map>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -95,6 +96,15 @@ char* fixed_digits_before(char* end, std::uint32_t k, char point) {
   return digits_before(p, k / kScale, 1);
 }
 
+/// fixed_digits_before<precision>() for a run-time precision in P... (0–8).
+template <int... P>
+char* fixed_digits_dispatch(std::integer_sequence<int, P...>, int precision, char* end,
+                            std::uint32_t k, char point) {
+  char* p = nullptr;
+  ((precision == P ? (p = fixed_digits_before<P>(end, k, point), true) : false) || ...);
+  return p;
+}
+
 /// The fast path of fixed_chars(): v with `precision` decimals and the decimal separator `point`,
 /// written so that its last character is at end[−1] (at most 20 characters); returns its first
 /// character, or nullptr when v is not for the fast path. |v|·10^p < 10⁹ with p ≤ 8 is rounded
@@ -109,36 +119,7 @@ inline char* fixed_before(char* end, double v, int precision, char point) {
   const double frac = a - double(whole);
   if (!(std::fabs(frac - 0.5) > 1e-6)) return nullptr;
   const std::uint32_t k = whole + (frac > 0.5 ? 1 : 0);  // ≤ 10⁹
-  char* p = nullptr;
-  switch (precision) {
-    case 0:
-      p = fixed_digits_before<0>(end, k, point);
-      break;
-    case 1:
-      p = fixed_digits_before<1>(end, k, point);
-      break;
-    case 2:
-      p = fixed_digits_before<2>(end, k, point);
-      break;
-    case 3:
-      p = fixed_digits_before<3>(end, k, point);
-      break;
-    case 4:
-      p = fixed_digits_before<4>(end, k, point);
-      break;
-    case 5:
-      p = fixed_digits_before<5>(end, k, point);
-      break;
-    case 6:
-      p = fixed_digits_before<6>(end, k, point);
-      break;
-    case 7:
-      p = fixed_digits_before<7>(end, k, point);
-      break;
-    default:
-      p = fixed_digits_before<8>(end, k, point);
-      break;
-  }
+  char* p = fixed_digits_dispatch(std::make_integer_sequence<int, 9>(), precision, end, k, point);
   if (std::signbit(v)) *--p = '-';  // to_chars keeps the sign of −0.0001 → "-0.000"
   return p;
 }
