@@ -101,7 +101,7 @@ template <int... P>
 char* fixed_digits_dispatch(std::integer_sequence<int, P...>, int precision, char* end,
                             std::uint32_t k, char point) {
   char* p = nullptr;
-  ((precision == P ? (p = fixed_digits_before<P>(end, k, point), true) : false) || ...);
+  (void)((precision == P ? (p = fixed_digits_before<P>(end, k, point), true) : false) || ...);
   return p;
 }
 
