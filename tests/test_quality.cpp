@@ -148,6 +148,30 @@ TEST_CASE("Pope's tau option", "[quality]") {
   CHECK_THAT(q.critical, WithinRel(resection::stats::tau_critical(8, 0.001), 1e-12));
 }
 
+TEST_CASE("no redundancy: every r is 0, nothing is tested, every MDB is infinite", "[quality]") {
+  // Three points and six parameters: n = u, so Qvv = 0 (the adjusted observations are the
+  // observed ones); Σ − A·Q·Aᵀ leaves only rounding, which must not pass for a redundancy.
+  auto problem = testdata::exercise_problem();
+  problem.points.resize(3);
+  const auto report = resection::solve(problem, testdata::exercise_approximation());
+  REQUIRE(report.usable());
+  REQUIRE(report.precision.redundancy == 0);
+  const auto q = resection::assess(problem, report);
+  REQUIRE(q.points.size() == 3);
+  for (const auto& pq : q.points) {
+    for (int k = 0; k < 2; ++k) {
+      CHECK(pq.redundancy(k) == 0.0);
+      CHECK(std::isnan(pq.w(k)));
+      CHECK(std::isnan(pq.tau(k)));
+      CHECK(std::isinf(pq.mdb(k)));
+    }
+    CHECK_FALSE(pq.flagged);
+  }
+  CHECK(q.worst_point == -1);
+  CHECK(q.num_flagged == 0);
+  CHECK_FALSE(q.global.defined);
+}
+
 TEST_CASE("not computed for an unusable adjustment", "[quality]") {
   auto problem = testdata::exercise_problem();
   resection::Options<double> o;

@@ -485,6 +485,50 @@ TEST_CASE("the plain model's N = Bᵀ·ΣHᵀPH·B equals Σ JᵀPJ of the colli
   }
 }
 
+TEST_CASE("the AVX2 point sums equal the portable ones, for every count of the last four",
+          "[solve][normal_equations]") {
+#if RESECTION_X86_DISPATCH
+  if (!resection::detail::has_avx2_fma()) {
+    WARN("this CPU has no AVX2 and FMA: point_sums_avx2() is not run here");
+    return;
+  }
+  resection::ExteriorOrientation<double> truth;
+  const auto problem = tilted_scene(5, &truth);
+  resection::detail::PointPass<double, resection::ControlPoint<double>> pass;
+  pass.points = problem.points.data();
+  pass.M = resection::rotation_matrix(truth.omega + 0.01, truth.phi - 0.02, truth.kappa + 0.015);
+  pass.f = problem.interior.f;
+  pass.x0 = problem.interior.x0;
+  pass.y0 = problem.interior.y0;
+  pass.g0 = Eigen::Vector3d(300, -200, 10);
+  pass.c = truth.position + Eigen::Vector3d(3, -2, 1) - pass.g0;
+  pass.wx = 1 / (0.004 * 0.004);
+  pass.wy = 1 / (0.007 * 0.007);
+  for (std::size_t step = 1; step <= 3; ++step) {
+    for (std::size_t count = 1; count <= 8; ++count) {  // points i = 0, step, … < n
+      pass.step = step;
+      pass.n = (count - 1) * step + 1;
+      resection::detail::PointSums<double> portable, avx;
+      resection::detail::point_sums_portable(pass, portable);
+      resection::detail::point_sums_avx2(pass, avx);
+      INFO("step " << step << ", " << count << " points");
+      auto close = [](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+        return (a - b).cwiseAbs().maxCoeff() <= 1e-13 * b.cwiseAbs().maxCoeff();
+      };
+      CHECK(close(avx.A, portable.A));
+      CHECK(close(avx.B, portable.B));
+      CHECK(close(avx.C, portable.C));
+      CHECK(avx.A(0, 1) == 0.0);
+      for (int k = 0; k < 6; ++k) CHECK(avx.gH[k] == Approx(portable.gH[k]).epsilon(1e-12));
+      CHECK(avx.vtpv == Approx(portable.vtpv).epsilon(1e-13));
+      CHECK(portable.vtpv > 1.0);  // away from the minimum: the sums are not trivially 0
+    }
+  }
+#else
+  WARN("built without RESECTION_X86_DISPATCH: point_sums_avx2() does not exist here");
+#endif
+}
+
 TEST_CASE("the model's sines and cosines by angle addition agree with std::sin and std::cos",
           "[solve][normal_equations]") {
   // One model along a path of small corrections (angle addition) with a few large ones between

@@ -39,6 +39,7 @@
 #include <utility>
 #include <vector>
 
+#include "detail/dispatch.hpp"
 #include "detail/not_computed.hpp"
 
 /// Unrolls the loop that follows (completely when its trip count is a compile-time constant ≤ 8:
@@ -374,13 +375,21 @@ struct GaussNewtonSummary {
   std::vector<GaussNewtonIteration<Scalar, NumParams>> history;
 };
 
-/// Runs Gauss–Newton from x0 until every |dx_i| ≤ tolerance(i) (absolute, in the parameters'
-/// units), or another stopping rule of `options` fires. Never throws on bad data.
+namespace detail {
+/// Whether Model asks for the AVX2 copy of gauss_newton() (dispatch.hpp):
+/// `static constexpr bool kDispatchAvx2 = true;`.
+template <class Model, class = void>
+struct wants_avx2 : std::false_type {};
+template <class Model>
+struct wants_avx2<Model, std::void_t<decltype(Model::kDispatchAvx2)>>
+    : std::integral_constant<bool, Model::kDispatchAvx2> {};
+
+/// The body of gauss_newton(), inlined into each copy of it.
 template <typename Model>
-GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
+EIGEN_ALWAYS_INLINE GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton_run(
     const Model& model, const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& x0,
     const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& tolerance,
-    const GaussNewtonOptions<typename Model::Scalar>& options = {}) {
+    const GaussNewtonOptions<typename Model::Scalar>& options) {
   using Scalar = typename Model::Scalar;
   constexpr int U = Model::kNumParams;
   using Summary = GaussNewtonSummary<Scalar, U>;
@@ -479,6 +488,39 @@ GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
   }
   out.inverse = inverse;
   return out;
+}
+
+#if RESECTION_X86_DISPATCH
+/// gauss_newton() compiled for AVX2 and FMA, with everything it calls inlined (`flatten`: the
+/// model's linearisation, the factorisation, the solve and the inverse get the same code
+/// generation). Call only where has_avx2_fma().
+template <typename Model>
+__attribute__((target("avx2,fma"), flatten))
+GaussNewtonSummary<typename Model::Scalar, Model::kNumParams>
+gauss_newton_avx2(const Model& model,
+                  const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& x0,
+                  const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& tolerance,
+                  const GaussNewtonOptions<typename Model::Scalar>& options) {
+  return gauss_newton_run(model, x0, tolerance, options);
+}
+#endif
+}  // namespace detail
+
+/// Runs Gauss–Newton from x0 until every |dx_i| ≤ tolerance(i) (absolute, in the parameters'
+/// units), or another stopping rule of `options` fires. Never throws on bad data. For a model
+/// that asks for it (detail::wants_avx2), on a CPU with AVX2 and FMA: the copy compiled for
+/// them (detail/dispatch.hpp).
+template <typename Model>
+GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
+    const Model& model, const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& x0,
+    const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& tolerance,
+    const GaussNewtonOptions<typename Model::Scalar>& options = {}) {
+#if RESECTION_X86_DISPATCH
+  if constexpr (detail::wants_avx2<Model>::value) {
+    if (detail::has_avx2_fma()) return detail::gauss_newton_avx2(model, x0, tolerance, options);
+  }
+#endif
+  return detail::gauss_newton_run(model, x0, tolerance, options);
 }
 
 }  // namespace resection

@@ -249,11 +249,15 @@ class PointAssessor {
     }
     const Vector2<Scalar>& v = report_.residuals[i];
     for (int k = 0; k < 2; ++k) {
-      const Scalar qvv = Qvv(k, k) > Scalar(0) ? Qvv(k, k) : Scalar(0);
       // r_k = (Qvv·P)_kk; with a diagonal P that is Qvv_kk/σ_k². It lies in [0, 1]; the
       // difference Σ − B·Q·Bᵀ cancels to rounding where r ≈ 0 or 1 (found by fuzz_solve:
-      // −1e-6 with r = 0 and weighted ground points), so it is clamped into that range.
-      const Scalar r = std::min(Scalar(1), std::max(Scalar(0), Scalar((Qvv * P)(k, k))));
+      // −1e-6 with r = 0 and weighted ground points), so it is clamped into that range, and an
+      // r below √ε (1.5e-8 in double) is taken as the 0 it is (an observation that nothing
+      // controls, as every one of three points): then w and τ are NaN and ∇ is infinite, not
+      // numbers made of rounding.
+      Scalar r = std::min(Scalar(1), std::max(Scalar(0), Scalar((Qvv * P)(k, k))));
+      if (r < sqrt(std::numeric_limits<Scalar>::epsilon())) r = Scalar(0);
+      const Scalar qvv = r > Scalar(0) && Qvv(k, k) > Scalar(0) ? Qvv(k, k) : Scalar(0);
       pq.redundancy(k) = r;
       pq.w(k) = qvv > Scalar(0) ? v(k) / sqrt(qvv) : nan;
       pq.tau(k) = qvv > Scalar(0) ? v(k) / (sigma0_hat_ * sqrt(qvv)) : nan;

@@ -291,6 +291,8 @@ class ResectionModel {
  public:
   using Scalar = ScalarT;
   static constexpr int kNumParams = kNumEop;
+  /// gauss_newton() of this model in double: the AVX2 copy where the CPU runs it (dispatch.hpp).
+  static constexpr bool kDispatchAvx2 = std::is_same<Scalar, double>::value;
   using Vector = Vector6<Scalar>;
 
   /// step > 1: the model of the subsample of every step-th point (0, step, 2·step, ...).
@@ -321,49 +323,27 @@ class ResectionModel {
     const Trig& t = trig(x);  // the sines and cosines once
     const Scalar sk = t.s[2], ck = t.c[2];
     const Matrix3<Scalar> M = detail::rotation_from_sincos(t.s[0], t.c[0], t.s[1], t.c[1], sk, ck);
-    // d = (X − g) − (X0 − g): X − g first, exact for UTM-sized X near g (Sterbenz).
-    const Vector3<Scalar> g0 = centroid_, c = x.template head<3>();
-    const Scalar f = problem_.interior.f, x0 = problem_.interior.x0, y0 = problem_.interior.y0;
-    // Two points at a time (image_frame_sums.hpp), the last one of an odd count alone.
-    using L = Lanes<Scalar>;
-    ImageFrameSums<L> pairs(L::Zero());
-    ImageFrameSums<Scalar> single(Scalar(0));
-    const auto& points = problem_.points;
-    const std::size_t n = points.size();
-    std::size_t i = 0;
-    if (n >= 2 * step) {
-      const FrameConstants<L> k(M, f, x0, y0);
-      const L gX = splat<L>(g0(0)), gY = splat<L>(g0(1)), gZ = splat<L>(g0(2));
-      const L cX = splat<L>(c(0)), cY = splat<L>(c(1)), cZ = splat<L>(c(2));
-      const L w0 = splat<L>(w_(0)), w1 = splat<L>(w_(1));
-      for (; i + step < n; i += 2 * step) {
-        const auto& p = points[i];
-        const auto& q = points[i + step];
-        const L weight(p.weight, q.weight);
-        const L dX = (L(p.ground(0), q.ground(0)) - gX) - cX;
-        const L dY = (L(p.ground(1), q.ground(1)) - gY) - cY;
-        const L dZ = (L(p.ground(2), q.ground(2)) - gZ) - cZ;
-        accumulate(k, dX, dY, dZ, L(p.image(0), q.image(0)), L(p.image(1), q.image(1)),
-                   L(w0 * weight), L(w1 * weight), pairs);
-      }
-    }
-    if (i < n) {
-      const auto& p = points[i];
-      const Vector3<Scalar> d = p.ground - g0 - c;
-      accumulate(FrameConstants<Scalar>(M, f, x0, y0), d(0), d(1), d(2), p.image(0), p.image(1),
-                 w_(0) * p.weight, w_(1) * p.weight, single);
-    }
-    Matrix3<Scalar> A, B, C;  // Σ HᵀPH = [A B; Bᵀ C]
-    Scalar gH[6];             // Σ HᵀPr
-    Scalar vtpv;
-    finish_sums(pairs, single, A, B, C, gH, vtpv);
+    PointPass<Scalar, ControlPoint<Scalar>> pass;
+    pass.points = problem_.points.data();
+    pass.n = problem_.points.size();
+    pass.step = step;
+    pass.M = M;
+    pass.f = problem_.interior.f;
+    pass.x0 = problem_.interior.x0;
+    pass.y0 = problem_.interior.y0;
+    pass.g0 = centroid_;  // d = (X − g) − (X0 − g)
+    pass.c = x.template head<3>();
+    pass.wx = w_(0);
+    pass.wy = w_(1);
+    PointSums<Scalar> S;  // Σ HᵀPH = [A B; Bᵀ C], Σ HᵀPr, vᵀPv
+    point_sums(pass, S);
     // T = [s_ω s_φ s_κ], s_θ = vee((∂M/∂θ)·Mᵀ). With M = R(κ)R(φ)R(ω) and R'(θ)R(θ)ᵀ = [−e]×
     // for each elementary rotation about the axis e: s_ω = −R(κ)R(φ)·e_x = −(first column of
     // M), s_φ = −R(κ)·e_y = −(sκ, cκ, 0), s_κ = −e_z.
     Matrix6<Scalar> N;
     Vector6<Scalar> g;
-    to_parameters(M, sk, ck, A, B, C, gH, N, g);
-    acc.add_normal(N, g, vtpv);
+    to_parameters(M, sk, ck, S.A, S.B, S.C, S.gH, N, g);
+    acc.add_normal(N, g, S.vtpv);
     return -1;
   }
 

@@ -69,6 +69,10 @@ inline const char* const kPortuguese[][2] = {
      "undetected ∇ on a parameter, in units of its a-priori σ)\n",
      "  (r: número de redundância; ∇: mínimo erro detectável; ext: o maior efeito de um ∇ não "
      "detectado sobre um parâmetro, em unidades do seu σ a priori)\n"},
+    {"  no observation can be tested (every redundancy number is 0): a blunder would go "
+     "unnoticed\n",
+     "  nenhuma observação pode ser testada (todo número de redundância é 0): um erro grosseiro "
+     "passaria despercebido\n"},
     {"  no observation beyond the critical value; the largest |%s| is %.3f (point %s, %s)\n",
      "  nenhuma observação além do valor crítico; o maior |%s| é %.3f (ponto %s, %s)\n"},
     {"  %zu point(s) beyond the critical value: a blunder is likely; try --snooping or --robust\n",

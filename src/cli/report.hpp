@@ -284,13 +284,15 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
       "  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
       "undetected ∇ on a parameter, in units of its a-priori σ)\n");
   const std::size_t flagged = q.num_flagged;
-  if (flagged == 0)
+  if (flagged == 0 && q.worst_point < 0)
+    os << tr(
+        "  no observation can be tested (every redundancy number is 0): a blunder would go "
+        "unnoticed\n");
+  else if (flagged == 0)
     os << fmt(tr("  no observation beyond the critical value; the largest |%s| is %.3f (point %s, "
                  "%s)\n"),
               stat, std::fabs(q.worst_statistic),
-              q.worst_point >= 0
-                  ? final_problem_of(data, out).points[std::size_t(q.worst_point)].id.c_str()
-                  : "-",
+              final_problem_of(data, out).points[std::size_t(q.worst_point)].id.c_str(),
               q.worst_coordinate == 0 ? "x" : "y");
   else
     os << fmt(tr("  %zu point(s) beyond the critical value: a blunder is likely; try --snooping or "

@@ -85,6 +85,8 @@ resection_cli_test(kappa180_json EXIT 0 ARGS --json "${_data}/exercise_kappa180.
   STDOUT "\"approximation\": {[^}]*\"kappa\": 210\\.0[0-9]*[^}]*},\n +\"approximation_source\": \"closed_form_after_given_failed\"")
 resection_cli_test(three_points_json EXIT 0 ARGS --json "${_data}/three_points.txt"
   STDOUT "\"sigma0_squared\": null.*\"covariance\": null.*\"alternatives\": \\[\n +{\n +\"eop\": {\n +\"X0\": [0-9.]+,.*\"vtpv\": [0-9.e-]+\n +}.*\"notes\": \\[\n +\"1 other exact solution")
+resection_cli_test(three_points_untested EXIT 0 ARGS "${_data}/three_points.txt"
+  STDOUT "global test: no redundancy, nothing to test.*\n  1 +0\.000  0\.000 +nan +nan +inf +inf +inf\n.*no observation can be tested \\(every redundancy number is 0\\)")
 resection_cli_test(danger_cylinder EXIT 1 ARGS "${_data}/danger_cylinder.txt"
   STDERR "ill_conditioned: .*condition number [0-9.]+e\\+[0-9]+\\).*danger cylinder")
 resection_cli_test(coincident EXIT 1 ARGS "${_data}/coincident.txt"

@@ -14,12 +14,16 @@
 ///
 ///   HᵀPH = ax·ĥ0ᵀĥ0 + ay·ĥ1ᵀĥ1,   HᵀPr = s·(wx·rx·ĥ0 + wy·ry·ĥ1),   vᵀPv = wx·rx² + wy·ry².
 ///
-/// accumulate() is written once for a lane type T: the Scalar (one point) or Lanes<Scalar>, an
-/// Eigen 2-array holding two points (one SSE2/NEON packet for double), so that the compiler
-/// needs no auto-vectorisation of the reduction.
+/// accumulate() is written once for a lane type T: the Scalar (one point), Lanes<Scalar>, an
+/// Eigen 2-array holding two points (one SSE2/NEON packet for double), or Double4, four points
+/// in one AVX register (point_sums_avx2(), see dispatch.hpp), so that the compiler needs no
+/// auto-vectorisation of the reduction. point_sums() is the pass over the points.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <type_traits>
+
+#include "dispatch.hpp"
 
 namespace resection {
 namespace detail {
@@ -75,6 +79,8 @@ struct FrameConstants {
   T m[9];
   T minus_f, x0, y0;
   T one;  // 1 (the reciprocal of Qz)
+  /// Uninitialised (point_sums_avx2() sets the lanes itself).
+  FrameConstants() = default;
   template <typename Scalar>
   FrameConstants(const Eigen::Matrix<Scalar, 3, 3>& M, const Scalar& f, const Scalar& px,
                  const Scalar& py)
@@ -159,6 +165,14 @@ template <typename Scalar>
 Scalar lane_sum(const Scalar& x) {
   return x;
 }
+#if RESECTION_X86_DISPATCH
+/// Four doubles (one AVX register; point_sums_avx2()).
+typedef double Double4 __attribute__((vector_size(32)));
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE Scalar lane_sum(const Double4& x) {
+  return (x[0] + x[1]) + (x[2] + x[3]);
+}
+#endif
 
 /// The blocks of NH = [A B; Bᵀ C] (A, C symmetric, both triangles), gH (6) and vᵀPv from the
 /// sums of the pairs and of the last point of an odd count.
@@ -228,6 +242,140 @@ void to_parameters(const Eigen::Matrix<Scalar, 3, 3>& M, const Scalar& sk, const
   g(3) = -(M(0, 0) * gH[3] + M(1, 0) * gH[4] + M(2, 0) * gH[5]);
   g(4) = -(sk * gH[3] + ck * gH[4]);
   g(5) = -gH[5];
+}
+
+/// One pass over the points for linearize(): the points i = 0, step, 2·step, … < n of
+/// `points` (each with .ground [m], .image [mm] and .weight), d = (X − g0) − c [m] (X − g0
+/// first: exact for UTM-sized X near g0), the rotation M, −f and x0, y0 [mm] of
+/// FrameConstants, and the weights (wx, wy) = (1/σx², 1/σy²) [mm⁻²].
+template <typename Scalar, typename Point>
+struct PointPass {
+  const Point* points = nullptr;
+  std::size_t n = 0;
+  std::size_t step = 1;
+  Eigen::Matrix<Scalar, 3, 3> M;
+  Scalar f, x0, y0;
+  Eigen::Matrix<Scalar, 3, 1> g0, c;
+  Scalar wx, wy;
+};
+
+/// The blocks of Σ HᵀPH = [A B; Bᵀ C], Σ HᵀPr (gH) and vᵀPv of a PointPass (finish_sums()).
+template <typename Scalar>
+struct PointSums {
+  Eigen::Matrix<Scalar, 3, 3> A, B, C;
+  Scalar gH[6];
+  Scalar vtpv;
+};
+
+/// point_sums() on any CPU: two points at a time (Lanes: one SSE2/NEON packet for double), the
+/// last one of an odd count alone.
+template <typename Scalar, typename Point>
+void point_sums_portable(const PointPass<Scalar, Point>& pass, PointSums<Scalar>& out) {
+  using L = Lanes<Scalar>;
+  ImageFrameSums<L> pairs(L::Zero());
+  ImageFrameSums<Scalar> single(Scalar(0));
+  const Point* points = pass.points;
+  const std::size_t n = pass.n, step = pass.step;
+  std::size_t i = 0;
+  if (step < n) {  // at least two points
+    const FrameConstants<L> k(pass.M, pass.f, pass.x0, pass.y0);
+    const L gX = splat<L>(pass.g0(0)), gY = splat<L>(pass.g0(1)), gZ = splat<L>(pass.g0(2));
+    const L cX = splat<L>(pass.c(0)), cY = splat<L>(pass.c(1)), cZ = splat<L>(pass.c(2));
+    const L w0 = splat<L>(pass.wx), w1 = splat<L>(pass.wy);
+    for (; i + step < n; i += 2 * step) {
+      const auto& p = points[i];
+      const auto& q = points[i + step];
+      const L weight(p.weight, q.weight);
+      const L dX = (L(p.ground(0), q.ground(0)) - gX) - cX;
+      const L dY = (L(p.ground(1), q.ground(1)) - gY) - cY;
+      const L dZ = (L(p.ground(2), q.ground(2)) - gZ) - cZ;
+      accumulate(k, dX, dY, dZ, L(p.image(0), q.image(0)), L(p.image(1), q.image(1)),
+                 L(w0 * weight), L(w1 * weight), pairs);
+    }
+  }
+  if (i < n) {
+    const auto& p = points[i];
+    const Eigen::Matrix<Scalar, 3, 1> d = p.ground - pass.g0 - pass.c;
+    accumulate(FrameConstants<Scalar>(pass.M, pass.f, pass.x0, pass.y0), d(0), d(1), d(2),
+               p.image(0), p.image(1), pass.wx * p.weight, pass.wy * p.weight, single);
+  }
+  finish_sums(pairs, single, out.A, out.B, out.C, out.gH, out.vtpv);
+}
+
+#if RESECTION_X86_DISPATCH
+/// point_sums() for double with AVX2 and FMA (compiled for them whatever the build's flags;
+/// call only where has_avx2_fma()): four points at a time, the last 1–3 with as many copies
+/// of the last point at weight 0 (every term of a point has a factor wx or wy, so the copies
+/// add exact zeros). The same sums as point_sums_portable() up to rounding (another order of
+/// the additions, and a·b + c contracted to one rounding where the compiler contracts).
+template <typename Point>
+__attribute__((target("avx2,fma"))) void point_sums_avx2(const PointPass<double, Point>& pass,
+                                                         PointSums<double>& out) {
+  using V = Double4;
+  // Every value below built in this function (a Double4 returned or passed by value by code
+  // compiled without AVX would change the ABI).
+  const V zero = {0.0, 0.0, 0.0, 0.0};
+  ImageFrameSums<V> S(zero);
+  const Point* points = pass.points;
+  const std::size_t n = pass.n, step = pass.step;
+  FrameConstants<V> k;
+  for (int j = 0; j < 9; ++j) {
+    const double m = pass.M(j / 3, j % 3);
+    k.m[j] = V{m, m, m, m};
+  }
+  const double mf = -pass.f;
+  k.minus_f = V{mf, mf, mf, mf};
+  k.x0 = V{pass.x0, pass.x0, pass.x0, pass.x0};
+  k.y0 = V{pass.y0, pass.y0, pass.y0, pass.y0};
+  k.one = V{1.0, 1.0, 1.0, 1.0};
+  const V gX = V{pass.g0(0), pass.g0(0), pass.g0(0), pass.g0(0)};
+  const V gY = V{pass.g0(1), pass.g0(1), pass.g0(1), pass.g0(1)};
+  const V gZ = V{pass.g0(2), pass.g0(2), pass.g0(2), pass.g0(2)};
+  const V cX = V{pass.c(0), pass.c(0), pass.c(0), pass.c(0)};
+  const V cY = V{pass.c(1), pass.c(1), pass.c(1), pass.c(1)};
+  const V cZ = V{pass.c(2), pass.c(2), pass.c(2), pass.c(2)};
+  const V w0 = V{pass.wx, pass.wx, pass.wx, pass.wx};
+  const V w1 = V{pass.wy, pass.wy, pass.wy, pass.wy};
+  auto add = [&](const Point& p0, const Point& p1, const Point& p2, const Point& p3,
+                 const V& weight) __attribute__((always_inline)) {
+    const V dX = (V{p0.ground(0), p1.ground(0), p2.ground(0), p3.ground(0)} - gX) - cX;
+    const V dY = (V{p0.ground(1), p1.ground(1), p2.ground(1), p3.ground(1)} - gY) - cY;
+    const V dZ = (V{p0.ground(2), p1.ground(2), p2.ground(2), p3.ground(2)} - gZ) - cZ;
+    accumulate(k, dX, dY, dZ, V{p0.image(0), p1.image(0), p2.image(0), p3.image(0)},
+               V{p0.image(1), p1.image(1), p2.image(1), p3.image(1)}, w0 * weight, w1 * weight, S);
+  };
+  std::size_t i = 0;
+  for (; i + 3 * step < n; i += 4 * step) {
+    const Point &p0 = points[i], &p1 = points[i + step], &p2 = points[i + 2 * step],
+                &p3 = points[i + 3 * step];
+    add(p0, p1, p2, p3, V{p0.weight, p1.weight, p2.weight, p3.weight});
+  }
+  if (i < n) {  // 1–3 points left: j1, j2 = the next ones, or copies of the last at weight 0
+    const std::size_t j1 = i + step < n ? i + step : i;
+    const std::size_t j2 = i + 2 * step < n ? i + 2 * step : j1;
+    const Point &p0 = points[i], &p1 = points[j1], &p2 = points[j2];
+    add(p0, p1, p2, p2, V{p0.weight, j1 != i ? p1.weight : 0.0, j2 != j1 ? p2.weight : 0.0, 0.0});
+  }
+  const ImageFrameSums<double> none(0.0);
+  finish_sums(S, none, out.A, out.B, out.C, out.gH, out.vtpv);
+}
+
+#endif
+
+/// Σ HᵀPH, Σ HᵀPr and vᵀPv of the points of `pass` (the per-point work of linearize()):
+/// point_sums_avx2() for double on a CPU with AVX2 and FMA (RESECTION_X86_DISPATCH), else
+/// point_sums_portable().
+template <typename Scalar, typename Point>
+void point_sums(const PointPass<Scalar, Point>& pass, PointSums<Scalar>& out) {
+#if RESECTION_X86_DISPATCH
+  if constexpr (std::is_same<Scalar, double>::value) {
+    if (has_avx2_fma()) {
+      point_sums_avx2(pass, out);
+      return;
+    }
+  }
+#endif
+  point_sums_portable(pass, out);
 }
 
 }  // namespace detail
