@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -271,22 +272,27 @@ void batch_case(const std::vector<resection::Problem<double>>& problems,
                  r.case_name.c_str(), r.solver.c_str(), r.median_us, r.threads);
   };
   // resection: solve_batch (status, estimate and both covariances of each), 1 and 2 threads,
-  // into an output vector kept from one repetition to the next (a warm-up batch first).
+  // into an output vector kept from one repetition to the next (a warm-up batch first); the
+  // median of 5 repetitions, those of 1 and 2 threads interleaved (so that a change of the
+  // machine's speed touches both alike).
   std::vector<resection::Solution<double>> out;
   resection::solve_batch(problems, approximations, out, {}, 1);
-  for (int threads : {1, 2}) {
-    std::vector<double> t;
-    for (int rep = 0; rep < 3; ++rep) {
+  std::array<std::vector<double>, 2> t;
+  for (int rep = 0; rep < 5; ++rep) {
+    for (int threads : {1, 2}) {
       const auto t0 = Clock::now();
       resection::solve_batch(problems, approximations, out, {}, threads);
-      t.push_back(seconds_since(t0) * 1e6 / count);
+      t[threads - 1].push_back(seconds_since(t0) * 1e6 / count);
     }
-    std::sort(t.begin(), t.end());
+  }
+  for (int threads : {1, 2}) {
+    std::vector<double>& times = t[threads - 1];
+    std::sort(times.begin(), times.end());
     Row r;
     r.case_name = threads == 1 ? "batch" : "batch_parallel";
     r.solver = "resection";
     r.threads = threads;
-    r.median_us = t[1];
+    r.median_us = times[2];
     std::vector<Pose> poses;
     for (const auto& s : out) poses.push_back(pose_of(s));
     finish(r, poses);

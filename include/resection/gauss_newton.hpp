@@ -220,10 +220,12 @@ class ScaledCholesky {
       for (Eigen::Index k = 0; k < i; ++k) z(i) -= L_(i, k) * z(k);
     }
     z.array() *= inv_pivot_.array();
+    // Lᵀ·w = diag(p)⁻¹·y; z(i + 1), the last one found, subtracted last, so that the chain
+    // of dependent operations is one multiply-subtract per row (as in L·y = b above).
     RESECTION_UNROLL
-    for (Eigen::Index i = u - 1; i >= 0; --i) {  // Lᵀ·w = diag(p)⁻¹·y
+    for (Eigen::Index i = u - 1; i >= 0; --i) {
       RESECTION_UNROLL
-      for (Eigen::Index k = i + 1; k < u; ++k) z(i) -= L_(k, i) * z(k);
+      for (Eigen::Index k = u - 1; k > i; --k) z(i) -= L_(k, i) * z(k);
     }
     return z;
   }

@@ -25,6 +25,10 @@
 
 #include "dispatch.hpp"
 
+#if RESECTION_X86_DISPATCH
+#include <immintrin.h>
+#endif
+
 namespace resection {
 namespace detail {
 
@@ -165,14 +169,6 @@ template <typename Scalar>
 Scalar lane_sum(const Scalar& x) {
   return x;
 }
-#if RESECTION_X86_DISPATCH
-/// Four doubles (one AVX register; point_sums_avx2()).
-typedef double Double4 __attribute__((vector_size(32)));
-template <typename Scalar>
-EIGEN_ALWAYS_INLINE Scalar lane_sum(const Double4& x) {
-  return (x[0] + x[1]) + (x[2] + x[3]);
-}
-#endif
 
 /// The blocks of NH = [A B; Bᵀ C] (A, C symmetric, both triangles), gH (6) and vᵀPv from the
 /// sums of the pairs and of the last point of an odd count.
@@ -303,6 +299,9 @@ void point_sums_portable(const PointPass<Scalar, Point>& pass, PointSums<Scalar>
 }
 
 #if RESECTION_X86_DISPATCH
+/// Four doubles (one AVX register; point_sums_avx2()).
+typedef double Double4 __attribute__((vector_size(32)));
+
 /// point_sums() for double with AVX2 and FMA (compiled for them whatever the build's flags;
 /// call only where has_avx2_fma()): four points at a time, the last 1–3 with as many copies
 /// of the last point at weight 0 (every term of a point has a factor wx or wy, so the copies
@@ -356,8 +355,28 @@ __attribute__((target("avx2,fma"))) void point_sums_avx2(const PointPass<double,
     const Point &p0 = points[i], &p1 = points[j1], &p2 = points[j2];
     add(p0, p1, p2, p2, V{p0.weight, j1 != i ? p1.weight : 0.0, j2 != j1 ? p2.weight : 0.0, 0.0});
   }
+  // The lane sums (x0 + x1) + (x2 + x3), four sums at a time: hadd gives (a0 + a1, b0 + b1,
+  // a2 + a3, b2 + b3), and the two halves of two of them are added.
+  ImageFrameSums<double> R(0.0);
+  double* const dst[28] = {&R.n00,   &R.n11,   &R.n22,   &R.n23,   &R.n0[0], &R.n0[1], &R.n0[2],
+                           &R.n0[3], &R.n1[0], &R.n1[1], &R.n1[2], &R.n1[3], &R.n24,   &R.n25,
+                           &R.n33,   &R.n34,   &R.n35,   &R.n44,   &R.n45,   &R.n55,   &R.g[0],
+                           &R.g[1],  &R.g[2],  &R.g[3],  &R.g[4],  &R.g[5],  &R.e,     nullptr};
+  const V* const src[28] = {&S.n00,   &S.n11,   &S.n22,   &S.n23,   &S.n0[0], &S.n0[1], &S.n0[2],
+                            &S.n0[3], &S.n1[0], &S.n1[1], &S.n1[2], &S.n1[3], &S.n24,   &S.n25,
+                            &S.n33,   &S.n34,   &S.n35,   &S.n44,   &S.n45,   &S.n55,   &S.g[0],
+                            &S.g[1],  &S.g[2],  &S.g[3],  &S.g[4],  &S.g[5],  &S.e,     &zero};
+  for (int q = 0; q < 28; q += 4) {
+    const __m256d t0 = _mm256_hadd_pd(__m256d(*src[q]), __m256d(*src[q + 1]));
+    const __m256d t1 = _mm256_hadd_pd(__m256d(*src[q + 2]), __m256d(*src[q + 3]));
+    alignas(32) double sums[4];
+    _mm256_store_pd(sums, _mm256_add_pd(_mm256_permute2f128_pd(t0, t1, 0x20),
+                                        _mm256_permute2f128_pd(t0, t1, 0x31)));
+    for (int j = 0; j < 4; ++j)
+      if (dst[q + j] != nullptr) *dst[q + j] = sums[j];
+  }
   const ImageFrameSums<double> none(0.0);
-  finish_sums(S, none, out.A, out.B, out.C, out.gH, out.vtpv);
+  finish_sums(R, none, out.A, out.B, out.C, out.gH, out.vtpv);
 }
 
 #endif
