@@ -249,13 +249,15 @@ struct PointPass {
   const Point* points = nullptr;
   std::size_t n = 0;
   std::size_t step = 1;
-  Eigen::Matrix<Scalar, 3, 3> M;
-  Scalar f, x0, y0;
-  Eigen::Matrix<Scalar, 3, 1> g0, c;
-  Scalar wx, wy;
+  Eigen::Matrix<Scalar, 3, 3> M = Eigen::Matrix<Scalar, 3, 3>::Identity();
+  Scalar f = Scalar(0), x0 = Scalar(0), y0 = Scalar(0);
+  Eigen::Matrix<Scalar, 3, 1> g0 = Eigen::Matrix<Scalar, 3, 1>::Zero(),
+                              c = Eigen::Matrix<Scalar, 3, 1>::Zero();
+  Scalar wx = Scalar(0), wy = Scalar(0);
 };
 
-/// The blocks of Σ HᵀPH = [A B; Bᵀ C], Σ HᵀPr (gH) and vᵀPv of a PointPass (finish_sums()).
+/// The blocks of Σ HᵀPH = [A B; Bᵀ C], Σ HᵀPr (gH) and vᵀPv of a PointPass (finish_sums());
+/// written whole by point_sums(), so left uninitialised.
 template <typename Scalar>
 struct PointSums {
   Eigen::Matrix<Scalar, 3, 3> A, B, C;
