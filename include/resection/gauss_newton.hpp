@@ -30,6 +30,9 @@
 ///   bool step_local(const Vector& dx) const;
 ///     // called after x ← x + dx: applies the back-substituted local corrections (mutable
 ///     // state of the model) and returns true when they are all within the model's tolerance
+/// Optionally, to be adjusted by the copy of gauss_newton() compiled for AVX2 and FMA where the
+/// CPU runs them (detail/dispatch.hpp; the seed's model in double asks for it):
+///   static constexpr bool kDispatchAvx2 = true;
 
 #include <Eigen/Core>
 #include <algorithm>
