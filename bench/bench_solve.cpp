@@ -312,7 +312,7 @@ void batch_case(const std::vector<resection::Problem<double>>& problems,
 }
 
 // The CLI on a file of n points: `resect --check FILE` (read and validate only) against
-// `resect FILE` (read, solve, report), both to /dev/null; median of 3 runs each [µs].
+// `resect FILE` (read, solve, report), both to /dev/null; median of 5 runs each, interleaved [µs].
 void cli_case(int n, std::vector<Row>& rows) {
 #ifdef RESECTION_BENCH_RESECT
   const auto scene = testdata::near_vertical(n, 99, 0.005);
@@ -334,21 +334,27 @@ void cli_case(int n, std::vector<Row>& rows) {
       out << line;
     }
   }
-  for (const char* mode : {"--check", ""}) {
-    const std::string cmd =
-        std::string("'") + RESECTION_BENCH_RESECT + "' " + mode + " '" + path + "' > /dev/null";
-    std::vector<double> t;
-    for (int rep = 0; rep < 3; ++rep) {
+  // Five runs of each, the two modes interleaved (a change of the machine's speed touches both
+  // alike); the medians.
+  const char* const modes[2] = {"--check", ""};
+  std::array<std::vector<double>, 2> t;
+  for (int rep = 0; rep < 5; ++rep) {
+    for (int m = 0; m < 2; ++m) {
+      const std::string cmd = std::string("'") + RESECTION_BENCH_RESECT + "' " + modes[m] + " '" +
+                              path + "' > /dev/null";
       const auto t0 = Clock::now();
       const int rc = std::system(cmd.c_str());
-      t.push_back(seconds_since(t0) * 1e6);
+      t[std::size_t(m)].push_back(seconds_since(t0) * 1e6);
       if (rc != 0) std::fprintf(stderr, "  %s failed (%d)\n", cmd.c_str(), rc);
     }
-    std::sort(t.begin(), t.end());
+  }
+  for (int m = 0; m < 2; ++m) {
+    std::vector<double>& times = t[std::size_t(m)];
+    std::sort(times.begin(), times.end());
     Row r;
     r.case_name = "cli_n" + std::to_string(n);
-    r.solver = *mode != 0 ? "resect_cli_parse_only" : "resect_cli";
-    r.median_us = t[1];
+    r.solver = m == 0 ? "resect_cli_parse_only" : "resect_cli";
+    r.median_us = times[2];
     rows.push_back(r);
     std::fprintf(stderr, "  %-18s %-22s %12.0f us\n", r.case_name.c_str(), r.solver.c_str(),
                  r.median_us);

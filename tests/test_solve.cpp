@@ -338,6 +338,37 @@ TEST_CASE("status point_behind_camera", "[solve][status]") {
   CHECK_FALSE(r.usable());
 }
 
+TEST_CASE("point_behind_camera names the first point behind, wherever it lies in the pass",
+          "[solve][status]") {
+  // The last pass over the points takes them two at a time: the first point behind may be the
+  // first or the second of a pair, or the last one of an odd count; a second one behind, later,
+  // must not replace it.
+  for (int n : {10, 11}) {
+    for (int k = 0; k <= n; ++k) {
+      auto s = testdata::near_vertical(n, 9, 0.0);
+      resection::ControlPoint<double> above;
+      above.id = "high";
+      above.ground = s.truth.position + Eigen::Vector3d(50.0, -30.0, 400.0);
+      above.image = resection::project(s.truth, s.problem.interior, above.ground);
+      auto& pts = s.problem.points;
+      pts.insert(pts.begin() + k, above);
+      if (k + 3 <= n) {  // a second point behind, three places later
+        resection::ControlPoint<double> second = above;
+        second.id = "high2";
+        second.ground = s.truth.position + Eigen::Vector3d(-40.0, 20.0, 300.0);
+        second.image = resection::project(s.truth, s.problem.interior, second.ground);
+        pts.insert(pts.begin() + k + 3, second);
+      }
+      resection::Options<double> o;
+      o.closed_form_fallback = false;
+      const auto r = resection::solve(s.problem, s.approximation, o);
+      INFO("n = " << n << ", the point behind at " << k);
+      CHECK(r.status == Status::point_behind_camera);
+      CHECK(r.point == k);
+    }
+  }
+}
+
 TEST_CASE("status invalid_input", "[solve][status]") {
   const auto approx = testdata::exercise_approximation();
   auto check = [&](const resection::Problem<double>& p, const char* words) {

@@ -164,27 +164,22 @@ class ScaledCholesky {
   /// Factorises N. False when a diagonal entry is not finite and > 0, or a scaled pivot is not
   /// > 0. min_pivot() is then min_j p_j/N_jj ∈ [λmin(Ns), 1] (0 on failure).
   bool compute(const Matrix& N) {
-    using std::isfinite;
     const Eigen::Index u = N.rows();
     min_pivot_ = Scalar(0);
+    const Scalar max = std::numeric_limits<Scalar>::max();
     Vector inv_diag(u);  // 1/N_jj, off the factorisation's chain of divisions
     RESECTION_UNROLL
     for (Eigen::Index i = 0; i < u; ++i) {
       const Scalar n = N(i, i);
-      if (!(n > Scalar(0)) || !isfinite(n)) {
+      if (!(n > Scalar(0) && n <= max)) {  // not finite and > 0 (NaN fails both tests)
         failed_pivot_ = i;
         return false;
       }
       diag_(i) = n;
       inv_diag(i) = Scalar(1) / n;
     }
-    // Strict lower triangle of L_: first N, then L; its strict upper triangle holds L_jk·p_k
-    // (row k, column j) for the updates.
-    RESECTION_UNROLL
-    for (Eigen::Index j = 0; j < u; ++j) {
-      RESECTION_UNROLL
-      for (Eigen::Index i = j + 1; i < u; ++i) L_(i, j) = N(i, j);
-    }
+    // Strict lower triangle of L_: L; its strict upper triangle holds L_jk·p_k (row k, column
+    // j) for the updates.
     Scalar min_pivot = Scalar(1);
     RESECTION_UNROLL
     for (Eigen::Index j = 0; j < u; ++j) {
@@ -192,7 +187,7 @@ class ScaledCholesky {
       RESECTION_UNROLL
       for (Eigen::Index k = 0; k < j; ++k) pivot -= L_(j, k) * L_(k, j);
       const Scalar scaled = pivot * inv_diag(j);  // the pivot of D·N·D
-      if (!(scaled > Scalar(0)) || !isfinite(scaled)) {
+      if (!(scaled > Scalar(0) && scaled <= max)) {
         failed_pivot_ = j;
         return false;
       }
@@ -201,7 +196,7 @@ class ScaledCholesky {
       inv_pivot_(j) = inv;
       RESECTION_UNROLL
       for (Eigen::Index i = j + 1; i < u; ++i) {
-        Scalar a = L_(i, j);
+        Scalar a = N(i, j);
         RESECTION_UNROLL
         for (Eigen::Index k = 0; k < j; ++k) a -= L_(i, k) * L_(k, j);
         L_(j, i) = a;  // L_ij·p_j
@@ -364,13 +359,21 @@ struct GaussNewtonSummary {
   using Matrix = Eigen::Matrix<Scalar, NumParams, NumParams>;
   using Vector = Eigen::Matrix<Scalar, NumParams, 1>;
 
+  /// Every matrix NaN (not computed; a dynamic-size one empty), filled in place: a fixed-size
+  /// Eigen matrix is moved by copying, and GCC did copy not_computed()'s temporaries here.
+  GaussNewtonSummary() {
+    detail::fill(x, std::numeric_limits<Scalar>::quiet_NaN());
+    detail::fill(normal_matrix, std::numeric_limits<Scalar>::quiet_NaN());
+    detail::fill(inverse, std::numeric_limits<Scalar>::quiet_NaN());
+  }
+
   GaussNewtonStatus status = GaussNewtonStatus::non_finite;
-  int iterations = 0;                         ///< corrections applied
-  Vector x = detail::not_computed<Vector>();  ///< final estimate
+  int iterations = 0;  ///< corrections applied
+  Vector x;            ///< final estimate
   /// N = AᵀPA of the last linearisation
-  Matrix normal_matrix = detail::not_computed<Matrix>();
+  Matrix normal_matrix;
   /// N⁻¹ of the last linearisation (NaN unless converged or max_iterations)
-  Matrix inverse = detail::not_computed<Matrix>();
+  Matrix inverse;
   Scalar vtpv = std::numeric_limits<Scalar>::quiet_NaN();  ///< vᵀPv at x
   /// Reciprocal 1-norm condition number of D·N·D (on singular: the smallest pivot, or 0).
   Scalar rcond = std::numeric_limits<Scalar>::quiet_NaN();

@@ -357,19 +357,53 @@ class ResectionModel {
     const Vector3<Scalar> centre = x.template head<3>();
     const auto& io = problem_.interior;
     std::vector<Vector2<Scalar>>* out = residuals_;
-    if (out != nullptr) out->resize(problem_.points.size());
+    const auto& points = problem_.points;
+    const std::size_t n = points.size(), step = step_;
+    if (out != nullptr) out->resize(n);
     first_behind_ = -1;
-    Scalar sum(0);
-    for (std::size_t i = 0; i < problem_.points.size(); i += step_) {
-      const auto& p = problem_.points[i];
+    // Q = M·((X − g) − c), s = −f/Qz, v = (x0 + s·Qx − x, y0 + s·Qy − y), weight·(wx·vx² +
+    // wy·vy²): two points at a time (Lanes), the last one of an odd count alone.
+    using L = Lanes<Scalar>;
+    L sum = L::Zero();
+    Scalar last(0);
+    std::size_t i = 0;
+    if (step < n) {
+      const L gX = L::Constant(centroid_(0)), gY = L::Constant(centroid_(1)),
+              gZ = L::Constant(centroid_(2));
+      const L cX = L::Constant(centre(0)), cY = L::Constant(centre(1)), cZ = L::Constant(centre(2));
+      const L mf = L::Constant(-io.f), px = L::Constant(io.x0), py = L::Constant(io.y0);
+      const L wx = L::Constant(w_(0)), wy = L::Constant(w_(1));
+      for (; i + step < n; i += 2 * step) {
+        const auto& p = points[i];
+        const auto& q = points[i + step];
+        const L dX = (L(p.ground(0), q.ground(0)) - gX) - cX;
+        const L dY = (L(p.ground(1), q.ground(1)) - gY) - cY;
+        const L dZ = (L(p.ground(2), q.ground(2)) - gZ) - cZ;
+        const L Qx = M(0, 0) * dX + M(0, 1) * dY + M(0, 2) * dZ;
+        const L Qy = M(1, 0) * dX + M(1, 1) * dY + M(1, 2) * dZ;
+        const L Qz = M(2, 0) * dX + M(2, 1) * dY + M(2, 2) * dZ;
+        const L s = mf / Qz;
+        const L vx = (px + s * Qx) - L(p.image(0), q.image(0));
+        const L vy = (py + s * Qy) - L(p.image(1), q.image(1));
+        sum += L(p.weight, q.weight) * (wx * vx * vx + wy * vy * vy);
+        if (first_behind_ < 0 && !(Qz < Scalar(0)).all())  // Qz ≥ 0 or NaN
+          first_behind_ = std::ptrdiff_t(!(Qz(0) < Scalar(0)) ? i : i + step);
+        if (out != nullptr) {
+          (*out)[i] = Vector2<Scalar>(vx(0), vy(0));
+          (*out)[i + step] = Vector2<Scalar>(vx(1), vy(1));
+        }
+      }
+    }
+    if (i < n) {
+      const auto& p = points[i];
       const Vector3<Scalar> Q = M * (p.ground - centroid_ - centre);
       const Scalar s = -io.f / Q(2);
       const Vector2<Scalar> v(io.x0 + s * Q(0) - p.image(0), io.y0 + s * Q(1) - p.image(1));
-      sum += p.weight * v.dot(w_.cwiseProduct(v));
-      if (!(Q(2) < Scalar(0)) && first_behind_ < 0) first_behind_ = std::ptrdiff_t(i);
+      last = p.weight * (w_(0) * v(0) * v(0) + w_(1) * v(1) * v(1));
+      if (first_behind_ < 0 && !(Q(2) < Scalar(0))) first_behind_ = std::ptrdiff_t(i);
       if (out != nullptr) (*out)[i] = v;
     }
-    return sum;
+    return (sum(0) + sum(1)) + last;
   }
 
   /// Where vtpv() writes the residuals (nullptr: nowhere).

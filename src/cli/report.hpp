@@ -255,15 +255,15 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
   const resection::Collinearity<double> cam(r.estimate, r.interior);
   const char* beyond = tr("  <- beyond critical");
   const PointRecords records(data, out);
-  Row row;
+  Row row(os);
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
     const std::string weight =
         out.mode == Outcome::Mode::robust ? fmt("  %6.3f", sc.weights[i]) : std::string();
     if (idx[i] < 0) {
       const Eigen::Vector2d v = cam(pt.ground) - pt.image;
-      os << fmt(tr("  %-12s  removed: v = (%.4f, %.4f) mm from the final orientation%s\n"),
-                pt.id.c_str(), v(0), v(1), weight.c_str());
+      row.raw(fmt(tr("  %-12s  removed: v = (%.4f, %.4f) mm from the final orientation%s\n"),
+                  pt.id.c_str(), v(0), v(1), weight.c_str()));
       continue;
     }
     const auto pq = records[std::size_t(idx[i])];
@@ -278,8 +278,9 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
         .num(pq.external_max, 8, 2)
         .raw(weight)
         .raw(pq.flagged ? beyond : "")
-        .end(os);
+        .end();
   }
+  row.flush();
   os << tr(
       "  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
       "undetected ∇ on a parameter, in units of its a-priori σ)\n");
@@ -509,7 +510,7 @@ inline void print_text_report(std::ostream& os, const std::string& name,
      << (data.pixels ? tr("; v in pixels (column, row)") : "") << "\n";
   os << tr("  id                 x          y         vx         vy      x adj      y adj")
      << (data.pixels ? "   vx [px]   vy [px]" : "") << "\n";
-  Row row;
+  Row row(os);
   for (std::size_t i = 0; i < final_problem.points.size(); ++i) {
     const auto& pt = final_problem.points[i];
     const auto& res = r.residuals[i];
@@ -525,8 +526,9 @@ inline void print_text_report(std::ostream& os, const std::string& name,
       const Eigen::Vector2d px = data.pixels->pixel_difference(res);
       row.num(px(0), 9, 3).num(px(1), 9, 3);
     }
-    row.end(os);
+    row.end();
   }
+  row.flush();
   print_ground_points(os, data, out);
   print_check_points(os, data, r);
   print_priors(os, data, out);

@@ -257,10 +257,18 @@ std::string fmt(const char* format, Args... args) {
   return detail::format_pieces(format, {detail::fmt_arg(args)...});
 }
 
-/// One line of a per-point table, built with std::to_chars: the same text as printf's "%-Ns"
-/// and "%W.Pf" at a fraction of its cost (the tables of 10⁶ points).
+/// The lines of a per-point table, built with std::to_chars: the same text as printf's "%-Ns"
+/// and "%W.Pf" at a fraction of its cost (the tables of 10⁶ points). The lines are written to
+/// the stream in blocks of about 64 KiB (one ostream::write per block, not per line): whatever
+/// else is written to that stream while the Row lives must go through it (raw() and end()), and
+/// the last block is written by flush() or the destructor.
 class Row {
  public:
+  explicit Row(std::ostream& os) : os_(os) { line_.reserve(kBlock + 256); }
+  Row(const Row&) = delete;
+  Row& operator=(const Row&) = delete;
+  ~Row() { flush(); }
+
   /// s left-aligned in `width` bytes ("%-Ns"), after `lead` spaces.
   Row& text(const std::string& s, std::size_t width, std::size_t lead = 0) {
     line_.append(lead, ' ');
@@ -299,15 +307,26 @@ class Row {
     line_ += s;
     return *this;
   }
-  /// Writes the line and a newline, and starts the next one.
-  void end(std::ostream& os) {
+  Row& raw(const char* s) {
+    line_ += s;
+    return *this;
+  }
+  /// Ends the line (a newline) and starts the next one; writes the block when it is full.
+  void end() {
     line_ += '\n';
-    os.write(line_.data(), std::streamsize(line_.size()));
+    if (line_.size() >= kBlock) flush();
+  }
+  /// Writes the lines not yet written.
+  void flush() {
+    if (line_.empty()) return;
+    os_.write(line_.data(), std::streamsize(line_.size()));
     line_.clear();
   }
 
  private:
-  std::string line_;
+  static constexpr std::size_t kBlock = 65536;
+  std::ostream& os_;
+  std::string line_;  // the lines of the block, the current one last
 };
 
 // ---- Angles: radians inside, the --angles unit in the text report.

@@ -78,10 +78,39 @@ TEST_CASE("decimal comma: only the numbers of the conversions", "[cli]") {
   CHECK(resect::comma_text("converged (|dX| <= 0.001 m), point A.b") ==
         "converged (|dX| <= 0,001 m), point A.b");
   CHECK(resect::dms(30.0802019) == "30° 04′ 48,73″");
-  resect::Row row;
   std::ostringstream os;
-  row.text("P.1", 4).num(-104.09, 10, 3).end(os);
-  CHECK(os.str() == "P.1    -104,090\n");  // "%-4s" then " %10.3f"
+  {
+    resect::Row row(os);
+    row.text("P.1", 4).num(-104.09, 10, 3).end();
+    row.text("P2", 4).num(0.5, 6, 1).end();
+    CHECK(os.str().empty());  // written in blocks: the second line not yet ended the block
+  }                           // ... the rest when the Row goes
+  CHECK(os.str() == "P.1    -104,090\nP2      0,5\n");  // "%-4s" then " %10.3f"
+}
+
+TEST_CASE("a Row writes its lines in blocks of 64 KiB, in order, and the rest on flush()",
+          "[cli]") {
+  std::ostringstream os;
+  std::string want;
+  resect::Row row(os);
+  std::size_t written = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const std::string id = "P" + std::to_string(i);
+    row.text(id, 8).num(i * 0.25, 10, 2).end();
+    char line[64];
+    std::snprintf(line, sizeof line, "%-8s %10.2f\n", id.c_str(), i * 0.25);
+    want += line;
+    const auto now = std::size_t(os.tellp());
+    if (now != written) {  // a block went out: at least 64 KiB more, the lines ended so far
+      CHECK(now - written >= 65536);
+      CHECK(now == want.size());
+      written = now;
+    }
+  }
+  CHECK(written > 0);
+  CHECK(written < want.size());
+  row.flush();
+  CHECK(os.str() == want);
 }
 
 TEST_CASE("angles: degrees, gon, radians, degrees-minutes-seconds", "[cli]") {
@@ -141,9 +170,10 @@ TEST_CASE("Row::num writes what printf's \" %W.Pf\" writes, with either decimal 
     for (const double v : values)
       for (const int width : {1, 6, 10, 14, 40, 41, 70})
         for (const int p : {0, 2, 3, 4, 8}) {
-          resect::Row row;
           std::ostringstream os;
-          row.num(v, width, p).end(os);
+          resect::Row row(os);
+          row.num(v, width, p).end();
+          row.flush();
           char want[512];
           std::snprintf(want, sizeof want, " %*.*f\n", width, p, v);
           if (decimal_comma)
