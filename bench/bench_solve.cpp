@@ -113,9 +113,39 @@ std::vector<double> interleaved_median_us(const std::vector<std::function<void()
 struct Row {
   std::string case_name, solver;
   double median_us = NAN, diff_m = NAN, diff_deg = NAN, peak_rss_mib = NAN, input_rss_mib = NAN;
-  int failures = 0;  // batch: problems without a usable answer
+  double min_us = NAN;  // batch and CLI: the fastest repetition
+  int failures = 0;     // batch: problems without a usable answer
   int threads = 1;
 };
+
+// The machine's speed, for reading absolute numbers: a chain of 2·10⁸ dependent integer
+// additions (one per cycle on x86-64 cores) timed, in GHz; NaN elsewhere. A virtual machine's
+// speed can change by tens of per cent from one second to the next; each probe is printed with
+// the cases it brackets.
+double clock_probe_ghz() {
+#if defined(__GNUC__) && defined(__x86_64__)
+  const long n = 200000000;
+  long x = 0;
+  const auto t0 = Clock::now();
+  for (long i = 0; i < n; ++i) __asm__ volatile("add $1, %0" : "+r"(x));
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  sink = sink + double(x);
+  return double(n) / s * 1e-9;
+#else
+  return NAN;
+#endif
+}
+
+struct Probe {
+  std::string where;
+  double ghz = NAN;
+};
+std::vector<Probe> probes;
+
+void probe(const std::string& where) {
+  probes.push_back({where, clock_probe_ghz()});
+  std::fprintf(stderr, "  machine speed %s: %.2f GHz\n", where.c_str(), probes.back().ghz);
+}
 
 Pose pose_of(const resection::Solution<double>& s) {
   Pose p;
@@ -273,12 +303,12 @@ void batch_case(const std::vector<resection::Problem<double>>& problems,
   };
   // resection: solve_batch (status, estimate and both covariances of each), 1 and 2 threads,
   // into an output vector kept from one repetition to the next (a warm-up batch first); the
-  // median of 5 repetitions, those of 1 and 2 threads interleaved (so that a change of the
+  // median of 9 repetitions, those of 1 and 2 threads interleaved (so that a change of the
   // machine's speed touches both alike).
   std::vector<resection::Solution<double>> out;
   resection::solve_batch(problems, approximations, out, {}, 1);
   std::array<std::vector<double>, 2> t;
-  for (int rep = 0; rep < 5; ++rep) {
+  for (int rep = 0; rep < 9; ++rep) {
     for (int threads : {1, 2}) {
       const auto t0 = Clock::now();
       resection::solve_batch(problems, approximations, out, {}, threads);
@@ -292,7 +322,8 @@ void batch_case(const std::vector<resection::Problem<double>>& problems,
     r.case_name = threads == 1 ? "batch" : "batch_parallel";
     r.solver = "resection";
     r.threads = threads;
-    r.median_us = times[2];
+    r.median_us = times[4];
+    r.min_us = times[0];
     std::vector<Pose> poses;
     for (const auto& s : out) poses.push_back(pose_of(s));
     finish(r, poses);
@@ -355,7 +386,11 @@ void cli_case(int n, std::vector<Row>& rows) {
     r.case_name = "cli_n" + std::to_string(n);
     r.solver = m == 0 ? "resect_cli_parse_only" : "resect_cli";
     r.median_us = times[2];
+    r.min_us = times[0];
     rows.push_back(r);
+    std::fprintf(stderr, "  %-18s %-22s runs [s], sorted:", r.case_name.c_str(), r.solver.c_str());
+    for (const double x : t[std::size_t(m)]) std::fprintf(stderr, " %.3f", x * 1e-6);
+    std::fprintf(stderr, "\n");
     std::fprintf(stderr, "  %-18s %-22s %12.0f us\n", r.case_name.c_str(), r.solver.c_str(),
                  r.median_us);
   }
@@ -386,6 +421,7 @@ void print_json(const std::vector<Row>& rows) {
                   num(r.input_rss_mib).c_str());
     if (r.case_name.rfind("batch", 0) == 0)
       std::printf(", \"failures\": %d, \"threads\": %d", r.failures, r.threads);
+    if (std::isfinite(r.min_us)) std::printf(", \"min_us\": %s", num(r.min_us).c_str());
     std::printf("}%s\n", i + 1 < rows.size() ? "," : "");
   }
   std::printf("]\n");
@@ -423,30 +459,51 @@ void print_table(const std::vector<Row>& rows) {
         if (o.case_name == "batch" && o.solver == "resection") one = o.median_us;
       std::printf("\nbatch: %.0f solves/s on one thread, %.0f on %d threads (%.2fx)\n", 1e6 / one,
                   1e6 / r.median_us, r.threads, one / r.median_us);
+      for (const Row& o : rows)
+        if (o.case_name == "batch" && o.solver == "resection") one = o.min_us;
+      std::printf("  fastest repetitions: %.0f solves/s on one thread, %.0f on %d (%.2fx)\n",
+                  1e6 / one, 1e6 / r.min_us, r.threads, one / r.min_us);
     }
   for (std::size_t i = 0; i + 1 < rows.size(); ++i)
     if (rows[i].solver == "resect_cli_parse_only" && rows[i + 1].solver == "resect_cli")
-      std::printf("%s: read, solve and report = %.2fx reading alone\n", rows[i].case_name.c_str(),
-                  rows[i + 1].median_us / rows[i].median_us);
+      std::printf("%s: read, solve and report = %.2fx reading alone (fastest runs: %.2fx)\n",
+                  rows[i].case_name.c_str(), rows[i + 1].median_us / rows[i].median_us,
+                  rows[i + 1].min_us / rows[i].min_us);
+  if (!probes.empty()) {
+    std::printf("machine speed (a chain of dependent additions, 1 per cycle):");
+    for (std::size_t i = 0; i < probes.size(); ++i)
+      std::printf("%s %.2f GHz %s", i == 0 ? "" : ",", probes[i].ghz, probes[i].where.c_str());
+    std::printf("\n");
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   bool json = false, quick = false;
+  std::vector<std::string> only;  // --case NAME: run these cases alone
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--json") == 0)
       json = true;
     else if (std::strcmp(argv[i], "--quick") == 0)
       quick = true;
+    else if (std::strcmp(argv[i], "--case") == 0 && i + 1 < argc)
+      only.emplace_back(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: resection-bench [--json] [--quick]\n");
+      std::fprintf(stderr,
+                   "usage: resection-bench [--json] [--quick] [--case NAME]...\n"
+                   "  NAME: exercise (with noapprox_exercise), n7, n100, n1000, n10000, n100000,\n"
+                   "  n1000000, batch (with batch_parallel), cli\n");
       return 2;
     }
   }
+  auto wanted = [&](const std::string& name) {
+    return only.empty() || std::find(only.begin(), only.end(), name) != only.end();
+  };
   const auto t_start = Clock::now();
   std::vector<Row> rows;
-  {
+  probe("at the start");
+  if (wanted("exercise")) {
     const auto problem = testdata::exercise_problem();
     const auto approx = testdata::exercise_approximation();
     single_case("exercise", problem, &approx, approx, false, rows);
@@ -455,11 +512,12 @@ int main(int argc, char** argv) {
   const std::vector<int> sizes = quick ? std::vector<int>{7, 100, 1000}
                                        : std::vector<int>{7, 100, 1000, 10000, 100000, 1000000};
   for (int n : sizes) {
+    if (!wanted("n" + std::to_string(n))) continue;
     const auto scene = testdata::near_vertical(n, 2024 + unsigned(n), 0.005);
     single_case("n" + std::to_string(n), scene.problem, &scene.approximation, scene.approximation,
                 n >= 1000000, rows);
   }
-  {
+  if (wanted("batch")) {
     // 10⁵ independent near-vertical problems of 7–20 points (seeded).
     const int count = quick ? 2000 : 100000;
     std::mt19937 rng(7);
@@ -472,9 +530,14 @@ int main(int argc, char** argv) {
       problems.push_back(std::move(s.problem));
       approximations.push_back(s.approximation);
     }
+    probe("before the batch case");
     batch_case(problems, approximations, rows);
+    probe("after it");
   }
-  cli_case(quick ? 10000 : 1000000, rows);
+  if (wanted("cli")) {
+    cli_case(quick ? 10000 : 1000000, rows);
+    probe("after the CLI case");
+  }
   if (json)
     print_json(rows);
   else

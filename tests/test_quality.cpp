@@ -130,6 +130,20 @@ TEST_CASE("external reliability equals the change of a solve with the bias appli
             2e-3 *
                 (1.0 +
                  predicted.cwiseQuotient(clean.precision.std_dev_apriori).cwiseAbs().maxCoeff()));
+      // A hundredth of the bias: the nonlinear part of the change shrinks by 10⁴, so the
+      // prediction (divided by 100) must agree to 10⁻⁴ of it.
+      auto nudged = s.problem;
+      nudged.points[i].image(k) += 0.01 * q.points[i].mdb(k);
+      const auto bn = resection::solve(nudged, s.approximation);
+      REQUIRE(bn.usable());
+      const reference::Vec6 change_n =
+          (bn.estimate.to_vector() - clean.estimate.to_vector()) / 0.01;
+      const double scale =
+          predicted.cwiseQuotient(clean.precision.std_dev_apriori).cwiseAbs().maxCoeff();
+      CHECK((change_n - predicted)
+                .cwiseQuotient(clean.precision.std_dev_apriori)
+                .cwiseAbs()
+                .maxCoeff() < 1e-4 * scale);
       // And the bias is just detectable: its w is about δ0·√r/√r... w = ∇·r/√(σ²r) = δ0 at power 50
       // %.
       const auto qb = resection::assess(biased, b);

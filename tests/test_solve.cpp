@@ -3,6 +3,7 @@
 // status.
 
 #include <algorithm>
+#include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -709,11 +710,17 @@ TEST_CASE("solve_batch() keeps the input order and gives the same answers on any
 }
 
 TEST_CASE("parallel_for() calls every index once and passes an exception on", "[batch]") {
-  for (int threads : {1, 2, 3}) {
-    std::vector<int> calls(1000, 0);
-    resection::parallel_for(calls.size(), threads, [&](std::size_t i) { ++calls[i]; });
-    CHECK(std::all_of(calls.begin(), calls.end(), [](int c) { return c == 1; }));
-  }
+  // Counts below, at and far above the number of threads and of the smallest chunk (guided
+  // chunks: a quarter of each worker's share of what is left, at least count/(256·workers)).
+  for (std::size_t count :
+       {std::size_t(1), std::size_t(2), std::size_t(7), std::size_t(1000), std::size_t(100003)})
+    for (int threads : {1, 2, 3, 8}) {
+      std::vector<std::atomic<int>> calls(count);
+      for (auto& c : calls) c = 0;
+      resection::parallel_for(count, threads, [&](std::size_t i) { ++calls[i]; });
+      CHECK(std::all_of(calls.begin(), calls.end(),
+                        [](const std::atomic<int>& c) { return c == 1; }));
+    }
   CHECK_THROWS_AS(resection::parallel_for(100, 2,
                                           [](std::size_t i) {
                                             if (i == 57) throw std::runtime_error("57");

@@ -95,7 +95,8 @@ Solution<Scalar> solve_compact(const Problem<Scalar>& problem,
 }
 
 /// Calls f(i) for i = 0 … count − 1 on `threads` threads (≤ 1: on the calling thread), each
-/// taking the next chunk of indices from a shared counter, so that uneven problems balance.
+/// taking the next chunk of indices from a shared counter (guided: the chunks shrink as the
+/// work runs out), so that uneven problems and uneven threads balance.
 /// The calls for different i must be independent. An exception thrown by f stops the loop and
 /// is rethrown on the calling thread.
 template <class F>
@@ -105,8 +106,10 @@ void parallel_for(std::size_t count, int threads, F&& f) {
     return;
   }
   const std::size_t workers = std::min<std::size_t>(std::size_t(threads), count);
-  // Chunks of about count / (16·workers), at least 1: few atomic operations, fine balance.
-  const std::size_t chunk = std::max<std::size_t>(1, count / (16 * workers));
+  // Guided chunks: a quarter of each worker's share of what is left, at least
+  // count / (256·workers) (and 1): large ones first (few atomic operations), then smaller
+  // and smaller, so that the workers finish within about one small chunk of each other.
+  const std::size_t min_chunk = std::max<std::size_t>(1, count / (256 * workers));
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   std::exception_ptr error;
@@ -114,9 +117,13 @@ void parallel_for(std::size_t count, int threads, F&& f) {
   auto work = [&]() {
     try {
       for (;;) {
-        const std::size_t begin = next.fetch_add(chunk);
-        if (begin >= count || stop.load(std::memory_order_relaxed)) return;
-        const std::size_t end = std::min(count, begin + chunk);
+        std::size_t begin = next.load(std::memory_order_relaxed);
+        std::size_t size = 0;
+        do {
+          if (begin >= count || stop.load(std::memory_order_relaxed)) return;
+          size = std::max(min_chunk, (count - begin) / (4 * workers));
+        } while (!next.compare_exchange_weak(begin, begin + size));
+        const std::size_t end = std::min(count, begin + size);
         for (std::size_t i = begin; i < end; ++i) f(i);
       }
     } catch (...) {

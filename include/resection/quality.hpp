@@ -176,7 +176,8 @@ class PointAssessor {
         u_(int(report.parameter_index.size())),
         origin_(valid_ ? problem.points.front().ground : Vector3<Scalar>::Zero()),
         theta_(reduced_theta(report, origin_)),
-        fixed_size_(valid_ && u_ == kNumEop && report.ground.empty() && is_plain(problem)),
+        fixed_size_(valid_ && u_ == kNumEop && report.ground.empty() &&
+                    eop_in_order(report.parameter_index) && is_plain(problem)),
         model_(fixed_size_ || !valid_ ? none_ : problem, origin_, theta_, Scalar(0)),
         Q6_(fixed_size_ ? Matrix6<Scalar>(report.parameters.covariance_apriori)
                         : Matrix6<Scalar>::Zero()),
@@ -218,24 +219,13 @@ class PointAssessor {
     using std::abs;
     using std::isnan;
     using std::sqrt;
+    if (fixed_size_) return compute_plain<kReliability>(i);
     const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
     const auto& idx = report_.parameter_index;
     PointQuality<Scalar> pq;
     Matrix2<Scalar> Sigma, P, Qvv;
     Eigen::Matrix<Scalar, 6, 2> ext_gain;  // the exterior rows of Q·Bᵀ·P (0: fixed)
-    if (fixed_size_) {
-      // The seed's model: B = the 2×6 collinearity Jacobian, Σ_i = diag(σx², σy²)/weight_i, no
-      // ground term; fixed-size matrices.
-      const auto& pt = problem_.points[i];
-      Matrix26<Scalar> J;
-      cam_.project(pt.ground - origin_, J);
-      Sigma << var_(0) / pt.weight, Scalar(0), Scalar(0), var_(1) / pt.weight;
-      P << pt.weight / var_(0), Scalar(0), Scalar(0), pt.weight / var_(1);
-      const Eigen::Matrix<Scalar, 6, 2> QBt = Q6_.lazyProduct(J.transpose());
-      Qvv = Sigma - J.lazyProduct(QBt);
-      ext_gain.col(0) = QBt.col(0) * P(0, 0);
-      ext_gain.col(1) = QBt.col(1) * P(1, 1);
-    } else {
+    {  // the general model: B_i, Σ_i, P_i and the ground term from point_design()
       const auto& Q = report_.parameters.covariance_apriori;
       const auto d = detail::point_design(model_, theta_, i);
       const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> QBt = Q.lazyProduct(d.B.transpose());
@@ -286,6 +276,60 @@ class PointAssessor {
       pq.external_max = em;
     }
     return pq;
+  }
+
+  /// compute() of the seed's model (fixed_size_: the six exterior parameters adjusted, in
+  /// EopIndex order, no ground term): B = J, the 2×6 collinearity Jacobian, Σ_i = diag(σx²,
+  /// σy²)/weight_i and P_i its inverse, both diagonal, so only the diagonal of
+  /// Qvv_i = Σ_i − J·Q·Jᵀ is formed: (Qvv·P)_kk = Qvv_kk·P_kk.
+  template <bool kReliability>
+  PointQuality<Scalar> compute_plain(std::size_t i) const {
+    using std::abs;
+    using std::isnan;
+    using std::sqrt;
+    const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+    const auto& pt = problem_.points[i];
+    Matrix26<Scalar> J;
+    cam_.project(pt.ground - origin_, J);
+    const Eigen::Matrix<Scalar, 6, 2> QJt = Q6_.lazyProduct(J.transpose());  // Q·Jᵀ
+    const Vector2<Scalar>& v = report_.residuals[i];
+    PointQuality<Scalar> pq;
+    for (int k = 0; k < 2; ++k) {
+      const Scalar sigma2 = var_(k) / pt.weight, p = pt.weight / var_(k);
+      const Scalar qvv_kk = sigma2 - J.row(k).dot(QJt.col(k));
+      // r_k clamped into [0, 1] and taken as 0 below √ε, as in compute().
+      Scalar r = std::min(Scalar(1), std::max(Scalar(0), qvv_kk * p));
+      if (r < sqrt(std::numeric_limits<Scalar>::epsilon())) r = Scalar(0);
+      const Scalar qvv = r > Scalar(0) && qvv_kk > Scalar(0) ? qvv_kk : Scalar(0);
+      const Scalar sq = sqrt(qvv);
+      pq.redundancy(k) = r;
+      pq.w(k) = qvv > Scalar(0) ? v(k) / sq : nan;
+      pq.tau(k) = qvv > Scalar(0) ? v(k) / (sigma0_hat_ * sq) : nan;
+      const Scalar t = options_.tau_test ? pq.tau(k) : pq.w(k);
+      if (abs(t) > critical_) pq.flagged = true;
+      if constexpr (kReliability) {
+        pq.mdb(k) = r > Scalar(0) ? delta0_ * sqrt(sigma2) / sqrt(r)
+                                  : std::numeric_limits<Scalar>::infinity();
+        pq.external.col(k) = (QJt.col(k) * p) * pq.mdb(k);  // ∇x = Q·Jᵀ·P·e_k·∇
+      }
+    }
+    if constexpr (kReliability) {
+      Scalar em(0);  // max_j (max_k |external_jk|)/σ_j, NaN quotients ignored, as in compute()
+      for (int j = 0; j < kNumEop; ++j) {
+        const Scalar e0 = abs(pq.external(j, 0)), e1 = abs(pq.external(j, 1));
+        const Scalar e = (e1 > e0 || isnan(e0)) ? e1 : e0;
+        em = std::max(em, e / report_.precision.std_dev_apriori(j));
+      }
+      pq.external_max = em;
+    }
+    return pq;
+  }
+
+  // Whether the adjusted parameters are X0 Y0 Z0 ω φ κ in EopIndex order.
+  static bool eop_in_order(const std::vector<int>& index) {
+    for (std::size_t a = 0; a < index.size(); ++a)
+      if (index[a] != int(a)) return false;
+    return true;
   }
 
   // θ with the position reduced to the first point (to keep digits).

@@ -269,13 +269,13 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
     const auto pq = records[std::size_t(idx[i])];
     const auto& t = q.tau_test ? pq.tau : pq.w;
     row.text(pt.id, 12, 2)
-        .num(pq.redundancy(0), 6, 3)
-        .num(pq.redundancy(1), 6, 3)
-        .num(t(0), 8, 3)
-        .num(t(1), 8, 3)
-        .num(pq.mdb(0), 9, 4)
-        .num(pq.mdb(1), 8, 4)
-        .num(pq.external_max, 8, 2)
+        .num<6, 3>(pq.redundancy(0))
+        .num<6, 3>(pq.redundancy(1))
+        .num<8, 3>(t(0))
+        .num<8, 3>(t(1))
+        .num<9, 4>(pq.mdb(0))
+        .num<8, 4>(pq.mdb(1))
+        .num<8, 2>(pq.external_max)
         .raw(weight)
         .raw(pq.flagged ? beyond : "")
         .end();
@@ -516,15 +516,15 @@ inline void print_text_report(std::ostream& os, const std::string& name,
     const auto& res = r.residuals[i];
     const auto adjusted = r.adjusted_observation(final_problem, i);
     row.text(pt.id, 12, 2)
-        .num(pt.image(0), 10, 3)
-        .num(pt.image(1), 10, 3)
-        .num(res(0), 10, 4)
-        .num(res(1), 10, 4)
-        .num(adjusted(0), 10, 4)
-        .num(adjusted(1), 10, 4);
+        .num<10, 3>(pt.image(0))
+        .num<10, 3>(pt.image(1))
+        .num<10, 4>(res(0))
+        .num<10, 4>(res(1))
+        .num<10, 4>(adjusted(0))
+        .num<10, 4>(adjusted(1));
     if (data.pixels) {
       const Eigen::Vector2d px = data.pixels->pixel_difference(res);
-      row.num(px(0), 9, 3).num(px(1), 9, 3);
+      row.num<9, 3>(px(0)).num<9, 3>(px(1));
     }
     row.end();
   }

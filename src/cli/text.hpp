@@ -96,32 +96,39 @@ char* fixed_digits_before(char* end, std::uint32_t k, char point) {
   return digits_before(p, k / kScale, 1);
 }
 
-/// fixed_digits_before<precision>() for a run-time precision in P... (0–8).
-template <int... P>
-char* fixed_digits_dispatch(std::integer_sequence<int, P...>, int precision, char* end,
-                            std::uint32_t k, char point) {
-  char* p = nullptr;
-  (void)((precision == P ? (p = fixed_digits_before<P>(end, k, point), true) : false) || ...);
-  return p;
-}
-
-/// The fast path of fixed_chars(): v with `precision` decimals and the decimal separator `point`,
-/// written so that its last character is at end[−1] (at most 20 characters); returns its first
-/// character, or nullptr when v is not for the fast path. |v|·10^p < 10⁹ with p ≤ 8 is rounded
-/// as an integer when its fraction is not within 10⁻⁶ of one half: the product's rounding error
-/// is below 1.2·10⁻⁷ there, so it rounds as the exact decimal value does.
-inline char* fixed_before(char* end, double v, int precision, char point) {
-  static constexpr double kPow10[] = {1, 10, 100, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
-  if (precision < 0 || precision > 8) return nullptr;
-  const double a = std::fabs(v) * kPow10[precision];
+/// The fast path of fixed_chars() for a compile-time number of decimals P (0–8): v with P
+/// decimals and the decimal separator `point`, written so that its last character is at
+/// end[−1] (at most 20 characters); returns its first character, or nullptr when v is not for
+/// the fast path. |v|·10^P < 10⁹ is rounded as an integer when its fraction is not within 10⁻⁶
+/// of one half: the product's rounding error is below 1.2·10⁻⁷ there, so it rounds as the
+/// exact decimal value does.
+template <int P>
+char* fixed_before(char* end, double v, char point) {
+  static_assert(P >= 0 && P <= 8, "the fast path has 0-8 decimals");
+  const double a = std::fabs(v) * double(fixed_scale<P>());
   if (!(a < 1e9)) return nullptr;                    // also NaN and ∞
   const auto whole = static_cast<std::uint32_t>(a);  // floor: a ≥ 0
   const double frac = a - double(whole);
   if (!(std::fabs(frac - 0.5) > 1e-6)) return nullptr;
   const std::uint32_t k = whole + (frac > 0.5 ? 1 : 0);  // ≤ 10⁹
-  char* p = fixed_digits_dispatch(std::make_integer_sequence<int, 9>(), precision, end, k, point);
+  char* p = fixed_digits_before<P>(end, k, point);
   if (std::signbit(v)) *--p = '-';  // to_chars keeps the sign of −0.0001 → "-0.000"
   return p;
+}
+
+/// fixed_before<precision>() for a run-time precision in P... (0–8).
+template <int... P>
+char* fixed_before_dispatch(std::integer_sequence<int, P...>, char* end, double v, int precision,
+                            char point) {
+  char* p = nullptr;
+  (void)((precision == P ? (p = fixed_before<P>(end, v, point), true) : false) || ...);
+  return p;
+}
+
+/// fixed_before<P>() for a run-time precision; nullptr also for a precision outside 0–8.
+inline char* fixed_before(char* end, double v, int precision, char point) {
+  if (precision < 0 || precision > 8) return nullptr;
+  return fixed_before_dispatch(std::make_integer_sequence<int, 9>(), end, v, precision, point);
 }
 
 }  // namespace detail
@@ -258,75 +265,101 @@ std::string fmt(const char* format, Args... args) {
 }
 
 /// The lines of a per-point table, built with std::to_chars: the same text as printf's "%-Ns"
-/// and "%W.Pf" at a fraction of its cost (the tables of 10⁶ points). The lines are written to
-/// the stream in blocks of about 64 KiB (one ostream::write per block, not per line): whatever
-/// else is written to that stream while the Row lives must go through it (raw() and end()), and
-/// the last block is written by flush() or the destructor.
+/// and "%W.Pf" at a fraction of its cost (the tables of 10⁶ points). The lines are built in a
+/// buffer of its own and written to the stream in blocks of about 64 KiB (one ostream::write
+/// per block, not per line): whatever else is written to that stream while the Row lives must
+/// go through it (raw() and end()), and the last block is written by flush() or the destructor.
 class Row {
  public:
-  explicit Row(std::ostream& os) : os_(os) { line_.reserve(kBlock + 256); }
+  explicit Row(std::ostream& os) : os_(os), buf_(kBlock + kSlack) {}
   Row(const Row&) = delete;
   Row& operator=(const Row&) = delete;
   ~Row() { flush(); }
 
   /// s left-aligned in `width` bytes ("%-Ns"), after `lead` spaces.
   Row& text(const std::string& s, std::size_t width, std::size_t lead = 0) {
-    line_.append(lead, ' ');
-    line_ += s;
-    if (s.size() < width) line_.append(width - s.size(), ' ');
+    const std::size_t len = lead + std::max(s.size(), width);
+    char* const out = room(len);
+    std::memset(out, ' ', len);
+    std::memcpy(out + lead, s.data(), s.size());
+    n_ += len;
     return *this;
   }
   /// v right-aligned in `width` characters with `precision` decimals ("%W.Pf"), after one space.
   Row& num(double v, int width, int precision) {
-    char buf[64];
-    char* const end = buf + sizeof buf;
-    std::memset(end - 40, ' ', 40);
-    char* p = detail::fixed_before(end, v, precision, style().decimal_comma ? ',' : '.');
-    if (p != nullptr &&
-        width <= 40) {  // the common case: the space, the padding and the number in one append
-      // (the padding written before the number: spaces under its ≤ 20 characters)
-      const std::ptrdiff_t field = std::max<std::ptrdiff_t>(end - p, width);
-      p = end - field;
-      *--p = ' ';
-      line_.append(p, std::size_t(end - p));
-      return *this;
-    }
-    const auto res = fixed_chars(buf, buf + sizeof buf, v, precision);
-    line_ += ' ';
-    if (res.ec != std::errc()) {  // beyond 64 characters: printf's own way
-      line_ += fmt("%*.*f", width, precision, v);
-      return *this;
-    }
-    comma(buf, res.ptr);
-    const std::size_t len = std::size_t(res.ptr - buf);
-    if (len < std::size_t(width)) line_.append(std::size_t(width) - len, ' ');
-    line_.append(buf, len);
+    Digits d;
+    const char* p = detail::fixed_before(d.end(), v, precision, point());
+    if (p != nullptr && width <= 40) return field(d, p, width);
+    const auto res = fixed_chars(d.buf, d.buf + sizeof d.buf, v, precision);
+    if (res.ec != std::errc()) return raw(" " + fmt("%*.*f", width, precision, v));  // > 112
+    comma(d.buf, res.ptr);
+    const std::size_t len = std::size_t(res.ptr - d.buf);
+    const std::size_t n = std::max(len, std::size_t(width)) + 1;
+    char* const out = room(n);
+    std::memset(out, ' ', n - len);
+    std::memcpy(out + n - len, d.buf, len);
+    n_ += n;
     return *this;
   }
-  Row& raw(const std::string& s) {
-    line_ += s;
-    return *this;
+  /// num(v, W, P) with the width and precision known at compile time: the same characters,
+  /// with no dispatch on the precision (the per-point tables).
+  template <int W, int P>
+  Row& num(double v) {
+    static_assert(W >= 1 && W <= 40, "a field of at most 40 characters");
+    Digits d;
+    const char* p = detail::fixed_before<P>(d.end(), v, point());
+    return p != nullptr ? field(d, p, W) : num(v, W, P);
   }
-  Row& raw(const char* s) {
-    line_ += s;
+  Row& raw(const std::string& s) { return raw(s.data(), s.size()); }
+  Row& raw(const char* s) { return raw(s, std::strlen(s)); }
+  Row& raw(const char* s, std::size_t len) {
+    std::memcpy(room(len), s, len);
+    n_ += len;
     return *this;
   }
   /// Ends the line (a newline) and starts the next one; writes the block when it is full.
   void end() {
-    line_ += '\n';
-    if (line_.size() >= kBlock) flush();
+    *room(1) = '\n';
+    if (++n_ >= kBlock) flush();
   }
   /// Writes the lines not yet written.
   void flush() {
-    if (line_.empty()) return;
-    os_.write(line_.data(), std::streamsize(line_.size()));
-    line_.clear();
+    if (n_ == 0) return;
+    os_.write(buf_.data(), std::streamsize(n_));
+    n_ = 0;
   }
 
  private:
-  static constexpr std::size_t kBlock = 65536;
+  /// A number's digits, written right-aligned at end() (fixed_before()) into spaces.
+  struct Digits {
+    char buf[112];
+    Digits() { std::memset(buf + 16, ' ', sizeof buf - 16); }
+    char* end() { return buf + 64; }
+  };
+  /// The common case of num(): the number (p … d.end() − 1, ≤ 20 characters) right-aligned in
+  /// `width` characters after one space — a field of ≤ 41 characters, copied as 48 bytes (a copy
+  /// of constant size: a few vector stores, no call); n_ advances by the field only.
+  Row& field(Digits& d, const char* p, std::ptrdiff_t width) {
+    const std::ptrdiff_t n = std::max<std::ptrdiff_t>(d.end() - p, width) + 1;
+    std::memcpy(room(48), d.end() - n, 48);
+    n_ += std::size_t(n);
+    return *this;
+  }
+  static char point() { return style().decimal_comma ? ',' : '.'; }
+  static constexpr std::size_t kBlock = 65536;  // a block is written once it holds this much
+  static constexpr std::size_t kSlack = 4096;   // room for the line that fills it
+  /// Where the next `len` bytes go: after the n_ held, or, when they would not fit, at the
+  /// start of the buffer once the block is written (grown for a text longer than the buffer).
+  char* room(std::size_t len) {
+    if (n_ + len > buf_.size()) {
+      flush();
+      if (len > buf_.size()) buf_.resize(len);
+    }
+    return buf_.data() + n_;
+  }
   std::ostream& os_;
-  std::string line_;  // the lines of the block, the current one last
+  std::vector<char> buf_;  // the lines of the block, the current one last: buf_[0, n_)
+  std::size_t n_ = 0;
 };
 
 // ---- Angles: radians inside, the --angles unit in the text report.

@@ -188,6 +188,59 @@ TEST_CASE("Row::num writes what printf's \" %W.Pf\" writes, with either decimal 
   CHECK(checked == 2 * 20011 * 7 * 5);
 }
 
+namespace {
+// Row::num<W, P>(v) against printf's " %W.Pf"; the number of mismatches (each one reported).
+template <int W, int P>
+int num_mismatches(const std::vector<double>& values, bool decimal_comma) {
+  int bad = 0;
+  for (const double v : values) {
+    std::ostringstream os;
+    {
+      resect::Row row(os);
+      row.num<W, P>(v).end();
+    }
+    char want[512];
+    std::snprintf(want, sizeof want, " %*.*f\n", W, P, v);
+    if (decimal_comma)
+      for (char* c = want; *c != 0; ++c)
+        if (*c == '.') *c = ',';
+    if (os.str() != want) {
+      ++bad;
+      UNSCOPED_INFO("num<" << W << ", " << P << ">(" << v << "): '" << os.str() << "' != '" << want
+                           << "'");
+    }
+  }
+  return bad;
+}
+}  // namespace
+
+TEST_CASE("Row::num<W, P> (compile-time width and precision) writes what printf writes", "[cli]") {
+  // The widths and precisions of the per-point tables and the ends of the range, over the
+  // values of the run-time test above: magnitudes on both sides of the fast path, ties, signed
+  // zeros, non-finite values.
+  std::mt19937_64 rng(2028);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-6, 11);
+  std::vector<double> values = {0.0,   -0.0, 0.5,      -2.5, 0.125,    -0.0001,  0.0005,
+                                1e300, -1e9, 999999.5, NAN,  INFINITY, -INFINITY};
+  for (int i = 0; i < 20000; ++i) values.push_back(mantissa(rng) * std::pow(10.0, exponent(rng)));
+  for (const bool decimal_comma : {false, true}) {
+    resect::Style style;
+    style.decimal_comma = decimal_comma;
+    StyleScope scope(style);
+    CHECK(num_mismatches<6, 3>(values, decimal_comma) == 0);
+    CHECK(num_mismatches<8, 3>(values, decimal_comma) == 0);
+    CHECK(num_mismatches<8, 2>(values, decimal_comma) == 0);
+    CHECK(num_mismatches<8, 4>(values, decimal_comma) == 0);
+    CHECK(num_mismatches<9, 4>(values, decimal_comma) == 0);
+    CHECK(num_mismatches<9, 3>(values, decimal_comma) == 0);
+    CHECK(num_mismatches<10, 3>(values, decimal_comma) == 0);
+    CHECK(num_mismatches<10, 4>(values, decimal_comma) == 0);
+    CHECK(num_mismatches<1, 0>(values, decimal_comma) == 0);
+    CHECK(num_mismatches<40, 8>(values, decimal_comma) == 0);
+  }
+}
+
 TEST_CASE("fixed_chars writes what std::to_chars writes (fixed, 0-8 decimals)", "[cli]") {
   // The reference is the standard library's correctly rounded conversion; the values cover
   // every magnitude the fast path takes and leaves, exact ties (0.125, 2.5) and values one ulp
