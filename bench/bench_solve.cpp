@@ -480,6 +480,8 @@ void print_table(const std::vector<Row>& rows) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  static const char* const kCases[] = {"exercise", "n7",       "n100",  "n1000", "n10000",
+                                       "n100000",  "n1000000", "batch", "cli"};
   bool json = false, quick = false;
   std::vector<std::string> only;  // --case NAME: run these cases alone
   for (int i = 1; i < argc; ++i) {
@@ -487,9 +489,14 @@ int main(int argc, char** argv) {
       json = true;
     else if (std::strcmp(argv[i], "--quick") == 0)
       quick = true;
-    else if (std::strcmp(argv[i], "--case") == 0 && i + 1 < argc)
+    else if (std::strcmp(argv[i], "--case") == 0 && i + 1 < argc &&
+             std::find(std::begin(kCases), std::end(kCases), std::string(argv[i + 1])) !=
+                 std::end(kCases))
       only.emplace_back(argv[++i]);
     else {
+      if (std::strcmp(argv[i], "--case") == 0)
+        std::fprintf(stderr, "resection-bench: --case needs one of the names below, not '%s'\n",
+                     i + 1 < argc ? argv[i + 1] : "");
       std::fprintf(stderr,
                    "usage: resection-bench [--json] [--quick] [--case NAME]...\n"
                    "  NAME: exercise (with noapprox_exercise), n7, n100, n1000, n10000, n100000,\n"
