@@ -573,7 +573,7 @@ TEST_CASE("the model's sines and cosines by angle addition agree with std::sin a
   std::uniform_real_distribution<double> U(-1, 1);
   Eigen::Matrix<double, 6, 1> x = truth.to_vector();
   for (int step = 0; step < 60; ++step) {
-    const double size = step % 20 == 19 ? 0.3 : 0.0078;  // every 20th beyond 2⁻⁷ rad
+    const double size = step % 20 == 19 ? 0.3 : 0.062;  // every 20th beyond 2⁻⁴ rad
     for (int k = 3; k < 6; ++k)
       if (step % 7 != 3 || k != 4) x(k) += size * U(rng);  // sometimes φ unchanged
     x.head<3>() += Eigen::Vector3d(U(rng), U(rng), U(rng));

@@ -444,15 +444,16 @@ class ResectionModel {
     for (int k = 0; k < 3; ++k) {
       const Scalar a = x(3 + k);
       const Scalar d = a - t.angle[k];
-      if (t.valid && abs(d) <= Scalar(0.0078125)) {
+      if (t.valid && abs(d) <= Scalar(0.0625)) {
         if (d == Scalar(0)) continue;
         const Scalar d2 = d * d;
-        const Scalar sd =
-            d *
-            (Scalar(1) - d2 * (Scalar(1) / 6 - d2 * (Scalar(1) / 120 - d2 * (Scalar(1) / 5040))));
-        const Scalar cd_minus_1 =
-            -d2 * (Scalar(0.5) -
-                   d2 * (Scalar(1) / 24 - d2 * (Scalar(1) / 720 - d2 * (Scalar(1) / 40320))));
+        // 1/k! for the odd and the even terms
+        const Scalar s3 = Scalar(1) / 6, s5 = Scalar(1) / 120, s7 = Scalar(1) / 5040,
+                     s9 = Scalar(1) / 362880;
+        const Scalar c2 = Scalar(0.5), c4 = Scalar(1) / 24, c6 = Scalar(1) / 720,
+                     c8 = Scalar(1) / 40320, c10 = Scalar(1) / 3628800;
+        const Scalar sd = d * (Scalar(1) - d2 * (s3 - d2 * (s5 - d2 * (s7 - d2 * s9))));
+        const Scalar cd_minus_1 = -d2 * (c2 - d2 * (c4 - d2 * (c6 - d2 * (c8 - d2 * c10))));
         const Scalar s0 = t.s[k], c0 = t.c[k];
         t.s[k] = s0 + (s0 * cd_minus_1 + c0 * sd);
         t.c[k] = c0 + (c0 * cd_minus_1 - s0 * sd);
@@ -826,9 +827,10 @@ void exterior_precision(Report<Scalar>& report) {
 
 /// The seed's model (is_plain()): fixed-size Gauss–Newton, no heap allocation. Fills the
 /// estimate, precision, iterations and rcond of `out` and returns the adjuster's summary (the
-/// caller concludes the status); records the residuals into *residuals (when not null) and
-/// the corrections into *history (when not null and Options::store_history). With many points
-/// (Options::subsample_min_points) the first iterations run on a subsample.
+/// caller concludes the status); the model records the residuals where it was asked to
+/// (ResectionModel::record_residuals()), and the corrections go into *history (when not null
+/// and Options::store_history). With many points (Options::subsample_min_points) the first
+/// iterations run on a subsample.
 template <typename Scalar>
 GaussNewtonSummary<Scalar, kNumEop> adjust_plain(
     const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
