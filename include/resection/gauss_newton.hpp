@@ -181,6 +181,7 @@ class ScaledCholesky {
     // Strict lower triangle of L_: L; its strict upper triangle holds L_jk·p_k (row k, column
     // j) for the updates.
     Scalar min_pivot = Scalar(1);
+    Eigen::Index smallest = 0;
     RESECTION_UNROLL
     for (Eigen::Index j = 0; j < u; ++j) {
       Scalar pivot = diag_(j);
@@ -191,7 +192,10 @@ class ScaledCholesky {
         failed_pivot_ = j;
         return false;
       }
-      if (scaled < min_pivot) min_pivot = scaled, smallest_pivot_ = j;
+      // the smallest so far, selected without a branch (which one it is follows the data)
+      const bool smaller = scaled < min_pivot;
+      min_pivot = smaller ? scaled : min_pivot;
+      smallest = smaller ? j : smallest;
       const Scalar inv = Scalar(1) / pivot;
       inv_pivot_(j) = inv;
       RESECTION_UNROLL
@@ -204,6 +208,7 @@ class ScaledCholesky {
       }
     }
     min_pivot_ = min_pivot;
+    smallest_pivot_ = smallest;
     failed_pivot_ = -1;
     return true;
   }
