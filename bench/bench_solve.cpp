@@ -3,16 +3,20 @@
 // DENSE_NORMAL_CHOLESKY, ceres::TinySolver) on the same problems from the same approximation,
 // and prints each solver's difference from a long-double reference solution next to its time.
 // A plain steady_clock harness: medians over repetitions, the solvers of a problem timed in
-// interleaved rounds (but those of 10⁶ points, each in a child process for its memory), one
-// core (but the parallel batch).
+// interleaved rounds (but those of 10⁶ points, each in a child process for its memory), on one
+// CPU, the fastest by a probe of each (pinned on Linux; but the parallel batch).
 //
 //   cmake --preset release && cmake --build --preset release && build/release/bench/resection-bench
 //   build/release/bench/resection-bench --json      # an array of {case, solver, median_us, ...}
 //   build/release/bench/resection-bench --quick     # smaller cases (a smoke test, seconds)
+//   build/release/bench/resection-bench --no-pin    # let the scheduler place every case
 
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -135,6 +139,69 @@ double clock_probe_ghz() {
   return NAN;
 #endif
 }
+
+// CPU affinity (Linux; elsewhere nothing is pinned). A virtual machine's CPUs need not run at
+// the same speed (this one's: 3.3 GHz and 1.9–2.3 GHz by the probe at one moment, the other
+// way round minutes later), and the scheduler moves a thread between them: so each group of
+// single-thread cases (every solver, the CLI's child processes too) runs pinned to the CPU a
+// probe just found fastest, and the parallel batch on all of them.
+struct Cpus {
+  std::vector<int> all;     // the CPUs this process may run on
+  std::vector<double> ghz;  // the probe on each
+  int fastest = -1;         // the one the single-thread cases run on (−1: none pinned)
+};
+Cpus cpus;
+Cpus batch_cpus;  // as they were found before the batch case
+
+// Runs the calling thread (and the threads and processes it starts) on these CPUs only.
+bool run_on(const std::vector<int>& which) {
+#if defined(__linux__)
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int c : which) CPU_SET(c, &set);
+  return sched_setaffinity(0, sizeof set, &set) == 0;
+#else
+  (void)which;
+  return false;
+#endif
+}
+
+// Probes each CPU and pins to the fastest (none found or none pinned: runs on all again).
+// The speeds change from minute to minute: called before each group of cases.
+void pin_to_fastest(const char* where) {
+  if (cpus.all.size() < 2) return;
+  cpus.ghz.clear();
+  cpus.fastest = -1;
+  double best = 0;
+  for (int c : cpus.all) {
+    const double ghz = run_on({c}) ? clock_probe_ghz() : NAN;
+    cpus.ghz.push_back(ghz);
+    if (ghz > best) best = ghz, cpus.fastest = c;
+  }
+  if (cpus.fastest < 0 || !run_on({cpus.fastest})) {
+    run_on(cpus.all);
+    cpus.fastest = -1;
+  }
+  std::fprintf(stderr, "  CPUs %s:", where);
+  for (std::size_t k = 0; k < cpus.all.size(); ++k)
+    std::fprintf(stderr, " cpu%d %.2f GHz%s", cpus.all[k], cpus.ghz[k],
+                 cpus.all[k] == cpus.fastest ? " (pinned)" : "");
+  std::fprintf(stderr, "\n");
+}
+
+// Finds the CPUs this process may run on (Linux; elsewhere none: nothing is pinned).
+void find_cpus() {
+#if defined(__linux__)
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) cpus.all.push_back(c);
+#endif
+}
+
+// The single-thread batch on each CPU: (CPU, median µs per problem).
+std::vector<std::pair<int, double>> batch_per_cpu;
 
 struct Probe {
   std::string where;
@@ -304,16 +371,35 @@ void batch_case(const std::vector<resection::Problem<double>>& problems,
   // resection: solve_batch (status, estimate and both covariances of each), 1 and 2 threads,
   // into an output vector kept from one repetition to the next (a warm-up batch first); the
   // median of 9 repetitions, those of 1 and 2 threads interleaved (so that a change of the
-  // machine's speed touches both alike).
+  // machine's speed touches both alike). One thread on the CPU of the single-thread cases, two
+  // on all the CPUs; and (pinned) one thread on each other CPU, for the sum of what the CPUs
+  // do one by one, the most two threads could do.
   std::vector<resection::Solution<double>> out;
   resection::solve_batch(problems, approximations, out, {}, 1);
   std::array<std::vector<double>, 2> t;
+  std::vector<std::vector<double>> others(cpus.fastest >= 0 ? cpus.all.size() : 0);
   for (int rep = 0; rep < 9; ++rep) {
     for (int threads : {1, 2}) {
+      if (threads == 2 && cpus.fastest >= 0) run_on(cpus.all);
       const auto t0 = Clock::now();
       resection::solve_batch(problems, approximations, out, {}, threads);
       t[threads - 1].push_back(seconds_since(t0) * 1e6 / count);
+      if (threads == 2 && cpus.fastest >= 0) run_on({cpus.fastest});
     }
+    for (std::size_t k = 0; k < others.size(); ++k) {
+      if (cpus.all[k] == cpus.fastest || !run_on({cpus.all[k]})) continue;
+      const auto t0 = Clock::now();
+      resection::solve_batch(problems, approximations, out, {}, 1);
+      others[k].push_back(seconds_since(t0) * 1e6 / count);
+    }
+    if (cpus.fastest >= 0) run_on({cpus.fastest});
+  }
+  for (std::size_t k = 0; k < others.size(); ++k) {
+    std::vector<double>& times = cpus.all[k] == cpus.fastest ? t[0] : others[k];
+    if (times.empty()) continue;
+    std::vector<double> sorted = times;
+    std::sort(sorted.begin(), sorted.end());
+    batch_per_cpu.push_back({cpus.all[k], sorted[sorted.size() / 2]});
   }
   for (int threads : {1, 2}) {
     std::vector<double>& times = t[threads - 1];
@@ -463,12 +549,37 @@ void print_table(const std::vector<Row>& rows) {
         if (o.case_name == "batch" && o.solver == "resection") one = o.min_us;
       std::printf("  fastest repetitions: %.0f solves/s on one thread, %.0f on %d (%.2fx)\n",
                   1e6 / one, 1e6 / r.min_us, r.threads, one / r.min_us);
+      if (batch_per_cpu.size() >= 2) {
+        // the sum of the fastest `threads` CPUs' one-thread rates: what the threads could do
+        std::vector<double> rates;
+        std::printf("  one thread on each CPU:");
+        for (const auto& [cpu, us] : batch_per_cpu) {
+          std::printf("%s cpu%d %.0f solves/s%s", rates.empty() ? "" : ",", cpu, 1e6 / us,
+                      cpu == batch_cpus.fastest ? " (pinned)" : "");
+          rates.push_back(1e6 / us);
+        }
+        std::sort(rates.rbegin(), rates.rend());
+        double sum = 0;
+        for (std::size_t k = 0; k < rates.size() && k < std::size_t(r.threads); ++k)
+          sum += rates[k];
+        std::printf("; %d threads: %.0f %% of the sum of the %d fastest\n", r.threads,
+                    100 * (1e6 / r.median_us) / sum, r.threads);
+      }
     }
   for (std::size_t i = 0; i + 1 < rows.size(); ++i)
     if (rows[i].solver == "resect_cli_parse_only" && rows[i + 1].solver == "resect_cli")
       std::printf("%s: read, solve and report = %.2fx reading alone (fastest runs: %.2fx)\n",
                   rows[i].case_name.c_str(), rows[i + 1].median_us / rows[i].median_us,
                   rows[i + 1].min_us / rows[i].min_us);
+  if (!batch_cpus.ghz.empty()) {
+    std::printf("CPUs before the batch case (the probe on each):");
+    for (std::size_t k = 0; k < batch_cpus.all.size(); ++k)
+      std::printf("%s cpu%d %.2f GHz", k == 0 ? "" : ",", batch_cpus.all[k], batch_cpus.ghz[k]);
+    if (batch_cpus.fastest >= 0)
+      std::printf("; its single-thread runs on cpu%d, the parallel batch on all",
+                  batch_cpus.fastest);
+    std::printf("\n");
+  }
   if (!probes.empty()) {
     std::printf("machine speed (a chain of dependent additions, 1 per cycle):");
     for (std::size_t i = 0; i < probes.size(); ++i)
@@ -482,13 +593,15 @@ void print_table(const std::vector<Row>& rows) {
 int main(int argc, char** argv) {
   static const char* const kCases[] = {"exercise", "n7",       "n100",  "n1000", "n10000",
                                        "n100000",  "n1000000", "batch", "cli"};
-  bool json = false, quick = false;
+  bool json = false, quick = false, pin = true;
   std::vector<std::string> only;  // --case NAME: run these cases alone
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--json") == 0)
       json = true;
     else if (std::strcmp(argv[i], "--quick") == 0)
       quick = true;
+    else if (std::strcmp(argv[i], "--no-pin") == 0)
+      pin = false;
     else if (std::strcmp(argv[i], "--case") == 0 && i + 1 < argc &&
              std::find(std::begin(kCases), std::end(kCases), std::string(argv[i + 1])) !=
                  std::end(kCases))
@@ -498,9 +611,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "resection-bench: --case needs one of the names below, not '%s'\n",
                      i + 1 < argc ? argv[i + 1] : "");
       std::fprintf(stderr,
-                   "usage: resection-bench [--json] [--quick] [--case NAME]...\n"
+                   "usage: resection-bench [--json] [--quick] [--no-pin] [--case NAME]...\n"
                    "  NAME: exercise (with noapprox_exercise), n7, n100, n1000, n10000, n100000,\n"
-                   "  n1000000, batch (with batch_parallel), cli\n");
+                   "  n1000000, batch (with batch_parallel), cli\n"
+                   "  --no-pin: do not pin the single-thread cases to the fastest CPU\n");
       return 2;
     }
   }
@@ -509,6 +623,8 @@ int main(int argc, char** argv) {
   };
   const auto t_start = Clock::now();
   std::vector<Row> rows;
+  if (pin) find_cpus();
+  pin_to_fastest("at the start");
   probe("at the start");
   if (wanted("exercise")) {
     const auto problem = testdata::exercise_problem();
@@ -537,11 +653,14 @@ int main(int argc, char** argv) {
       problems.push_back(std::move(s.problem));
       approximations.push_back(s.approximation);
     }
+    pin_to_fastest("before the batch case");
+    batch_cpus = cpus;
     probe("before the batch case");
     batch_case(problems, approximations, rows);
     probe("after it");
   }
   if (wanted("cli")) {
+    pin_to_fastest("before the CLI case");
     cli_case(quick ? 10000 : 1000000, rows);
     probe("after the CLI case");
   }
