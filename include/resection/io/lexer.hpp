@@ -1,0 +1,169 @@
+#pragma once
+/// \file io/lexer.hpp
+/// The first stage of the observation-file reader: the text cut into lines, each checked byte
+/// by byte (tab and printable ASCII, or valid UTF-8), its CR of a CRLF line end and its comment
+/// ('#' to the end of the line) dropped, the rest split into tokens at spaces and tabs; and the
+/// numbers of the tokens ('.' or ',' as the decimal separator).
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+namespace resection {
+
+/// Longest accepted line, in bytes (a guard against binary files and runaway input).
+inline constexpr std::size_t kMaxLineLength = 4096;
+
+namespace detail {
+
+/// Length of the valid UTF-8 sequence starting at s[i], or 0 when it is not valid.
+inline std::size_t utf8_sequence_length(std::string_view s, std::size_t i) {
+  const auto c = static_cast<unsigned char>(s[i]);
+  std::size_t n = 0;
+  unsigned min_code = 0;
+  unsigned code = 0;
+  if (c < 0x80) return 1;
+  if ((c & 0xE0) == 0xC0)
+    n = 2, code = c & 0x1F, min_code = 0x80;
+  else if ((c & 0xF0) == 0xE0)
+    n = 3, code = c & 0x0F, min_code = 0x800;
+  else if ((c & 0xF8) == 0xF0)
+    n = 4, code = c & 0x07, min_code = 0x10000;
+  else
+    return 0;
+  if (i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const auto cc = static_cast<unsigned char>(s[i + k]);
+    if ((cc & 0xC0) != 0x80) return 0;
+    code = (code << 6) | (cc & 0x3F);
+  }
+  if (code < min_code || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return 0;
+  return n;
+}
+
+/// Checks the bytes of one line (without its LF, and without the CR of a CRLF): tab and printable
+/// ASCII, or valid UTF-8. Returns the error message, or an empty string.
+inline std::string check_line_bytes(std::string_view line) {
+  for (std::size_t i = 0; i < line.size();) {
+    const auto c = static_cast<unsigned char>(line[i]);
+    if (c == '\r')
+      return "a carriage return (\\r) not followed by a line feed: use LF or CRLF line ends";
+    if (c == 0) return "a NUL byte: this is binary data, not an observation file";
+    if ((c < 0x20 && c != '\t') || c == 0x7F) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "0x%02X", c);
+      return std::string("a control character (") + buf + "): this is not a text observation file";
+    }
+    const std::size_t n = utf8_sequence_length(line, i);
+    if (n == 0) return "the text is not valid UTF-8";
+    i += n;
+  }
+  return {};
+}
+
+/// The text with a UTF-8 byte-order mark at its start removed.
+inline std::string_view without_bom(std::string_view text) {
+  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  return text;
+}
+
+/// The tokens of `text` (split at spaces and tabs) into `tokens`, which is cleared first.
+inline void split_tokens(std::string_view text, std::vector<std::string_view>& tokens) {
+  tokens.clear();
+  for (std::size_t i = 0; i < text.size();) {
+    while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+    const std::size_t start = i;
+    while (i < text.size() && text[i] != ' ' && text[i] != '\t') ++i;
+    if (i > start) tokens.push_back(text.substr(start, i - start));
+  }
+}
+
+/// One line with something on it: its number and its tokens (views into the text).
+struct Line {
+  int number = 0;
+  std::vector<std::string_view> tokens;
+};
+
+/// Reads the lines of a part of an observation file's text whose first line has the number
+/// `first_line`, skipping the blank and comment-only ones.
+class Lexer {
+ public:
+  Lexer(std::string_view text, int first_line) : text_(text), number_(first_line - 1) {}
+
+  /// The next line with tokens into `line`; false at the end of the text, or when a line is
+  /// not text (then `error` says why, and line.number is its line).
+  bool next(Line& line, std::string& error) {
+    while (pos_ < text_.size()) {
+      ++number_;
+      std::size_t end = text_.find('\n', pos_);
+      if (end == std::string_view::npos) end = text_.size();
+      std::string_view text = text_.substr(pos_, end - pos_);
+      pos_ = end + 1;
+      line.number = number_;
+      if (text.size() > kMaxLineLength) {
+        error = "the line is longer than " + std::to_string(kMaxLineLength) + " bytes (" +
+                std::to_string(text.size()) + "): is this an observation file?";
+        return false;
+      }
+      if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+      error = check_line_bytes(text);
+      if (!error.empty()) return false;
+      split_tokens(text.substr(0, text.find('#')), line.tokens);
+      if (!line.tokens.empty()) return true;
+    }
+    return false;
+  }
+
+  /// The number of the last line read (first_line − 1 before the first).
+  int line_number() const { return number_; }
+  /// The line feeds after the last line read.
+  std::size_t remaining_newlines() const {
+    const std::size_t from = std::min(pos_, text_.size());
+    return std::size_t(std::count(text_.begin() + std::ptrdiff_t(from), text_.end(), '\n'));
+  }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  int number_;
+};
+
+/// Parses one number with '.' or ',' as decimal separator; false unless the whole token is a
+/// finite double. *why receives the reason on failure.
+inline bool parse_number(std::string_view token, double& value, std::string* why) {
+  std::string s(token);
+  const auto commas = std::count(s.begin(), s.end(), ',');
+  const auto dots = std::count(s.begin(), s.end(), '.');
+  if (commas + dots > 1) {
+    *why = "has more than one decimal separator";
+    return false;
+  }
+  std::replace(s.begin(), s.end(), ',', '.');
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  // from_chars takes no leading '+'
+  if (last - first > 1 && first[0] == '+' && first[1] != '-') ++first;
+  const auto res = std::from_chars(first, last, value, std::chars_format::general);
+  if (res.ec == std::errc::result_out_of_range) {
+    *why = "is out of the range of a double-precision number";
+    return false;
+  }
+  if (res.ec != std::errc() || res.ptr != last) {
+    *why = "is not a number";
+    return false;
+  }
+  if (!std::isfinite(value)) {
+    *why = "is not a finite number";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace detail
+}  // namespace resection

@@ -1,0 +1,145 @@
+#pragma once
+/// \file io/point_row.hpp
+/// The point rows of the observation file: a row's fields in the order `columns` gave (id x y
+/// X Y Z by default; sx sy rxy sX sY sZ use optional, `-` for "not given"), each checked and
+/// stored into a ControlPoint, which goes to the control, check or off points by its `use`.
+
+#include <cmath>
+#include <cstddef>
+#include <iterator>
+#include <limits>
+#include <string>
+#include <string_view>
+
+#include "keywords.hpp"
+#include "lexer.hpp"
+#include "read_state.hpp"
+
+namespace resection::detail {
+
+/// The message for a row whose number of fields is not that of the columns, with a guess at
+/// what it is (a misspelt keyword, or a value missing).
+inline std::string row_length_error(const ReadState& s, const Line& line) {
+  const std::string first(line.tokens[0]);
+  const std::size_t nvalues = line.tokens.size() - 1;
+  std::string names;
+  for (const auto& name : s.columns) names += (names.empty() ? "" : " ") + name;
+  std::string msg = "a point row has " + std::to_string(s.columns.size()) + " fields (" + names +
+                    "); `" + first + "` is followed by " + std::to_string(nvalues) +
+                    (nvalues == 1 ? " value" : " values");
+  const std::string best = closest_keyword(first);
+  if (!best.empty()) return msg + ": a misspelt keyword? did you mean `" + best + "`?";
+  if (line.tokens.size() < s.columns.size()) msg += " (a misspelt keyword, or a value missing?)";
+  return msg;
+}
+
+/// At the first point row: the kind of every column (compared once, not per row), and room for
+/// the rows (about one per remaining line, `rows`).
+inline void start_rows(ReadState& s, int line, std::size_t rows) {
+  s.first_row_line = line;
+  s.kinds.clear();
+  for (const auto& c : s.columns)
+    for (std::size_t j = 0; j < std::size(kColumnNames); ++j)
+      if (c == kColumnNames[j]) s.kinds.push_back(Column(j));
+  s.out.problem.points.reserve(rows);
+  s.out.uses.reserve(rows);
+  s.ids->reserve(rows);
+}
+
+/// Field `t` of column `kind` (named `c`) of point p's row, into p; the message of an error.
+inline std::string read_field(ControlPoint<double>& p, Column kind, const std::string& c,
+                              std::string_view t, std::size_t k) {
+  const bool optional = kind > Column::Z;
+  double value = std::numeric_limits<double>::quiet_NaN();
+  std::string why;
+  const std::string& id = p.id;
+  if (!(optional && t == "-") && !parse_number(t, value, &why))
+    return "value " + std::to_string(k) + " of point " + id + ", `" + std::string(t) + "`, " + why +
+           " (column " + c + ")";
+  switch (kind) {
+    case Column::x:
+    case Column::y:  // x y: the photo coordinates, in Column's order
+      p.image(int(kind) - int(Column::x)) = value;
+      break;
+    case Column::X:
+    case Column::Y:
+    case Column::Z:  // X Y Z: the ground coordinates, in Column's order
+      p.ground(int(kind) - int(Column::X)) = value;
+      break;
+    case Column::sx:
+    case Column::sy:
+      if (!std::isnan(value) && !(value > 0))
+        return "point " + id + ": " + c + " must be > 0, not " + std::string(t);
+      if (kind == Column::sx)
+        p.sigma << value, value;  // sy, when a column, overrides
+      else
+        p.sigma(1) = value;
+      break;
+    case Column::sX:
+    case Column::sY:
+    case Column::sZ:
+      if (!std::isnan(value) && !(value >= 0))
+        return "point " + id + ": " + c + " must be >= 0 [m] (0: fixed), not " + std::string(t);
+      if (kind == Column::sX)
+        p.ground_sigma << value, value, value;
+      else
+        p.ground_sigma(kind == Column::sY ? 1 : 2) = value;
+      break;
+    case Column::rxy:
+      if (!std::isnan(value) && !(std::abs(value) < 1))
+        return "point " + id + ": rxy must lie in (-1, 1), not " + std::string(t);
+      p.rho = std::isnan(value) ? 0.0 : value;
+      break;
+    default:
+      break;
+  }
+  return {};
+}
+
+/// The `use` field: control, check or off.
+inline std::string read_use(const std::string& id, std::string_view t, PointUse& use) {
+  if (t == "control")
+    use = PointUse::control;
+  else if (t == "check")
+    use = PointUse::check;
+  else if (t == "off")
+    use = PointUse::off;
+  else
+    return "point " + id + ": `use` is `control`, `check` or `off`, not `" + std::string(t) + "`";
+  return {};
+}
+
+/// Reads the point row `line` into the state (`rows_left`: the lines after it, for the room
+/// reserved at the first row); returns the message of an error, or an empty string.
+inline std::string read_point_row(ReadState& s, const Line& line, std::size_t rows_left) {
+  const std::string id(line.tokens[0]);
+  if (s.shared)
+    return image_only("a point row (`" + id + "` …)") + "; or is it a misspelt keyword?";
+  if (line.tokens.size() != s.columns.size()) return row_length_error(s, line);
+  if (s.first_row_line == 0) start_rows(s, line.number, rows_left + 1);
+  ControlPoint<double> p;
+  p.id = id;
+  p.line = line.number;
+  PointUse use = PointUse::control;
+  for (std::size_t k = 1; k < line.tokens.size(); ++k) {
+    const Column kind = s.kinds[k];
+    std::string err;
+    if (kind == Column::id) continue;
+    err = kind == Column::use ? read_use(id, line.tokens[k], use)
+                              : read_field(p, kind, s.columns[k], line.tokens[k], k);
+    if (!err.empty()) return err;
+  }
+  if (std::isnan(p.sigma(0)) != std::isnan(p.sigma(1)))
+    return "point " + id + ": give both sx and sy, or `-` for both";
+  if (p.ground_sigma.array().isNaN().any() && !p.ground_sigma.array().isNaN().all())
+    return "point " + id + ": give all of sX sY sZ, or `-` for all";
+  s.ids->push_back({line.tokens[0], line.number});
+  s.out.uses.push_back(use);
+  auto& list = use == PointUse::control ? s.out.problem.points
+               : use == PointUse::check ? s.out.problem.check_points
+                                        : s.out.off_points;
+  list.push_back(std::move(p));
+  return {};
+}
+
+}  // namespace resection::detail

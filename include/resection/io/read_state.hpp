@@ -1,0 +1,56 @@
+#pragma once
+/// \file io/read_state.hpp
+/// What the observation-file reader knows while it reads one image: what it has read so far,
+/// and where (the lines of the keywords, for the messages). The keyword handlers (keywords.hpp)
+/// and the point rows (point_row.hpp) fill it.
+
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "../observation_file.hpp"
+
+namespace resection::detail {
+
+/// The columns of kColumnNames, in its order (the ones after Z are optional).
+enum class Column { id, x, y, X, Y, Z, sx, sy, rxy, sX, sY, sZ, use };
+
+/// An id of a point row and its line (the id points into the file's text).
+struct IdLine {
+  std::string_view id;
+  int line = 0;
+};
+
+/// The number of keywords of the format (the entries of kKeywordTable, keywords.hpp).
+inline constexpr std::size_t kKeywordCount = 14;
+
+/// The state of the reader of one image (one segment, or the shared lines and one block).
+struct ReadState {
+  ObservationFile out;                 ///< what was read
+  std::vector<IdLine>* ids = nullptr;  ///< the ids of the point rows, for the duplicate check
+  /// The line each keyword was given on (0: not yet), in the order of kKeywordTable.
+  std::array<int, kKeywordCount> keyword_line{};
+  int first_row_line = 0;  ///< the first point row (0: none yet)
+  int block_line = 0;      ///< the first line of the image's block (0: the shared lines, or none)
+  bool shared = false;     ///< reading the shared lines of a file of several images
+  bool have_f = false;
+  std::vector<std::string> columns = {"id", "x", "y", "X", "Y", "Z"};  ///< the fields of a row
+  std::vector<Column> kinds;  ///< the columns as indices into kColumnNames (from the first row)
+  /// `prior` and `prior_sigma`: X0 Y0 Z0 [m], ω φ κ [rad]; NaN: none.
+  Eigen::Matrix<double, 6, 1> prior =
+      Eigen::Matrix<double, 6, 1>::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Matrix<double, 6, 1> prior_sigma = prior;
+};
+
+/// "… belongs to an image: put it after the image's `photo` line …": the message for what the
+/// shared lines of a file of several images may not hold.
+inline std::string image_only(const std::string& what) {
+  return what +
+         " belongs to an image: put it after the image's `photo` line (the lines "
+         "before the first `photo` line hold what the images share)";
+}
+
+}  // namespace resection::detail

@@ -1,0 +1,80 @@
+#pragma once
+/// \file observation_file.hpp
+/// What the observation-file reader (io.hpp) returns: the contents of a file (the problem, the
+/// approximation, the pixel grid, the uses of the rows), the images of a file of several, and
+/// the error that stopped the reading, naming the file and the line.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "observations.hpp"
+#include "orientation.hpp"
+
+namespace resection {
+
+/// What a point row is for (the `use` column).
+enum class PointUse { control, check, off };
+
+/// What went wrong while reading an observation file.
+struct ReadError {
+  enum class Kind {
+    none,   ///< no error
+    io,     ///< the file could not be opened or read
+    parse,  ///< the contents are not a valid observation file
+  };
+  Kind kind = Kind::none;
+  std::string file;     ///< the name the file was given as
+  int line = 0;         ///< 1-based line number (0 for I/O errors)
+  std::string message;  ///< what is wrong, naming the point id where there is one
+
+  /// "FILE:LINE: message" (or "FILE: message" without a line).
+  std::string what() const {
+    return file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + message;
+  }
+};
+
+/// The contents of an observation file.
+struct ObservationFile {
+  /// Camera, weights, control points (problem.points) and check points (problem.check_points),
+  /// each with its line number; photo coordinates and σ in mm (converted from px with `image`).
+  Problem<double> problem;
+  /// From `approx` (angles converted to radians); empty when the file has none.
+  std::optional<ExteriorOrientation<double>> approximation;
+  /// From `image`: the rows were pixels (column, row); empty when they were mm.
+  std::optional<PixelGrid> pixels;
+  /// The rows with `use off`: read, checked, not used.
+  std::vector<ControlPoint<double>> off_points;
+  /// The `use` of every point row, in file order.
+  std::vector<PointUse> uses;
+};
+
+/// A parse result: `error.kind == none` and the data, or the first error found.
+struct ReadResult {
+  ObservationFile data;
+  ReadError error;
+  bool ok() const { return error.kind == ReadError::Kind::none; }
+};
+
+/// The column names `columns` accepts.
+inline constexpr const char* kColumnNames[] = {"id", "x",   "y",  "X",  "Y",  "Z",  "sx",
+                                               "sy", "rxy", "sX", "sY", "sZ", "use"};
+
+/// One image of a file of several images: its name, where its block starts and what was read
+/// (or the error of its block).
+struct ImageBlock {
+  std::string name;  ///< from its `photo NAME` line; the file's name when the file has none
+  int line = 0;      ///< the line of its `photo` line (0: a file without `photo` lines)
+  ReadResult read;   ///< the image's data, or the first error of its block
+};
+
+/// The images of one observation file: `error` is set (and `images` empty) when the file as a
+/// whole cannot be used (it cannot be read, an error in the shared lines or in a `photo` line);
+/// otherwise each image has its own result, so that one bad block does not stop the others.
+struct ImagesResult {
+  std::vector<ImageBlock> images;
+  ReadError error;
+  bool ok() const { return error.kind == ReadError::Kind::none; }
+};
+
+}  // namespace resection

@@ -1,0 +1,77 @@
+#!/bin/sh
+# Runs two builds of resect over every file of data/ and of the test corpora with a set of
+# option combinations and reports every difference in their output: standard output, standard
+# error, the exit code and the --csv and --plot files. For changes that must not change what a
+# user sees (a refactoring): build the old version in a worktree, then
+#
+#   git worktree add /tmp/old HEAD~5 && (cd /tmp/old && cmake --preset release &&
+#     cmake --build --preset release --target resect)
+#   sh tests/cli/compare_resect.sh /tmp/old/build/release/resect build/release/resect
+#
+# Prints one line per difference and a count; exits 1 when there is any.
+set -u
+old=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+new=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
+root=$(cd "$(dirname "$0")/../.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+count=0
+runs=0
+# The option sets: each is run on every file.
+cat > "$work/options" <<'EOF'
+
+--json
+--snooping
+--robust huber
+--robust danish --json
+--lang pt --decimal-comma
+--angles dms
+--angles gon --tau
+--check
+EOF
+files=$(ls "$root"/data/* "$root"/tests/cli/bad/* "$root"/tests/cli/*.txt \
+  "$root"/tests/malformed/*.txt "$root"/tests/fuzz/regressions/* 2>/dev/null)
+run() {  # run BINARY TAG OPTIONS FILE
+  ( cd "$work" && $1 $3 --csv "$work/$2.csv" --plot "$work/$2.svg" "$4" \
+      > "$work/$2.out" 2> "$work/$2.err"; echo "exit $?" >> "$work/$2.err" )
+  sed -i "s|$1|RESECT|g" "$work/$2.err"
+}
+while IFS= read -r opts; do
+  for f in $files; do
+    run "$old" old "$opts" "$f"
+    run "$new" new "$opts" "$f"
+    runs=$((runs + 1))
+    for part in out err csv svg; do
+      if [ -e "$work/old.$part" ] || [ -e "$work/new.$part" ]; then
+        if ! cmp -s "$work/old.$part" "$work/new.$part"; then
+          echo "differs ($part): resect $opts $f"
+          count=$((count + 1))
+        fi
+      fi
+      rm -f "$work/old.$part" "$work/new.$part"
+    done
+  done
+done < "$work/options"
+# Several files at once, in two threads: the summary table and the JSON Lines.
+for opts in "-j 2" "-j 2 --json"; do
+  run "$old" old "$opts" "$root/data/flight.txt $root/data/flight_broken.txt $root/data/exercise.txt"
+  run "$new" new "$opts" "$root/data/flight.txt $root/data/flight_broken.txt $root/data/exercise.txt"
+  runs=$((runs + 1))
+  for part in out err csv svg; do
+    cmp -s "$work/old.$part" "$work/new.$part" || { echo "differs ($part): resect $opts flight*"; count=$((count + 1)); }
+  done
+done
+# The Monte-Carlo simulation of a few configurations.
+for f in exercise.txt exercise_ground.txt exercise_prior.txt selfcal_pixels.txt; do
+  for b in old new; do
+    eval bin=\$$b
+    ( cd "$work" && $bin simulate --runs 300 "$root/data/$f" > "$work/$b.out" 2> "$work/$b.err";
+      echo "exit $?" >> "$work/$b.err" )
+  done
+  runs=$((runs + 1))
+  for part in out err; do
+    cmp -s "$work/old.$part" "$work/new.$part" || { echo "differs ($part): resect simulate $f"; count=$((count + 1)); }
+  done
+done
+echo "compare_resect: $runs runs, $count differences"
+[ "$count" -eq 0 ]
