@@ -272,6 +272,30 @@ TEST_CASE("camera and observation keywords", "[io]") {
     CHECK(p.points[1].ground_sigma == Eigen::Vector3d::Zero());
     CHECK(resection::image_covariance(p, p.points[2]).isApprox(0.16 * Eigen::Matrix2d::Identity()));
   }
+  SECTION("columns in another order: the id need not come first") {
+    // The exercise's rows with the columns X Y Z use x id y: every field where `columns` says.
+    const auto expected = testdata::exercise_problem();
+    std::string text = H + "columns X Y Z use x id y\n";
+    for (const auto& pt : expected.points)
+      text += std::to_string(pt.ground(0)) + " " + std::to_string(pt.ground(1)) + " " +
+              std::to_string(pt.ground(2)) + " control " + std::to_string(pt.image(0)) + " " +
+              pt.id + " " + std::to_string(pt.image(1)) + "\n";
+    const auto r = parse_observations(text, "in.txt");
+    REQUIRE(r.ok());
+    REQUIRE(r.data.problem.points.size() == expected.points.size());
+    for (std::size_t i = 0; i < expected.points.size(); ++i) {
+      const auto& p = r.data.problem.points[i];
+      CHECK(p.id == expected.points[i].id);
+      CHECK(p.image.isApprox(expected.points[i].image, 1e-9));
+      CHECK(p.ground.isApprox(expected.points[i].ground, 1e-9));
+    }
+    // An error names the value by its place among the row's values (the id not counted), and
+    // the id comes from the id column.
+    expect_error(H + "columns x id y X Y Z\n1.0 P7 2.0 3 4 abc\n", 5,
+                 "value 5 of point P7, `abc`, is not a number (column Z)");
+    expect_error(H + "columns x id y X Y Z\n1 P 2 3 4 5\n1 Q 2 3 4 5\n1 P 2 3 4 5\n", 7,
+                 "point id `P` is used twice: first on line 5");
+  }
   SECTION("pixel coordinates") {
     const auto r = parse_observations(
         "f 35\nsigma 0.5\nimage 6000 4000 0.004\ncolumns id x y X Y Z sx sy\n"

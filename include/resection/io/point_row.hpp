@@ -4,6 +4,7 @@
 /// X Y Z by default; sx sy rxy sX sY sZ use optional, `-` for "not given"), each checked and
 /// stored into a ControlPoint, which goes to the control, check or off points by its `use`.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <iterator>
@@ -46,7 +47,8 @@ inline void start_rows(ReadState& s, int line, std::size_t rows) {
   s.ids->reserve(rows);
 }
 
-/// Field `t` of column `kind` (named `c`) of point p's row, into p; the message of an error.
+/// Field `t` of column `kind` (named `c`), the k-th value of point p's row (the id not counted),
+/// into p; the message of an error.
 inline std::string read_field(ControlPoint<double>& p, Column kind, const std::string& c,
                               std::string_view t, std::size_t k) {
   const bool optional = kind > Column::Z;
@@ -112,28 +114,34 @@ inline std::string read_use(const std::string& id, std::string_view t, PointUse&
 /// Reads the point row `line` into the state (`rows_left`: the lines after it, for the room
 /// reserved at the first row); returns the message of an error, or an empty string.
 inline std::string read_point_row(ReadState& s, const Line& line, std::size_t rows_left) {
-  const std::string id(line.tokens[0]);
   if (s.shared)
-    return image_only("a point row (`" + id + "` …)") + "; or is it a misspelt keyword?";
+    return image_only("a point row (`" + std::string(line.tokens[0]) + "` …)") +
+           "; or is it a misspelt keyword?";
   if (line.tokens.size() != s.columns.size()) return row_length_error(s, line);
   if (s.first_row_line == 0) start_rows(s, line.number, rows_left + 1);
+  // The id is the field of the `id` column, wherever `columns` put it.
+  const std::size_t id_field =
+      std::size_t(std::find(s.kinds.begin(), s.kinds.end(), Column::id) - s.kinds.begin());
+  const std::string_view id_token = line.tokens[id_field];
+  const std::string id(id_token);
   ControlPoint<double> p;
   p.id = id;
   p.line = line.number;
   PointUse use = PointUse::control;
-  for (std::size_t k = 1; k < line.tokens.size(); ++k) {
+  for (std::size_t k = 0; k < line.tokens.size(); ++k) {
     const Column kind = s.kinds[k];
     std::string err;
     if (kind == Column::id) continue;
+    const std::size_t value_number = k + (k < id_field ? 1 : 0);  // the fields after the id
     err = kind == Column::use ? read_use(id, line.tokens[k], use)
-                              : read_field(p, kind, s.columns[k], line.tokens[k], k);
+                              : read_field(p, kind, s.columns[k], line.tokens[k], value_number);
     if (!err.empty()) return err;
   }
   if (std::isnan(p.sigma(0)) != std::isnan(p.sigma(1)))
     return "point " + id + ": give both sx and sy, or `-` for both";
   if (p.ground_sigma.array().isNaN().any() && !p.ground_sigma.array().isNaN().all())
     return "point " + id + ": give all of sX sY sZ, or `-` for all";
-  s.ids->push_back({line.tokens[0], line.number});
+  s.ids->push_back({id_token, line.number});
   s.out.uses.push_back(use);
   auto& list = use == PointUse::control ? s.out.problem.points
                : use == PointUse::check ? s.out.problem.check_points
