@@ -28,14 +28,29 @@ option(RESECTION_INSTALL "Generate the install target" ${RESECTION_TOP_LEVEL})
 if(NOT TARGET Eigen3::Eigen)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 endif()
+find_package(Threads REQUIRED)
 
-add_library(resection INTERFACE)
+# Header-only (the default), or precompiled: the double pipeline compiled once into a static
+# library behind the same target, its headers only declaring it (include/resection/config.hpp).
+option(RESECTION_PRECOMPILED
+  "Compile the double-precision pipeline once into the resection library" OFF)
+set(RESECTION_SOURCES src/resection/solve.cpp src/resection/quality.cpp
+  src/resection/batch.cpp src/resection/io.cpp src/resection/kernels_avx2.cpp)
+if(RESECTION_PRECOMPILED)
+  add_library(resection STATIC ${RESECTION_SOURCES})
+  target_compile_definitions(resection PUBLIC RESECTION_PRECOMPILED)
+  set_target_properties(resection PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set(_resection_scope PUBLIC)
+else()
+  add_library(resection INTERFACE)
+  set(_resection_scope INTERFACE)
+endif()
 add_library(resection::resection ALIAS resection)
-target_include_directories(resection INTERFACE
+target_include_directories(resection ${_resection_scope}
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(resection INTERFACE Eigen3::Eigen)
-target_compile_features(resection INTERFACE cxx_std_17)
+target_link_libraries(resection ${_resection_scope} Eigen3::Eigen Threads::Threads)
+target_compile_features(resection ${_resection_scope} cxx_std_17)
 
 # Warnings for the project's own executables only (never for the library's users).
 function(resection_warnings target)
@@ -48,23 +63,25 @@ endfunction()
 
 # Extra compile options of the test programs' own sources and of resect's, after the build
 # type's. The asan preset sets -O0: it halves the instrumented build, and the library code the
-# tests spend their time in is compiled with the build type's flags in resection_instantiations.
+# tests spend their time in is compiled with the build type's flags in the precompiled library.
 set(RESECTION_TEST_COMPILE_OPTIONS "" CACHE STRING
   "Compile options of the tests' and resect's own sources (a list), after the build type's")
 function(resection_test_options target)
   target_compile_options(${target} PRIVATE ${RESECTION_TEST_COMPILE_OPTIONS})
 endfunction()
 
-# The library's heaviest templates instantiated once for the project's own programs (see
-# src/instantiations/instantiations.hpp); linking this target force-includes its header.
-if(RESECTION_BUILD_CLI OR RESECTION_BUILD_TESTS)
-  add_library(resection_instantiations STATIC src/instantiations/instantiations.cpp)
-  target_link_libraries(resection_instantiations PUBLIC resection::resection)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    target_compile_options(resection_instantiations INTERFACE
-      -include "${CMAKE_CURRENT_SOURCE_DIR}/src/instantiations/instantiations.hpp")
-  endif()
-  resection_warnings(resection_instantiations)
+# The header-only library for the project's own programs that need it whatever
+# RESECTION_PRECOMPILED says (the fuzz targets, the test that counts heap allocations, the
+# README example built both ways).
+if(RESECTION_BUILD_TESTS)
+  add_library(resection_header_only INTERFACE)
+  target_include_directories(resection_header_only INTERFACE
+    "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  target_link_libraries(resection_header_only INTERFACE Eigen3::Eigen Threads::Threads)
+  target_compile_features(resection_header_only INTERFACE cxx_std_17)
+endif()
+if(RESECTION_PRECOMPILED)
+  resection_warnings(resection)
 endif()
 
 if(RESECTION_BUILD_CLI)
@@ -84,14 +101,21 @@ if(RESECTION_INSTALL)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   set(RESECTION_CMAKE_DIR "${CMAKE_INSTALL_DATADIR}/cmake/resection")
-  install(TARGETS resection EXPORT resectionTargets)
+  install(TARGETS resection EXPORT resectionTargets
+    ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")
   install(DIRECTORY include/resection DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
   install(EXPORT resectionTargets NAMESPACE resection:: DESTINATION "${RESECTION_CMAKE_DIR}")
   configure_package_config_file(cmake/resectionConfig.cmake.in
     "${CMAKE_CURRENT_BINARY_DIR}/resectionConfig.cmake"
     INSTALL_DESTINATION "${RESECTION_CMAKE_DIR}")
+  # Header-only, the package suits any architecture; precompiled, only the one it was built for.
+  if(RESECTION_PRECOMPILED)
+    set(_resection_arch "")
+  else()
+    set(_resection_arch ARCH_INDEPENDENT)
+  endif()
   write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/resectionConfigVersion.cmake"
-    COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+    COMPATIBILITY SameMajorVersion ${_resection_arch})
   install(FILES "${CMAKE_CURRENT_BINARY_DIR}/resectionConfig.cmake"
                 "${CMAKE_CURRENT_BINARY_DIR}/resectionConfigVersion.cmake"
           DESTINATION "${RESECTION_CMAKE_DIR}")

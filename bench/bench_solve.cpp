@@ -28,6 +28,7 @@
 #include <functional>
 #include <random>
 #include <resection/batch.hpp>
+#include <resection/detail/kernels/switches.hpp>
 #include <resection/resection.hpp>
 #include <string>
 #include <vector>
@@ -428,6 +429,65 @@ void batch_case(const std::vector<resection::Problem<double>>& problems,
   }
 }
 
+// Each speed kernel of the plain model (detail/kernels/) against its reference, A/B in one run:
+// every workload timed with all kernels on and with that one off, in interleaved rounds
+// (interleaved_median_us), so that the machine's changes of speed touch both alike. A kernel
+// stays in the library only if it earns at least 5 % on one of the workloads.
+void kernels_case(bool quick, std::vector<Row>& rows) {
+  namespace k = resection::detail::kernels;
+  struct Kernel {
+    const char* name;
+    bool k::Switches::*flag;
+  };
+  const Kernel list[] = {{"image_frame_sums", &k::Switches::image_frame_sums},
+                         {"residual_lanes", &k::Switches::residual_lanes},
+                         {"scan_lanes", &k::Switches::scan_lanes},
+                         {"angle_addition", &k::Switches::angle_addition},
+                         {"avx2", &k::Switches::avx2},
+                         {"prefetch", &k::Switches::prefetch}};
+  const auto exercise = testdata::exercise_problem();
+  const auto exercise_start = testdata::exercise_approximation();
+  const auto big = testdata::near_vertical(quick ? 10000 : 1000000, 3031, 0.005);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> points(7, 20);
+  std::vector<resection::Problem<double>> problems;
+  std::vector<EO> starts;
+  for (int i = 0; i < (quick ? 2000 : 100000); ++i) {
+    auto s = testdata::near_vertical(points(rng), 5000 + unsigned(i), 0.005);
+    problems.push_back(std::move(s.problem));
+    starts.push_back(s.approximation);
+  }
+  std::vector<resection::Solution<double>> out;
+  resection::Options<double> lean;  // the 10⁶-point solve without the residual vector
+  lean.store_residuals = false;
+  const std::pair<const char*, std::function<void()>> workloads[] = {
+      {"exercise", [&] { sink = sink + resection::solve(exercise, exercise_start).rcond; }},
+      {"n1000000", [&] { sink = sink + resection::solve_compact(big.problem, big.approximation, lean).rcond; }},
+      {"batch", [&] { resection::solve_batch(problems, starts, out, {}, 1); }}};
+  std::fprintf(stderr, "\nkernels: time with the kernel off / time with every kernel on\n");
+  for (const Kernel& kernel : list) {
+    for (const auto& [workload, run] : workloads) {
+      auto off = [&, flag = kernel.flag, run = run] {
+        k::switches().*flag = false;
+        run();
+        k::switches() = k::Switches();
+      };
+      const std::vector<double> t = interleaved_median_us({run, off}, 2.0);
+      const double gain = t[1] / t[0] - 1;
+      std::fprintf(stderr, "  %-18s %-10s on %12.3f us  off %12.3f us  kernel saves %6.1f %%\n",
+                   kernel.name, workload, t[0], t[1], 100 * (1 - t[0] / t[1]));
+      for (int on = 1; on >= 0; --on) {
+        Row r;
+        r.case_name = std::string("kernel_") + kernel.name + "_" + workload;
+        r.solver = on ? "on" : "off";
+        r.median_us = t[on ? 0 : 1];
+        r.diff_m = r.diff_deg = gain;  // the JSON's reader wants the ratio, not a distance
+        rows.push_back(r);
+      }
+    }
+  }
+}
+
 // The CLI on a file of n points: `resect --check FILE` (read and validate only) against
 // `resect FILE` (read, solve, report), both to /dev/null; median of 5 runs each, interleaved [µs].
 void cli_case(int n, std::vector<Row>& rows) {
@@ -592,7 +652,7 @@ void print_table(const std::vector<Row>& rows) {
 
 int main(int argc, char** argv) {
   static const char* const kCases[] = {"exercise", "n7",       "n100",  "n1000", "n10000",
-                                       "n100000",  "n1000000", "batch", "cli"};
+                                       "n100000",  "n1000000", "batch", "cli",   "kernels"};
   bool json = false, quick = false, pin = true;
   std::vector<std::string> only;  // --case NAME: run these cases alone
   for (int i = 1; i < argc; ++i) {
@@ -613,7 +673,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: resection-bench [--json] [--quick] [--no-pin] [--case NAME]...\n"
                    "  NAME: exercise (with noapprox_exercise), n7, n100, n1000, n10000, n100000,\n"
-                   "  n1000000, batch (with batch_parallel), cli\n"
+                   "  n1000000, batch (with batch_parallel), cli, kernels (each speed kernel\n"
+                   "  against its reference, A/B; not in the default run)\n"
                    "  --no-pin: do not pin the single-thread cases to the fastest CPU\n");
       return 2;
     }
@@ -658,6 +719,10 @@ int main(int argc, char** argv) {
     probe("before the batch case");
     batch_case(problems, approximations, rows);
     probe("after it");
+  }
+  if (!only.empty() && wanted("kernels")) {
+    pin_to_fastest("before the kernels case");
+    kernels_case(quick, rows);
   }
   if (wanted("cli")) {
     pin_to_fastest("before the CLI case");

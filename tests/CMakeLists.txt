@@ -8,7 +8,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 target_link_libraries(resection_catch_main PUBLIC Catch2::Catch2)
 
-set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve io no_malloc
+set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve kernels io no_malloc
   statistics quality outliers closed_form camera_model reliability)
 # Tests that spend seconds in Monte-Carlo loops: compiled without RESECTION_TEST_COMPILE_OPTIONS,
 # since the linker may keep their copies of the library's inline code (Eigen's, the collinearity
@@ -16,9 +16,10 @@ set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve io n
 set(RESECTION_LONG_RUNNING_TESTS reliability closed_form)
 foreach(name IN LISTS RESECTION_UNIT_TESTS)
   add_executable(test_${name} test_${name}.cpp)
-  target_link_libraries(test_${name} PRIVATE resection::resection resection_catch_main)
-  if(NOT name STREQUAL "no_malloc")  # it compiles Eigen with EIGEN_RUNTIME_NO_MALLOC: its own
-    target_link_libraries(test_${name} PRIVATE resection_instantiations)
+  if(name STREQUAL "no_malloc")  # it compiles the library with EIGEN_RUNTIME_NO_MALLOC
+    target_link_libraries(test_${name} PRIVATE resection_header_only resection_catch_main)
+  else()
+    target_link_libraries(test_${name} PRIVATE resection::resection resection_catch_main)
   endif()
   target_include_directories(test_${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_${name} PRIVATE
@@ -55,11 +56,20 @@ if(RESECTION_INSTALL)
   add_subdirectory(package)
 endif()
 
-# The README's example program, run as a test.
-add_executable(example_readme example_readme.cpp)
-target_link_libraries(example_readme PRIVATE resection::resection resection_instantiations)
-resection_warnings(example_readme)
-resection_test_options(example_readme)
-add_test(NAME "example: README library program" COMMAND example_readme)
-set_tests_properties("example: README library program" PROPERTIES
-  PASS_REGULAR_EXPRESSION "X0 = 2429\\.348 m ± 10\\.619 m, kappa = 30\\.080202 deg")
+# The README's example program, run as a test: with the library as configured (precompiled in
+# the presets) and header-only.
+foreach(mode IN ITEMS library header_only)
+  set(_target example_readme)
+  set(_lib resection::resection)
+  if(mode STREQUAL "header_only")
+    set(_target example_readme_header_only)
+    set(_lib resection_header_only)
+  endif()
+  add_executable(${_target} example_readme.cpp)
+  target_link_libraries(${_target} PRIVATE ${_lib})
+  resection_warnings(${_target})
+  resection_test_options(${_target})
+  add_test(NAME "example: README library program (${mode})" COMMAND ${_target})
+  set_tests_properties("example: README library program (${mode})" PROPERTIES
+    PASS_REGULAR_EXPRESSION "X0 = 2429\\.348 m ± 10\\.619 m, kappa = 30\\.080202 deg")
+endforeach()

@@ -6,7 +6,8 @@
 #include <cmath>
 #include <random>
 #include <resection/distortion.hpp>
-#include <resection/general_model.hpp>
+#include <resection/models/general_model.hpp>
+#include <resection/opencv_camera.hpp>
 #include <resection/quality.hpp>
 #include <resection/solve.hpp>
 
@@ -207,10 +208,10 @@ TEST_CASE("a scene with known distortion is solved back to the truth", "[distort
 }
 
 TEST_CASE("the general path gives the seed's answer", "[solve]") {
-  // Per-point σ equal to the global one sends the exercise through general_model.hpp.
+  // Per-point σ equal to the global one sends the exercise through the general model.
   auto p = testdata::exercise_problem();
   for (auto& c : p.points) c.sigma << 0.40, 0.40;
-  REQUIRE_FALSE(resection::is_plain(p));
+  REQUIRE(resection::model_kind(p) == resection::ModelKind::general);
   const auto r = resection::solve(p, testdata::exercise_approximation());
   REQUIRE(r.status == Status::converged);
   using R = testdata::Reference;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <resection/closed_form.hpp>
+#include <resection/p3p.hpp>
 #include <resection/solve.hpp>
 
 #include "support/exercise.hpp"

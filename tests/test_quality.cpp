@@ -8,6 +8,7 @@
 #include <cmath>
 #include <random>
 #include <resection/quality.hpp>
+#include <resection/statistics.hpp>
 
 #include "support/eigen_matchers.hpp"
 #include "support/exercise.hpp"

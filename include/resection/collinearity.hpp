@@ -19,6 +19,7 @@
 /// u + Δ(u) = −f·(Qx, Qy)/Qz, and the Jacobian is (I + ∂Δ/∂u)⁻¹ times the one above.
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "distortion.hpp"
 #include "orientation.hpp"

@@ -4,7 +4,7 @@
 /// and heading/pitch/roll; each with its covariance carried over from that of X0 Y0 Z0 ω φ κ by the
 /// Jacobian of the conversion, Σ_y = J·Σ·Jᵀ.
 ///
-/// Conventions (the seed's, rotation.hpp): M = R(κ)R(φ)R(ω) rotates object (ground) vectors into
+/// Conventions (rotation.hpp): M = R(κ)R(φ)R(ω) rotates object (ground) vectors into
 /// the image frame, whose z axis points from the image towards the projection centre (a point in
 /// front has Qz < 0), with the projection centre C = (X0, Y0, Z0) [m].
 ///  - quaternion q = (w, x, y, z) of M itself (object → image), unit, with w ≥ 0 (Hamilton
@@ -37,7 +37,6 @@
 #include <cmath>
 
 #include "orientation.hpp"
-#include "p3p.hpp"
 #include "rotation.hpp"
 
 namespace resection {

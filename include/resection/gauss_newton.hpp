@@ -1,7 +1,7 @@
 #pragma once
 /// \file gauss_newton.hpp
 /// A generic dense normal-equation Gauss–Newton adjuster: the parametric method (Gauss–Markov
-/// model La = F(Xa)). No photogrammetry inside; resection's model lives in solve.hpp.
+/// model La = F(Xa)). No photogrammetry inside; resection's models live in models/.
 ///
 /// At each iteration, with r = F(x) − Lb the residual of the current estimate, A = ∂F/∂x and P the
 /// weight matrix, the model adds its observation blocks one by one to
@@ -30,9 +30,6 @@
 ///   bool step_local(const Vector& dx) const;
 ///     // called after x ← x + dx: applies the back-substituted local corrections (mutable
 ///     // state of the model) and returns true when they are all within the model's tolerance
-/// Optionally, to be adjusted by the copy of gauss_newton() compiled for AVX2 and FMA where the
-/// CPU runs them (detail/dispatch.hpp; the seed's model in double asks for it):
-///   static constexpr bool kDispatchAvx2 = true;
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -42,17 +39,7 @@
 #include <utility>
 #include <vector>
 
-#include "detail/dispatch.hpp"
 #include "detail/not_computed.hpp"
-
-/// Unrolls the loop that follows (completely when its trip count is a compile-time constant ≤ 8:
-/// the fixed-size 6×6 factorisation, whose nested loops GCC does not unroll by itself; Clang
-/// does).
-#if defined(__GNUC__) && !defined(__clang__)
-#define RESECTION_UNROLL _Pragma("GCC unroll 8")
-#else
-#define RESECTION_UNROLL
-#endif
 
 namespace resection {
 
@@ -168,7 +155,6 @@ class ScaledCholesky {
     min_pivot_ = Scalar(0);
     const Scalar max = std::numeric_limits<Scalar>::max();
     Vector inv_diag(u);  // 1/N_jj, off the factorisation's chain of divisions
-    RESECTION_UNROLL
     for (Eigen::Index i = 0; i < u; ++i) {
       const Scalar n = N(i, i);
       if (!(n > Scalar(0) && n <= max)) {  // not finite and > 0 (NaN fails both tests)
@@ -182,10 +168,8 @@ class ScaledCholesky {
     // j) for the updates.
     Scalar min_pivot = Scalar(1);
     Eigen::Index smallest = 0;
-    RESECTION_UNROLL
     for (Eigen::Index j = 0; j < u; ++j) {
       Scalar pivot = diag_(j);
-      RESECTION_UNROLL
       for (Eigen::Index k = 0; k < j; ++k) pivot -= L_(j, k) * L_(k, j);
       const Scalar scaled = pivot * inv_diag(j);  // the pivot of D·N·D
       if (!(scaled > Scalar(0) && scaled <= max)) {
@@ -198,10 +182,8 @@ class ScaledCholesky {
       smallest = smaller ? j : smallest;
       const Scalar inv = Scalar(1) / pivot;
       inv_pivot_(j) = inv;
-      RESECTION_UNROLL
       for (Eigen::Index i = j + 1; i < u; ++i) {
         Scalar a = N(i, j);
-        RESECTION_UNROLL
         for (Eigen::Index k = 0; k < j; ++k) a -= L_(i, k) * L_(k, j);
         L_(j, i) = a;  // L_ij·p_j
         L_(i, j) = a * inv;
@@ -217,17 +199,13 @@ class ScaledCholesky {
   Vector solve(const Vector& b) const {
     const Eigen::Index u = b.size();
     Vector z = b;
-    RESECTION_UNROLL
     for (Eigen::Index i = 0; i < u; ++i) {  // L·y = b
-      RESECTION_UNROLL
       for (Eigen::Index k = 0; k < i; ++k) z(i) -= L_(i, k) * z(k);
     }
     z.array() *= inv_pivot_.array();
     // Lᵀ·w = diag(p)⁻¹·y; z(i + 1), the last one found, subtracted last, so that the chain
     // of dependent operations is one multiply-subtract per row (as in L·y = b above).
-    RESECTION_UNROLL
     for (Eigen::Index i = u - 1; i >= 0; --i) {
-      RESECTION_UNROLL
       for (Eigen::Index k = u - 1; k > i; --k) z(i) -= L_(k, i) * z(k);
     }
     return z;
@@ -364,8 +342,8 @@ struct GaussNewtonSummary {
   using Matrix = Eigen::Matrix<Scalar, NumParams, NumParams>;
   using Vector = Eigen::Matrix<Scalar, NumParams, 1>;
 
-  /// Every matrix NaN (not computed; a dynamic-size one empty), filled in place: a fixed-size
-  /// Eigen matrix is moved by copying, and GCC did copy not_computed()'s temporaries here.
+  /// Every matrix NaN (not computed; a dynamic-size one empty), filled in place (not from a
+  /// temporary: a fixed-size Eigen matrix is moved by copying).
   GaussNewtonSummary() {
     detail::fill(x, std::numeric_limits<Scalar>::quiet_NaN());
     detail::fill(normal_matrix, std::numeric_limits<Scalar>::quiet_NaN());
@@ -388,21 +366,13 @@ struct GaussNewtonSummary {
   std::vector<GaussNewtonIteration<Scalar, NumParams>> history;
 };
 
-namespace detail {
-/// Whether Model asks for the AVX2 copy of gauss_newton() (dispatch.hpp):
-/// `static constexpr bool kDispatchAvx2 = true;`.
-template <class Model, class = void>
-struct wants_avx2 : std::false_type {};
-template <class Model>
-struct wants_avx2<Model, std::void_t<decltype(Model::kDispatchAvx2)>>
-    : std::integral_constant<bool, Model::kDispatchAvx2> {};
-
-/// The body of gauss_newton(), inlined into each copy of it.
+/// Runs Gauss–Newton from x0 until every |dx_i| ≤ tolerance(i) (absolute, in the parameters'
+/// units), or another stopping rule of `options` fires. Never throws on bad data.
 template <typename Model>
-EIGEN_ALWAYS_INLINE GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton_run(
+GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
     const Model& model, const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& x0,
     const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& tolerance,
-    const GaussNewtonOptions<typename Model::Scalar>& options) {
+    const GaussNewtonOptions<typename Model::Scalar>& options = {}) {
   using Scalar = typename Model::Scalar;
   constexpr int U = Model::kNumParams;
   using Summary = GaussNewtonSummary<Scalar, U>;
@@ -501,39 +471,6 @@ EIGEN_ALWAYS_INLINE GaussNewtonSummary<typename Model::Scalar, Model::kNumParams
   }
   out.inverse = inverse;
   return out;
-}
-
-#if RESECTION_X86_DISPATCH
-/// gauss_newton() compiled for AVX2 and FMA, with everything it calls inlined (`flatten`: the
-/// model's linearisation, the factorisation, the solve and the inverse get the same code
-/// generation). Call only where has_avx2_fma().
-template <typename Model>
-__attribute__((target("avx2,fma"), flatten))
-GaussNewtonSummary<typename Model::Scalar, Model::kNumParams>
-gauss_newton_avx2(const Model& model,
-                  const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& x0,
-                  const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& tolerance,
-                  const GaussNewtonOptions<typename Model::Scalar>& options) {
-  return gauss_newton_run(model, x0, tolerance, options);
-}
-#endif
-}  // namespace detail
-
-/// Runs Gauss–Newton from x0 until every |dx_i| ≤ tolerance(i) (absolute, in the parameters'
-/// units), or another stopping rule of `options` fires. Never throws on bad data. For a model
-/// that asks for it (detail::wants_avx2), on a CPU with AVX2 and FMA: the copy compiled for
-/// them (detail/dispatch.hpp).
-template <typename Model>
-GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
-    const Model& model, const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& x0,
-    const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& tolerance,
-    const GaussNewtonOptions<typename Model::Scalar>& options = {}) {
-#if RESECTION_X86_DISPATCH
-  if constexpr (detail::wants_avx2<Model>::value) {
-    if (detail::has_avx2_fma()) return detail::gauss_newton_avx2(model, x0, tolerance, options);
-  }
-#endif
-  return detail::gauss_newton_run(model, x0, tolerance, options);
 }
 
 }  // namespace resection

@@ -18,8 +18,8 @@
 
 namespace resection {
 
-/// One control point: its observed photo coordinates and its ground coordinates (the seed's
-/// model: (x, y) observed, (X, Y, Z) fixed and error-free; optionally observed too).
+/// One control point: its observed photo coordinates and its ground coordinates ((x, y)
+/// observed; (X, Y, Z) fixed and error-free, or observed too with a weight).
 template <typename Scalar = double>
 struct ControlPoint {
   std::string id;                                    ///< the point's name, unique in a problem
@@ -51,7 +51,7 @@ struct Problem {
   /// (only σ̂0²·N⁻¹ is meaningful).
   bool sigma_given = false;
   /// Std devs σX, σY, σZ [m] of the ground coordinates of every point without its own; 0 (the
-  /// default, the seed's model): fixed and error-free. A coordinate with σ > 0 is a parameter
+  /// default): fixed and error-free. A coordinate with σ > 0 is a parameter
   /// with a pseudo-observation (Gauss–Markov with observed unknowns).
   Vector3<Scalar> ground_sigma = Vector3<Scalar>::Zero();
   /// Check points: not used in the adjustment; the report compares their photo coordinates with
@@ -67,6 +67,38 @@ struct Problem {
   /// (self-calibration); the others are held at `interior`.
   std::array<bool, kNumIop> estimate = {};
 };
+
+/// A control point in another scalar type.
+template <typename Other, typename Scalar>
+ControlPoint<Other> cast_point(const ControlPoint<Scalar>& p) {
+  ControlPoint<Other> o;
+  o.id = p.id;
+  o.image = p.image.template cast<Other>();
+  o.ground = p.ground.template cast<Other>();
+  o.line = p.line;
+  o.weight = Other(p.weight);
+  o.sigma = p.sigma.template cast<Other>();
+  o.rho = Other(p.rho);
+  o.ground_sigma = p.ground_sigma.template cast<Other>();
+  return o;
+}
+
+/// A problem in another scalar type (every coordinate, σ and setting cast).
+template <typename Other, typename Scalar>
+Problem<Other> cast_problem(const Problem<Scalar>& problem) {
+  Problem<Other> out;
+  out.interior = problem.interior.template cast<Other>();
+  for (const auto& p : problem.points) out.points.push_back(cast_point<Other>(p));
+  for (const auto& p : problem.check_points) out.check_points.push_back(cast_point<Other>(p));
+  out.image_sigma = problem.image_sigma.template cast<Other>();
+  out.sigma_given = problem.sigma_given;
+  out.ground_sigma = problem.ground_sigma.template cast<Other>();
+  out.prior = problem.prior.template cast<Other>();
+  out.prior_sigma = problem.prior_sigma.template cast<Other>();
+  out.fixed = problem.fixed;
+  out.estimate = problem.estimate;
+  return out;
+}
 
 /// Σ of point p's photo coordinates [mm²] (before its weight factor).
 template <typename Scalar>
@@ -85,7 +117,7 @@ Vector3<Scalar> ground_sigma(const Problem<Scalar>& problem, const ControlPoint<
   return isnan(p.ground_sigma(0)) ? problem.ground_sigma : p.ground_sigma;
 }
 
-/// True when point p's ground coordinates are all fixed (the seed's model).
+/// True when point p's ground coordinates are all fixed.
 template <typename Scalar>
 bool ground_fixed(const Problem<Scalar>& problem, const ControlPoint<Scalar>& p) {
   return !(ground_sigma(problem, p).maxCoeff() > Scalar(0));
@@ -118,17 +150,47 @@ int num_priors(const Problem<Scalar>& problem) {
   return m;
 }
 
-/// True for the seed's model: no distortion, no self-calibration, fixed ground, no priors, no
-/// fixed parameters, one diagonal weight matrix for all points. Such problems take the
-/// fixed-size path of solve() (no heap allocation).
+/// Which adjustment model a problem needs. It is decided once, in the pass over the points
+/// that precedes every adjustment (detail::scan_points()), and carried in the result
+/// (Solution::model), from which the quality control and the batch read it.
+enum class ModelKind {
+  /// The collinearity model without distortion: the six exterior parameters, fixed ground
+  /// points, one σx σy for all photo coordinates, no priors and no fixed parameters
+  /// (models/plain_model.hpp: fixed-size, no heap allocation).
+  plain,
+  /// Everything else: distortion, self-calibration, per-point weights, weighted ground points,
+  /// priors, fixed parameters (models/general_model.hpp).
+  general,
+};
+
+/// "plain" or "general".
+inline const char* to_string(ModelKind k) {
+  return k == ModelKind::plain ? "plain" : "general";
+}
+
+/// Whether the problem's settings (not its points) allow the plain model: no distortion, the
+/// six exterior parameters adjusted and nothing else, no priors.
 template <typename Scalar>
-bool is_plain(const Problem<Scalar>& problem) {
+bool plain_settings(const Problem<Scalar>& problem) {
+  return !problem.interior.distorted() && num_unknowns(problem) == kNumEop &&
+         num_priors(problem) == 0;
+}
+
+/// Whether point p allows the plain model: no σ or ρ of its own, fixed ground coordinates.
+template <typename Scalar>
+bool plain_point(const Problem<Scalar>& problem, const ControlPoint<Scalar>& p) {
   using std::isnan;
-  if (problem.interior.distorted() || num_unknowns(problem) != kNumEop || num_priors(problem) > 0)
-    return false;
+  return isnan(p.sigma(0)) && p.rho == Scalar(0) && ground_fixed(problem, p);
+}
+
+/// The model a problem needs (O(n); the solver finds it in the pass over the points it makes
+/// anyway, with the same two tests).
+template <typename Scalar>
+ModelKind model_kind(const Problem<Scalar>& problem) {
+  if (!plain_settings(problem)) return ModelKind::general;
   for (const auto& p : problem.points)
-    if (!isnan(p.sigma(0)) || p.rho != Scalar(0) || !ground_fixed(problem, p)) return false;
-  return true;
+    if (!plain_point(problem, p)) return ModelKind::general;
+  return ModelKind::plain;
 }
 
 /// Pixel coordinates: an image of width × height pixels of pixel_size mm, measured in (column,

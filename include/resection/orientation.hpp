@@ -3,13 +3,14 @@
 /// Interior and exterior orientation, and the fixed order X0 Y0 Z0 ω φ κ of the parameter vector.
 ///
 /// Frames: the ground (object) frame is the local geodetic frame of the control points, in metres;
-/// the image frame is the photo-coordinate frame of the seed, in millimetres, with the projection
+/// the image frame is the photo-coordinate frame, in millimetres, with the projection
 /// centre at (x0, y0, +f) above the image plane, so that a point in front of the camera has
 /// Qz < 0 (see collinearity.hpp).
 
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <cstddef>
 
 #include "rotation.hpp"
 
@@ -85,7 +86,20 @@ inline constexpr int kNumIop = 10;
 inline constexpr std::array<const char*, kNumIop> iop_names = {"f",  "x0", "y0", "K1", "K2",
                                                                "K3", "P1", "P2", "B1", "B2"};
 
-/// Interior orientation (seed: POI (x0; y0; f)) and lens distortion, in mm-based units.
+/// Size of the full parameter vector θ of an image: the 6 exterior parameters (EopIndex), then
+/// the 10 interior ones (kNumEop + IopIndex).
+inline constexpr int kNumTheta = kNumEop + kNumIop;
+
+template <typename Scalar>
+using VectorTheta = Eigen::Matrix<Scalar, kNumTheta, 1>;
+
+/// Name of entry k of θ ("X0" … "kappa", "f" … "B2").
+inline const char* theta_name(int k) {
+  return k < kNumEop ? eop_names[std::size_t(k)] : iop_names[std::size_t(k - kNumEop)];
+}
+
+/// Interior orientation (POI (x0; y0; f) in the notation of the parametric method) and lens
+/// distortion, in mm-based units.
 ///
 /// Distortion (Brown–Conrady as in Fraser 1997): with x̄ = x − x0, ȳ = y − y0 the observed photo
 /// coordinates reduced to the principal point [mm] and r² = x̄² + ȳ², the correction
@@ -137,7 +151,7 @@ struct InteriorOrientation {
   }
 };
 
-/// Exterior orientation (seed: POE): the projection centre in the ground frame and the rotation
+/// Exterior orientation (POE): the projection centre in the ground frame and the rotation
 /// M(ω, φ, κ) = R(κ)R(φ)R(ω) from the ground frame into the image frame (rotation.hpp).
 template <typename Scalar = double>
 struct ExteriorOrientation {

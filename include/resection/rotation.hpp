@@ -1,6 +1,6 @@
 #pragma once
 /// \file rotation.hpp
-/// The ω-φ-κ rotation matrix of the seed and its partial derivatives.
+/// The ω-φ-κ rotation matrix, its partial derivatives and its angles.
 ///
 /// Convention (stated once, used everywhere): M = R(κ)·R(φ)·R(ω) rotates a vector given in the
 /// object (ground, local geodetic) frame into the image frame, with the elementary rotations
@@ -9,7 +9,7 @@
 ///   R(ω) = | 0   cω   sω |,  R(φ) = | 0   1   0  |,  R(κ) = | −sκ  cκ  0 |,
 ///          | 0  −sω   cω |          | sφ  0   cφ |          |  0   0   1 |
 ///
-/// so that, written out exactly as in the seed (Ressecção – Método paramétrico, M_κφω),
+/// so that, written out (M_κφω),
 ///
 ///       |  cφcκ    cωsκ + sωsφcκ    sωsκ − cωsφcκ |
 ///   M = | −cφsκ    cωcκ − sωsφsκ    sωcκ + cωsφsκ |
@@ -68,7 +68,7 @@ struct RotationWithDerivatives {
 /// M and its three partial derivatives, sharing the six sines and cosines.
 ///
 /// ∂M/∂ω = M·G with G = [[0,0,0],[0,0,1],[0,−1,0]] = R(ω)ᵀ·R'(ω), i.e. its columns are
-/// (0, −m_{·3}, m_{·2}); ∂M/∂κ has rows (m_{2·}, −m_{1·}, 0); ∂M/∂φ is written out as the seed's
+/// (0, −m_{·3}, m_{·2}); ∂M/∂κ has rows (m_{2·}, −m_{1·}, 0); ∂M/∂φ is written out as the
 /// derivative of the φ terms: rows cκ·r, −sκ·r and (cφ, sωsφ, −cωsφ) with r = (−sφ, sωcφ, −cωcφ).
 template <typename Scalar>
 RotationWithDerivatives<Scalar> rotation_with_derivatives(const Scalar& omega, const Scalar& phi,
@@ -93,6 +93,18 @@ RotationWithDerivatives<Scalar> rotation_with_derivatives(const Scalar& omega, c
       -M(0, 0), -M(0, 1), -M(0, 2),          //
       zero, zero, zero;
   return r;
+}
+
+/// ω, φ, κ [rad] of a rotation M = R(κ)R(φ)R(ω): φ = asin m31 ∈ [−π/2, π/2],
+/// ω = atan2(−m32, m33), κ = atan2(−m21, m11). At φ = ±90° only ω ± κ is determined.
+template <typename Scalar>
+void angles_from_rotation(const Matrix3<Scalar>& M, Scalar& omega, Scalar& phi, Scalar& kappa) {
+  using std::asin;
+  using std::atan2;
+  const Scalar s = M(2, 0) > Scalar(1) ? Scalar(1) : (M(2, 0) < Scalar(-1) ? Scalar(-1) : M(2, 0));
+  phi = asin(s);
+  omega = atan2(-M(2, 1), M(2, 2));
+  kappa = atan2(-M(1, 0), M(0, 0));
 }
 
 }  // namespace resection

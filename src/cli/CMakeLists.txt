@@ -2,7 +2,7 @@ find_package(CLI11 2 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 add_executable(resect main.cpp)
-target_link_libraries(resect PRIVATE resection::resection resection_instantiations CLI11::CLI11
+target_link_libraries(resect PRIVATE resection::resection CLI11::CLI11
   nlohmann_json::nlohmann_json)
 resection_warnings(resect)
 resection_test_options(resect)

@@ -13,6 +13,7 @@
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <resection/io.hpp>
 #include <resection/resection.hpp>
 #include <string>
 

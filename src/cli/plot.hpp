@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ostream>
+#include <resection/io.hpp>
 #include <resection/resection.hpp>
 #include <sstream>
 #include <string>

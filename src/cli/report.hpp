@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
+#include <resection/io.hpp>
 #include <resection/resection.hpp>
 #include <string>
 #include <utility>

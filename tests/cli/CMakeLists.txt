@@ -277,8 +277,7 @@ endif()
 
 # The text layer of the CLI (catalogue, decimal comma, angle units, XML escaping).
 add_executable(test_cli_text test_cli_text.cpp)
-target_link_libraries(test_cli_text PRIVATE resection::resection resection_instantiations
-  resection_catch_main)
+target_link_libraries(test_cli_text PRIVATE resection::resection resection_catch_main)
 target_include_directories(test_cli_text PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
 resection_warnings(test_cli_text)
 resection_test_options(test_cli_text)

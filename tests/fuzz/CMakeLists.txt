@@ -7,7 +7,8 @@ set(_seeds "${PROJECT_SOURCE_DIR}/data" "${PROJECT_SOURCE_DIR}/tests/cli/bad"
   "${PROJECT_SOURCE_DIR}/tests/malformed")
 foreach(name reader solve)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE resection::resection)
+  # header-only: the library code is instrumented for coverage with the target
+  target_link_libraries(fuzz_${name} PRIVATE resection_header_only)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   resection_warnings(fuzz_${name})

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <resection/io.hpp>
 #include <resection/resection.hpp>
 #include <string_view>
 

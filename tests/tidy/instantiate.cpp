@@ -4,8 +4,8 @@
 // the seed's exercise every way the library offers), and clang-tidy compiles it: it cannot rot.
 
 #include <cstdio>
+#include <resection/io.hpp>
 #include <resection/resection.hpp>
-#include <resection/simulation.hpp>
 
 namespace {
 
@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto& pb = read.data.problem;
+  if (!read.data.approximation) return 2;
   const auto& approx = *read.data.approximation;
   const auto r = resection::solve(pb, approx);
   const auto r0 = resection::solve(pb);

@@ -44,7 +44,7 @@ inline std::string read_photo_line(std::string_view line, std::size_t line_begin
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   if (line.size() > kMaxLineLength)
     return "the line is longer than " + std::to_string(kMaxLineLength) + " bytes";
-  const std::string bad = check_line_bytes(line);
+  std::string bad = check_line_bytes(line);
   if (!bad.empty()) return bad;
   std::vector<std::string_view> tokens;
   split_tokens(line.substr(0, line.find('#')), tokens);

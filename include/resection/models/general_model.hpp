@@ -1,8 +1,8 @@
 #pragma once
-/// \file general_model.hpp
-/// The resection model beyond the seed's: lens distortion, self-calibration, per-point weight
-/// matrices, weighted ground points, priors and fixed parameters (the seed's model itself takes
-/// the fixed-size path in solve.hpp).
+/// \file models/general_model.hpp
+/// The general resection model (ModelKind::general), for gauss_newton(): lens distortion,
+/// self-calibration, per-point weight matrices, weighted ground points, priors and fixed
+/// parameters (the plain collinearity model is models/plain_model.hpp).
 ///
 /// Full parameter vector θ (16): X0 − gX, Y0 − gY, Z0 − gZ [m], ω, φ, κ [rad], then the
 /// interior orientation f x0 y0 [mm], K1 K2 K3, P1 P2, B1 B2 (IopIndex); g is the centroid of the
@@ -24,7 +24,7 @@
 /// stays linear in the number of points.
 
 #include <Eigen/Core>
-#include <Eigen/Dense>
+#include <Eigen/LU>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -32,23 +32,12 @@
 #include <string>
 #include <vector>
 
-#include "collinearity.hpp"
-#include "distortion.hpp"
-#include "observations.hpp"
-#include "orientation.hpp"
+#include "../collinearity.hpp"
+#include "../distortion.hpp"
+#include "../observations.hpp"
+#include "../orientation.hpp"
 
 namespace resection {
-
-/// Size of the full parameter vector θ: 6 exterior + 10 interior.
-inline constexpr int kNumTheta = kNumEop + kNumIop;
-
-template <typename Scalar>
-using VectorTheta = Eigen::Matrix<Scalar, kNumTheta, 1>;
-
-/// Name of entry k of θ ("X0" … "kappa", "f" … "B2").
-inline const char* theta_name(int k) {
-  return k < kNumEop ? eop_names[std::size_t(k)] : iop_names[std::size_t(k - kNumEop)];
-}
 
 namespace detail {
 

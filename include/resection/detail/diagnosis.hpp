@@ -1,0 +1,151 @@
+#pragma once
+/// \file detail/diagnosis.hpp
+/// Why an adjustment stopped, in the vocabulary of the report: the Status and the sentence of
+/// Report::message from the adjuster's summary (gauss_newton.hpp), naming the point where
+/// there is one; and the gimbal lock of the ω-φ-κ angles at φ = ±90°.
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+
+#include "../gauss_newton.hpp"
+#include "../observations.hpp"
+#include "../solve.hpp"
+#include "../statistics.hpp"
+#include "format.hpp"
+
+namespace resection::detail {
+
+/// The status of a converged adjustment: point_behind_camera (*point set), ill_conditioned or
+/// converged.
+template <typename Scalar, class Model, class Summary>
+Status converged_status(const Options<Scalar>& options, const Model& model, const Summary& gn,
+                        std::ptrdiff_t* point) {
+  *point = model.first_behind();  // from the last vtpv() pass
+  if (*point >= 0) return Status::point_behind_camera;
+  if (gn.rcond < options.ill_conditioned_rcond) return Status::ill_conditioned;
+  return Status::converged;
+}
+
+/// The status and message of a converged adjustment.
+template <typename Scalar, class Model, class Summary>
+void conclude_converged(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                        const Model& model, const Summary& gn, Report<Scalar>& report) {
+  std::ptrdiff_t behind = -1;
+  report.status = converged_status(options, model, gn, &behind);
+  if (report.status == Status::point_behind_camera) {
+    report.point = behind;
+    report.message = describe_point(problem.points[std::size_t(behind)]) +
+                     " is behind the camera at the solution (Qz ≥ 0): check the "
+                     "approximation, the sign of f and the point's identification";
+  } else if (report.status == Status::ill_conditioned) {
+    report.message =
+        "converged, but the normal matrix is ill-conditioned (condition number " +
+        format_number(1.0 / double(gn.rcond), "%.3g") +
+        "): the camera is on or near the danger cylinder (the circular cylinder through "
+        "the control points with its axis perpendicular to their plane), where the "
+        "resection is indeterminate; use other or more control points";
+  } else {
+    report.message = "converged after " + std::to_string(gn.iterations) + " iterations";
+  }
+}
+
+/// "; the last correction was … m and … rad", or nothing without a history.
+template <typename Scalar>
+std::string last_correction(const Report<Scalar>& report) {
+  if (report.history.empty()) return std::string();
+  const auto& dx = report.history.back().correction;
+  return "; the last correction was " +
+         format_number(double(dx.template head<3>().cwiseAbs().maxCoeff())) + " m and " +
+         format_number(double(dx.template tail<3>().cwiseAbs().maxCoeff())) + " rad";
+}
+
+/// The status and message of a numerical failure: the point whose projection is not finite.
+template <typename Scalar, class Model, class Summary>
+void conclude_non_finite(const Problem<Scalar>& problem, const Model& model, const Summary& gn,
+                         Report<Scalar>& report) {
+  report.status = Status::numerical_failure;
+  const auto b = gn.failed_block >= 0 ? gn.failed_block : model.first_non_finite(gn.x);
+  if (b >= 0 && std::size_t(b) < problem.points.size()) {
+    report.point = b;
+    report.message = describe_point(problem.points[std::size_t(b)]) +
+                     " gives a non-finite photo coordinate after " + std::to_string(gn.iterations) +
+                     " iterations: it lies in the plane of the projection centre parallel "
+                     "to the image (Qz = 0), or the values overflow";
+  } else {
+    report.message = "a non-finite value appeared after " + std::to_string(gn.iterations) +
+                     " iterations (overflow)";
+  }
+}
+
+/// The status and message of an adjustment from its Gauss–Newton summary.
+template <typename Scalar, class Model, class Summary>
+void conclude(const Problem<Scalar>& problem, const Options<Scalar>& options, const Model& model,
+              const Summary& gn, Report<Scalar>& report) {
+  report.point = -1;
+  report.iterations = gn.iterations;
+  switch (gn.status) {
+    case GaussNewtonStatus::converged:
+      conclude_converged(problem, options, model, gn, report);
+      break;
+    case GaussNewtonStatus::max_iterations:
+      report.status = Status::max_iterations;
+      report.message = "did not converge in " + std::to_string(gn.iterations) + " iterations" +
+                       last_correction(report);
+      break;
+    case GaussNewtonStatus::diverged:
+      report.status = Status::diverged;
+      report.message = "diverged: vᵀPv grew in " +
+                       std::to_string(options.gauss_newton.divergence_increases) +
+                       " consecutive iterations (to " + format_number(double(gn.vtpv)) +
+                       "); the approximation is probably too far from the solution";
+      break;
+    case GaussNewtonStatus::singular:
+      report.status = Status::singular_normal_matrix;
+      report.message =
+          "the normal matrix is singular (reciprocal condition number " +
+          format_number(double(gn.rcond)) + ", limit " +
+          format_number(double(options.gauss_newton.min_rcond)) +
+          "): the control points do not determine all six parameters (for example, the "
+          "camera is on the danger cylinder through the points)";
+      break;
+    case GaussNewtonStatus::non_finite:
+      conclude_non_finite(problem, model, gn, report);
+      break;
+  }
+}
+
+/// True when a usable adjustment fits so poorly that solve() tries the closed-form start too:
+/// vᵀPv > Options::fallback_vtpv_factor·χ²(r; 0.999) (the quantile is computed only when vᵀPv
+/// exceeds factor·r at all, as χ²(r; 0.999) > r).
+template <typename Scalar>
+bool poor_fit(const Options<Scalar>& options, const Solution<Scalar>& s) {
+  const int r = s.precision.redundancy;
+  return s.usable() && r > 0 && s.precision.vtpv > options.fallback_vtpv_factor * r &&
+         s.precision.vtpv > options.fallback_vtpv_factor * stats::chi2_quantile(0.999, r);
+}
+
+/// A singular or ill-conditioned end of an adjustment with φ within gimbal_lock_tolerance of
+/// ±90° becomes gimbal_lock (see Status), with a message saying why and what to do.
+template <typename Scalar>
+void mark_gimbal_lock(const Options<Scalar>& options, Report<Scalar>& report) {
+  using std::abs;
+  using std::cos;
+  if (report.status != Status::singular_normal_matrix && report.status != Status::ill_conditioned)
+    return;
+  const Scalar phi = report.estimate.phi;
+  if (!(abs(cos(phi)) <= options.gimbal_lock_tolerance)) return;
+  report.status = Status::gimbal_lock;
+  report.message =
+      "phi = " + format_number(double(rad_to_deg(phi)), "%.6f") + "° is within " +
+      format_number(double(rad_to_deg(abs(abs(phi) - pi<Scalar>() / 2))), "%.3g") +
+      "° of ±90°, where omega and kappa turn about the same axis: the omega-phi-kappa angles "
+      "are singular there (gimbal lock), so the normal matrix is " +
+      (report.iterations == 0 ? std::string("singular at the approximation")
+                              : std::string("(nearly) singular")) +
+      ". The image's attitude itself is determined; only these angles cannot express it. "
+      "Rotate the ground coordinates (e.g. by 90° about Z: X' = Y, Y' = −X) so that phi is "
+      "far from ±90°";
+}
+
+}  // namespace resection::detail

@@ -1,0 +1,36 @@
+#pragma once
+/// \file detail/kernels/switches.hpp
+/// The speed kernels of the plain collinearity model, with a switch each. A kernel computes
+/// what the plain reference written beside it computes (the same formula to rounding, tested in
+/// tests/test_kernels.cpp), with fewer instructions; on by default, off the model takes the
+/// reference. The switches exist so that resection-bench can time each kernel against its
+/// reference in one run (`resection-bench --case kernels`) and the tests can compare the two;
+/// users leave them alone. Set them before any adjustment runs: they are read unsynchronised.
+
+namespace resection::detail::kernels {
+
+/// Which kernels are used.
+struct Switches {
+  /// image_frame_sums.hpp: N = AᵀPA, AᵀPr and vᵀPv of the plain model from sums taken in the
+  /// image frame, two points at a time (reference: Σ JᵀPJ of the collinearity Jacobian).
+  bool image_frame_sums = true;
+  /// residual_pass.hpp: vᵀPv and the residuals at the estimate, two points at a time.
+  bool residual_lanes = true;
+  /// point_scan.hpp: the centroid, scatter and image extent of the points, two at a time.
+  bool scan_lanes = true;
+  /// sincos.hpp: the sines and cosines of ω φ κ by angle addition after a small correction.
+  bool angle_addition = true;
+  /// avx2.hpp: the adjustment of the plain model compiled for AVX2 and FMA, four points at a
+  /// time (the precompiled library on x86-64, where the CPU runs it).
+  bool avx2 = true;
+  /// prefetch.hpp: solve_batch() loads the next problem into the cache while it solves one.
+  bool prefetch = true;
+};
+
+/// The switches of this process.
+inline Switches& switches() {
+  static Switches s;
+  return s;
+}
+
+}  // namespace resection::detail::kernels

@@ -1,0 +1,177 @@
+#pragma once
+/// \file detail/problem_check.hpp
+/// What is checked before any adjustment, in one pass over the points (scan_points()): the
+/// centroid g of the ground points (the adjustment's origin), their spread, the extent of the
+/// photo points, that every coordinate and weight is usable, and which model the problem needs
+/// (ModelKind, decided here and carried in the result). Then the degeneracies that stop a
+/// resection before it starts: too few points, collinear ground points, coincident photo points.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <string>
+
+#include "../observations.hpp"
+#include "../solve.hpp"
+#include "format.hpp"
+#include "kernels/point_scan.hpp"
+
+namespace resection::detail {
+
+/// What one pass over the points finds before the adjustment.
+template <typename Scalar>
+struct PointScan {
+  Vector3<Scalar> centroid = Vector3<Scalar>::Zero();  ///< g [m]
+  Scalar spread = Scalar(0);           ///< E2(S)/tr(S)², see Options::collinearity_tolerance
+  Scalar image_extent = Scalar(0);     ///< max |(x, y)_i − (x, y)_0| [mm]
+  bool finite = true;                  ///< every coordinate finite, every weight factor > 0
+  ModelKind model = ModelKind::plain;  ///< the model the problem needs (model_kind())
+  int weighted_ground = 0;             ///< ground coordinates with σ > 0 (pseudo-observations)
+};
+
+/// Centroid g of the ground points, their spread E2(S)/tr(S)² where S = Σ(X − g)(X − g)ᵀ and
+/// E2 is the sum of the principal 2×2 minors of S (with λ1 ≥ λ2 ≥ λ3 the eigenvalues of S,
+/// λ2/(9·λ1) ≤ E2/tr² ≤ 3·λ2/λ1: about the squared width/length of the cloud, 0 when collinear),
+/// the extent of the photo points, whether everything is finite, and the model. One pass, the
+/// sums taken relative to the first point (so that UTM-sized coordinates lose no digits).
+template <typename Scalar>
+PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
+  using std::isfinite;
+  using std::sqrt;
+  PointScan<Scalar> out;
+  const Vector3<Scalar> origin = problem.points.front().ground;
+  const Vector2<Scalar> image0 = problem.points.front().image;
+  bool weights_positive = true;
+  bool plain_points = true;
+  auto visit = [&](const ControlPoint<Scalar>& p) {
+    // isfinite and > 0 (NaN fails the first test, ∞ the second)
+    weights_positive =
+        weights_positive && p.weight > Scalar(0) && p.weight <= std::numeric_limits<Scalar>::max();
+    const bool plain = plain_point(problem, p);
+    plain_points = plain_points && plain;
+    if (!plain && !ground_fixed(problem, p))
+      out.weighted_ground += int((ground_sigma(problem, p).array() > Scalar(0)).count());
+  };
+  const auto sums = kernels::scan_sums(problem.points, origin, image0, visit);
+  out.model = plain_points && plain_settings(problem) ? ModelKind::plain : ModelKind::general;
+  const Scalar nn = Scalar(problem.points.size());
+  const Vector3<Scalar> m = sums.d / nn;
+  out.centroid = origin + m;
+  Matrix3<Scalar> S = sums.dd;
+  S.noalias() -= nn * m * m.transpose();
+  const Scalar tr = S.trace();
+  const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2) +
+                    S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
+  out.spread = tr > Scalar(0) ? e2 / (tr * tr) : Scalar(0);
+  out.image_extent = sqrt(sums.extent2);
+  out.finite = weights_positive && isfinite(sums.extent2) && isfinite(S.sum()) &&
+               out.centroid.allFinite() && image0.allFinite();
+  return out;
+}
+
+/// The fields that follow from the problem alone: counts, redundancy, unit weights (the
+/// weighted ground coordinates, one parameter and one pseudo-observation each, from the scan),
+/// the model.
+template <typename Scalar>
+void describe_problem(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+                      Solution<Scalar>& out) {
+  out.model = scan.model;
+  out.relative_precision = !problem.sigma_given;
+  out.num_points = static_cast<int>(problem.points.size());
+  out.num_observations = 2 * out.num_points + num_priors(problem) + scan.weighted_ground;
+  out.num_parameters = num_unknowns(problem) + scan.weighted_ground;
+  out.precision.redundancy = out.num_observations - out.num_parameters;
+}
+
+/// describe_problem() for a Report: also the interior orientation and the redundancy of all
+/// parameters.
+template <typename Scalar>
+void describe_problem(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+                      Report<Scalar>& report) {
+  describe_problem(problem, scan, static_cast<Solution<Scalar>&>(report));
+  report.parameters.redundancy = report.precision.redundancy;
+  report.interior = problem.interior;
+}
+
+/// The outcome of check_problem(): ok (status converged), or the status and what is wrong.
+struct ProblemCheck {
+  Status status = Status::converged;
+  Validation validation;  ///< the message and the point when not ok
+  bool ok() const { return status == Status::converged; }
+};
+
+/// A failed ProblemCheck of `status` with `message`.
+inline ProblemCheck failed_check(Status status, std::string message) {
+  ProblemCheck c;
+  c.status = status;
+  c.validation.ok = false;
+  c.validation.message = std::move(message);
+  return c;
+}
+
+/// The checks of the coordinates and weights once the scan has been made (the general model's
+/// points are validated one by one; so are anybody's when the sums are not finite).
+template <typename Scalar>
+ProblemCheck check_points(const Problem<Scalar>& problem, const PointScan<Scalar>& scan) {
+  ProblemCheck c;
+  if (scan.model == ModelKind::general || !scan.finite) {
+    Validation v = validate(problem);  // names the point
+    if (!v.ok) {
+      c.status = Status::invalid_input;
+      c.validation = std::move(v);
+      return c;
+    }
+  }
+  if (!scan.finite)
+    return failed_check(Status::numerical_failure,
+                        "the coordinates are too large: their sums overflow");
+  return c;
+}
+
+/// The checks before any adjustment; fills *scan. Makes no heap allocation when it passes.
+template <typename Scalar>
+ProblemCheck check_problem(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                           PointScan<Scalar>* scan) {
+  ProblemCheck c;
+  Validation settings = validate_settings(problem);
+  if (!settings.ok) {
+    const bool too_few =
+        problem.points.size() < 3 || 2 * problem.points.size() + std::size_t(num_priors(problem)) <
+                                         std::size_t(num_unknowns(problem));
+    c.status = too_few ? Status::too_few_points : Status::invalid_input;
+    c.validation = std::move(settings);
+    return c;
+  }
+  *scan = scan_points(problem);
+  c = check_points(problem, *scan);
+  if (!c.ok()) return c;
+  if (!(scan->spread > options.collinearity_tolerance))
+    return failed_check(
+        Status::collinear_points,
+        "the ground points are collinear (or coincide): the rotation about their line is not "
+        "determined; add a control point off the line");
+  if (!(scan->image_extent > options.coincidence_tolerance * problem.interior.f))
+    return failed_check(Status::coincident_image_points,
+                        "all photo points are at one place (within " +
+                            format_number(double(scan->image_extent)) +
+                            " mm): they determine no orientation; check the photo coordinates");
+  return c;
+}
+
+/// check_problem() for a Report: returns false, with the report's status and message set, when
+/// the problem cannot be solved; otherwise fills *scan.
+template <typename Scalar>
+bool precheck(const Problem<Scalar>& problem, const Options<Scalar>& options,
+              Report<Scalar>& report, PointScan<Scalar>* scan) {
+  ProblemCheck c = check_problem(problem, options, scan);
+  describe_problem(problem, *scan, report);
+  if (c.ok()) return true;
+  report.status = c.status;
+  report.message = std::move(c.validation.message);
+  report.point =
+      c.validation.point == static_cast<std::size_t>(-1) ? -1 : std::ptrdiff_t(c.validation.point);
+  return false;
+}
+
+}  // namespace resection::detail

@@ -1,0 +1,318 @@
+#pragma once
+/// \file impl/outliers_inl.hpp
+/// The definitions of outliers.hpp: data snooping, and robust estimation with its rejections
+/// and re-admissions, each ending with a plain adjustment of the points kept.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "../collinearity.hpp"
+#include "../detail/format.hpp"
+#include "../outliers.hpp"
+#include "../quality.hpp"
+#include "../solve.hpp"
+#include "../statistics.hpp"
+#include "quality_inl.hpp"
+#include "solve_inl.hpp"
+
+namespace resection {
+namespace detail {
+
+/// The problem with only the points `keep` (indices into problem.points), weights back to 1.
+template <typename Scalar>
+Problem<Scalar> subproblem(const Problem<Scalar>& problem, const std::vector<std::size_t>& keep) {
+  Problem<Scalar> p = problem;
+  p.points.clear();
+  for (const std::size_t i : keep) {
+    p.points.push_back(problem.points[i]);
+    p.points.back().weight = Scalar(1);
+  }
+  return p;
+}
+
+inline const char* coordinate_name(int k) {
+  return k == 0 ? "x" : "y";
+}
+
+/// solve() from *approximation, or from the closed-form start when it is null.
+template <typename Scalar>
+Report<Scalar> solve_from(const Problem<Scalar>& problem,
+                          const ExteriorOrientation<Scalar>* approximation,
+                          const Options<Scalar>& options) {
+  if (approximation != nullptr) return solve(problem, *approximation, options);
+  if constexpr (std::is_floating_point<Scalar>::value) {
+    return solve(problem, options);
+  } else {
+    Report<Scalar> r;
+    r.status = Status::invalid_input;
+    r.message = "an approximation is needed for this scalar type";
+    return r;
+  }
+}
+
+/// Adjusts and assesses `s.problem`, from *approximation (or the closed-form start when null);
+/// false when unusable.
+template <typename Scalar>
+bool adjust(Screening<Scalar>& s, const ExteriorOrientation<Scalar>* approximation,
+            const Options<Scalar>& options, const QualityOptions<Scalar>& qoptions) {
+  Options<Scalar> o = options;
+  o.store_residuals = true;
+  s.report = solve_from(s.problem, approximation, o);
+  ++s.rounds;
+  s.quality = assess(s.problem, s.report, qoptions);
+  return s.report.usable();
+}
+
+/// The message of data snooping once it has stopped.
+template <typename Scalar>
+std::string snooping_message(const Screening<Scalar>& s) {
+  if (!s.report.usable())
+    return "the adjustment failed after removing " + std::to_string(s.rejected.size()) +
+           " point(s): " + s.report.message;
+  if (s.rejected.empty())
+    return "no observation beyond the critical value " +
+           format_number(double(s.quality.critical), "%.2f") + ": nothing removed";
+  return "removed " + std::to_string(s.rejected.size()) +
+         " point(s); no observation of the final adjustment is beyond the critical value " +
+         format_number(double(s.quality.critical), "%.2f");
+}
+
+template <typename Scalar>
+Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
+                                const ExteriorOrientation<Scalar>* approximation,
+                                const Options<Scalar>& options,
+                                const QualityOptions<Scalar>& qoptions) {
+  Screening<Scalar> s;
+  for (std::size_t i = 0; i < problem.points.size(); ++i) s.kept.push_back(i);
+  s.weights.assign(problem.points.size(), Scalar(1));
+  s.problem = subproblem(problem, s.kept);
+  ExteriorOrientation<Scalar> previous;
+  const ExteriorOrientation<Scalar>* start = approximation;
+  while (adjust(s, start, options, qoptions)) {
+    const auto& q = s.quality;
+    const std::size_t worst = std::size_t(q.worst_point);
+    // the worst point is flagged when its statistic is beyond the critical value
+    if (q.worst_point < 0 || !(std::fabs(q.worst_statistic) > q.critical)) break;
+    const int r = s.report.precision.redundancy;
+    const auto& pt = s.problem.points[worst];
+    if (r - 2 < 1) {
+      s.refused = true;
+      s.message = describe_point(pt) + " has " + (q.tau_test ? "tau" : "w") + "_" +
+                  coordinate_name(q.worst_coordinate) + " = " +
+                  format_number(double(q.worst_statistic), "%.2f") + " beyond " +
+                  format_number(double(q.critical), "%.2f") + ", but with redundancy " +
+                  std::to_string(r) +
+                  " a blunder cannot be located (removing a point would leave " +
+                  std::to_string(r - 2) + "): nothing was removed; add control points";
+      return s;
+    }
+    Rejection<Scalar> rej;
+    rej.index = s.kept[worst];
+    rej.id = pt.id;
+    rej.coordinate = q.worst_coordinate;
+    rej.statistic = q.worst_statistic;
+    s.rejected.push_back(rej);
+    s.weights[rej.index] = Scalar(0);
+    s.kept.erase(s.kept.begin() + std::ptrdiff_t(worst));
+    s.problem = subproblem(problem, s.kept);
+    previous = s.report.estimate;
+    start = &previous;
+  }
+  s.message = snooping_message(s);
+  return s;
+}
+
+/// σx, σy of point i of a problem (its own, or the problem's).
+template <typename Scalar>
+Vector2<Scalar> point_sigma(const Problem<Scalar>& problem, std::size_t i) {
+  return image_covariance(problem, problem.points[i]).diagonal().cwiseSqrt();
+}
+
+/// u_i of an adjustment of `problem`: the point's larger |v|/σ, and (when not null) its
+/// coordinate.
+template <typename Scalar>
+Scalar standardised(const Problem<Scalar>& problem, const Report<Scalar>& report, std::size_t i,
+                    int* coordinate) {
+  const Vector2<Scalar> u = report.residuals[i].cwiseAbs().cwiseQuotient(point_sigma(problem, i));
+  if (coordinate != nullptr) *coordinate = u(1) > u(0) ? 1 : 0;
+  return u.maxCoeff();
+}
+
+/// The state of robust estimation between its steps.
+template <typename Scalar>
+struct RobustRun {
+  Screening<Scalar>& s;
+  Options<Scalar> options;  // with store_residuals
+  ExteriorOrientation<Scalar> previous;
+  const ExteriorOrientation<Scalar>* start;
+
+  /// One weighted adjustment of s.problem; the next one starts from its estimate.
+  bool weighted() {
+    s.report = solve_from(s.problem, start, options);
+    ++s.rounds;
+    if (s.report.usable()) {
+      previous = s.report.estimate;
+      start = &previous;
+    }
+    return s.report.usable();
+  }
+};
+
+/// IRLS: weighted adjustments, each followed by new weights ψ(u_i), until the weights change
+/// by at most weight_tolerance (*converged) or max_iterations; false when one failed.
+template <typename Scalar>
+bool reweight(RobustRun<Scalar>& run, const RobustOptions<Scalar>& robust, bool* converged) {
+  using std::abs;
+  using std::fmax;
+  auto& s = run.s;
+  *converged = false;
+  while (s.rounds < robust.max_iterations) {
+    if (!run.weighted()) return false;
+    Scalar change(0);
+    for (std::size_t i = 0; i < s.problem.points.size(); ++i) {
+      const Scalar p = robust_weight(robust, standardised(s.problem, s.report, i, nullptr));
+      change = fmax(change, abs(p - s.problem.points[i].weight));
+      s.problem.points[i].weight = p;
+    }
+    if (change <= robust.weight_tolerance) {
+      *converged = true;
+      return true;
+    }
+  }
+  return true;
+}
+
+/// The points of the last weighted adjustment whose u exceeds `critical`: into s.rejected (the
+/// others' indices are returned), with the final weights into s.weights.
+template <typename Scalar>
+std::vector<std::size_t> reject(const Problem<Scalar>& problem, Screening<Scalar>& s,
+                                Scalar critical) {
+  const std::size_t n = problem.points.size();
+  s.weights.resize(n);
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < n; ++i) {
+    s.weights[i] = s.problem.points[i].weight;
+    int k = 0;
+    const Scalar u = standardised(s.problem, s.report, i, &k);
+    if (u > critical) {
+      Rejection<Scalar> rej;
+      rej.index = i;
+      rej.id = problem.points[i].id;
+      rej.coordinate = k;
+      rej.statistic = s.report.residuals[i](k) / point_sigma(s.problem, i)(k);
+      s.rejected.push_back(rej);
+    } else {
+      keep.push_back(i);
+    }
+  }
+  return keep;
+}
+
+/// Re-admission: a rejected point whose misclosure against the plain adjustment s.report is
+/// within `critical`, tested as a check point (v/√(σ² + (A·Q·Aᵀ)_kk)), was only pulled out by
+/// the blunders' influence on the weighted solution: it goes back into `keep`. True when any did.
+template <typename Scalar>
+bool readmit(const Problem<Scalar>& problem, Screening<Scalar>& s, Scalar critical,
+             std::vector<std::size_t>& keep) {
+  const Collinearity<Scalar> cam(s.report.estimate, s.report.interior);
+  const Matrix6<Scalar>& Q = s.report.precision.covariance_apriori;
+  std::vector<Rejection<Scalar>> still;
+  for (const auto& rej : s.rejected) {
+    const auto& pt = problem.points[rej.index];
+    Matrix26<Scalar> A;
+    const Vector2<Scalar> v = cam.project(pt.ground, A) - pt.image;
+    const Vector2<Scalar> var =
+        point_sigma(problem, rej.index).cwiseAbs2() + (A * Q * A.transpose()).diagonal();
+    const Scalar u = v.cwiseAbs().cwiseQuotient(var.cwiseSqrt()).maxCoeff();
+    if (u <= critical)
+      keep.push_back(rej.index);
+    else
+      still.push_back(rej);
+  }
+  if (still.size() == s.rejected.size()) return false;
+  std::sort(keep.begin(), keep.end());
+  s.rejected = still;
+  return true;
+}
+
+template <typename Scalar>
+Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
+                                    const ExteriorOrientation<Scalar>* approximation,
+                                    const Options<Scalar>& options,
+                                    const QualityOptions<Scalar>& qoptions,
+                                    const RobustOptions<Scalar>& robust) {
+  Screening<Scalar> s;
+  for (std::size_t i = 0; i < problem.points.size(); ++i) s.kept.push_back(i);
+  s.problem = subproblem(problem, s.kept);  // weights 1
+  RobustRun<Scalar> run{s, options, ExteriorOrientation<Scalar>(), approximation};
+  run.options.store_residuals = true;
+  bool converged = false;
+  // The last weighted adjustment (with the final weights) decides the rejections.
+  if (!reweight(run, robust, &converged) || !run.weighted()) {
+    s.message = "robust estimation: the weighted adjustment failed: " + s.report.message;
+    return s;
+  }
+  const Scalar critical = Scalar(stats::normal_quantile(1 - double(qoptions.alpha0) / 2));
+  std::vector<std::size_t> keep = reject(problem, s, critical);
+  const int irls_rounds = s.rounds;
+  s.kept = keep;
+  s.problem = subproblem(problem, s.kept);
+  if (!adjust(s, run.start, options, qoptions)) {
+    s.message = "robust estimation: the final adjustment without the " +
+                std::to_string(s.rejected.size()) +
+                " rejected point(s) failed: " + s.report.message;
+    return s;
+  }
+  if (readmit(problem, s, critical, keep)) {
+    s.kept = keep;
+    s.problem = subproblem(problem, s.kept);
+    run.previous = s.report.estimate;
+    if (!adjust(s, &run.previous, options, qoptions)) {
+      s.message = "robust estimation: the final adjustment failed: " + s.report.message;
+      return s;
+    }
+  }
+  s.message = std::string(to_string(robust.function)) + " weights, " + std::to_string(irls_rounds) +
+              " weighted adjustments" + (converged ? "" : " (the weights did not settle)") +
+              ": rejected " + std::to_string(s.rejected.size()) +
+              " point(s); the precision is that of a plain adjustment of the others";
+  return s;
+}
+
+}  // namespace detail
+
+template <typename Scalar>
+Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
+                                const ExteriorOrientation<Scalar>& approximation,
+                                const Options<Scalar>& options,
+                                const QualityOptions<Scalar>& qoptions) {
+  return detail::data_snooping(problem, &approximation, options, qoptions);
+}
+
+template <typename Scalar>
+Screening<Scalar> data_snooping(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                                const QualityOptions<Scalar>& qoptions) {
+  return detail::data_snooping<Scalar>(problem, nullptr, options, qoptions);
+}
+
+template <typename Scalar>
+Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
+                                    const ExteriorOrientation<Scalar>& approximation,
+                                    const Options<Scalar>& options,
+                                    const QualityOptions<Scalar>& qoptions,
+                                    const RobustOptions<Scalar>& robust) {
+  return detail::robust_adjustment(problem, &approximation, options, qoptions, robust);
+}
+
+template <typename Scalar>
+Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                                    const QualityOptions<Scalar>& qoptions,
+                                    const RobustOptions<Scalar>& robust) {
+  return detail::robust_adjustment<Scalar>(problem, nullptr, options, qoptions, robust);
+}
+
+}  // namespace resection

@@ -1,0 +1,282 @@
+// detail/kernels/: every speed kernel of the plain collinearity model against its plain
+// reference (the image-frame normal equations against Σ JᵀPJ of the collinearity Jacobian,
+// written out again here; the AVX2 copy against the portable one; the angle addition against
+// std::sin/cos; the two-lane residual pass and point scan against one point at a time), and the
+// whole solver with every kernel off against it with every kernel on.
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <resection/batch.hpp>
+#include <resection/detail/kernels/image_frame_sums.hpp>
+#include <resection/detail/kernels/point_scan.hpp>
+#include <resection/detail/kernels/residual_pass.hpp>
+#include <resection/detail/kernels/switches.hpp>
+#include <resection/models/plain_model.hpp>
+#include <resection/solve.hpp>
+
+#include "support/scenes.hpp"
+
+namespace kernels = resection::detail::kernels;
+
+namespace {
+
+// An accumulator for PlainModel::linearize() that keeps what the model adds.
+struct Captured {
+  Eigen::Matrix<double, 6, 6> N = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+  double vtpv = 0;
+  template <class A, class B>
+  void add_normal(const Eigen::MatrixBase<A>& Nb, const Eigen::MatrixBase<B>& gb, double e) {
+    N += Nb;
+    g += gb;
+    vtpv += e;
+  }
+};
+
+// A strongly tilted scene (φ = 55°, ω = −35°, any κ) so that every term of T = [s_ω s_φ s_κ]
+// matters.
+resection::Problem<double> tilted_scene(unsigned seed, resection::ExteriorOrientation<double>* eo) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1, 1);
+  resection::Problem<double> p;
+  p.interior.f = 100;
+  p.interior.x0 = 0.3;
+  p.interior.y0 = -0.2;
+  p.image_sigma << 0.004, 0.007;
+  p.sigma_given = true;
+  *eo = resection::ExteriorOrientation<double>::from_degrees(310, -220, 90, -35, 55, 170 * U(rng));
+  const Eigen::Matrix3d M = resection::rotation_matrix(eo->omega, eo->phi, eo->kappa);
+  for (int i = 0; i < 25; ++i) {
+    // Points 200–400 m in front of the camera along its axis (−z of the image frame).
+    const Eigen::Vector3d q(60 * U(rng), 60 * U(rng), -300 + 100 * U(rng));
+    resection::ControlPoint<double> c;
+    c.id = std::to_string(i);
+    c.ground = eo->position + M.transpose() * q;
+    c.image = resection::project(*eo, p.interior, c.ground);
+    c.weight = 1 + 0.5 * (i % 3);
+    p.points.push_back(c);
+  }
+  return p;
+}
+
+// The pass of the tilted scene away from the truth (so that the residuals are not 0), with
+// the first n points taken every `step`.
+kernels::PointPass<double, resection::ControlPoint<double>> tilted_pass(
+    const resection::Problem<double>& problem, const resection::ExteriorOrientation<double>& truth,
+    std::size_t step, std::size_t count) {
+  kernels::PointPass<double, resection::ControlPoint<double>> pass;
+  pass.points = problem.points.data();
+  pass.angles = truth.to_vector().tail<3>() + Eigen::Vector3d(0.01, -0.02, 0.015);
+  pass.M = resection::rotation_matrix(pass.angles(0), pass.angles(1), pass.angles(2));
+  pass.f = problem.interior.f;
+  pass.x0 = problem.interior.x0;
+  pass.y0 = problem.interior.y0;
+  pass.g0 = Eigen::Vector3d(300, -200, 10);
+  pass.c = truth.position + Eigen::Vector3d(3, -2, 1) - pass.g0;
+  pass.wx = 1 / (0.004 * 0.004);
+  pass.wy = 1 / (0.007 * 0.007);
+  pass.step = step;
+  pass.n = (count - 1) * step + 1;
+  return pass;
+}
+
+// Every switch set to `on`, restored to all on at the end of the scope.
+struct AllKernels {
+  explicit AllKernels(bool on) {
+    kernels::switches() = kernels::Switches();
+    if (on) return;
+    auto& s = kernels::switches();
+    s.image_frame_sums = s.residual_lanes = s.scan_lanes = s.angle_addition = s.avx2 = false;
+    s.prefetch = false;
+  }
+  ~AllKernels() { kernels::switches() = kernels::Switches(); }
+};
+
+}  // namespace
+
+TEST_CASE("the image-frame normal equations equal Σ JᵀPJ of the collinearity Jacobian",
+          "[kernels]") {
+  for (const bool kernel : {true, false}) {
+    kernels::switches().image_frame_sums = kernel;
+    for (unsigned seed : {1u, 2u, 3u}) {
+      resection::ExteriorOrientation<double> truth;
+      const auto problem = tilted_scene(seed, &truth);
+      const Eigen::Vector3d g(300, -200, 10);  // any reduction point
+      const resection::detail::PlainModel<double> model(problem, g);
+      Eigen::Matrix<double, 6, 1> x = truth.to_vector();
+      x.head<3>() += Eigen::Vector3d(3, -2, 1) - g;
+      x.tail<3>() += Eigen::Vector3d(0.01, -0.02, 0.015);
+      Captured got;
+      model.linearize(x, got);
+      // The 2×6 Jacobian of collinearity.hpp, point by point, written out here.
+      auto eo = resection::ExteriorOrientation<double>::from_vector(x);
+      Eigen::Matrix<double, 6, 6> N = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+      double vtpv = 0;
+      for (const auto& c : problem.points) {
+        const Eigen::Vector3d X = c.ground - g;
+        const auto J = resection::collinearity_jacobian(eo, problem.interior, X);
+        const Eigen::Vector2d r = resection::project(eo, problem.interior, X) - c.image;
+        const Eigen::Matrix2d P =
+            c.weight * problem.image_sigma.cwiseAbs2().cwiseInverse().asDiagonal().toDenseMatrix();
+        N += J.transpose() * P * J;
+        b += J.transpose() * P * r;
+        vtpv += r.dot(P * r);
+      }
+      INFO("kernel " << kernel << ", seed " << seed);
+      CHECK((got.N - N).cwiseAbs().maxCoeff() <= 1e-10 * N.cwiseAbs().maxCoeff());
+      CHECK((got.g - b).cwiseAbs().maxCoeff() <= 1e-10 * b.cwiseAbs().maxCoeff());
+      CHECK(got.vtpv == Approx(vtpv).epsilon(1e-12));
+      CHECK(vtpv > 1.0);  // the point is away from the minimum
+    }
+  }
+  kernels::switches() = kernels::Switches();
+}
+
+TEST_CASE("the image-frame sums agree with the reference for every count and step", "[kernels]") {
+  resection::ExteriorOrientation<double> truth;
+  const auto problem = tilted_scene(5, &truth);
+  for (std::size_t step = 1; step <= 3; ++step)
+    for (std::size_t count = 1; count <= 8; ++count) {  // points i = 0, step, … < n
+      const auto pass = tilted_pass(problem, truth, step, count);
+      Eigen::Matrix<double, 6, 6> N, Nr;
+      Eigen::Matrix<double, 6, 1> g, gr;
+      double e = 0, er = 0;
+      kernels::normal_equations(pass, std::sin(pass.angles(2)), std::cos(pass.angles(2)), N, g, e);
+      kernels::normal_equations_reference(pass, Nr, gr, er);
+      INFO("step " << step << ", " << count << " points");
+      CHECK((N - Nr).cwiseAbs().maxCoeff() <= 1e-12 * Nr.cwiseAbs().maxCoeff());
+      CHECK((g - gr).cwiseAbs().maxCoeff() <= 1e-11 * gr.cwiseAbs().maxCoeff());
+      CHECK(e == Approx(er).epsilon(1e-12));
+      CHECK(er > 1.0);
+    }
+}
+
+TEST_CASE("the AVX2 image-frame sums equal the portable ones, for every count of the last four",
+          "[kernels]") {
+  if constexpr (!kernels::kAvx2) {
+    WARN("this build has no AVX2 copy (header-only, or not x86-64): nothing to compare");
+  } else {
+    if (!kernels::avx2_usable()) {
+      WARN("this CPU has no AVX2 and FMA: image_frame_sums_avx2() is not run here");
+      return;
+    }
+    resection::ExteriorOrientation<double> truth;
+    const auto problem = tilted_scene(5, &truth);
+    for (std::size_t step = 1; step <= 3; ++step)
+      for (std::size_t count = 1; count <= 8; ++count) {
+        const auto pass = tilted_pass(problem, truth, step, count);
+        kernels::PointSums<double> portable, avx;
+        kernels::image_frame_sums(pass, portable);
+        kernels::image_frame_sums_avx2(pass, avx);
+        INFO("step " << step << ", " << count << " points");
+        auto close = [](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+          return (a - b).cwiseAbs().maxCoeff() <= 1e-13 * b.cwiseAbs().maxCoeff();
+        };
+        CHECK(close(avx.A, portable.A));
+        CHECK(close(avx.B, portable.B));
+        CHECK(close(avx.C, portable.C));
+        CHECK(avx.A(0, 1) == 0.0);
+        for (int k = 0; k < 6; ++k) CHECK(avx.gH[k] == Approx(portable.gH[k]).epsilon(1e-12));
+        CHECK(avx.vtpv == Approx(portable.vtpv).epsilon(1e-13));
+        CHECK(portable.vtpv > 1.0);  // away from the minimum: the sums are not trivially 0
+      }
+  }
+}
+
+TEST_CASE("the sines and cosines by angle addition agree with std::sin and std::cos", "[kernels]") {
+  // One model along a path of small corrections (angle addition) with a few large ones between
+  // (std::sin/cos again), against a fresh model at each point of the path (std::sin/cos alone).
+  resection::ExteriorOrientation<double> truth;
+  const auto problem = tilted_scene(4, &truth);
+  const Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  const resection::detail::PlainModel<double> walker(problem, g);
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> U(-1, 1);
+  Eigen::Matrix<double, 6, 1> x = truth.to_vector();
+  for (int step = 0; step < 60; ++step) {
+    const double size = step % 20 == 19 ? 0.3 : 0.062;  // every 20th beyond 2⁻⁴ rad
+    for (int k = 3; k < 6; ++k)
+      if (step % 7 != 3 || k != 4) x(k) += size * U(rng);  // sometimes φ unchanged
+    x.head<3>() += Eigen::Vector3d(U(rng), U(rng), U(rng));
+    Captured walked, fresh;
+    walker.linearize(x, walked);
+    const resection::detail::PlainModel<double> direct(problem, g);
+    direct.linearize(x, fresh);
+    INFO("step " << step);
+    CHECK((walked.N - fresh.N).cwiseAbs().maxCoeff() <= 1e-13 * fresh.N.cwiseAbs().maxCoeff());
+    CHECK((walked.g - fresh.g).cwiseAbs().maxCoeff() <= 1e-12 * fresh.g.cwiseAbs().maxCoeff());
+    CHECK(walked.vtpv == Approx(fresh.vtpv).epsilon(1e-12));
+    const resection::detail::PlainModel<double> direct2(problem, g);
+    CHECK(walker.vtpv(x) == Approx(direct2.vtpv(x)).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("the two-lane residual pass agrees with the reference, and names the first point behind",
+          "[kernels]") {
+  resection::ExteriorOrientation<double> truth;
+  auto problem = tilted_scene(6, &truth);
+  for (std::size_t count = 1; count <= 11; ++count)
+    for (std::size_t behind = 0; behind <= count; ++behind) {  // count: none behind
+      auto pb = problem;
+      const Eigen::Matrix3d M = resection::rotation_matrix(truth.omega, truth.phi, truth.kappa);
+      if (behind < count)  // 300 m behind the camera, along its axis
+        pb.points[behind].ground = truth.position + M.transpose() * Eigen::Vector3d(10, -5, 300);
+      const auto pass = tilted_pass(pb, truth, 1, count);
+      std::vector<Eigen::Vector2d> v, vr;
+      const auto r = kernels::residual_pass(pass, &v);
+      const auto rr = kernels::residual_pass_reference(pass, &vr);
+      INFO(count << " points, the point behind at " << behind);
+      CHECK(r.first_behind == rr.first_behind);
+      CHECK(r.first_behind == (behind < count ? std::ptrdiff_t(behind) : -1));
+      CHECK(r.vtpv == Approx(rr.vtpv).epsilon(1e-12));
+      REQUIRE(v.size() == vr.size());
+      for (std::size_t i = 0; i < count; ++i) CHECK((v[i] - vr[i]).norm() <= 1e-11);
+    }
+}
+
+TEST_CASE("the two-lane point scan agrees with the reference", "[kernels]") {
+  for (int n : {3, 4, 7, 100, 101}) {
+    const auto s = testdata::near_vertical(n, unsigned(n), 0.005);
+    const auto& pts = s.problem.points;
+    std::size_t visited = 0, visited_r = 0;
+    const auto k = kernels::scan_sums(pts, pts[0].ground, pts[0].image,
+                                      [&](const resection::ControlPoint<double>&) { ++visited; });
+    const auto r =
+        kernels::scan_sums_reference(pts, pts[0].ground, pts[0].image,
+                                     [&](const resection::ControlPoint<double>&) { ++visited_r; });
+    INFO(n << " points");
+    CHECK(visited == pts.size());
+    CHECK(visited_r == pts.size());
+    CHECK((k.d - r.d).norm() <= 1e-12 * r.d.norm());
+    CHECK((k.dd - r.dd).norm() <= 1e-12 * r.dd.norm());
+    CHECK(k.extent2 == r.extent2);
+  }
+}
+
+TEST_CASE("the solver with every kernel off gives the answers it gives with every kernel on",
+          "[kernels][solve]") {
+  for (int n : {5, 12, 40, 25001}) {  // 25 001 points: the subsampled first iterations
+    const auto s = testdata::near_vertical(n, unsigned(n) + 7, 0.005);
+    resection::Report<double> on, off;
+    {
+      const AllKernels all(true);
+      on = resection::solve(s.problem, s.approximation);
+    }
+    {
+      const AllKernels none(false);
+      off = resection::solve(s.problem, s.approximation);
+    }
+    INFO(n << " points");
+    REQUIRE(on.usable());
+    REQUIRE(off.usable());
+    CHECK((on.estimate.position - off.estimate.position).norm() <= 1e-9);
+    CHECK((on.estimate.to_vector() - off.estimate.to_vector()).tail<3>().norm() <= 1e-12);
+    CHECK(on.precision.vtpv == Approx(off.precision.vtpv).epsilon(1e-9));
+    CHECK((on.precision.covariance_apriori - off.precision.covariance_apriori).norm() <=
+          1e-9 * on.precision.covariance_apriori.norm());
+    const auto compact_on = resection::solve_compact(s.problem, s.approximation);
+    CHECK((compact_on.estimate.position - on.estimate.position).norm() <= 1e-9);
+  }
+}
