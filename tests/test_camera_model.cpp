@@ -155,7 +155,7 @@ TEST_CASE("general model: ∂F/∂θ against central differences", "[distortion]
   using Model = resection::detail::GeneralModel<double>;
   for (const auto& p : s.problem.points) {
     Eigen::Vector2d F;
-    Model::Matrix216 J;
+    Model::Jacobian J;
     REQUIRE(Model::project(t, p.ground, F, &J));
     for (int k = 0; k < resection::kNumTheta; ++k) {
       // Steps that move the image by about 1e-6 mm at r ≈ 20 mm.

@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
+#include "detail/small_products.hpp"
 #include "distortion.hpp"
 #include "orientation.hpp"
 #include "rotation.hpp"
@@ -94,7 +95,8 @@ class Collinearity {
     Vector2<Scalar> uv;
     Matrix2<Scalar> D;  // I + ∂Δ/∂u
     distort(io_, Vector2<Scalar>(s * Q(0), s * Q(1)), uv, &D);
-    J_xy_eop = (D.inverse() * J_xy_eop).eval();
+    const Matrix26<Scalar> J_pinhole = J_xy_eop;
+    detail::multiply(Matrix2<Scalar>(D.inverse()), J_pinhole, J_xy_eop);
     return Vector2<Scalar>(io_.x0 + uv(0), io_.y0 + uv(1));
   }
 

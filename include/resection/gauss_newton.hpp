@@ -61,16 +61,40 @@ class NormalEquations {
     lower_pending_ = false;
   }
 
-  /// Adds one observation block: J = ∂F/∂x (k×u), r = F(x) − Lb (k), P its weight (k×k, SPD).
+  /// Adds one observation block: J = ∂F/∂x (k×u), r = F(x) − Lb (k), P its weight (k×k, SPD):
+  /// N += Jᵀ·(P·J), g += Jᵀ·(P·r), vᵀPv += rᵀ·(P·r), each product summed in the order of its
+  /// inner index.
   template <typename DerivedJ, typename DerivedR, typename DerivedP>
   void add(const Eigen::MatrixBase<DerivedJ>& J, const Eigen::MatrixBase<DerivedR>& r,
            const Eigen::MatrixBase<DerivedP>& P) {
-    const auto PJ = (P * J).eval();  // k×u
-    const auto Pr = (P * r).eval();  // k
     if (lower_pending_) normal_matrix();
-    N_.noalias() += J.transpose().lazyProduct(PJ);
-    g_.noalias() += J.transpose().lazyProduct(Pr);
-    vtpv_ += r.dot(Pr);
+    const Eigen::Index k = J.rows(), u = J.cols();
+    // P·x for a column x of k entries
+    auto times_P = [&](auto&& x, Eigen::Index row) {
+      Scalar s = P(row, 0) * x(0);
+      for (Eigen::Index m = 1; m < k; ++m) s += P(row, m) * x(m);
+      return s;
+    };
+    Eigen::Matrix<Scalar, DerivedJ::RowsAtCompileTime, 1, 0, DerivedJ::MaxRowsAtCompileTime, 1> PJ(
+        k),
+        Pr(k);
+    for (Eigen::Index b = 0; b < u; ++b) {
+      for (Eigen::Index row = 0; row < k; ++row) PJ(row) = times_P(J.col(b), row);
+      for (Eigen::Index a = 0; a < u; ++a) {
+        Scalar s = J(0, a) * PJ(0);
+        for (Eigen::Index row = 1; row < k; ++row) s += J(row, a) * PJ(row);
+        N_(a, b) += s;
+      }
+    }
+    for (Eigen::Index row = 0; row < k; ++row) Pr(row) = times_P(r, row);
+    Scalar e = r(0) * Pr(0);
+    for (Eigen::Index row = 1; row < k; ++row) e += r(row) * Pr(row);
+    for (Eigen::Index b = 0; b < u; ++b) {
+      Scalar s = J(0, b) * Pr(0);
+      for (Eigen::Index row = 1; row < k; ++row) s += J(row, b) * Pr(row);
+      g_(b) += s;
+    }
+    vtpv_ += e;
   }
 
   /// Adds one block with a diagonal weight matrix P = diag(w): the common case, summed over the
@@ -119,8 +143,9 @@ class NormalEquations {
   /// sum of those products is 0 exactly when all are (it cannot overflow), without a branch per
   /// entry.
   bool all_finite() const {
-    const Scalar zero =
-        (N_.array() * Scalar(0)).sum() + (g_.array() * Scalar(0)).sum() + vtpv_ * Scalar(0);
+    Scalar zero = vtpv_ * Scalar(0);
+    for (Eigen::Index i = 0; i < N_.size(); ++i) zero += N_.data()[i] * Scalar(0);
+    for (Eigen::Index i = 0; i < g_.size(); ++i) zero += g_(i) * Scalar(0);
     return zero == Scalar(0);
   }
 

@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 #include <array>
 
+#include "collinearity.hpp"
 #include "config.hpp"
 #include "orientation.hpp"
 #include "rotation.hpp"
@@ -31,14 +32,23 @@ RESECTION_INLINE int solve_quartic(const double c[5], double roots[4]);
 }  // namespace detail
 
 /// Unit bearing in the image frame of photo coordinates (x, y) [mm]: ∝ (x − x0, y − y0, −f).
-RESECTION_INLINE Eigen::Vector3d bearing(const InteriorOrientation<double>& io,
-                                         const Eigen::Vector2d& xy);
+template <typename Scalar>
+Vector3<Scalar> bearing(const InteriorOrientation<Scalar>& io, const Vector2<Scalar>& xy);
 
 /// P3P: the up to four exterior orientations that image the ground points P[k] [m] along the
 /// unit bearings f[k] (image frame). Returns their count; each has every point in front.
-RESECTION_INLINE int p3p(const std::array<Eigen::Vector3d, 3>& f,
-                         const std::array<Eigen::Vector3d, 3>& P,
-                         std::array<ExteriorOrientation<double>, 4>& out);
+/// Scalar: float or double (the quartic is solved in double).
+template <typename Scalar>
+int p3p(const std::array<Vector3<Scalar>, 3>& f, const std::array<Vector3<Scalar>, 3>& P,
+        std::array<ExteriorOrientation<Scalar>, 4>& out);
+
+#ifdef RESECTION_PRECOMPILED
+extern template Vector3<double> bearing<double>(const InteriorOrientation<double>&,
+                                                const Vector2<double>&);
+extern template int p3p<double>(const std::array<Vector3<double>, 3>&,
+                                const std::array<Vector3<double>, 3>&,
+                                std::array<ExteriorOrientation<double>, 4>&);
+#endif
 
 }  // namespace resection
 

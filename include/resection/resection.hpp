@@ -1,9 +1,10 @@
 #pragma once
 /// \file resection.hpp
 /// Umbrella header: photogrammetric space resection by the parametric method (collinearity
-/// equations, Gauss–Markov model La = F(Xa)) with its precision and quality control. The
-/// observation-file reader is not included (it needs <filesystem> and <fstream>): include
-/// <resection/io.hpp> to read files. See README.md and docs/.
+/// equations, Gauss–Markov model La = F(Xa)) with its precision and quality control. Two
+/// headers are left out, to keep what every file that includes this one pays small: the
+/// observation-file reader (<resection/io.hpp>, which needs <filesystem> and <fstream>) and the
+/// conversion of OpenCV's camera model (<resection/opencv_camera.hpp>). See README.md and docs/.
 
 #include "batch.hpp"
 #include "closed_form.hpp"
@@ -12,7 +13,6 @@
 #include "distortion.hpp"
 #include "gauss_newton.hpp"
 #include "observations.hpp"
-#include "opencv_camera.hpp"
 #include "orientation.hpp"
 #include "outliers.hpp"
 #include "parallel.hpp"

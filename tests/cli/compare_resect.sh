@@ -8,7 +8,10 @@
 #     cmake --build --preset release --target resect)
 #   sh tests/cli/compare_resect.sh /tmp/old/build/release/resect build/release/resect
 #
-# Prints one line per difference and a count; exits 1 when there is any.
+# Prints one line per difference and a count; exits 1 when there is any. Where the two outputs
+# differ only in their numbers (the same text with the digits blanked out), the line says so
+# and gives the largest relative difference of the numbers: the last digits of a result that
+# moved by rounding.
 set -u
 old=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 new=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
@@ -17,6 +20,22 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 count=0
 runs=0
+# "numbers only, largest relative difference X" when FILE1 and FILE2 differ only in numbers.
+numbers_only() {
+  python3 - "$1" "$2" <<'PY'
+import re, sys
+a, b = (open(f, encoding="utf-8", errors="replace").read() for f in sys.argv[1:3])
+num = re.compile(r"-?\d+(?:[.,]\d+)?(?:[eE][-+]?\d+)?")
+if num.sub("#", a) != num.sub("#", b):
+    sys.exit(1)
+worst = 0.0
+for x, y in zip(num.findall(a), num.findall(b)):
+    x, y = float(x.replace(",", ".")), float(y.replace(",", "."))
+    if x != y:
+        worst = max(worst, abs(x - y) / max(abs(x), abs(y), 1e-300))
+print("numbers only, largest relative difference %.1e" % worst)
+PY
+}
 # The option sets: each is run on every file.
 cat > "$work/options" <<'EOF'
 
@@ -44,7 +63,8 @@ while IFS= read -r opts; do
     for part in out err csv svg; do
       if [ -e "$work/old.$part" ] || [ -e "$work/new.$part" ]; then
         if ! cmp -s "$work/old.$part" "$work/new.$part"; then
-          echo "differs ($part): resect $opts $f"
+          why=$(numbers_only "$work/old.$part" "$work/new.$part" 2>/dev/null || echo "text")
+          echo "differs ($part, $why): resect $opts $f"
           count=$((count + 1))
         fi
       fi

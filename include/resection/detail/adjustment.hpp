@@ -23,6 +23,7 @@
 #include "format.hpp"
 #include "kernels/avx2.hpp"
 #include "problem_check.hpp"
+#include "small_products.hpp"
 
 namespace resection::detail {
 
@@ -252,10 +253,12 @@ void ground_results(const Problem<Scalar>& problem, const GeneralModel<Scalar>& 
     gr.adjusted = model.ground(i) + g;
     gr.residual = gr.adjusted - problem.points[i].ground;
     if (report.parameters.covariance_apriori.allFinite()) {
-      const auto K = model.K(i);
-      const Matrix3<Scalar> Qgg =
-          model.Ngg_inv(i) +
-          K.lazyProduct(report.parameters.covariance_apriori).lazyProduct(K.transpose());
+      const auto& K = model.K(i);
+      typename GeneralModel<Scalar>::Row3 KQ;
+      multiply(K, report.parameters.covariance_apriori, KQ);
+      Matrix3<Scalar> KQKt;
+      multiply(KQ, K.transpose(), KQKt);
+      const Matrix3<Scalar> Qgg = model.Ngg_inv(i) + KQKt;
       const Vector3<Scalar> s = ground_sigma(problem, problem.points[i]);
       Vector3<Scalar> q = Qgg.diagonal();
       for (int c = 0; c < 3; ++c) q(c) = s(c) > Scalar(0) ? q(c) : Scalar(0);

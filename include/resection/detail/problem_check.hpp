@@ -55,18 +55,26 @@ PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
   };
   const auto sums = kernels::scan_sums(problem.points, origin, image0, visit);
   out.model = plain_points && plain_settings(problem) ? ModelKind::plain : ModelKind::general;
+  // S = Σd·dᵀ − n·m·mᵀ with m = Σd/n the centroid relative to the origin
   const Scalar nn = Scalar(problem.points.size());
-  const Vector3<Scalar> m = sums.d / nn;
+  Vector3<Scalar> m;
+  for (int i = 0; i < 3; ++i) m(i) = sums.d(i) / nn;
   out.centroid = origin + m;
-  Matrix3<Scalar> S = sums.dd;
-  S.noalias() -= nn * m * m.transpose();
-  const Scalar tr = S.trace();
+  Matrix3<Scalar> S;
+  Scalar sum_S(0);  // finite when the sums did not overflow
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      S(i, j) = sums.dd(i, j) - (nn * m(i)) * m(j);
+      sum_S += S(i, j);
+    }
+  const Scalar tr = S(0, 0) + S(1, 1) + S(2, 2);
   const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2) +
                     S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
   out.spread = tr > Scalar(0) ? e2 / (tr * tr) : Scalar(0);
   out.image_extent = sqrt(sums.extent2);
-  out.finite = weights_positive && isfinite(sums.extent2) && isfinite(S.sum()) &&
-               out.centroid.allFinite() && image0.allFinite();
+  out.finite = weights_positive && isfinite(sums.extent2) && isfinite(sum_S) &&
+               isfinite(out.centroid(0)) && isfinite(out.centroid(1)) &&
+               isfinite(out.centroid(2)) && isfinite(image0(0)) && isfinite(image0(1));
   return out;
 }
 

@@ -115,7 +115,7 @@ class ClosedFormSearch {
   void try_triple(std::size_t i, std::size_t j, std::size_t k) {
     std::array<ExteriorOrientation<double>, 4> sols;
     const auto& P = problem_.points;
-    const int m = p3p({f_[i], f_[j], f_[k]}, {P[i].ground, P[j].ground, P[k].ground}, sols);
+    const int m = p3p<double>({f_[i], f_[j], f_[k]}, {P[i].ground, P[j].ground, P[k].ground}, sols);
     for (int s = 0; s < m; ++s) {
       Hypothesis h;
       score(sols[std::size_t(s)], h);

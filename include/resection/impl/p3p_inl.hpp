@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "../p3p.hpp"
 
@@ -94,81 +95,97 @@ RESECTION_INLINE int solve_quartic(const double c[5], double roots[4]) {
 }
 
 /// Product of polynomials with ascending coefficients.
-template <std::size_t Na, std::size_t Nb>
-std::array<double, Na + Nb - 1> poly_mul(const std::array<double, Na>& a,
-                                         const std::array<double, Nb>& b) {
-  std::array<double, Na + Nb - 1> out{};
+template <typename Scalar, std::size_t Na, std::size_t Nb>
+std::array<Scalar, Na + Nb - 1> poly_mul(const std::array<Scalar, Na>& a,
+                                         const std::array<Scalar, Nb>& b) {
+  std::array<Scalar, Na + Nb - 1> out{};
   for (std::size_t i = 0; i < Na; ++i)
     for (std::size_t j = 0; j < Nb; ++j) out[i + j] += a[i] * b[j];
   return out;
 }
 
 /// Orthonormal frame (as columns) of a triangle: e1 along 0→1, e3 normal to its plane.
-inline Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                      const Eigen::Vector3d& p2) {
-  const Eigen::Vector3d e1 = (p1 - p0).normalized();
-  const Eigen::Vector3d e3 = e1.cross(p2 - p0).normalized();
-  Eigen::Matrix3d F;
+template <typename Scalar>
+Matrix3<Scalar> triangle_frame(const Vector3<Scalar>& p0, const Vector3<Scalar>& p1,
+                               const Vector3<Scalar>& p2) {
+  const Vector3<Scalar> e1 = (p1 - p0).normalized();
+  const Vector3<Scalar> e3 = e1.cross(p2 - p0).normalized();
+  Matrix3<Scalar> F;
   F << e1, e3.cross(e1), e3;
   return F;
 }
 
 }  // namespace detail
 
-/// Unit bearing in the image frame of photo coordinates (x, y) [mm]: ∝ (x − x0, y − y0, −f).
-RESECTION_INLINE Eigen::Vector3d bearing(const InteriorOrientation<double>& io,
-                                         const Eigen::Vector2d& xy) {
-  return Eigen::Vector3d(xy(0) - io.x0, xy(1) - io.y0, -io.f).normalized();
+template <typename Scalar>
+Vector3<Scalar> bearing(const InteriorOrientation<Scalar>& io, const Vector2<Scalar>& xy) {
+  return Vector3<Scalar>(xy(0) - io.x0, xy(1) - io.y0, -io.f).normalized();
 }
 
-/// P3P: the up to four exterior orientations that image the ground points P[k] [m] along the
-/// unit bearings f[k] (image frame). Returns their count; each has every point in front.
-RESECTION_INLINE int p3p(const std::array<Eigen::Vector3d, 3>& f,
-                         const std::array<Eigen::Vector3d, 3>& P,
-                         std::array<ExteriorOrientation<double>, 4>& out) {
-  const double a2 = (P[1] - P[2]).squaredNorm(), b2 = (P[0] - P[2]).squaredNorm(),
+namespace detail {
+
+/// The quartic of Grunert's formulation in v (ascending coefficients) for the squared sides
+/// a2, b2, c2 of the ground triangle and the cosines ca, cb, cg of the angles between the
+/// bearings; and the polynomials N, D of u = N(v)/D(v).
+template <typename Scalar>
+void grunert_quartic(Scalar a2, Scalar b2, Scalar c2, Scalar ca, Scalar cb, Scalar cg, double q[5],
+                     std::array<Scalar, 3>& N, std::array<Scalar, 2>& D) {
+  // N(v), D(v), K(v) = b² − c²(1 + v² − 2v·cos β), ascending coefficients.
+  N = {b2 + a2 - c2, Scalar(-2) * (a2 - c2) * cb, -b2 + a2 - c2};
+  D = {Scalar(2) * b2 * cg, Scalar(-2) * b2 * ca};
+  const std::array<Scalar, 3> K = {b2 - c2, Scalar(2) * c2 * cb, -c2};
+  const auto NN = poly_mul(N, N);
+  const auto ND = poly_mul(N, D);
+  const auto KDD = poly_mul(K, poly_mul(D, D));
+  for (int i = 0; i < 5; ++i)
+    q[i] = double(b2 * NN[std::size_t(i)] + KDD[std::size_t(i)] -
+                  (i < 4 ? Scalar(2) * b2 * cg * ND[std::size_t(i)] : Scalar(0)));
+}
+
+}  // namespace detail
+
+template <typename Scalar>
+int p3p(const std::array<Vector3<Scalar>, 3>& f, const std::array<Vector3<Scalar>, 3>& P,
+        std::array<ExteriorOrientation<Scalar>, 4>& out) {
+  static_assert(std::is_floating_point<Scalar>::value, "P3P solves its quartic in double");
+  using std::abs;
+  using std::sqrt;
+  const Scalar a2 = (P[1] - P[2]).squaredNorm(), b2 = (P[0] - P[2]).squaredNorm(),
                c2 = (P[0] - P[1]).squaredNorm();
   if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 0;
-  const double ca = f[1].dot(f[2]), cb = f[0].dot(f[2]), cg = f[0].dot(f[1]);
-  // N(v), D(v), K(v) = b² − c²(1 + v² − 2v·cos β), ascending coefficients.
-  const std::array<double, 3> N = {b2 + a2 - c2, -2.0 * (a2 - c2) * cb, -b2 + a2 - c2};
-  const std::array<double, 2> D = {2.0 * b2 * cg, -2.0 * b2 * ca};
-  const std::array<double, 3> K = {b2 - c2, 2.0 * c2 * cb, -c2};
-  const auto NN = detail::poly_mul(N, N);
-  const auto ND = detail::poly_mul(N, D);
-  const auto KDD = detail::poly_mul(K, detail::poly_mul(D, D));
+  const Scalar ca = f[1].dot(f[2]), cb = f[0].dot(f[2]), cg = f[0].dot(f[1]);
   double q[5];
-  for (int i = 0; i < 5; ++i)
-    q[i] = b2 * NN[std::size_t(i)] + KDD[std::size_t(i)] -
-           (i < 4 ? 2.0 * b2 * cg * ND[std::size_t(i)] : 0.0);
+  std::array<Scalar, 3> N;
+  std::array<Scalar, 2> D;
+  detail::grunert_quartic(a2, b2, c2, ca, cb, cg, q, N, D);
   double roots[4];
   const int nr = detail::solve_quartic(q, roots);
-  const Eigen::Matrix3d FP = detail::triangle_frame(P[0], P[1], P[2]);
+  const Matrix3<Scalar> FP = detail::triangle_frame(P[0], P[1], P[2]);
   int count = 0;
   for (int i = 0; i < nr; ++i) {
-    const double v = roots[i];
+    const Scalar v = Scalar(roots[i]);
     if (!(v > 0)) continue;
-    const double Dv = D[0] + D[1] * v;
-    if (std::fabs(Dv) < 1e-14 * (std::fabs(D[0]) + std::fabs(D[1]) * std::fabs(v))) continue;
-    const double u = (N[0] + (N[1] + N[2] * v) * v) / Dv;
+    const Scalar Dv = D[0] + D[1] * v;
+    if (abs(Dv) < Scalar(1e-14) * (abs(D[0]) + abs(D[1]) * abs(v))) continue;
+    const Scalar u = (N[0] + (N[1] + N[2] * v) * v) / Dv;
     if (!(u > 0)) continue;
-    const double den = 1.0 + v * v - 2.0 * v * cb;
+    const Scalar den = Scalar(1) + v * v - Scalar(2) * v * cb;
     if (!(den > 0)) continue;
-    const double s1 = std::sqrt(b2 / den), s2 = u * s1, s3 = v * s1;
+    const Scalar s1 = sqrt(b2 / den), s2 = u * s1, s3 = v * s1;
     // The third distance equation holds by construction; reject numerical junk.
-    const double e1 = s2 * s2 + s3 * s3 - 2.0 * s2 * s3 * ca - a2;
-    if (!(std::fabs(e1) <= 1e-6 * a2)) continue;
-    const Eigen::Vector3d Q0 = s1 * f[0], Q1 = s2 * f[1], Q2 = s3 * f[2];
-    const Eigen::Matrix3d FQ = detail::triangle_frame(Q0, Q1, Q2);
-    const Eigen::Matrix3d M = FQ * FP.transpose();  // Q − Q0 = M·(P − P0)
-    ExteriorOrientation<double> eo;
+    const Scalar e1 = s2 * s2 + s3 * s3 - Scalar(2) * s2 * s3 * ca - a2;
+    if (!(abs(e1) <= Scalar(1e-6) * a2)) continue;
+    const Vector3<Scalar> Q0 = s1 * f[0], Q1 = s2 * f[1], Q2 = s3 * f[2];
+    const Matrix3<Scalar> FQ = detail::triangle_frame(Q0, Q1, Q2);
+    const Matrix3<Scalar> M = FQ * FP.transpose();  // Q − Q0 = M·(P − P0)
+    ExteriorOrientation<Scalar> eo;
     eo.position = P[0] - M.transpose() * Q0;
     angles_from_rotation(M, eo.omega, eo.phi, eo.kappa);
     if (!eo.to_vector().allFinite()) continue;
     bool duplicate = false;
     for (int k = 0; k < count; ++k)
       duplicate = duplicate || (out[std::size_t(k)].position - eo.position).norm() <=
-                                   1e-9 * (1.0 + eo.position.norm());
+                                   Scalar(1e-9) * (Scalar(1) + eo.position.norm());
     if (!duplicate) out[std::size_t(count++)] = eo;
   }
   return count;

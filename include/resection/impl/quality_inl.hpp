@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "../detail/small_products.hpp"
 #include "../gauss_newton.hpp"
 #include "../models/general_model.hpp"
 #include "../quality.hpp"
@@ -139,15 +140,19 @@ PointQuality<Scalar> PointAssessor<Scalar>::compute(std::size_t i) const {
   const auto& idx = report_.parameter_index;
   const auto& Q = report_.parameters.covariance_apriori;
   const auto d = detail::point_design(*model_, theta_, i);
-  const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> QBt = Q.lazyProduct(d.B.transpose());
-  const Matrix2<Scalar> Qvv = d.Sigma - d.B.lazyProduct(QBt) - d.ground_term;
-  const Matrix2<Scalar> QvvP = Qvv * d.P;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 2, 0, kNumTheta, 2> QBt;  // Q·Bᵀ
+  detail::multiply(Q, d.B.transpose(), QBt);
+  Matrix2<Scalar> BQBt, QvvP;
+  detail::multiply(d.B, QBt, BQBt);
+  const Matrix2<Scalar> Qvv = d.Sigma - BQBt - d.ground_term;
+  detail::multiply(Qvv, d.P, QvvP);
   const Vector2<Scalar>& v = report_.residuals[i];
   PointQuality<Scalar> pq;
   for (int k = 0; k < 2; ++k)
     coordinate<kReliability>(k, QvvP(k, k), Qvv(k, k), v(k), d.Sigma(k, k), pq);
   if constexpr (kReliability) {
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, 2> gain = QBt * d.P;  // Q·Bᵀ·P
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 2, 0, kNumTheta, 2> gain;  // Q·Bᵀ·P
+    detail::multiply(QBt, d.P, gain);
     pq.external.setZero();
     for (std::size_t a = 0; a < idx.size(); ++a)
       if (idx[a] < kNumEop)

@@ -29,10 +29,10 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <string>
 #include <vector>
 
 #include "../collinearity.hpp"
+#include "../detail/small_products.hpp"
 #include "../distortion.hpp"
 #include "../observations.hpp"
 #include "../orientation.hpp"
@@ -60,7 +60,8 @@ ParameterLayout parameter_layout(const Problem<Scalar>& problem) {
   return l;
 }
 
-/// The general resection model for gauss_newton() (parameter count Eigen::Dynamic).
+/// The general resection model for gauss_newton() (parameter count Eigen::Dynamic, at most
+/// kNumTheta; the per-point matrices keep their entries inside them, no heap allocation).
 template <typename ScalarT>
 class GeneralModel {
  public:
@@ -68,8 +69,15 @@ class GeneralModel {
   static constexpr int kNumParams = Eigen::Dynamic;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Row2 = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
-  using Matrix216 = Eigen::Matrix<Scalar, 2, kNumTheta>;
+  /// ∂F/∂θ of one photo point (2×16).
+  using Jacobian = Eigen::Matrix<Scalar, 2, kNumTheta>;
+  /// ∂F/∂x, the columns of the adjusted parameters (2×u).
+  using Row2 = Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kNumTheta>;
+  /// 3×u (a ground point's coupling to the adjusted parameters).
+  using Row3 = Eigen::Matrix<Scalar, 3, Eigen::Dynamic, 0, 3, kNumTheta>;
+  /// u×u and u (a reduced block of the normal equations).
+  using Square = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, kNumTheta, kNumTheta>;
+  using Column = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kNumTheta, 1>;
 
   /// theta0: the start (position reduced to `centroid`); ground_tolerance [m]: step_local()
   /// reports convergence when every ground correction is within it.
@@ -87,10 +95,7 @@ class GeneralModel {
       local_[i] = int(ground_.size());
       ground_.push_back(p.ground - centroid);
     }
-    const auto m = ground_.size();
-    Ngg_inv_.assign(m, Matrix3<Scalar>::Zero());
-    K_.setZero(3 * Eigen::Index(m), layout_.size());
-    k_.setZero(3 * Eigen::Index(m));
+    eliminated_.resize(ground_.size());
   }
 
   int num_params() const { return layout_.size(); }
@@ -122,9 +127,11 @@ class GeneralModel {
   bool weighted_ground(std::size_t i) const { return local_[i] >= 0; }
 
   /// F_i = (x, y) [mm] of ground point G (reduced) under θ; J = ∂F/∂θ (2×16) when not null, and
-  /// Qz [m] in *depth. False when the projection or the distortion's inversion fails.
+  /// Qz [m] in *depth. False when the projection or the distortion's inversion fails. With
+  /// D = I + ∂Δ/∂u (distortion.hpp) and p the pin-hole point,
+  ///   J = [D⁻¹·∂p/∂(X0 … κ), D⁻¹·p/f, e_x, e_y, −D⁻¹·∂Δ/∂(K1 … B2)].
   static bool project(const VectorTheta<Scalar>& t, const Vector3<Scalar>& G, Vector2<Scalar>& F,
-                      Matrix216* J = nullptr, Scalar* depth = nullptr) {
+                      Jacobian* J = nullptr, Scalar* depth = nullptr) {
     const InteriorOrientation<Scalar> io =
         InteriorOrientation<Scalar>::from_vector(t.template tail<kNumIop>());
     InteriorOrientation<Scalar> pinhole;
@@ -139,12 +146,13 @@ class GeneralModel {
     if (io.distorted()) ok = distort(io, p, u, &D) && ok;
     F << io.x0 + u(0), io.y0 + u(1);
     if (J != nullptr) {
-      const Matrix2<Scalar> Dinv = D.inverse();
-      J->template leftCols<kNumEop>() = Dinv * Je;
-      J->col(kNumEop + kF) = Dinv * (p / io.f);
+      Eigen::Matrix<Scalar, 2, 14> pinhole_side, distorted_side;  // before and after D⁻¹
+      pinhole_side << Je, p / io.f, -distortion_dk(u);
+      multiply(Matrix2<Scalar>(D.inverse()), pinhole_side, distorted_side);
+      J->template leftCols<7>() = distorted_side.template leftCols<7>();
       J->col(kNumEop + kPpx) << Scalar(1), Scalar(0);
       J->col(kNumEop + kPpy) << Scalar(0), Scalar(1);
-      J->template rightCols<7>() = -Dinv * distortion_dk(u);
+      J->template rightCols<7>() = distorted_side.template rightCols<7>();
       ok = ok && J->allFinite();
     }
     return ok && F.allFinite();
@@ -166,7 +174,7 @@ class GeneralModel {
   PointBlock block(const VectorTheta<Scalar>& t, std::size_t i) const {
     const auto& pt = problem_.points[i];
     PointBlock b;
-    Matrix216 J;
+    Jacobian J;
     Vector2<Scalar> F;
     const Vector3<Scalar> G = ground(i);
     b.ok = project(t, G, F, &J, &b.depth);
@@ -189,24 +197,54 @@ class GeneralModel {
     return b;
   }
 
-  /// The Schur complement pieces of a weighted ground point: N_GG⁻¹, K = N_GG⁻¹N_Gx, k = N_GG⁻¹b_G
-  /// (a fixed coordinate gets N_GG = 1 on its diagonal and no coupling: its correction is 0).
-  static void eliminate(const PointBlock& b, Matrix3<Scalar>& Ngg_inv,
-                        Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& K, Vector3<Scalar>& k) {
-    const Eigen::Matrix<Scalar, 3, 2> JgtP = b.Jg.transpose() * b.P;
-    Matrix3<Scalar> Ngg = JgtP * b.Jg;
+  /// A weighted ground point eliminated by the Schur complement: N_GG⁻¹, N_Gx = J_Gᵀ·P·J_x,
+  /// K = N_GG⁻¹·N_Gx and k = N_GG⁻¹·b_G, b_G = J_Gᵀ·P·r + P_G·(G − G_obs) (a fixed coordinate
+  /// gets N_GG = 1 on its diagonal and no coupling: its correction is 0).
+  struct Eliminated {
+    Matrix3<Scalar> Ngg_inv = Matrix3<Scalar>::Identity();
+    Row3 Ngx, K;
+    Vector3<Scalar> k = Vector3<Scalar>::Zero();
+  };
+
+  static Eliminated eliminate(const PointBlock& b) {
+    Eliminated e;
+    Eigen::Matrix<Scalar, 3, 2> JgtP;
+    multiply(b.Jg.transpose(), b.P, JgtP);
+    Matrix3<Scalar> Ngg;
+    multiply(JgtP, b.Jg, Ngg);
     for (int c = 0; c < 3; ++c) Ngg(c, c) += b.pg(c) > Scalar(0) ? b.pg(c) : Scalar(1);
-    Ngg_inv = Ngg.inverse();
-    K = Ngg_inv.lazyProduct(JgtP.lazyProduct(b.Jx));  // lazy: no GEMM kernel instantiated
-    k = Ngg_inv * (JgtP * b.r + b.pg.cwiseProduct(b.rg));
+    e.Ngg_inv = inverse3(Ngg);
+    multiply(JgtP, b.Jx, e.Ngx);
+    multiply(e.Ngg_inv, e.Ngx, e.K);
+    Vector3<Scalar> bG;
+    multiply(JgtP, b.r, bG);
+    bG += b.pg.cwiseProduct(b.rg);
+    multiply(e.Ngg_inv, bG, e.k);
+    return e;
+  }
+
+  /// Adds point i's reduced normal equations (its ground point eliminated) to acc:
+  /// N += J_xᵀ·P·J_x − N_Gxᵀ·K, g += J_xᵀ·P·r − N_Gxᵀ·k, vᵀPv += rᵀPr + (G − G_obs)ᵀP_G(G − G_obs).
+  template <class Acc>
+  void add_eliminated(const PointBlock& b, const Eliminated& e, Acc& acc) const {
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 2, 0, kNumTheta, 2> JtP;
+    multiply(b.Jx.transpose(), b.P, JtP);
+    Square N, NgxK;
+    multiply(JtP, b.Jx, N);
+    multiply(e.Ngx.transpose(), e.K, NgxK);
+    N -= NgxK;
+    Column g, Ngxk;
+    multiply(JtP, b.r, g);
+    multiply(e.Ngx.transpose(), e.k, Ngxk);
+    g -= Ngxk;
+    Vector2<Scalar> Pr;
+    multiply(b.P, b.r, Pr);
+    acc.add_normal(N, g, b.r.dot(Pr) + b.rg.dot(b.pg.cwiseProduct(b.rg)));
   }
 
   template <class Acc>
   Eigen::Index linearize(const Vector& x, Acc& acc) const {
     const VectorTheta<Scalar> t = theta(x);
-    Eigen::Matrix<Scalar, 3, Eigen::Dynamic> K(3, layout_.size());
-    Vector3<Scalar> k;
-    Matrix3<Scalar> Ninv;
     for (std::size_t i = 0; i < problem_.points.size(); ++i) {
       const PointBlock b = block(t, i);
       if (!b.ok) return Eigen::Index(i);
@@ -214,21 +252,11 @@ class GeneralModel {
         acc.add(b.Jx, b.r, b.P);
         continue;
       }
-      eliminate(b, Ninv, K, k);
-      const Eigen::Matrix<Scalar, 3, Eigen::Dynamic> Ngx =
-          (b.Jg.transpose() * b.P).lazyProduct(b.Jx);
-      const Matrix JtP = b.Jx.transpose().lazyProduct(b.P);
-      const Matrix Nred = JtP.lazyProduct(b.Jx) - Ngx.transpose().lazyProduct(K);
-      const Vector gred = JtP.lazyProduct(b.r) - Ngx.transpose().lazyProduct(k);
-      acc.add_normal(Nred, gred, b.r.dot(b.P * b.r) + b.rg.dot(b.pg.cwiseProduct(b.rg)));
-      const auto m = local_[i];
-      Ngg_inv_[std::size_t(m)] = Ninv;
-      for (int c = 0; c < 3; ++c) {  // (element-wise: GCC 12 misreads a packet copy here)
-        K_.row(3 * m + c) = K.row(c);
-        k_(3 * m + c) = k(c);
-      }
+      Eliminated& e = eliminated_[std::size_t(local_[i])];
+      e = eliminate(b);
+      add_eliminated(b, e, acc);
     }
-    Eigen::Matrix<Scalar, 1, Eigen::Dynamic> row(1, layout_.size());
+    Eigen::Matrix<Scalar, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kNumTheta> row(1, layout_.size());
     for (int j = 0; j < kNumEop; ++j) {
       if (!has_prior(problem_, j)) continue;
       row.setZero();
@@ -262,7 +290,9 @@ class GeneralModel {
       const Vector3<Scalar> G = ground(i);
       if (!project(t, G, F, nullptr, &depth)) return std::numeric_limits<Scalar>::quiet_NaN();
       const Vector2<Scalar> v = F - pt.image;
-      sum += pt.weight * v.dot(image_covariance(problem_, pt).inverse() * v);
+      Vector2<Scalar> Wv;  // Σ⁻¹·v
+      multiply(Matrix2<Scalar>(image_covariance(problem_, pt).inverse()), v, Wv);
+      sum += pt.weight * v.dot(Wv);
       if (local_[i] >= 0) {
         const Vector3<Scalar> s = ground_sigma(problem_, pt);
         for (int c = 0; c < 3; ++c)
@@ -287,8 +317,9 @@ class GeneralModel {
     bool small = true;
     using std::abs;
     for (std::size_t m = 0; m < ground_.size(); ++m) {
-      const Vector3<Scalar> dG = -(k_.segment(3 * Eigen::Index(m), 3) +
-                                   K_.middleRows(3 * Eigen::Index(m), 3).lazyProduct(dx));
+      Vector3<Scalar> Kdx;
+      multiply(eliminated_[m].K, dx, Kdx);
+      const Vector3<Scalar> dG = -(eliminated_[m].k + Kdx);
       ground_[m] += dG;
       small = small && dG.cwiseAbs().maxCoeff() <= ground_tolerance_;
     }
@@ -296,10 +327,10 @@ class GeneralModel {
   }
 
   /// N_GG⁻¹ and K of weighted point i from the last linearize() (for its cofactors).
-  const Matrix3<Scalar>& Ngg_inv(std::size_t i) const { return Ngg_inv_[std::size_t(local_[i])]; }
-  Eigen::Matrix<Scalar, 3, Eigen::Dynamic> K(std::size_t i) const {
-    return K_.middleRows(3 * local_[i], 3);
+  const Matrix3<Scalar>& Ngg_inv(std::size_t i) const {
+    return eliminated_[std::size_t(local_[i])].Ngg_inv;
   }
+  const Row3& K(std::size_t i) const { return eliminated_[std::size_t(local_[i])].K; }
 
   void record_residuals(std::vector<Vector2<Scalar>>* out) { residuals_ = out; }
   std::ptrdiff_t first_behind() const { return first_behind_; }
@@ -318,9 +349,7 @@ class GeneralModel {
   Scalar ground_tolerance_;
   std::vector<int> local_;  // point → index of its ground block, or −1 (fixed)
   mutable std::vector<Vector3<Scalar>> ground_;  // adjusted ground points (reduced)
-  mutable std::vector<Matrix3<Scalar>> Ngg_inv_;
-  mutable Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> K_;  // 3m × u
-  mutable Vector k_;                                                 // 3m
+  mutable std::vector<Eliminated> eliminated_;   // of the last linearize(), per ground block
   std::vector<Vector2<Scalar>>* residuals_ = nullptr;
   mutable std::ptrdiff_t first_behind_ = -1;
 };
@@ -331,7 +360,7 @@ class GeneralModel {
 ///   Qvv_i = Σ_i − B·Q_xx·Bᵀ − J_G·N_GG⁻¹·J_Gᵀ.
 template <typename Scalar>
 struct PointDesign {
-  Eigen::Matrix<Scalar, 2, Eigen::Dynamic> B;
+  typename GeneralModel<Scalar>::Row2 B;
   Matrix2<Scalar> ground_term = Matrix2<Scalar>::Zero();
   Matrix2<Scalar> Sigma = Matrix2<Scalar>::Identity();
   Matrix2<Scalar> P = Matrix2<Scalar>::Identity();
@@ -346,12 +375,13 @@ PointDesign<Scalar> point_design(const GeneralModel<Scalar>& model, const Vector
   d.Sigma = b.P.inverse();
   d.B = b.Jx;
   if (model.weighted_ground(i)) {
-    Matrix3<Scalar> Ninv;
-    Eigen::Matrix<Scalar, 3, Eigen::Dynamic> K(3, model.num_params());
-    Vector3<Scalar> k;
-    GeneralModel<Scalar>::eliminate(b, Ninv, K, k);
-    d.B -= b.Jg.lazyProduct(K);
-    d.ground_term = b.Jg * Ninv * b.Jg.transpose();
+    const auto e = GeneralModel<Scalar>::eliminate(b);
+    typename GeneralModel<Scalar>::Row2 JgK;
+    multiply(b.Jg, e.K, JgK);
+    d.B -= JgK;
+    Eigen::Matrix<Scalar, 2, 3> JgN;
+    multiply(b.Jg, e.Ngg_inv, JgN);
+    multiply(JgN, b.Jg.transpose(), d.ground_term);
   }
   return d;
 }

@@ -327,9 +327,11 @@ template <typename Scalar, typename Point>
 void normal_equations(const PointPass<Scalar, Point>& pass, const Scalar& sk, const Scalar& ck,
                       Eigen::Matrix<Scalar, 6, 6>& N, Eigen::Matrix<Scalar, 6, 1>& g,
                       Scalar& vtpv) {
-  if (!switches().image_frame_sums) {
-    normal_equations_reference(pass, N, g, vtpv);
-    return;
+  if constexpr (kSwitchable) {
+    if (!switches().image_frame_sums) {
+      normal_equations_reference(pass, N, g, vtpv);
+      return;
+    }
   }
   PointSums<Scalar> S;
   if constexpr (std::is_same<Scalar, double>::value && kAvx2) {

@@ -18,7 +18,7 @@ namespace resection::detail::kernels {
 /// the first pass over each problem (the point scan), its slowest part.
 template <typename Scalar>
 void prefetch(const Problem<Scalar>& problem, const Solution<Scalar>& out) {
-  if (!switches().prefetch) return;
+  if (kSwitchable && !switches().prefetch) return;
 #if defined(__GNUC__)
   const char* p = reinterpret_cast<const char*>(problem.points.data());
   const std::size_t bytes =

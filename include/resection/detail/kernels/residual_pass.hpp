@@ -102,7 +102,9 @@ std::size_t residual_pairs(const PointPass<double, Point>& pass,
 template <typename Scalar, typename Point>
 ResidualPass<Scalar> residual_pass(const PointPass<Scalar, Point>& pass,
                                    std::vector<Eigen::Matrix<Scalar, 2, 1>>* out) {
-  if (!switches().residual_lanes) return residual_pass_reference(pass, out);
+  if constexpr (kSwitchable) {
+    if (!switches().residual_lanes) return residual_pass_reference(pass, out);
+  }
   ResidualPass<Scalar> r;
   if (out != nullptr) out->resize(pass.n);
   std::size_t i = 0;

@@ -34,7 +34,7 @@ class AngleSinCos {
     using std::abs;
     using std::cos;
     using std::sin;
-    const bool addition = valid_ && switches().angle_addition;
+    const bool addition = valid_ && (!kSwitchable || switches().angle_addition);
     for (int k = 0; k < 3; ++k) {
       const Scalar a = x(3 + k);
       const Scalar d = a - angle_[k];

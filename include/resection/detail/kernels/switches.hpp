@@ -6,8 +6,17 @@
 /// reference. The switches exist so that resection-bench can time each kernel against its
 /// reference in one run (`resection-bench --case kernels`) and the tests can compare the two;
 /// users leave them alone. Set them before any adjustment runs: they are read unsynchronised.
+/// Only the precompiled library (or a build that defines RESECTION_KERNEL_SWITCHES) reads them:
+/// header-only, every kernel is on and the references are not even compiled (kSwitchable).
 
 namespace resection::detail::kernels {
+
+/// Whether the switches are read (else every kernel is on).
+#if defined(RESECTION_PRECOMPILED) || defined(RESECTION_KERNEL_SWITCHES)
+inline constexpr bool kSwitchable = true;
+#else
+inline constexpr bool kSwitchable = false;
+#endif
 
 /// Which kernels are used.
 struct Switches {
