@@ -438,13 +438,11 @@ void kernels_case(bool quick, std::vector<Row>& rows) {
   struct Kernel {
     const char* name;
     bool k::Switches::*flag;
+    bool without_avx2;  // timed with the AVX2 copy off in both runs (a portable kernel)
   };
-  const Kernel list[] = {{"image_frame_sums", &k::Switches::image_frame_sums},
-                         {"residual_lanes", &k::Switches::residual_lanes},
-                         {"scan_lanes", &k::Switches::scan_lanes},
-                         {"angle_addition", &k::Switches::angle_addition},
-                         {"avx2", &k::Switches::avx2},
-                         {"prefetch", &k::Switches::prefetch}};
+  const Kernel list[] = {{"image_frame_sums", &k::Switches::image_frame_sums, false},
+                         {"avx2", &k::Switches::avx2, false},
+                         {"lanes", &k::Switches::lanes, true}};
   const auto exercise = testdata::exercise_problem();
   const auto exercise_start = testdata::exercise_approximation();
   const auto big = testdata::near_vertical(quick ? 10000 : 1000000, 3031, 0.005);
@@ -462,17 +460,23 @@ void kernels_case(bool quick, std::vector<Row>& rows) {
   lean.store_residuals = false;
   const std::pair<const char*, std::function<void()>> workloads[] = {
       {"exercise", [&] { sink = sink + resection::solve(exercise, exercise_start).rcond; }},
-      {"n1000000", [&] { sink = sink + resection::solve_compact(big.problem, big.approximation, lean).rcond; }},
+      {"n1000000",
+       [&] { sink = sink + resection::solve_compact(big.problem, big.approximation, lean).rcond; }},
       {"batch", [&] { resection::solve_batch(problems, starts, out, {}, 1); }}};
-  std::fprintf(stderr, "\nkernels: time with the kernel off / time with every kernel on\n");
+  std::fprintf(stderr,
+               "\nkernels: time with every kernel on, and with one off (lanes: both without the "
+               "AVX2 copy)\n");
   for (const Kernel& kernel : list) {
     for (const auto& [workload, run] : workloads) {
-      auto off = [&, flag = kernel.flag, run = run] {
-        k::switches().*flag = false;
-        run();
-        k::switches() = k::Switches();
+      auto with = [&, run = run](bool on) {
+        return [&, on, run] {
+          if (kernel.without_avx2) k::switches().avx2 = false;
+          k::switches().*(kernel.flag) = on;
+          run();
+          k::switches() = k::Switches();
+        };
       };
-      const std::vector<double> t = interleaved_median_us({run, off}, 2.0);
+      const std::vector<double> t = interleaved_median_us({with(true), with(false)}, 2.0);
       const double gain = t[1] / t[0] - 1;
       std::fprintf(stderr, "  %-18s %-10s on %12.3f us  off %12.3f us  kernel saves %6.1f %%\n",
                    kernel.name, workload, t[0], t[1], 100 * (1 - t[0] / t[1]));

@@ -1,16 +1,13 @@
 // detail/kernels/: every speed kernel of the plain collinearity model against its plain
 // reference (the image-frame normal equations against Σ JᵀPJ of the collinearity Jacobian,
-// written out again here; the AVX2 copy against the portable one; the angle addition against
-// std::sin/cos; the two-lane residual pass and point scan against one point at a time), and the
-// whole solver with every kernel off against it with every kernel on.
+// written out again here; two points at a time against one; the AVX2 copy against the
+// portable one), and the whole solver with every kernel off against it with every kernel on.
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 #include <resection/batch.hpp>
 #include <resection/detail/kernels/image_frame_sums.hpp>
-#include <resection/detail/kernels/point_scan.hpp>
-#include <resection/detail/kernels/residual_pass.hpp>
 #include <resection/detail/kernels/switches.hpp>
 #include <resection/models/plain_model.hpp>
 #include <resection/solve.hpp>
@@ -87,8 +84,7 @@ struct AllKernels {
     kernels::switches() = kernels::Switches();
     if (on) return;
     auto& s = kernels::switches();
-    s.image_frame_sums = s.residual_lanes = s.scan_lanes = s.angle_addition = s.avx2 = false;
-    s.prefetch = false;
+    s.image_frame_sums = s.lanes = s.avx2 = false;
   }
   ~AllKernels() { kernels::switches() = kernels::Switches(); }
 };
@@ -185,74 +181,24 @@ TEST_CASE("the AVX2 image-frame sums equal the portable ones, for every count of
   }
 }
 
-TEST_CASE("the sines and cosines by angle addition agree with std::sin and std::cos", "[kernels]") {
-  // One model along a path of small corrections (angle addition) with a few large ones between
-  // (std::sin/cos again), against a fresh model at each point of the path (std::sin/cos alone).
-  resection::ExteriorOrientation<double> truth;
-  const auto problem = tilted_scene(4, &truth);
-  const Eigen::Vector3d g = Eigen::Vector3d::Zero();
-  const resection::detail::PlainModel<double> walker(problem, g);
-  std::mt19937 rng(41);
-  std::uniform_real_distribution<double> U(-1, 1);
-  Eigen::Matrix<double, 6, 1> x = truth.to_vector();
-  for (int step = 0; step < 60; ++step) {
-    const double size = step % 20 == 19 ? 0.3 : 0.062;  // every 20th beyond 2⁻⁴ rad
-    for (int k = 3; k < 6; ++k)
-      if (step % 7 != 3 || k != 4) x(k) += size * U(rng);  // sometimes φ unchanged
-    x.head<3>() += Eigen::Vector3d(U(rng), U(rng), U(rng));
-    Captured walked, fresh;
-    walker.linearize(x, walked);
-    const resection::detail::PlainModel<double> direct(problem, g);
-    direct.linearize(x, fresh);
-    INFO("step " << step);
-    CHECK((walked.N - fresh.N).cwiseAbs().maxCoeff() <= 1e-13 * fresh.N.cwiseAbs().maxCoeff());
-    CHECK((walked.g - fresh.g).cwiseAbs().maxCoeff() <= 1e-12 * fresh.g.cwiseAbs().maxCoeff());
-    CHECK(walked.vtpv == Approx(fresh.vtpv).epsilon(1e-12));
-    const resection::detail::PlainModel<double> direct2(problem, g);
-    CHECK(walker.vtpv(x) == Approx(direct2.vtpv(x)).epsilon(1e-12));
-  }
-}
-
-TEST_CASE("the two-lane residual pass agrees with the reference, and names the first point behind",
+TEST_CASE("the image-frame sums two points at a time equal those of one point at a time",
           "[kernels]") {
   resection::ExteriorOrientation<double> truth;
-  auto problem = tilted_scene(6, &truth);
-  for (std::size_t count = 1; count <= 11; ++count)
-    for (std::size_t behind = 0; behind <= count; ++behind) {  // count: none behind
-      auto pb = problem;
-      const Eigen::Matrix3d M = resection::rotation_matrix(truth.omega, truth.phi, truth.kappa);
-      if (behind < count)  // 300 m behind the camera, along its axis
-        pb.points[behind].ground = truth.position + M.transpose() * Eigen::Vector3d(10, -5, 300);
-      const auto pass = tilted_pass(pb, truth, 1, count);
-      std::vector<Eigen::Vector2d> v, vr;
-      const auto r = kernels::residual_pass(pass, &v);
-      const auto rr = kernels::residual_pass_reference(pass, &vr);
-      INFO(count << " points, the point behind at " << behind);
-      CHECK(r.first_behind == rr.first_behind);
-      CHECK(r.first_behind == (behind < count ? std::ptrdiff_t(behind) : -1));
-      CHECK(r.vtpv == Approx(rr.vtpv).epsilon(1e-12));
-      REQUIRE(v.size() == vr.size());
-      for (std::size_t i = 0; i < count; ++i) CHECK((v[i] - vr[i]).norm() <= 1e-11);
+  const auto problem = tilted_scene(7, &truth);
+  for (std::size_t step = 1; step <= 3; ++step)
+    for (std::size_t count = 1; count <= 8; ++count) {
+      const auto pass = tilted_pass(problem, truth, step, count);
+      kernels::PointSums<double> two, one;
+      kernels::image_frame_sums(pass, two);
+      kernels::image_frame_sums_one_by_one(pass, one);
+      INFO("step " << step << ", " << count << " points");
+      CHECK((two.A - one.A).cwiseAbs().maxCoeff() <= 1e-13 * one.A.cwiseAbs().maxCoeff());
+      CHECK((two.B - one.B).cwiseAbs().maxCoeff() <= 1e-13 * one.B.cwiseAbs().maxCoeff());
+      CHECK((two.C - one.C).cwiseAbs().maxCoeff() <= 1e-13 * one.C.cwiseAbs().maxCoeff());
+      for (int k = 0; k < 6; ++k) CHECK(two.gH[k] == Approx(one.gH[k]).epsilon(1e-12));
+      CHECK(two.vtpv == Approx(one.vtpv).epsilon(1e-13));
+      CHECK(one.vtpv > 1.0);
     }
-}
-
-TEST_CASE("the two-lane point scan agrees with the reference", "[kernels]") {
-  for (int n : {3, 4, 7, 100, 101}) {
-    const auto s = testdata::near_vertical(n, unsigned(n), 0.005);
-    const auto& pts = s.problem.points;
-    std::size_t visited = 0, visited_r = 0;
-    const auto k = kernels::scan_sums(pts, pts[0].ground, pts[0].image,
-                                      [&](const resection::ControlPoint<double>&) { ++visited; });
-    const auto r =
-        kernels::scan_sums_reference(pts, pts[0].ground, pts[0].image,
-                                     [&](const resection::ControlPoint<double>&) { ++visited_r; });
-    INFO(n << " points");
-    CHECK(visited == pts.size());
-    CHECK(visited_r == pts.size());
-    CHECK((k.d - r.d).norm() <= 1e-12 * r.d.norm());
-    CHECK((k.dd - r.dd).norm() <= 1e-12 * r.dd.norm());
-    CHECK(k.extent2 == r.extent2);
-  }
 }
 
 TEST_CASE("the solver with every kernel off gives the answers it gives with every kernel on",

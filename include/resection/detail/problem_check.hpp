@@ -15,7 +15,6 @@
 #include "../observations.hpp"
 #include "../solve.hpp"
 #include "format.hpp"
-#include "kernels/point_scan.hpp"
 
 namespace resection::detail {
 
@@ -53,26 +52,41 @@ PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
     if (!plain && !ground_fixed(problem, p))
       out.weighted_ground += int((ground_sigma(problem, p).array() > Scalar(0)).count());
   };
-  const auto sums = kernels::scan_sums(problem.points, origin, image0, visit);
+  // Σd and Σd·dᵀ (d = X − origin) and the largest |(x, y) − image0|² (a NaN kept: the
+  // problem is then validated point by point, which names the point).
+  Vector3<Scalar> sum_d = Vector3<Scalar>::Zero();
+  Matrix3<Scalar> sum_dd = Matrix3<Scalar>::Zero();
+  Scalar extent2(0);
+  for (const auto& p : problem.points) {
+    const Vector3<Scalar> d = p.ground - origin;
+    const Vector2<Scalar> e = p.image - image0;
+    for (int j = 0; j < 3; ++j) {
+      sum_d(j) += d(j);
+      for (int i = 0; i < 3; ++i) sum_dd(i, j) += d(i) * d(j);
+    }
+    const Scalar e2 = e(0) * e(0) + e(1) * e(1);
+    extent2 = extent2 < e2 || !(e2 == e2) ? e2 : extent2;
+    visit(p);
+  }
   out.model = plain_points && plain_settings(problem) ? ModelKind::plain : ModelKind::general;
   // S = Σd·dᵀ − n·m·mᵀ with m = Σd/n the centroid relative to the origin
   const Scalar nn = Scalar(problem.points.size());
   Vector3<Scalar> m;
-  for (int i = 0; i < 3; ++i) m(i) = sums.d(i) / nn;
+  for (int i = 0; i < 3; ++i) m(i) = sum_d(i) / nn;
   out.centroid = origin + m;
   Matrix3<Scalar> S;
   Scalar sum_S(0);  // finite when the sums did not overflow
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) {
-      S(i, j) = sums.dd(i, j) - (nn * m(i)) * m(j);
+      S(i, j) = sum_dd(i, j) - (nn * m(i)) * m(j);
       sum_S += S(i, j);
     }
   const Scalar tr = S(0, 0) + S(1, 1) + S(2, 2);
   const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2) +
                     S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
   out.spread = tr > Scalar(0) ? e2 / (tr * tr) : Scalar(0);
-  out.image_extent = sqrt(sums.extent2);
-  out.finite = weights_positive && isfinite(sums.extent2) && isfinite(sum_S) &&
+  out.image_extent = sqrt(extent2);
+  out.finite = weights_positive && isfinite(extent2) && isfinite(sum_S) &&
                isfinite(out.centroid(0)) && isfinite(out.centroid(1)) &&
                isfinite(out.centroid(2)) && isfinite(image0(0)) && isfinite(image0(1));
   return out;

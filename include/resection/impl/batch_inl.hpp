@@ -11,7 +11,6 @@
 #include "../batch.hpp"
 #include "../detail/adjustment.hpp"
 #include "../detail/diagnosis.hpp"
-#include "../detail/kernels/prefetch.hpp"
 #include "../detail/problem_check.hpp"
 #include "../models/plain_model.hpp"
 #include "../parallel.hpp"
@@ -80,7 +79,6 @@ void solve_batch(const std::vector<Problem<Scalar>>& problems,
   }
   if (threads == 0) threads = hardware_threads();
   parallel_for(problems.size(), threads, [&](std::size_t i) {
-    if (i + 1 < problems.size()) detail::kernels::prefetch(problems[i + 1], out[i + 1]);
     if (approximations[i].to_vector().allFinite()) {
       // solve_compact() straight into out[i] (no copy of the record)
       if (!detail::solve_compact_plain(problems[i], approximations[i], options, out[i]))

@@ -12,9 +12,9 @@
 ///   P_i = weight_i·diag(1/σx², 1/σy²) [mm⁻²],
 ///
 /// and linearize() adds N = Σ J_iᵀP_iJ_i, g = Σ J_iᵀP_ir_i and vᵀPv = Σ r_iᵀP_ir_i, J_i the
-/// collinearity Jacobian (collinearity.hpp). The passes over the points are kernels
-/// (detail/kernels/: the normal equations in the image frame, the residual pass two points at a
-/// time, the sines and cosines by angle addition), each beside its plain reference.
+/// collinearity Jacobian (collinearity.hpp). The normal equations are summed by a kernel
+/// (detail/kernels/image_frame_sums.hpp: the same sums taken in the image frame), beside its
+/// plain reference; vtpv() is the last pass over the points, written here.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -23,15 +23,13 @@
 #include "../collinearity.hpp"
 #include "../detail/kernels/image_frame_sums.hpp"
 #include "../detail/kernels/point_pass.hpp"
-#include "../detail/kernels/residual_pass.hpp"
-#include "../detail/kernels/sincos.hpp"
 #include "../observations.hpp"
 #include "../orientation.hpp"
 
 namespace resection::detail {
 
 /// The plain collinearity model (see the file comment); one object serves one adjustment on
-/// one thread (it keeps the last sines and cosines, residuals and point behind the camera).
+/// one thread (it keeps the residuals and the point behind the camera of the last vtpv()).
 template <typename ScalarT>
 class PlainModel {
  public:
@@ -52,24 +50,37 @@ class PlainModel {
   /// N = AᵀPA, g = AᵀPr and vᵀPv at x, added to acc (kernels::normal_equations()).
   template <class Acc>
   Eigen::Index linearize(const Vector& x, Acc& acc) const {
-    const auto& t = sin_cos_(x);
-    const auto pass = pass_at(x, t);
+    const auto pass = pass_at(x);
     Matrix6<Scalar> N;
     Vector6<Scalar> g;
     Scalar e(0);
-    kernels::normal_equations(pass, t.s[2], t.c[2], N, g, e);
+    using std::cos;
+    using std::sin;
+    kernels::normal_equations(pass, sin(x(kKappa)), cos(x(kKappa)), N, g, e);
     acc.add_normal(N, g, e);
     return -1;
   }
 
-  /// vᵀPv at x. Being the adjuster's last pass over the points on convergence, it also records
-  /// at x the residuals v = F(x) − Lb [mm] (into the vector given to record_residuals(), if
-  /// any) and the first point with Qz ≥ 0, on or behind the camera (first_behind()).
+  /// vᵀPv = Σ weight·(vx²/σx² + vy²/σy²) at x. Being the adjuster's last pass over the points
+  /// on convergence, it also records at x the residuals v = F(x) − Lb [mm] (into the vector
+  /// given to record_residuals(), if any) and the first point with Qz ≥ 0, on or behind the
+  /// camera (first_behind()).
   Scalar vtpv(const Vector& x) const {
-    const auto pass = pass_at(x, sin_cos_(x));
-    const auto r = kernels::residual_pass(pass, residuals_);
-    first_behind_ = r.first_behind;
-    return r.vtpv;
+    const auto pass = pass_at(x);
+    std::vector<Vector2<Scalar>>* out = residuals_;
+    if (out != nullptr) out->resize(pass.n);
+    first_behind_ = -1;
+    Scalar sum(0);
+    for (std::size_t i = 0; i < pass.n; i += pass.step) {
+      const auto& p = problem_.points[i];
+      const Vector3<Scalar> Q = pass.M * (p.ground - pass.g0 - pass.c);
+      const Scalar s = -pass.f / Q(2);
+      const Vector2<Scalar> v(pass.x0 + s * Q(0) - p.image(0), pass.y0 + s * Q(1) - p.image(1));
+      sum += p.weight * (pass.wx * v(0) * v(0) + pass.wy * v(1) * v(1));
+      if (first_behind_ < 0 && !(Q(2) < Scalar(0))) first_behind_ = std::ptrdiff_t(i);
+      if (out != nullptr) (*out)[i] = v;
+    }
+    return sum;
   }
 
   /// Where vtpv() writes the residuals (nullptr: nowhere).
@@ -89,15 +100,14 @@ class PlainModel {
   }
 
  private:
-  /// The pass over the points at x, with the sines and cosines t of its angles.
-  kernels::PointPass<Scalar, ControlPoint<Scalar>> pass_at(const Vector& x,
-                                                           const kernels::SinCos<Scalar>& t) const {
+  /// The pass over the points at x.
+  kernels::PointPass<Scalar, ControlPoint<Scalar>> pass_at(const Vector& x) const {
     kernels::PointPass<Scalar, ControlPoint<Scalar>> pass;
     pass.points = problem_.points.data();
     pass.n = problem_.points.size();
     pass.step = step_;
-    pass.M = detail::rotation_from_sincos(t.s[0], t.c[0], t.s[1], t.c[1], t.s[2], t.c[2]);
     pass.angles = x.template tail<3>();
+    pass.M = rotation_matrix(x(kOmega), x(kPhi), x(kKappa));
     pass.f = problem_.interior.f;
     pass.x0 = problem_.interior.x0;
     pass.y0 = problem_.interior.y0;
@@ -114,7 +124,6 @@ class PlainModel {
   std::size_t step_ = 1;  // every step_-th point (a subsample when > 1)
   std::vector<Vector2<Scalar>>* residuals_ = nullptr;  // not with step_ > 1
   mutable std::ptrdiff_t first_behind_ = -1;
-  mutable kernels::AngleSinCos<Scalar> sin_cos_;  // of the last linearize() or vtpv()
 };
 
 }  // namespace resection::detail

@@ -258,43 +258,61 @@ void accumulate_one(const PointPass<Scalar, Point>& pass, const Point& p,
              p.image(1), pass.wx * p.weight, pass.wy * p.weight, S);
 }
 
-/// Σ HᵀPH, Σ HᵀPr and vᵀPv of the points of a pass: in double two points at a time (Lanes), the
-/// last one of an odd count alone; other scalars one point at a time.
+/// Σ HᵀPH, Σ HᵀPr and vᵀPv of the points of a pass, one point at a time.
 template <typename Scalar, typename Point>
-void image_frame_sums(const PointPass<Scalar, Point>& pass, PointSums<Scalar>& out) {
+void image_frame_sums_one_by_one(const PointPass<Scalar, Point>& pass, PointSums<Scalar>& out) {
   ImageFrameSums<Scalar> single(Scalar(0));
-  const Point* points = pass.points;
-  const std::size_t n = pass.n, step = pass.step;
-  std::size_t i = 0;
-#if RESECTION_HAVE_LANES
-  if constexpr (std::is_same<Scalar, double>::value) {
-    ImageFrameSums<Lanes> pairs(splat(0.0));
-    if (step < n) {  // at least two points
-      const FrameConstants<Lanes> k(pass.M, pass.f, pass.x0, pass.y0);
-      const Lanes gX = splat(pass.g0(0)), gY = splat(pass.g0(1)), gZ = splat(pass.g0(2));
-      const Lanes cX = splat(pass.c(0)), cY = splat(pass.c(1)), cZ = splat(pass.c(2));
-      const Lanes w0 = splat(pass.wx), w1 = splat(pass.wy);
-      for (; i + step < n; i += 2 * step) {
-        const auto& p = points[i];
-        const auto& q = points[i + step];
-        const Lanes weight{p.weight, q.weight};
-        const Lanes dX = (Lanes{p.ground(0), q.ground(0)} - gX) - cX;
-        const Lanes dY = (Lanes{p.ground(1), q.ground(1)} - gY) - cY;
-        const Lanes dZ = (Lanes{p.ground(2), q.ground(2)} - gZ) - cZ;
-        accumulate(k, dX, dY, dZ, Lanes{p.image(0), q.image(0)}, Lanes{p.image(1), q.image(1)},
-                   Lanes(w0 * weight), Lanes(w1 * weight), pairs);
-      }
-    }
-    if (i < n) accumulate_one(pass, points[i], single);
-    finish_sums(
-        pairs, single, [](const Lanes& x) { return lane_sum(x); }, out);
-    return;
-  }
-#endif
-  for (; i < n; i += step) accumulate_one(pass, points[i], single);
+  for (std::size_t i = 0; i < pass.n; i += pass.step) accumulate_one(pass, pass.points[i], single);
   const ImageFrameSums<Scalar> none(Scalar(0));
   finish_sums(
       single, none, [](const Scalar& x) { return x; }, out);
+}
+
+#if RESECTION_HAVE_LANES
+/// image_frame_sums() in double two points at a time (Lanes), the last one of an odd count
+/// alone.
+template <typename Point>
+void image_frame_sums_lanes(const PointPass<double, Point>& pass, PointSums<double>& out) {
+  ImageFrameSums<double> single(0.0);
+  ImageFrameSums<Lanes> pairs(splat(0.0));
+  const Point* points = pass.points;
+  const std::size_t n = pass.n, step = pass.step;
+  std::size_t i = 0;
+  if (step < n) {  // at least two points
+    const FrameConstants<Lanes> k(pass.M, pass.f, pass.x0, pass.y0);
+    const Lanes gX = splat(pass.g0(0)), gY = splat(pass.g0(1)), gZ = splat(pass.g0(2));
+    const Lanes cX = splat(pass.c(0)), cY = splat(pass.c(1)), cZ = splat(pass.c(2));
+    const Lanes w0 = splat(pass.wx), w1 = splat(pass.wy);
+    for (; i + step < n; i += 2 * step) {
+      const auto& p = points[i];
+      const auto& q = points[i + step];
+      const Lanes weight{p.weight, q.weight};
+      const Lanes dX = (Lanes{p.ground(0), q.ground(0)} - gX) - cX;
+      const Lanes dY = (Lanes{p.ground(1), q.ground(1)} - gY) - cY;
+      const Lanes dZ = (Lanes{p.ground(2), q.ground(2)} - gZ) - cZ;
+      accumulate(k, dX, dY, dZ, Lanes{p.image(0), q.image(0)}, Lanes{p.image(1), q.image(1)},
+                 Lanes(w0 * weight), Lanes(w1 * weight), pairs);
+    }
+  }
+  if (i < n) accumulate_one(pass, points[i], single);
+  finish_sums(
+      pairs, single, [](const Lanes& x) { return lane_sum(x); }, out);
+}
+#endif
+
+/// Σ HᵀPH, Σ HᵀPr and vᵀPv of the points of a pass: in double two points at a time
+/// (image_frame_sums_lanes(), unless switched off), other scalars one point at a time.
+template <typename Scalar, typename Point>
+void image_frame_sums(const PointPass<Scalar, Point>& pass, PointSums<Scalar>& out) {
+#if RESECTION_HAVE_LANES
+  if constexpr (std::is_same<Scalar, double>::value) {
+    if (!kSwitchable || switches().lanes) {
+      image_frame_sums_lanes(pass, out);
+      return;
+    }
+  }
+#endif
+  image_frame_sums_one_by_one(pass, out);
 }
 
 /// The reference of normal_equations(): Σ JᵀPJ, Σ JᵀPr and Σ rᵀPr over the points of the pass,

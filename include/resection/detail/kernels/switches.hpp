@@ -23,17 +23,12 @@ struct Switches {
   /// image_frame_sums.hpp: N = AᵀPA, AᵀPr and vᵀPv of the plain model from sums taken in the
   /// image frame, two points at a time (reference: Σ JᵀPJ of the collinearity Jacobian).
   bool image_frame_sums = true;
-  /// residual_pass.hpp: vᵀPv and the residuals at the estimate, two points at a time.
-  bool residual_lanes = true;
-  /// point_scan.hpp: the centroid, scatter and image extent of the points, two at a time.
-  bool scan_lanes = true;
-  /// sincos.hpp: the sines and cosines of ω φ κ by angle addition after a small correction.
-  bool angle_addition = true;
+  /// image_frame_sums.hpp: its portable copy two points at a time (lanes.hpp), not one (where
+  /// the AVX2 copy is not taken: another CPU, the header-only library, avx2 off).
+  bool lanes = true;
   /// avx2.hpp: the adjustment of the plain model compiled for AVX2 and FMA, four points at a
   /// time (the precompiled library on x86-64, where the CPU runs it).
   bool avx2 = true;
-  /// prefetch.hpp: solve_batch() loads the next problem into the cache while it solves one.
-  bool prefetch = true;
 };
 
 /// The switches of this process.
