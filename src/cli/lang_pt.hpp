@@ -1,6 +1,6 @@
 #pragma once
 // The Portuguese report (--lang pt): every English text of the report with its translation, in
-// the terms of the seed (Ressecção – Método paramétrico): POE, POI, fotocoordenadas,
+// the terms of Portuguese photogrammetry: POE, POI, fotocoordenadas,
 // coordenadas geodésicas locais, ressecção espacial, método paramétrico.
 
 #include <cstdio>

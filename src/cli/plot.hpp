@@ -19,7 +19,8 @@
 #include <utility>
 #include <vector>
 
-#include "report.hpp"
+#include "lang_pt.hpp"
+#include "outcome.hpp"
 #include "svg.hpp"
 
 namespace resect {
@@ -54,38 +55,34 @@ inline double page_height(double w, double h) {
   return kHeader + h * s + kFooter;
 }
 
-/// Draws one page at vertical offset y0 [px]; returns its height.
-inline double draw_page(std::ostream& os, const PlotPage& page, std::size_t number,
-                        std::size_t total, double y0) {
-  os << "<g class=\"page\" id=\"page-" << number << "\" transform=\"translate(0," << svg_num(y0)
-     << ")\">\n";
-  os << "<title>" << xml_escape(page.label) << "</title>\n";
-  const std::string heading =
-      fmt("%zu/%zu: ", number, total) + page.label;  // numbers here are counts: no comma
-  if (page.data == nullptr) {
-    os << "<text x=\"" << kMargin << "\" y=\"24\" class=\"title\">" << xml_escape(heading)
-       << "</text>\n<text x=\"" << kMargin << "\" y=\"48\" class=\"error\">"
-       << xml_escape(page.error) << "</text>\n</g>\n";
-    return 80;
-  }
-  const auto& data = *page.data;
-  const auto& out = *page.out;
-  const auto& pb = data.problem;
-  const auto& sc = out.screening;
-  const auto& r = sc.report;
-  const auto& q = sc.quality;
-  const PointRecords records(data, out);
-  const bool ok = r.usable();
-
-  // The frame [mm]: the sensor of the `image` line, else the points' extent (10 % margin).
+/// The frame of a page [mm]: the sensor of the `image` line, else the points' extent (10 %
+/// margin); and its mapping to the page [px], x to the right and y up.
+struct Frame {
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
   bool from_image = false;
-  if (data.pixels) {
-    const Eigen::Vector2d a = data.pixels->photo({0, data.pixels->height});
-    const Eigen::Vector2d b = data.pixels->photo({data.pixels->width, 0});
-    x_min = a(0), y_min = a(1), x_max = b(0), y_max = b(1);
-    from_image = true;
-  } else {
+  double w = 0, h = 0;       ///< extent [mm]
+  double s = 0;              ///< px per mm
+  double left = 0, top = 0;  ///< the frame's corner on the page [px]
+
+  explicit Frame(const resection::ObservationFile& data) {
+    if (data.pixels) {
+      const Eigen::Vector2d a = data.pixels->photo({0, data.pixels->height});
+      const Eigen::Vector2d b = data.pixels->photo({data.pixels->width, 0});
+      x_min = a(0), y_min = a(1), x_max = b(0), y_max = b(1);
+      from_image = true;
+    } else {
+      extent(data);
+    }
+    w = std::max(x_max - x_min, 1e-12), h = std::max(y_max - y_min, 1e-12);
+    s = kPlotWidth / std::max(w, h);
+    left = kMargin + (kPlotWidth - w * s) / 2, top = kHeader;
+  }
+  double px(double x) const { return left + (x - x_min) * s; }
+  double py(double y) const { return top + (y_max - y) * s; }
+
+ private:
+  void extent(const resection::ObservationFile& data) {
+    const auto& pb = data.problem;
     bool first = true;
     for (const auto* list : {&pb.points, &pb.check_points, &data.off_points})
       for (const auto& pt : *list) {
@@ -100,169 +97,254 @@ inline double draw_page(std::ostream& os, const PlotPage& page, std::size_t numb
     const double pad = 0.1 * std::max({x_max - x_min, y_max - y_min, 1e-9});
     x_min -= pad, x_max += pad, y_min -= pad, y_max += pad;
   }
-  const double w = std::max(x_max - x_min, 1e-12), h = std::max(y_max - y_min, 1e-12);
-  const double s = kPlotWidth / std::max(w, h);  // px per mm
-  const double left = kMargin + (kPlotWidth - w * s) / 2, top = kHeader;
-  auto px = [&](double x) { return left + (x - x_min) * s; };
-  auto py = [&](double y) { return top + (y_max - y) * s; };
+};
 
-  // The residuals [mm] of every point, to scale the vectors: the largest of the adjusted and
-  // check points is drawn at 8 % of the frame's larger side; the misclosure of a removed point
-  // (a blunder, often ten times as large) is cut at twice that (its title has the value).
-  const auto idx = final_index(out, pb.points.size());
-  const resection::Collinearity<double> cam(r.estimate, r.interior);
-  std::vector<Eigen::Vector2d> v(pb.points.size(), Eigen::Vector2d::Constant(std::nan("")));
-  double v_max = 0;
-  for (std::size_t i = 0; i < pb.points.size() && ok; ++i) {
-    const std::size_t k = std::size_t(idx[i]);
-    v[i] = idx[i] >= 0 && k < r.residuals.size()
-               ? r.residuals[k]
-               : Eigen::Vector2d(cam(pb.points[i].ground) - pb.points[i].image);
-    if (v[i].allFinite() && idx[i] >= 0) v_max = std::max(v_max, v[i].norm());
+/// The vectors of a page [mm]: v = F(Xa) − Lb of every control point (of a removed one its
+/// misclosure against the final orientation), d of every check point; NaN when there is none.
+/// The largest of the adjusted and check points is drawn at 8 % of the frame's larger side; the
+/// misclosure of a removed point (a blunder, often ten times as large) is cut at twice that.
+struct Vectors {
+  std::vector<Eigen::Vector2d> v, d;
+  double bar = 0;  ///< the scale bar [mm of residual]; 0: nothing to draw
+  double k = 0;    ///< drawn mm per residual mm
+
+  Vectors(const resection::ObservationFile& data, const Outcome& out, const FinalIndex& idx,
+          const Frame& f) {
+    const auto& pb = data.problem;
+    const auto& r = out.screening.report;
+    const bool ok = r.usable();
+    const resection::Collinearity<double> cam(r.estimate, r.interior);
+    v.assign(pb.points.size(), Eigen::Vector2d::Constant(std::nan("")));
+    double v_max = 0;
+    for (std::size_t i = 0; i < pb.points.size() && ok; ++i) {
+      const std::size_t j = std::size_t(idx[i]);
+      v[i] = idx[i] >= 0 && j < r.residuals.size()
+                 ? r.residuals[j]
+                 : Eigen::Vector2d(cam(pb.points[i].ground) - pb.points[i].image);
+      if (v[i].allFinite() && idx[i] >= 0) v_max = std::max(v_max, v[i].norm());
+    }
+    d.assign(pb.check_points.size(), Eigen::Vector2d::Constant(std::nan("")));
+    for (const auto& c : r.check_points)
+      if (c.index < d.size() && ok) d[c.index] = c.difference;
+    for (const auto& di : d)
+      if (di.allFinite()) v_max = std::max(v_max, di.norm());
+    // Residuals of zero (no redundancy: they are rounding noise) are not drawn at all.
+    if (v_max < 1e-9) v_max = 0;
+    bar = v_max > 0 ? nice_below(v_max) : 0;
+    k = v_max > 0 ? 0.08 * std::max(f.w, f.h) / v_max : 0;
   }
-  std::vector<Eigen::Vector2d> d(pb.check_points.size(), Eigen::Vector2d::Constant(std::nan("")));
-  for (const auto& c : r.check_points)
-    if (c.index < d.size() && ok) d[c.index] = c.difference;
-  for (const auto& di : d)
-    if (di.allFinite()) v_max = std::max(v_max, di.norm());
-  // Residuals of zero (no redundancy: they are rounding noise) are not drawn at all.
-  if (v_max < 1e-9) v_max = 0;
-  const double bar = v_max > 0 ? nice_below(v_max) : 0;            // the scale bar [mm of residual]
-  const double k = v_max > 0 ? 0.08 * std::max(w, h) / v_max : 0;  // drawn mm per residual mm
+};
 
-  // Title lines.
-  const double s0 = r.precision.redundancy > 0 ? std::sqrt(r.precision.sigma0_squared) : 0;
-  os << "<text x=\"" << kMargin << "\" y=\"22\" class=\"title\">" << xml_escape(heading)
-     << "</text>\n";
-  std::string sub =
-      ok ? fmt(tr("%s; σ̂0 = %s; %zu control points; residuals v = F(Xa) − Lb"),
-               tr(resection::to_string(r.status)),
-               (r.precision.redundancy > 0 ? fmt("%.4f", s0) : std::string(tr("undefined (r = 0)")))
-                   .c_str(),
-               pb.points.size())
-         : fmt(tr("not usable: %s"), tr(resection::to_string(r.status)));
-  os << "<text x=\"" << kMargin << "\" y=\"44\">" << xml_escape(sub) << "</text>\n";
+/// One page of a readable image, drawn part by part.
+class Page {
+ public:
+  Page(std::ostream& os, const resection::ObservationFile& data, const Outcome& out)
+      : os_(os),
+        data_(data),
+        out_(out),
+        q_(out.screening.quality),
+        idx_(final_index(out, data.problem.points.size())),
+        f_(data),
+        vec_(data, out, idx_, f_),
+        critical_(q_.computed ? q_.critical : 0),
+        warn_(std::min(2.0, critical_)) {}
 
-  // The frame and its axes through the principal point.
-  os << "<rect class=\"frame" << (from_image ? "" : " extent") << "\" x=\"" << svg_num(left)
-     << "\" y=\"" << svg_num(top) << "\" width=\"" << svg_num(w * s) << "\" height=\""
-     << svg_num(h * s) << "\"/>\n";
-  if (x_min < 0 && x_max > 0)
-    os << "<line class=\"axis\" x1=\"" << svg_num(px(0)) << "\" y1=\"" << svg_num(top) << "\" x2=\""
-       << svg_num(px(0)) << "\" y2=\"" << svg_num(top + h * s) << "\"/>\n";
-  if (y_min < 0 && y_max > 0)
-    os << "<line class=\"axis\" x1=\"" << svg_num(left) << "\" y1=\"" << svg_num(py(0))
-       << "\" x2=\"" << svg_num(left + w * s) << "\" y2=\"" << svg_num(py(0)) << "\"/>\n";
-  os << "<text x=\"" << svg_num(left + w * s - 4) << "\" y=\"" << svg_num(top + h * s - 6)
-     << "\" class=\"note\" text-anchor=\"end\">"
-     << xml_escape(from_image ? fmt(tr("image frame %g × %g mm"), w, h)
-                              : fmt(tr("extent of the points %g × %g mm (no image line)"), w, h))
-     << "</text>\n";
+  /// The heading and the status line.
+  void title(const std::string& heading) const {
+    const auto& r = out_.screening.report;
+    const double s0 = r.precision.redundancy > 0 ? std::sqrt(r.precision.sigma0_squared) : 0;
+    os_ << "<text x=\"" << kMargin << "\" y=\"22\" class=\"title\">" << xml_escape(heading)
+        << "</text>\n";
+    std::string sub = r.usable()
+                          ? fmt(tr("%s; σ̂0 = %s; %zu control points; residuals v = F(Xa) − Lb"),
+                                tr(resection::to_string(r.status)),
+                                (r.precision.redundancy > 0 ? fmt("%.4f", s0)
+                                                            : std::string(tr("undefined (r = 0)")))
+                                    .c_str(),
+                                data_.problem.points.size())
+                          : fmt(tr("not usable: %s"), tr(resection::to_string(r.status)));
+    os_ << "<text x=\"" << kMargin << "\" y=\"44\">" << xml_escape(sub) << "</text>\n";
+  }
 
-  // The points: one <g class="point"> each (control, check, off), with its id and vector.
-  const double critical = q.computed ? q.critical : 0;
-  const double warn = std::min(2.0, critical);
-  auto vector_line = [&](double x, double y, const Eigen::Vector2d& vv, const char* colour,
-                         bool dashed) {
-    if (!vv.allFinite() || k <= 0) return;
-    const double longest = 2 * 0.08 * std::max(w, h);  // [mm on the page's frame]
+  /// The frame and its axes through the principal point.
+  void frame() const {
+    const Frame& f = f_;
+    os_ << "<rect class=\"frame" << (f.from_image ? "" : " extent") << "\" x=\"" << svg_num(f.left)
+        << "\" y=\"" << svg_num(f.top) << "\" width=\"" << svg_num(f.w * f.s) << "\" height=\""
+        << svg_num(f.h * f.s) << "\"/>\n";
+    if (f.x_min < 0 && f.x_max > 0)
+      os_ << "<line class=\"axis\" x1=\"" << svg_num(f.px(0)) << "\" y1=\"" << svg_num(f.top)
+          << "\" x2=\"" << svg_num(f.px(0)) << "\" y2=\"" << svg_num(f.top + f.h * f.s) << "\"/>\n";
+    if (f.y_min < 0 && f.y_max > 0)
+      os_ << "<line class=\"axis\" x1=\"" << svg_num(f.left) << "\" y1=\"" << svg_num(f.py(0))
+          << "\" x2=\"" << svg_num(f.left + f.w * f.s) << "\" y2=\"" << svg_num(f.py(0))
+          << "\"/>\n";
+    os_ << "<text x=\"" << svg_num(f.left + f.w * f.s - 4) << "\" y=\""
+        << svg_num(f.top + f.h * f.s - 6) << "\" class=\"note\" text-anchor=\"end\">"
+        << xml_escape(f.from_image
+                          ? fmt(tr("image frame %g × %g mm"), f.w, f.h)
+                          : fmt(tr("extent of the points %g × %g mm (no image line)"), f.w, f.h))
+        << "</text>\n";
+  }
+
+  /// The control points: one <g class="point"> each with its id and vector, coloured by |w|
+  /// (or |τ|); removed points crossed out.
+  void control_points() {
+    const auto& pb = data_.problem;
+    const PointRecords records(data_, out_);
+    for (std::size_t i = 0; i < pb.points.size(); ++i) {
+      const auto& pt = pb.points[i];
+      if (!pt.image.allFinite()) continue;
+      const bool kept = idx_[i] >= 0;
+      double t = 0;
+      const char* colour = kept && q_.computed ? test_colour(records[std::size_t(idx_[i])], &t)
+                           : kept              ? kGood
+                                               : kRemoved;
+      const Eigen::Vector2d& v = vec_.v[i];
+      os_ << "<g class=\"point\" data-use=\"" << (kept ? "control" : "removed") << "\" data-id=\""
+          << xml_escape(pt.id) << "\"><title>"
+          << xml_escape(pt.id +
+                        (v.allFinite() ? detail::format_all(": v = (%.4f, %.4f) mm", v(0), v(1))
+                                       : std::string()) +
+                        (kept && q_.computed && std::isfinite(t)
+                             ? detail::format_all(", |%s| = %.3f", q_.tau_test ? "τ" : "w", t)
+                             : std::string()))
+          << "</title>";
+      vector_line(pt.image(0), pt.image(1), v, colour, !kept);
+      const double cx = f_.px(pt.image(0)), cy = f_.py(pt.image(1));
+      os_ << "<circle cx=\"" << svg_num(cx) << "\" cy=\"" << svg_num(cy) << "\" r=\"4\" fill=\""
+          << colour << "\"/>";
+      if (!kept)
+        os_ << "<path class=\"cross\" d=\"M" << svg_num(cx - 7) << "," << svg_num(cy - 7)
+            << "l14,14m0,-14l-14,14\"/>";
+      os_ << "<text x=\"" << svg_num(cx + 7) << "\" y=\"" << svg_num(cy - 7) << "\">"
+          << xml_escape(pt.id) << "</text></g>\n";
+    }
+  }
+
+  /// Check points as triangles with d = projected − measured; points switched off as hollow
+  /// circles.
+  void other_points() const {
+    const auto& pb = data_.problem;
+    for (std::size_t i = 0; i < pb.check_points.size(); ++i) {
+      const auto& pt = pb.check_points[i];
+      if (!pt.image.allFinite()) continue;
+      const Eigen::Vector2d& d = vec_.d[i];
+      const double cx = f_.px(pt.image(0)), cy = f_.py(pt.image(1));
+      os_ << "<g class=\"point\" data-use=\"check\" data-id=\"" << xml_escape(pt.id) << "\"><title>"
+          << xml_escape(pt.id + (d.allFinite()
+                                     ? detail::format_all(": d = (%.4f, %.4f) mm", d(0), d(1))
+                                     : std::string()))
+          << "</title>";
+      vector_line(pt.image(0), pt.image(1), d, kCheck, false);
+      os_ << "<path fill=\"" << kCheck << "\" d=\"M" << svg_num(cx) << "," << svg_num(cy - 6)
+          << "l5.2,9h-10.4z\"/><text x=\"" << svg_num(cx + 7) << "\" y=\"" << svg_num(cy - 7)
+          << "\">" << xml_escape(pt.id) << "</text></g>\n";
+    }
+    for (const auto& pt : data_.off_points) {
+      if (!pt.image.allFinite()) continue;
+      const double cx = f_.px(pt.image(0)), cy = f_.py(pt.image(1));
+      os_ << "<g class=\"point\" data-use=\"off\" data-id=\"" << xml_escape(pt.id) << "\"><title>"
+          << xml_escape(pt.id) << "</title><circle cx=\"" << svg_num(cx) << "\" cy=\""
+          << svg_num(cy) << "\" r=\"4\" fill=\"none\" stroke=\"" << kRemoved << "\"/><text x=\""
+          << svg_num(cx + 7) << "\" y=\"" << svg_num(cy - 7) << "\">" << xml_escape(pt.id)
+          << "</text></g>\n";
+    }
+  }
+
+  /// The scale bar and the legend of the colours.
+  void legend() const {
+    double y = f_.top + f_.h * f_.s + 28;
+    if (vec_.bar > 0) {
+      const double len = vec_.bar * vec_.k * f_.s;
+      os_ << "<line class=\"bar\" x1=\"" << kMargin << "\" y1=\"" << svg_num(y) << "\" x2=\""
+          << svg_num(kMargin + len) << "\" y2=\"" << svg_num(y) << "\"/>";
+      os_ << "<text x=\"" << svg_num(kMargin + len + 8) << "\" y=\"" << svg_num(y + 4) << "\">"
+          << xml_escape(fmt(tr("residual of %g mm (vectors drawn %.0f× the image scale)"), vec_.bar,
+                            vec_.k))
+          << "</text>\n";
+    }
+    y += 26;
+    const std::string stat = q_.tau_test ? "τ" : "w";
+    const std::pair<const char*, std::string> legend[] = {
+        {kGood, fmt("|%s| ≤ %g", stat.c_str(), warn_)},
+        {kWarn, fmt("%g < |%s| ≤ %.2f", warn_, stat.c_str(), critical_)},
+        {kBad, fmt(tr("|%s| > %.2f (beyond critical)"), stat.c_str(), critical_)},
+        {kRemoved, tr("removed / off")},
+        {kCheck, tr("check point: d = projected − measured")},
+        {kUntested, tr("no test (redundancy number 0)")}};
+    double x = kMargin;
+    for (const auto& [colour, text] : legend) {
+      if (colour == kUntested && !untested_) continue;
+      const double width = 14 + 7.0 * double(text.size()) * 0.8 + 18;
+      if (x + width > kPageWidth - 10 && x > kMargin) x = kMargin, y += 20;  // the next row
+      os_ << "<circle cx=\"" << svg_num(x + 5) << "\" cy=\"" << svg_num(y - 4)
+          << "\" r=\"5\" fill=\"" << colour << "\"/><text x=\"" << svg_num(x + 14) << "\" y=\""
+          << svg_num(y) << "\">" << xml_escape(text) << "</text>\n";
+      x += width;
+    }
+  }
+
+  double height() const { return page_height(f_.w, f_.h); }
+
+ private:
+  /// The colour of a kept point by its largest test statistic *t (NaN: nothing to test).
+  const char* test_colour(const resection::PointQuality<double>& pq, double* t) {
+    const auto& tt = q_.tau_test ? pq.tau : pq.w;
+    *t = std::max(std::abs(tt(0)), std::abs(tt(1)));
+    if (out_.screening.report.precision.redundancy == 0) *t = std::nan("");  // w is rounding
+    untested_ = untested_ || !std::isfinite(*t);
+    return !std::isfinite(*t) ? kUntested : *t > critical_ ? kBad : *t > warn_ ? kWarn : kGood;
+  }
+
+  /// The vector vv [mm] from (x, y) [mm], scaled by Vectors::k and cut at twice the longest.
+  void vector_line(double x, double y, const Eigen::Vector2d& vv, const char* colour,
+                   bool dashed) const {
+    if (!vv.allFinite() || vec_.k <= 0) return;
+    const double k = vec_.k;
+    const double longest = 2 * 0.08 * std::max(f_.w, f_.h);  // [mm on the page's frame]
     const Eigen::Vector2d dv = k * vv.norm() > longest ? Eigen::Vector2d(vv * (longest / vv.norm()))
                                                        : Eigen::Vector2d(k * vv);
-    os << "<line class=\"v" << (dashed ? " dashed" : "") << "\" stroke=\"" << colour << "\" x1=\""
-       << svg_num(px(x)) << "\" y1=\"" << svg_num(py(y)) << "\" x2=\"" << svg_num(px(x + dv(0)))
-       << "\" y2=\"" << svg_num(py(y + dv(1))) << "\" marker-end=\"url(#a" << (colour + 1)
-       << ")\"/>";
-  };
-  bool untested = false;  // some point has no test statistic
-  for (std::size_t i = 0; i < pb.points.size(); ++i) {
-    const auto& pt = pb.points[i];
-    if (!pt.image.allFinite()) continue;
-    const bool kept = idx[i] >= 0;
-    double t = 0;
-    const char* colour = kRemoved;
-    if (kept && q.computed) {
-      const auto pq = records[std::size_t(idx[i])];
-      const auto& tt = q.tau_test ? pq.tau : pq.w;
-      t = std::max(std::abs(tt(0)), std::abs(tt(1)));
-      if (r.precision.redundancy == 0) t = std::nan("");  // nothing to test: w is rounding
-      colour = !std::isfinite(t) ? kUntested : t > critical ? kBad : t > warn ? kWarn : kGood;
-      untested = untested || !std::isfinite(t);
-    } else if (kept) {
-      colour = kGood;
-    }
-    os << "<g class=\"point\" data-use=\"" << (kept ? "control" : "removed") << "\" data-id=\""
-       << xml_escape(pt.id) << "\"><title>"
-       << xml_escape(pt.id +
-                     (v[i].allFinite()
-                          ? detail::format_all(": v = (%.4f, %.4f) mm", v[i](0), v[i](1))
-                          : std::string()) +
-                     (kept && q.computed && std::isfinite(t)
-                          ? detail::format_all(", |%s| = %.3f", q.tau_test ? "τ" : "w", t)
-                          : std::string()))
-       << "</title>";
-    vector_line(pt.image(0), pt.image(1), v[i], colour, !kept);
-    os << "<circle cx=\"" << svg_num(px(pt.image(0))) << "\" cy=\"" << svg_num(py(pt.image(1)))
-       << "\" r=\"4\" fill=\"" << colour << "\"/>";
-    if (!kept)
-      os << "<path class=\"cross\" d=\"M" << svg_num(px(pt.image(0)) - 7) << ","
-         << svg_num(py(pt.image(1)) - 7) << "l14,14m0,-14l-14,14\"/>";
-    os << "<text x=\"" << svg_num(px(pt.image(0)) + 7) << "\" y=\"" << svg_num(py(pt.image(1)) - 7)
-       << "\">" << xml_escape(pt.id) << "</text></g>\n";
-  }
-  for (std::size_t i = 0; i < pb.check_points.size(); ++i) {
-    const auto& pt = pb.check_points[i];
-    if (!pt.image.allFinite()) continue;
-    const double cx = px(pt.image(0)), cy = py(pt.image(1));
-    os << "<g class=\"point\" data-use=\"check\" data-id=\"" << xml_escape(pt.id) << "\"><title>"
-       << xml_escape(pt.id + (d[i].allFinite()
-                                  ? detail::format_all(": d = (%.4f, %.4f) mm", d[i](0), d[i](1))
-                                  : std::string()))
-       << "</title>";
-    vector_line(pt.image(0), pt.image(1), d[i], kCheck, false);
-    os << "<path fill=\"" << kCheck << "\" d=\"M" << svg_num(cx) << "," << svg_num(cy - 6)
-       << "l5.2,9h-10.4z\"/><text x=\"" << svg_num(cx + 7) << "\" y=\"" << svg_num(cy - 7) << "\">"
-       << xml_escape(pt.id) << "</text></g>\n";
-  }
-  for (const auto& pt : data.off_points) {
-    if (!pt.image.allFinite()) continue;
-    os << "<g class=\"point\" data-use=\"off\" data-id=\"" << xml_escape(pt.id) << "\"><title>"
-       << xml_escape(pt.id) << "</title><circle cx=\"" << svg_num(px(pt.image(0))) << "\" cy=\""
-       << svg_num(py(pt.image(1))) << "\" r=\"4\" fill=\"none\" stroke=\"" << kRemoved
-       << "\"/><text x=\"" << svg_num(px(pt.image(0)) + 7) << "\" y=\""
-       << svg_num(py(pt.image(1)) - 7) << "\">" << xml_escape(pt.id) << "</text></g>\n";
+    os_ << "<line class=\"v" << (dashed ? " dashed" : "") << "\" stroke=\"" << colour << "\" x1=\""
+        << svg_num(f_.px(x)) << "\" y1=\"" << svg_num(f_.py(y)) << "\" x2=\""
+        << svg_num(f_.px(x + dv(0))) << "\" y2=\"" << svg_num(f_.py(y + dv(1)))
+        << "\" marker-end=\"url(#a" << (colour + 1) << ")\"/>";
   }
 
-  // The scale bar and the legend.
-  double y = top + h * s + 28;
-  if (bar > 0) {
-    const double len = bar * k * s;
-    os << "<line class=\"bar\" x1=\"" << kMargin << "\" y1=\"" << svg_num(y) << "\" x2=\""
-       << svg_num(kMargin + len) << "\" y2=\"" << svg_num(y) << "\"/>";
-    os << "<text x=\"" << svg_num(kMargin + len + 8) << "\" y=\"" << svg_num(y + 4) << "\">"
-       << xml_escape(fmt(tr("residual of %g mm (vectors drawn %.0f× the image scale)"), bar, k))
-       << "</text>\n";
+  std::ostream& os_;
+  const resection::ObservationFile& data_;
+  const Outcome& out_;
+  const resection::Quality<double>& q_;
+  FinalIndex idx_;
+  Frame f_;
+  Vectors vec_;
+  double critical_;        ///< the critical value of the test (0 when not computed)
+  double warn_;            ///< the statistic above which a point is drawn as a warning
+  bool untested_ = false;  ///< some point has no test statistic
+};
+
+/// Draws one page at vertical offset y0 [px]; returns its height.
+inline double draw_page(std::ostream& os, const PlotPage& page, std::size_t number,
+                        std::size_t total, double y0) {
+  os << "<g class=\"page\" id=\"page-" << number << "\" transform=\"translate(0," << svg_num(y0)
+     << ")\">\n";
+  os << "<title>" << xml_escape(page.label) << "</title>\n";
+  const std::string heading =
+      fmt("%zu/%zu: ", number, total) + page.label;  // numbers here are counts: no comma
+  if (page.data == nullptr) {
+    os << "<text x=\"" << kMargin << "\" y=\"24\" class=\"title\">" << xml_escape(heading)
+       << "</text>\n<text x=\"" << kMargin << "\" y=\"48\" class=\"error\">"
+       << xml_escape(page.error) << "</text>\n</g>\n";
+    return 80;
   }
-  y += 26;
-  const std::string stat = q.tau_test ? "τ" : "w";
-  const std::pair<const char*, std::string> legend[] = {
-      {kGood, fmt("|%s| ≤ %g", stat.c_str(), warn)},
-      {kWarn, fmt("%g < |%s| ≤ %.2f", warn, stat.c_str(), critical)},
-      {kBad, fmt(tr("|%s| > %.2f (beyond critical)"), stat.c_str(), critical)},
-      {kRemoved, tr("removed / off")},
-      {kCheck, tr("check point: d = projected − measured")},
-      {kUntested, tr("no test (redundancy number 0)")}};
-  double x = kMargin;
-  for (const auto& [colour, text] : legend) {
-    if (colour == kUntested && !untested) continue;
-    const double width = 14 + 7.0 * double(text.size()) * 0.8 + 18;
-    if (x + width > kPageWidth - 10 && x > kMargin) x = kMargin, y += 20;  // the next row
-    os << "<circle cx=\"" << svg_num(x + 5) << "\" cy=\"" << svg_num(y - 4) << "\" r=\"5\" fill=\""
-       << colour << "\"/><text x=\"" << svg_num(x + 14) << "\" y=\"" << svg_num(y) << "\">"
-       << xml_escape(text) << "</text>\n";
-    x += width;
-  }
+  Page p(os, *page.data, *page.out);
+  p.title(heading);
+  p.frame();
+  p.control_points();
+  p.other_points();
+  p.legend();
   os << "</g>\n";
-  return page_height(w, h);
+  return p.height();
 }
 
 }  // namespace detail

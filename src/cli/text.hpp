@@ -414,11 +414,23 @@ inline std::string dms(double deg, int decimals = 2) {
              decimals, s);
 }
 
-/// s right-aligned in `width` characters (UTF-8 code points, not bytes).
-inline std::string pad_left(const std::string& s, std::size_t width) {
+/// The number of characters of s (UTF-8 code points, not bytes).
+inline std::size_t code_points(const std::string& s) {
   std::size_t chars = 0;
   for (const char c : s) chars += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return chars;
+}
+
+/// s right-aligned in `width` characters (UTF-8 code points, not bytes).
+inline std::string pad_left(const std::string& s, std::size_t width) {
+  const std::size_t chars = code_points(s);
   return chars >= width ? s : std::string(width - chars, ' ') + s;
+}
+
+/// s left-aligned in `width` characters ("%-*s" in code points, not bytes).
+inline std::string pad_right(const std::string& s, std::size_t width) {
+  const std::size_t chars = code_points(s);
+  return chars >= width ? s : s + std::string(width - chars, ' ');
 }
 
 /// An angle [rad] in the report's unit, right-aligned in `width` characters, without the unit:

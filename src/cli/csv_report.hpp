@@ -1,0 +1,80 @@
+#pragma once
+// The --csv point table of resect: one row per point of every input, photo coordinates,
+// residuals and minimal detectable biases in millimetres.
+
+#include <cmath>
+#include <ostream>
+#include <resection/io.hpp>
+#include <resection/resection.hpp>
+#include <string>
+
+#include "outcome.hpp"
+#include "text.hpp"
+
+namespace resect {
+
+/// A CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break.
+inline std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+/// The header of the --csv point table (photo coordinates, residuals and ∇ in mm).
+inline const char* const kCsvHeader = "image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use\n";
+
+/// The rows of one image's point table for --csv, in the order control, check, off points:
+/// x y observed [mm]; vx vy = F(Xa) − Lb [mm] (of a removed point: its misclosure against the
+/// final orientation; of a check point: d = projected − measured); r, w (or τ with --tau: the
+/// statistic the flags use is w_x/w_y's place), ∇ [mm] for the points of the final adjustment;
+/// use = control, removed, check or off. Empty fields: not defined for that point.
+inline void write_csv_rows(std::ostream& os, const std::string& image,
+                           const resection::ObservationFile& data, const Outcome& out) {
+  const auto& pb = data.problem;
+  const auto& sc = out.screening;
+  const auto& r = sc.report;
+  const auto& q = sc.quality;
+  const PointRecords records(data, out);
+  const bool ok = r.usable();
+  const auto idx = final_index(out, pb.points.size());
+  const resection::Collinearity<double> cam(r.estimate, r.interior);
+  auto num = [](double v) {  // CSV: always a decimal point
+    return std::isfinite(v) ? detail::format_all("%.9g", v) : std::string();
+  };
+  const std::string name = csv_field(image);
+  for (std::size_t i = 0; i < pb.points.size(); ++i) {
+    const auto& pt = pb.points[i];
+    const std::size_t k = std::size_t(idx[i]);
+    const bool kept = idx[i] >= 0;
+    Eigen::Vector2d v = Eigen::Vector2d::Constant(std::nan(""));
+    if (ok && kept && k < r.residuals.size())
+      v = r.residuals[k];
+    else if (ok)
+      v = cam(pt.ground) - pt.image;
+    os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
+       << ',' << num(v(0)) << ',' << num(v(1));
+    if (q.computed && kept) {
+      const auto pq = records[k];
+      for (const double x :
+           {pq.redundancy(0), pq.redundancy(1), pq.w(0), pq.w(1), pq.mdb(0), pq.mdb(1)})
+        os << ',' << num(x);
+    } else {
+      os << ",,,,,,";
+    }
+    os << ',' << (kept ? "control" : "removed") << '\n';
+  }
+  std::vector<Eigen::Vector2d> d(pb.check_points.size(), Eigen::Vector2d::Constant(std::nan("")));
+  for (const auto& c : r.check_points)
+    if (c.index < d.size()) d[c.index] = c.difference;
+  for (std::size_t i = 0; i < pb.check_points.size(); ++i) {
+    const auto& pt = pb.check_points[i];
+    os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
+       << ',' << num(d[i](0)) << ',' << num(d[i](1)) << ",,,,,,,check\n";
+  }
+  for (const auto& pt : data.off_points)
+    os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
+       << ",,,,,,,,,off\n";
+}
+
+}  // namespace resect

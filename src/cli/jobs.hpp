@@ -1,0 +1,162 @@
+#pragma once
+// The images resect works on: read from the files, solved the way the settings say, in
+// parallel, and the exit code of each.
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <resection/io.hpp>
+#include <resection/resection.hpp>
+#include <string>
+#include <vector>
+
+#include "outcome.hpp"
+#include "settings.hpp"
+
+namespace resect {
+
+/// Exit codes: 0 converged and usable; 1 not converged, singular or otherwise unusable;
+/// 2 bad input or usage; 3 a file cannot be read. With several images: the worst of them.
+constexpr int kExitOk = 0;
+constexpr int kExitUnusable = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitIo = 3;
+
+/// One image to resect: where it came from, what was read, and (after solving) its outcome.
+struct Job {
+  std::string file;   ///< the file's name as given ("<stdin>" for -)
+  std::string image;  ///< the `photo` name; empty for a file without photo lines
+  int line = 0;       ///< the photo line
+  const resection::ObservationFile* data = nullptr;  ///< null when it could not be read
+  resection::ReadError error;                        ///< why not
+  Outcome out;
+  int exit = kExitOk;
+  /// "FILE" or "FILE, photo NAME": how the reports name the image.
+  std::string label() const { return image.empty() ? file : file + ", photo " + image; }
+};
+
+/// The files as read, and one job per image of them (the jobs point into `reads`).
+struct Inputs {
+  std::vector<resection::ImagesResult> reads;
+  std::vector<Job> jobs;
+  bool blocks = false;  ///< some file holds `photo` blocks
+  /// One image of a file without `photo` blocks: its report is not wrapped as one of many.
+  bool single() const { return jobs.size() == 1 && !blocks; }
+};
+
+/// Reads every file; each yields its images (one for a file without `photo` lines), or one job
+/// with the error when it cannot be read. `in` must not move while its jobs are in use.
+inline void read_inputs(const std::vector<std::string>& files, Inputs& in) {
+  in.reads.reserve(files.size());
+  for (const auto& f : files) {
+    const std::string name = f == "-" ? std::string("<stdin>") : f;
+    in.reads.push_back(f == "-" ? resection::read_images(std::cin, name)
+                                : resection::read_image_file(f));
+    const auto& r = in.reads.back();
+    if (!r.ok()) {
+      Job j;
+      j.file = name;
+      j.error = r.error;
+      j.exit = r.error.kind == resection::ReadError::Kind::io ? kExitIo : kExitBadInput;
+      in.jobs.push_back(std::move(j));
+      continue;
+    }
+    for (const auto& img : r.images) {
+      Job j;
+      j.file = name;
+      j.image = img.line > 0 ? img.name : std::string();
+      j.line = img.line;
+      in.blocks = in.blocks || img.line > 0;
+      if (img.read.ok()) {
+        j.data = &img.read.data;
+      } else {
+        j.error = img.read.error;
+        j.exit = kExitBadInput;
+      }
+      in.jobs.push_back(std::move(j));
+    }
+  }
+}
+
+/// Solves one image the way the settings say (plain, snooping or robust); sets job.exit.
+inline void solve_job(Job& job, const Settings& s) {
+  const auto& data = *job.data;
+  const auto& options = s.options;
+  Outcome& out = job.out;
+  // The reports compute each point's quality record while writing it (PointRecords).
+  resection::QualityOptions<double> qoptions = s.quality;
+  qoptions.store_points = false;
+  out.quality_options = qoptions;
+  if (s.snooping) {
+    out.mode = Outcome::Mode::snooping;
+    out.screening = data.approximation ? resection::data_snooping(data.problem, *data.approximation,
+                                                                  options, qoptions)
+                                       : resection::data_snooping(data.problem, options, qoptions);
+  } else if (!s.robust.empty()) {
+    out.mode = Outcome::Mode::robust;
+    resection::RobustOptions<double> ro;
+    ro.function =
+        s.robust == "huber" ? resection::RobustFunction::huber : resection::RobustFunction::danish;
+    out.robust = ro;
+    out.screening =
+        data.approximation
+            ? resection::robust_adjustment(data.problem, *data.approximation, options, qoptions, ro)
+            : resection::robust_adjustment(data.problem, options, qoptions, ro);
+  } else {
+    auto& sc = out.screening;
+    // Plain mode: the final problem is data.problem itself (final_problem_of(); no copy), and
+    // every point is kept (sc.kept left empty: final_index()).
+    sc.report = data.approximation ? resection::solve(data.problem, *data.approximation, options)
+                                   : resection::solve(data.problem, options);
+    sc.quality = resection::assess(data.problem, sc.report, qoptions);
+  }
+  const auto& report = out.screening.report;
+  if (report.status == resection::Status::invalid_input && out.screening.rejected.empty())
+    job.exit = kExitBadInput;
+  else
+    job.exit = report.usable() ? kExitOk : kExitUnusable;
+}
+
+/// A progress bar on stderr, redrawn every 50 images from any thread.
+class Progress {
+ public:
+  /// Shown only for many images and when stderr is a terminal.
+  explicit Progress(std::size_t total)
+      : total_(total), shown_(total > 300 && isatty(STDERR_FILENO) != 0) {}
+
+  /// One more image is done.
+  void step() {
+    const std::size_t d = ++done_;
+    if (!shown_ || (d % 50 != 0 && d != total_)) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (d <= drawn_) return;  // threads finish out of order: never go back
+    drawn_ = d;
+    const int w = int(40 * d / total_);
+    std::fprintf(stderr, "\rresect: [%-40.*s] %zu/%zu images", w,
+                 "########################################", d, total_);
+    if (d == total_) std::fputc('\n', stderr);
+  }
+
+ private:
+  std::size_t total_;
+  bool shown_;
+  std::atomic<std::size_t> done_{0};
+  std::mutex mutex_;
+  std::size_t drawn_ = 0;  ///< the count last drawn
+};
+
+/// Solves every readable image in s.jobs threads (the library's parallel_for()); the jobs keep
+/// the input order.
+inline void solve_all(std::vector<Job>& jobs, const Settings& s) {
+  Progress progress(jobs.size());
+  resection::parallel_for(jobs.size(), s.jobs == 0 ? resection::hardware_threads() : s.jobs,
+                          [&](std::size_t i) {
+                            if (jobs[i].data != nullptr) solve_job(jobs[i], s);
+                            progress.step();
+                          });
+}
+
+}  // namespace resect

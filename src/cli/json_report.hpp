@@ -1,0 +1,406 @@
+#pragma once
+// The JSON report of resect (docs/cli.md lists its keys): positions in metres, photo
+// coordinates and residuals in millimetres (and pixels where the input is in pixels), angles in
+// degrees, covariances in m² and rad².
+
+#include <cmath>
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <resection/io.hpp>
+#include <resection/resection.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "outcome.hpp"
+
+namespace resect {
+
+/// A parameter value in the JSON's units: metres for positions, degrees for angles.
+inline double report_units(int i, double v) {
+  return i < 3 ? v : resection::rad_to_deg(v);
+}
+
+/// A matrix as an array of rows.
+template <typename Derived>
+nlohmann::ordered_json rows_json(const Eigen::MatrixBase<Derived>& m) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(m(i, k));
+    a.push_back(row);
+  }
+  return a;
+}
+
+/// A 6-vector as {"X0": .., ...} in report units (m, degrees).
+inline nlohmann::ordered_json eop_json(const resection::Vector6<double>& v) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (int i = 0; i < 6; ++i) j[resection::eop_names[std::size_t(i)]] = report_units(i, v(i));
+  return j;
+}
+
+/// The orientation in other conventions (conventions.hpp): M (object → image, rows), its unit
+/// quaternion (w, x, y, z; w ≥ 0), OpenCV's rvec [rad] / tvec [m] and heading/pitch/roll
+/// [degrees], each with its a-posteriori and a-priori covariance (rad², m²) carried over by the
+/// Jacobian of the conversion.
+inline nlohmann::ordered_json rotation_json(const resection::Report<double>& r) {
+  using json = nlohmann::ordered_json;
+  const auto& e = r.estimate;
+  const auto& p = r.precision;
+  const auto q = resection::quaternion_of(e);
+  const auto cv = resection::to_opencv(e);
+  const bool post = p.covariance.allFinite();  // a posteriori: undefined without redundancy
+  json quat = {{"w", q.w()}, {"x", q.x()}, {"y", q.y()}, {"z", q.z()}};
+  quat["covariance"] =
+      post ? rows_json(resection::quaternion_covariance(e, p.covariance)) : json(nullptr);
+  quat["covariance_apriori"] = rows_json(resection::quaternion_covariance(e, p.covariance_apriori));
+  json opencv = {{"rvec", {cv.rvec(0), cv.rvec(1), cv.rvec(2)}},
+                 {"tvec", {cv.tvec(0), cv.tvec(1), cv.tvec(2)}},
+                 {"order", "rvec_x rvec_y rvec_z tvec_x tvec_y tvec_z"}};
+  opencv["covariance"] =
+      post ? rows_json(resection::opencv_covariance(e, p.covariance)) : json(nullptr);
+  opencv["covariance_apriori"] = rows_json(resection::opencv_covariance(e, p.covariance_apriori));
+  const auto h = resection::heading_pitch_roll(e);
+  const Eigen::Matrix3d ch = resection::heading_pitch_roll_covariance(e, p.covariance);
+  json hpr = {{"heading", resection::rad_to_deg(h.heading)},
+              {"pitch", resection::rad_to_deg(h.pitch)},
+              {"roll", resection::rad_to_deg(h.roll)}};
+  hpr["std"] = post ? json{{"heading", resection::rad_to_deg(std::sqrt(ch(0, 0)))},
+                           {"pitch", resection::rad_to_deg(std::sqrt(ch(1, 1)))},
+                           {"roll", resection::rad_to_deg(std::sqrt(ch(2, 2)))}}
+                    : json(nullptr);
+  hpr["covariance"] = post ? rows_json(ch) : json(nullptr);
+  hpr["covariance_apriori"] =
+      rows_json(resection::heading_pitch_roll_covariance(e, p.covariance_apriori));
+  hpr["definition"] =
+      "degrees; R_nb = P*M^T*P = Rz(heading)*Ry(pitch)*Rx(roll), body frame x forward = image +y, "
+      "y right = image +x, z down = viewing direction; navigation frame north-east-down with the "
+      "ground frame taken as east-north-up; P = [[0,1,0],[1,0,0],[0,0,-1]]; covariances in rad^2";
+  return json{{"M", rows_json(resection::rotation_matrix(e.omega, e.phi, e.kappa))},
+              {"quaternion", quat},
+              {"opencv", opencv},
+              {"heading_pitch_roll", hpr}};
+}
+
+/// The input, the start and the iterations: "status" to "history".
+inline void add_run_json(nlohmann::ordered_json& j, const std::string& name,
+                         const resection::ObservationFile& data,
+                         const resection::Report<double>& r) {
+  using json = nlohmann::ordered_json;
+  const auto& pb = data.problem;
+  j["status"] = resection::to_string(r.status);
+  j["message"] = r.message;
+  j["usable"] = r.usable();
+  j["input"] = {{"file", name},
+                {"f", pb.interior.f},
+                {"x0", pb.interior.x0},
+                {"y0", pb.interior.y0},
+                {"sigma", pb.sigma_given ? json::array({pb.image_sigma(0), pb.image_sigma(1)})
+                                         : json(nullptr)}};
+  j["relative_precision"] = r.relative_precision;
+  j["approximation"] =
+      data.approximation ? eop_json(data.approximation->to_vector()) : json(nullptr);
+  j["approximation_source"] = resection::to_string(r.approximation_source);
+  j["start"] = r.approximation.to_vector().allFinite() ? eop_json(r.approximation.to_vector())
+                                                       : json(nullptr);
+  j["iterations"] = r.iterations;
+  json hist = json::array();
+  for (const auto& it : r.history)
+    hist.push_back({{"iteration", it.number},
+                    {"correction", eop_json(it.correction)},
+                    {"vtpv_before", it.vtpv_before},
+                    {"vtpv_after", it.vtpv_after}});
+  j["history"] = hist;
+}
+
+/// The estimate and its precision, "eop" to "correlation_all": only when usable; otherwise null,
+/// with the iterate where the solver stopped in "last_iterate" (never to be taken as an answer).
+inline void add_estimate_json(nlohmann::ordered_json& j, const resection::Problem<double>& pb,
+                              const resection::Report<double>& r) {
+  using json = nlohmann::ordered_json;
+  const auto& p = r.precision;
+  const bool ok = r.usable();
+  j["eop"] = ok ? eop_json(r.estimate.to_vector()) : json(nullptr);
+  j["last_iterate"] = ok ? json(nullptr) : eop_json(r.estimate.to_vector());
+  j["std"] = ok ? eop_json(p.std_dev) : json(nullptr);
+  j["std_apriori"] = ok ? eop_json(p.std_dev_apriori) : json(nullptr);
+  j["sigma0_squared"] = ok ? json(p.sigma0_squared) : json(nullptr);
+  j["redundancy"] = p.redundancy;
+  j["num_observations"] = r.num_observations;
+  j["num_parameters"] = r.num_parameters;
+  j["vtpv"] = ok ? json(p.vtpv) : json(nullptr);
+  j["rcond"] = r.rcond;
+  j["covariance"] = ok && p.covariance.allFinite() ? rows_json(p.covariance) : json(nullptr);
+  j["covariance_apriori"] = ok ? rows_json(p.covariance_apriori) : json(nullptr);
+  j["correlation"] = ok ? rows_json(p.correlation) : json(nullptr);
+  j["rotation"] = ok ? rotation_json(r) : json(nullptr);
+  json alternatives = json::array();
+  for (const auto& alt : r.alternatives)
+    alternatives.push_back({{"eop", eop_json(alt.eop.to_vector())}, {"vtpv", alt.vtpv}});
+  j["alternatives"] = alternatives;
+  j["notes"] = r.notes;
+  // Interior orientation as used (adjusted when estimated), and the estimated ones' std devs.
+  const auto iov = r.interior.to_vector();
+  json iop = json::object(), std_iop = json::object();
+  for (int k = 0; k < resection::kNumIop; ++k) {
+    iop[resection::iop_names[std::size_t(k)]] = iov(k);
+    if (pb.estimate[std::size_t(k)])
+      std_iop[resection::iop_names[std::size_t(k)]] = ok ? json(r.iop_std_dev(k)) : json(nullptr);
+  }
+  j["iop"] = iop;
+  j["std_iop"] = std_iop;
+  json names = json::array();
+  for (int a : r.parameter_index) names.push_back(resection::theta_name(a));
+  j["parameters"] = names;
+  const auto all = [ok](const Eigen::MatrixXd& m) {
+    return ok && m.size() > 0 && m.allFinite() ? rows_json(m) : json(nullptr);
+  };
+  j["covariance_all"] = all(r.parameters.covariance);
+  j["correlation_all"] = all(r.parameters.correlation);
+}
+
+/// The check points' differences and their RMS; null without check points.
+inline nlohmann::ordered_json check_points_json(const resection::ObservationFile& data,
+                                                const resection::Report<double>& r) {
+  using json = nlohmann::ordered_json;
+  const auto& pb = data.problem;
+  if (pb.check_points.empty()) return nullptr;
+  const bool ok = r.usable();
+  json cps = json::array();
+  for (const auto& c : r.check_points) {
+    json o = {
+        {"id", pb.check_points[c.index].id}, {"dx", c.difference(0)}, {"dy", c.difference(1)}};
+    if (data.pixels) {
+      const Eigen::Vector2d px = data.pixels->pixel_difference(c.difference);
+      o["dx_px"] = px(0);
+      o["dy_px"] = px(1);
+    }
+    cps.push_back(std::move(o));
+  }
+  return {{"rms_x", ok ? json(r.check_rms(0)) : json(nullptr)},
+          {"rms_y", ok ? json(r.check_rms(1)) : json(nullptr)},
+          {"points", cps}};
+}
+
+/// The priors' residuals (m, degrees) and their test: "prior_residuals", "prior_test".
+inline void add_priors_json(nlohmann::ordered_json& j, const resection::Problem<double>& pb,
+                            const resection::Report<double>& r,
+                            const resection::Quality<double>& q) {
+  using json = nlohmann::ordered_json;
+  if (resection::num_priors(pb) == 0) {
+    j["prior_residuals"] = nullptr;
+    j["prior_test"] = nullptr;
+    return;
+  }
+  json pr = json::object(), w = json::object();
+  for (int k = 0; k < 6; ++k) {
+    const bool has = resection::has_prior(pb, k) && r.usable();
+    pr[resection::eop_names[std::size_t(k)]] =
+        has ? json(report_units(k, r.prior_residuals(k))) : json(nullptr);
+    w[resection::eop_names[std::size_t(k)]] =
+        has && q.computed ? json(q.prior.w(k)) : json(nullptr);
+  }
+  j["prior_residuals"] = pr;
+  j["prior_test"] = q.computed && q.prior.defined ? json{{"statistic", q.prior.statistic},
+                                                         {"dof", q.prior.dof},
+                                                         {"critical", q.prior.critical},
+                                                         {"passed", q.prior.passed},
+                                                         {"w", w}}
+                                                  : json(nullptr);
+}
+
+/// The global test, the test of the observations and the high correlations (null when the
+/// quality was not computed).
+inline void add_tests_json(nlohmann::ordered_json& j, const resection::Quality<double>& q) {
+  using json = nlohmann::ordered_json;
+  if (!q.computed) {
+    j["global_test"] = nullptr;
+    j["test"] = nullptr;
+    j["high_correlations"] = nullptr;
+    return;
+  }
+  j["global_test"] = {{"statistic", q.global.statistic}, {"dof", q.global.dof},
+                      {"lower", q.global.lower},         {"upper", q.global.upper},
+                      {"alpha", q.global.alpha},         {"passed", q.global.passed}};
+  j["test"] = {{"statistic", q.tau_test ? "tau" : "w"},
+               {"critical", q.critical},
+               {"alpha0", q.alpha0},
+               {"beta", q.beta},
+               {"delta0", q.delta0}};
+  json flags = json::array();
+  for (const auto& f : q.high_correlations)
+    flags.push_back(
+        {{"parameters", json::array({resection::theta_name(f.i), resection::theta_name(f.j)})},
+         {"rho", f.rho},
+         {"why", f.why}});
+  j["high_correlations"] = flags;
+}
+
+/// Data snooping or robust estimation ("screening", only then) and the points it rejected.
+inline void add_screening_json(nlohmann::ordered_json& j, const Outcome& out) {
+  using json = nlohmann::ordered_json;
+  const auto& sc = out.screening;
+  if (out.mode != Outcome::Mode::plain) {
+    j["screening"] = {
+        {"method", out.mode == Outcome::Mode::snooping
+                       ? std::string("snooping")
+                       : std::string("robust_") + resection::to_string(out.robust.function)},
+        {"message", sc.message},
+        {"refused", sc.refused},
+        {"rounds", sc.rounds}};
+  }
+  json rejected = json::array();
+  for (const auto& rej : sc.rejected)
+    rejected.push_back(
+        {{"id", rej.id}, {"coordinate", rej.coordinate == 0 ? "x" : "y"}, {"w", rej.statistic}});
+  j["rejected"] = rejected;
+}
+
+/// JSON keys of a weighted ground point's adjusted coordinates, residuals and std devs.
+inline const char* const kAdjustedKeys[3] = {"X_adjusted", "Y_adjusted", "Z_adjusted"};
+inline const char* const kResidualKeys[3] = {"vX", "vY", "vZ"};
+inline const char* const kStdKeys[3] = {"sX", "sY", "sZ"};
+
+/// The "points" array: every input point with what the final adjustment says of it.
+class PointsJson {
+ public:
+  using json = nlohmann::ordered_json;
+
+  PointsJson(const resection::ObservationFile& data, const Outcome& out)
+      : data_(data),
+        out_(out),
+        r_(out.screening.report),
+        ok_(r_.usable()),
+        idx_(final_index(out, data.problem.points.size())),
+        records_(data, out),
+        cam_(r_.estimate, r_.interior),
+        ground_of_(final_problem_of(data, out).points.size(), -1) {
+    for (std::size_t gi = 0; gi < r_.ground.size(); ++gi)
+      if (r_.ground[gi].index < ground_of_.size())
+        ground_of_[r_.ground[gi].index] = std::ptrdiff_t(gi);
+  }
+
+  /// Control points, then check and off points with their use (their differences are under
+  /// "check_points").
+  json all() const {
+    const auto& pb = data_.problem;
+    json pts = json::array();
+    for (std::size_t i = 0; i < pb.points.size(); ++i) pts.push_back(control(i));
+    for (const auto* list : {&pb.check_points, &data_.off_points})
+      for (const auto& pt : *list) {
+        json o = position(pt);
+        o["used"] = false;
+        o["use"] = list == &pb.check_points ? "check" : "off";
+        pts.push_back(std::move(o));
+      }
+    return pts;
+  }
+
+ private:
+  static json position(const resection::ControlPoint<double>& pt) {
+    return {{"id", pt.id},       {"line", pt.line},   {"x", pt.image(0)}, {"y", pt.image(1)},
+            {"X", pt.ground(0)}, {"Y", pt.ground(1)}, {"Z", pt.ground(2)}};
+  }
+
+  /// Input control point i; k = its index in the final adjustment when it was kept.
+  json control(std::size_t i) const {
+    json o = position(data_.problem.points[i]);
+    o["used"] = idx_[i] >= 0;
+    o["use"] = "control";
+    const bool kept = idx_[i] >= 0;
+    const std::size_t k = std::size_t(idx_[i]);
+    if (data_.pixels) {
+      const bool have = ok_ && kept && k < r_.residuals.size();
+      const Eigen::Vector2d px =
+          have ? data_.pixels->pixel_difference(r_.residuals[k]) : Eigen::Vector2d::Zero();
+      o["vx_px"] = have ? json(px(0)) : json(nullptr);
+      o["vy_px"] = have ? json(px(1)) : json(nullptr);
+    }
+    if (ok_ && kept && k < ground_of_.size() && ground_of_[k] >= 0) {
+      const auto& g = r_.ground[std::size_t(ground_of_[k])];
+      const std::pair<const char* const*, const Eigen::Vector3d*> fields[] = {
+          {kAdjustedKeys, &g.adjusted}, {kResidualKeys, &g.residual}, {kStdKeys, &g.std_dev}};
+      for (const auto& [keys, value] : fields)
+        for (int c = 0; c < 3; ++c) o[keys[c]] = (*value)(c);
+    }
+    add_residuals(o, i, kept, k);
+    add_tests(o, kept, k);
+    if (out_.mode == Outcome::Mode::robust)
+      o["weight"] =
+          out_.screening.weights.empty() ? json(nullptr) : json(out_.screening.weights[i]);
+    return o;
+  }
+
+  /// v = F(Xa) − Lb and the adjusted photo coordinates; for a removed point its misclosure
+  /// against the final orientation.
+  void add_residuals(json& o, std::size_t i, bool kept, std::size_t k) const {
+    if (ok_ && kept && k < r_.residuals.size()) {
+      const auto adjusted = r_.adjusted_observation(final_problem_of(data_, out_), k);
+      o["vx"] = r_.residuals[k](0);
+      o["vy"] = r_.residuals[k](1);
+      o["x_adjusted"] = adjusted(0);
+      o["y_adjusted"] = adjusted(1);
+    } else if (ok_) {
+      const auto& pt = data_.problem.points[i];
+      const Eigen::Vector2d v = cam_(pt.ground) - pt.image;
+      o["vx"] = v(0);
+      o["vy"] = v(1);
+      o["x_adjusted"] = nullptr;
+      o["y_adjusted"] = nullptr;
+    } else {
+      for (const char* key : {"vx", "vy", "x_adjusted", "y_adjusted"}) o[key] = nullptr;
+    }
+  }
+
+  /// Redundancy numbers, test statistics, MDB and external reliability of a kept point.
+  void add_tests(json& o, bool kept, std::size_t k) const {
+    if (!out_.screening.quality.computed || !kept) {
+      for (const char* key : {"r_x", "r_y", "w_x", "w_y", "tau_x", "tau_y", "mdb_x", "mdb_y",
+                              "external_x", "external_y", "external_max", "flagged"})
+        o[key] = nullptr;
+      return;
+    }
+    const auto pq = records_[k];
+    o["r_x"] = pq.redundancy(0);
+    o["r_y"] = pq.redundancy(1);
+    o["w_x"] = pq.w(0);
+    o["w_y"] = pq.w(1);
+    o["tau_x"] = pq.tau(0);
+    o["tau_y"] = pq.tau(1);
+    o["mdb_x"] = pq.mdb(0);
+    o["mdb_y"] = pq.mdb(1);
+    o["external_x"] = eop_json(pq.external.col(0));
+    o["external_y"] = eop_json(pq.external.col(1));
+    o["external_max"] = pq.external_max;
+    o["flagged"] = pq.flagged;
+  }
+
+  const resection::ObservationFile& data_;
+  const Outcome& out_;
+  const resection::Report<double>& r_;
+  bool ok_;
+  FinalIndex idx_;
+  PointRecords records_;
+  resection::Collinearity<double> cam_;
+  /// For each point of the final adjustment, its entry in r.ground (−1: none).
+  std::vector<std::ptrdiff_t> ground_of_;
+};
+
+/// The JSON report of one input (docs/cli.md lists its keys).
+inline nlohmann::ordered_json json_report(const std::string& name,
+                                          const resection::ObservationFile& data,
+                                          const Outcome& out) {
+  nlohmann::ordered_json j;
+  const auto& r = out.screening.report;
+  add_run_json(j, name, data, r);
+  add_estimate_json(j, data.problem, r);
+  j["check_points"] = check_points_json(data, r);
+  add_priors_json(j, data.problem, r, out.screening.quality);
+  add_tests_json(j, out.screening.quality);
+  add_screening_json(j, out);
+  j["points"] = PointsJson(data, out).all();
+  return j;
+}
+
+}  // namespace resect

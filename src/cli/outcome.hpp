@@ -1,0 +1,78 @@
+#pragma once
+// What resect computed for one input, and how its reports find a point's final index and
+// quality record.
+
+#include <cstddef>
+#include <optional>
+#include <resection/io.hpp>
+#include <resection/resection.hpp>
+#include <vector>
+
+namespace resect {
+
+/// What resect computed: the final adjustment (plain, after data snooping, or after robust
+/// estimation) of the points it kept, with its quality control.
+struct Outcome {
+  enum class Mode { plain, snooping, robust };
+  Mode mode = Mode::plain;
+  resection::RobustOptions<double> robust;  ///< used when mode == robust
+  /// For plain: all points kept (`kept` left empty: see final_index()), nothing rejected.
+  resection::Screening<double> screening;
+  /// The levels the quality was assessed with; its per-point records are not stored
+  /// (QualityOptions::store_points false) but computed while writing (PointRecords).
+  resection::QualityOptions<double> quality_options;
+};
+
+/// The problem of the final adjustment: the input's own in plain mode (not copied), the
+/// screened one otherwise.
+inline const resection::Problem<double>& final_problem_of(const resection::ObservationFile& data,
+                                                          const Outcome& out) {
+  return out.mode == Outcome::Mode::plain ? data.problem : out.screening.problem;
+}
+
+/// The quality records of the final adjustment's points: Quality::points when they were stored,
+/// else computed one at a time (resection::PointAssessor; the same values) — so that a report of
+/// 10⁶ points does not first write 176 MB of records to fresh memory. Use when
+/// out.screening.quality.computed.
+class PointRecords {
+ public:
+  PointRecords(const resection::ObservationFile& data, const Outcome& out)
+      : quality_(out.screening.quality) {
+    const auto& pb = final_problem_of(data, out);
+    if (quality_.computed && quality_.points.size() != pb.points.size())
+      assessor_.emplace(pb, out.screening.report, out.quality_options);
+  }
+  /// The record of point k of the final adjustment.
+  resection::PointQuality<double> operator[](std::size_t k) const {
+    return assessor_ ? assessor_->point(k) : quality_.points[k];
+  }
+
+ private:
+  const resection::Quality<double>& quality_;
+  std::optional<resection::PointAssessor<double>> assessor_;
+};
+
+/// For every input point, its index in the final adjustment, or −1 when it was removed; in
+/// plain mode the point's own index (all kept: no table is built).
+class FinalIndex {
+ public:
+  FinalIndex(const Outcome& out, std::size_t n) : plain_(out.mode == Outcome::Mode::plain) {
+    if (plain_) return;
+    index_.assign(n, -1);
+    for (std::size_t j = 0; j < out.screening.kept.size(); ++j)
+      index_[out.screening.kept[j]] = std::ptrdiff_t(j);
+  }
+  std::ptrdiff_t operator[](std::size_t i) const { return plain_ ? std::ptrdiff_t(i) : index_[i]; }
+
+ private:
+  bool plain_;
+  std::vector<std::ptrdiff_t> index_;
+};
+
+/// final_index(out, n)[i]: input point i's index in the final adjustment (−1: removed); n is the
+/// number of input points.
+inline FinalIndex final_index(const Outcome& out, std::size_t n) {
+  return FinalIndex(out, n);
+}
+
+}  // namespace resect

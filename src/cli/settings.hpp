@@ -1,0 +1,180 @@
+#pragma once
+// The command line of resect: every setting, the options that set it, and the help text.
+
+#include <CLI/CLI.hpp>
+#include <resection/resection.hpp>
+#include <string>
+#include <vector>
+
+#include "text.hpp"
+
+namespace resect {
+
+/// Everything the command line sets; the defaults are the library's.
+struct Settings {
+  std::vector<std::string> files;  ///< observation files; "-" is standard input
+  int jobs = 1;                    ///< threads solving the images (0: all cores)
+  bool json = false;               ///< one JSON object (or one line per image) instead of text
+  std::string csv_file;            ///< the point table as CSV; empty: none
+  std::string plot_file;           ///< the residual plot as SVG; empty: none
+  std::string angles = "deg";      ///< unit of the text report's angles: deg, gon, rad, dms
+  std::string lang = "en";         ///< language of the text report: en, pt
+  bool decimal_comma = false;      ///< decimal comma in the text report
+  bool check_only = false;         ///< read and validate, no adjustment
+  bool snooping = false;           ///< iterative data snooping
+  std::string robust;              ///< robust weight function (huber, danish); empty: none
+  resection::Options<double> options;
+  double tol_angle_deg = resection::rad_to_deg(options.angle_tolerance);  ///< [degrees]
+  resection::QualityOptions<double> quality;
+  // `resect simulate FILE`
+  CLI::App* simulate = nullptr;  ///< the subcommand; parsed() when it was given
+  std::string sim_file;
+  resection::SimulationOptions<double> sim_options;
+};
+
+/// The help text's description and examples.
+inline void describe(CLI::App& app) {
+  app.description(
+      "resect " RESECTION_VERSION_STRING
+      ": photogrammetric space resection by the parametric method (collinearity equations,\n"
+      "Gauss-Markov model La = F(Xa)). Reads observation files and prints, for every image, the\n"
+      "adjusted exterior orientation X0 Y0 Z0 omega phi kappa with its precision.");
+  app.footer(
+      "Examples:\n"
+      "  resect data/exercise.txt            the seven-point exercise, full report\n"
+      "  resect --json data/exercise.txt     the same as one JSON object\n"
+      "  resect - < data/exercise.txt        read standard input\n"
+      "  resect data/exercise_noapprox.txt   no approx line: a closed-form start is computed\n"
+      "  resect --snooping FILE              remove blunders one point at a time (w-test)\n"
+      "  resect --robust danish FILE         robust estimation, then a plain adjustment\n"
+      "  resect data/selfcal_pixels.txt      pixels, distortion, self-calibration, check points\n"
+      "  resect data/exercise_ground.txt     weighted ground control (sigma_ground)\n"
+      "  resect --check FILE                 read and validate the file only\n"
+      "  resect --csv points.csv FILE        also write the point table as CSV\n"
+      "  resect -j 2 flight.txt more/*.txt   many images (photo blocks, several files) in 2\n"
+      "                                      threads, then a summary table of all of them\n"
+      "  resect --plot res.svg flight.txt    residual plot of every image (SVG, one page each)\n"
+      "  resect --angles gon FILE            angles in gon (also rad, dms; JSON stays degrees)\n"
+      "  resect --lang pt --decimal-comma FILE  relatório em português, vírgula decimal\n"
+      "  resect simulate --runs 10000 FILE   how precise will it be? Monte-Carlo of its setup\n"
+      "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
+      "3 the file cannot be read.");
+}
+
+/// `resect simulate FILE`: predicted against empirical precision of the file's configuration.
+inline void add_simulate_command(CLI::App& app, Settings& s) {
+  s.simulate = app.add_subcommand(
+      "simulate",
+      "Monte-Carlo simulation of FILE's configuration: adjusts FILE, takes the result as the "
+      "truth, draws the noise its sigma (and sigma_ground, prior_sigma) say, adjusts every "
+      "realisation and prints the predicted against the empirical precision");
+  CLI::App* sim = s.simulate;
+  sim->add_option("FILE", s.sim_file, "observation file ('-' reads standard input)")->required();
+  sim->add_option("--runs", s.sim_options.runs, "noisy realisations")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 100000000));
+  sim->add_option("--seed", s.sim_options.seed, "seed of the generator")->capture_default_str();
+  sim->add_option("-j,--threads", s.sim_options.threads, "threads (0: all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.require_subcommand(0, 1);
+}
+
+/// What is written, and how: --json, --csv, --angles, --lang, --decimal-comma, --plot, --check.
+inline void add_output_options(CLI::App& app, Settings& s) {
+  app.add_flag("--json", s.json, "print one JSON object instead of the text report");
+  app.add_option("--csv", s.csv_file,
+                 "also write the point table of every image to this CSV file: image, id, x, y, "
+                 "vx, vy, r_x, r_y, w_x, w_y, mdb_x, mdb_y, use (mm)");
+  app.add_option("--angles", s.angles,
+                 "unit of the angles in the text report: deg (degrees, with ° ′ ″ beside the "
+                 "EOP), gon, rad or dms (° ′ ″); JSON always gives degrees")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"deg", "gon", "rad", "dms"}));
+  app.add_option("--lang", s.lang,
+                 "language of the text report: en, or pt (Portuguese, with the terms POE, POI, "
+                 "fotocoordenadas, ...); JSON and CSV do not change")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"en", "pt"}));
+  app.add_flag("--decimal-comma", s.decimal_comma,
+               "write the numbers of the text report with a decimal comma (153,010); JSON and "
+               "CSV keep the point");
+  app.add_option("--plot", s.plot_file,
+                 "also draw the residuals of every image into this SVG file: the image frame, "
+                 "each point with its id and residual vector (scaled, with a scale bar), "
+                 "coloured by |w|; one page per image");
+  app.add_flag("--check", s.check_only,
+               "read and validate the file only (no adjustment): report the first error, or "
+               "the number of points");
+}
+
+/// The stopping rule: --max-iterations, --tol-position, --tol-angle.
+inline void add_solver_options(CLI::App& app, Settings& s) {
+  app.add_option("--max-iterations", s.options.gauss_newton.max_iterations,
+                 "stop after this many iterations")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--tol-position", s.options.position_tolerance,
+                 "converged when every position correction is <= this [m]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--tol-angle", s.tol_angle_deg,
+                 "... and every angle correction is <= this [degrees]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+}
+
+/// Quality control and screening: --snooping, --robust, --alpha, --alpha0, --beta, --tau.
+inline void add_quality_options(CLI::App& app, Settings& s) {
+  app.add_flag("--snooping", s.snooping,
+               "iterative data snooping: remove the point with the largest |w| beyond the "
+               "critical value, adjust again, until none is left");
+  app.add_option("--robust", s.robust,
+                 "robust estimation (IRLS) with the weight function huber or danish, then a "
+                 "plain adjustment without the rejected points")
+      ->check(CLI::IsMember({"huber", "danish"}))
+      ->excludes(app.get_option("--snooping"));
+  app.add_option("--alpha", s.quality.alpha, "two-sided level of the global chi-square test")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-12, 0.5));
+  app.add_option("--alpha0", s.quality.alpha0, "two-sided level of each observation's test")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-12, 0.5));
+  app.add_option("--beta", s.quality.beta, "power for the minimal detectable bias")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 0.999999));
+  app.add_flag("--tau", s.quality.tau_test,
+               "test the observations with Pope's tau (a-posteriori sigma0) instead of "
+               "Baarda's w");
+}
+
+/// Every option of resect, in the order of the help text.
+inline void add_options(CLI::App& app, Settings& s) {
+  describe(app);
+  app.add_option("FILE", s.files,
+                 "observation files ('-' reads standard input); a file may hold several images, "
+                 "each in a block that starts with a line `photo NAME`");
+  app.add_option("-j,--jobs", s.jobs, "solve the images in this many threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  add_simulate_command(app, s);
+  add_output_options(app, s);
+  add_solver_options(app, s);
+  add_quality_options(app, s);
+  app.set_version_flag("--version", "resect " RESECTION_VERSION_STRING);
+}
+
+/// Applies the settings that are not the library's options: the angle tolerance in radians and
+/// the style of the text report.
+inline void apply(Settings& s) {
+  s.options.angle_tolerance = resection::deg_to_rad(s.tol_angle_deg);
+  auto& st = style();
+  st.angles = s.angles == "gon"   ? Style::Angles::gon
+              : s.angles == "rad" ? Style::Angles::rad
+              : s.angles == "dms" ? Style::Angles::dms
+                                  : Style::Angles::deg;
+  st.portuguese = s.lang == "pt";
+  st.decimal_comma = s.decimal_comma;
+}
+
+}  // namespace resect

@@ -1,0 +1,63 @@
+#pragma once
+// The summary table resect prints after the reports of several images.
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+#include <resection/resection.hpp>
+#include <string>
+#include <vector>
+
+#include "jobs.hpp"
+#include "lang_pt.hpp"
+
+namespace resect {
+
+/// One image's row: status, σ̂0, the EOP, the largest |w| or |τ|, the RMS of the check points.
+inline void print_summary_row(std::ostream& os, const Job& j, std::size_t width, int aw) {
+  const std::string name = pad_right(j.image.empty() ? j.file : j.image, width);
+  if (j.data == nullptr) {
+    os << "  " << name << " " << pad_right(tr("unreadable"), 24) << "  " << j.error.what() << "\n";
+    return;
+  }
+  const auto& r = j.out.screening.report;
+  const auto& q = j.out.screening.quality;
+  const std::string status = pad_right(tr(resection::to_string(r.status)), 24);
+  if (!r.usable()) {
+    os << "  " << name << " " << status << "\n";
+    return;
+  }
+  const auto& e = r.estimate;
+  const double s0 =
+      r.precision.redundancy > 0 ? std::sqrt(r.precision.sigma0_squared) : std::nan("");
+  const std::string check = r.check_points.empty()
+                                ? std::string("-")
+                                : fmt("%.4f %.4f", r.check_rms.x(), r.check_rms.y());
+  os << "  " << name << " " << status
+     << fmt(" %8.4f %14.4f %14.4f %11.4f", s0, e.position.x(), e.position.y(), e.position.z())
+     << " " << angle_field(e.omega, aw, 6) << " " << angle_field(e.phi, aw, 6) << " "
+     << angle_field(e.kappa, aw, 6)
+     << fmt(" %7.3f %15s\n", q.computed ? std::abs(q.worst_statistic) : std::nan(""),
+            check.c_str());
+}
+
+/// The table of all images, one row each in input order; angles in the --angles unit.
+inline void print_summary(std::ostream& os, const std::vector<Job>& all) {
+  int usable = 0;
+  for (const Job& j : all) usable += j.exit == kExitOk ? 1 : 0;
+  os << fmt(tr("\n==== Summary: %zu images, %d usable ====\n"), all.size(), usable);
+  os << fmt(
+      tr("  (σ̂0: a-posteriori std dev of unit weight; X0 Y0 Z0 [m]; ω φ κ [%s]; max |w|: the\n"
+         "  largest test statistic of a photo coordinate; check RMS x, y [mm])\n"),
+      angle_unit());
+  std::size_t width = 5;
+  for (const Job& j : all) width = std::max(width, (j.image.empty() ? j.file : j.image).size());
+  const int aw = style().angles == Style::Angles::dms ? 16 : 11;
+  os << "  " << pad_right(tr("image"), width) << " " << pad_right(tr("status"), 24)
+     << fmt(" %8s %14s %14s %11s", "σ̂0", "X0", "Y0", "Z0") << pad_left("ω", std::size_t(aw + 1))
+     << pad_left("φ", std::size_t(aw + 1)) << pad_left("κ", std::size_t(aw + 1))
+     << fmt(" %7s %15s\n", "max|w|", tr("check RMS"));
+  for (const Job& j : all) print_summary_row(os, j, width, aw);
+}
+
+}  // namespace resect

@@ -1,0 +1,523 @@
+#pragma once
+// The text report of resect: input, iterations, adjusted orientation, precision, residuals and
+// quality control. Positions in metres; photo coordinates and residuals in millimetres; angles
+// in the --angles unit (text.hpp).
+
+#include <cmath>
+#include <ostream>
+#include <resection/io.hpp>
+#include <resection/resection.hpp>
+#include <string>
+
+#include "lang_pt.hpp"
+#include "outcome.hpp"
+
+namespace resect {
+
+inline const char* const kSymbols[6] = {"X0", "Y0", "Z0", "ω ", "φ ", "κ "};
+
+/// Input lines of the general model (distortion, pixels, weighted ground, priors, fixed and
+/// estimated parameters); nothing for the plain collinearity model.
+inline void print_model_input(std::ostream& os, const resection::ObservationFile& data) {
+  const auto& pb = data.problem;
+  const auto& io = pb.interior;
+  if (io.distorted())
+    os << fmt(tr("  distortion                    K1 = %.6g, K2 = %.6g, K3 = %.6g, P1 = %.6g, "
+                 "P2 = %.6g, B1 = %.6g, B2 = %.6g\n"),
+              io.K1, io.K2, io.K3, io.P1, io.P2, io.B1, io.B2);
+  if (data.pixels)
+    os << fmt(tr("  pixel coordinates             image %g × %g px of %g mm; σ and rows in px\n"),
+              data.pixels->width, data.pixels->height, data.pixels->pixel_size);
+  int own_sigma = 0, weighted_ground = 0;
+  for (const auto& p : pb.points) {
+    own_sigma += !std::isnan(p.sigma(0)) || p.rho != 0;
+    weighted_ground += !resection::ground_fixed(pb, p);
+  }
+  if (own_sigma > 0) os << fmt(tr("  own std devs of (x, y)        %d point(s)\n"), own_sigma);
+  if (weighted_ground > 0)
+    os << fmt(tr("  weighted ground control       %d point(s); default σX σY σZ = %g %g %g m\n"),
+              weighted_ground, pb.ground_sigma(0), pb.ground_sigma(1), pb.ground_sigma(2));
+  if (resection::num_priors(pb) > 0) {
+    os << tr("  priors (± σ)                 ");
+    for (int j = 0; j < 6; ++j)
+      if (resection::has_prior(pb, j))
+        os << " " << resection::eop_names[std::size_t(j)] << " = "
+           << (j < 3 ? fmt("%.6g", pb.prior(j)) : angle_short(pb.prior(j), 6)) << " ± "
+           << (j < 3 ? fmt("%.3g m", pb.prior_sigma(j))
+                     : angle_short(pb.prior_sigma(j), 3) + angle_suffix());
+    os << "\n";
+  }
+  std::string fixed, estimated;
+  for (int j = 0; j < 6; ++j)
+    if (pb.fixed[std::size_t(j)]) fixed += std::string(" ") + resection::eop_names[std::size_t(j)];
+  for (int j = 0; j < resection::kNumIop; ++j)
+    if (pb.estimate[std::size_t(j)])
+      estimated += std::string(" ") + resection::iop_names[std::size_t(j)];
+  if (!fixed.empty()) os << tr("  fixed at the approximation   ") << fixed << "\n";
+  if (!estimated.empty()) os << tr("  self-calibration of          ") << estimated << "\n";
+  if (!pb.check_points.empty() || !data.off_points.empty())
+    os << fmt(tr("  check points                  %zu (not adjusted); points off: %zu\n"),
+              pb.check_points.size(), data.off_points.size());
+}
+
+/// The adjusted interior orientation and the correlations of all parameters (self-calibration).
+inline void print_interior(std::ostream& os, const resection::ObservationFile& data,
+                           const resection::Report<double>& r) {
+  const auto& pb = data.problem;
+  bool any = false;
+  for (bool e : pb.estimate) any = any || e;
+  if (!any) return;
+  os << tr("\nAdjusted interior orientation (± a-posteriori standard deviation; mm, mm⁻², ...)\n");
+  const auto v = r.interior.to_vector();
+  for (int k = 0; k < resection::kNumIop; ++k)
+    if (pb.estimate[std::size_t(k)])
+      os << fmt("  %-3s = %16.9g  ± %.4g\n", resection::iop_names[std::size_t(k)], v(k),
+                r.iop_std_dev(k));
+  os << tr("\nCorrelations of all adjusted parameters\n") << "      ";
+  for (int a : r.parameter_index) os << fmt(" %7s", resection::theta_name(a));
+  os << "\n";
+  for (std::size_t a = 0; a < r.parameter_index.size(); ++a) {
+    os << fmt("  %-5s", resection::theta_name(r.parameter_index[a]));
+    for (std::size_t b = 0; b < r.parameter_index.size(); ++b)
+      os << fmt(" %7.3f", r.parameters.correlation(Eigen::Index(a), Eigen::Index(b)));
+    os << "\n";
+  }
+}
+
+/// Weighted ground points: adjusted coordinates, residuals and standard deviations.
+inline void print_ground_points(std::ostream& os, const resection::ObservationFile& data,
+                                const Outcome& out) {
+  const auto& r = out.screening.report;
+  if (r.ground.empty()) return;
+  os << tr(
+      "\nWeighted ground points: adjusted [m], v = adjusted − observed [m], σ a posteriori [m]\n");
+  os << "  id                   X              Y            Z       vX      vY      vZ      σX"
+        "      σY      σZ\n";
+  for (const auto& g : r.ground) {
+    const auto& pt = final_problem_of(data, out).points[g.index];
+    os << fmt("  %-12s %14.4f %14.4f %12.4f %7.4f %7.4f %7.4f %7.4f %7.4f %7.4f\n", pt.id.c_str(),
+              g.adjusted(0), g.adjusted(1), g.adjusted(2), g.residual(0), g.residual(1),
+              g.residual(2), g.std_dev(0), g.std_dev(1), g.std_dev(2));
+  }
+}
+
+/// Check points: projected minus measured, and their RMS.
+inline void print_check_points(std::ostream& os, const resection::ObservationFile& data,
+                               const resection::Report<double>& r) {
+  if (r.check_points.empty()) return;
+  const auto& pb = data.problem;
+  os << tr("\nCheck points (not adjusted): d = projected − measured [mm]")
+     << (data.pixels ? tr(" and [px]") : "") << "\n";
+  for (const auto& c : r.check_points) {
+    os << fmt("  %-12s dx = %9.4f  dy = %9.4f", pb.check_points[c.index].id.c_str(),
+              c.difference(0), c.difference(1));
+    if (data.pixels) {
+      const Eigen::Vector2d px = data.pixels->pixel_difference(c.difference);
+      os << fmt("   (%.3f, %.3f) px", px(0), px(1));
+    }
+    os << "\n";
+  }
+  os << fmt(tr("  RMS: x %.4f mm, y %.4f mm over %zu check point(s)"), r.check_rms(0),
+            r.check_rms(1), r.check_points.size());
+  if (data.pixels)
+    os << fmt(" (%.3f px, %.3f px)", r.check_rms(0) / data.pixels->pixel_size,
+              r.check_rms(1) / data.pixels->pixel_size);
+  os << "\n";
+}
+
+/// The priors' residuals and their test against the image data.
+inline void print_priors(std::ostream& os, const resection::ObservationFile& data,
+                         const Outcome& out) {
+  const auto& pb = data.problem;
+  if (resection::num_priors(pb) == 0) return;
+  const auto& r = out.screening.report;
+  const auto& t = out.screening.quality.prior;
+  os << tr("\nPriors: v = adjusted − prior, w = v/σ_v\n");
+  for (int j = 0; j < 6; ++j)
+    if (resection::has_prior(pb, j))
+      os << fmt("  %-6s v = %s   w = %8.3f\n", resection::eop_names[std::size_t(j)],
+                (j < 3 ? fmt("%12.6f m", r.prior_residuals(j))
+                       : angle_field(r.prior_residuals(j), 12, 6) + " " + angle_unit())
+                    .c_str(),
+                t.w(j));
+  if (t.defined)
+    os << fmt(tr("  test of the priors against the image data: T = %.4f, χ²(%d) bound %.3f: %s\n"),
+              t.statistic, t.dof, t.critical,
+              t.passed ? tr("passed") : tr("FAILED (the prior disagrees with the image data)"));
+}
+
+/// The table of the quality control: per point r, w (or τ), ∇ and the external reliability (a
+/// removed point: its misclosure against the final orientation).
+inline void print_point_tests(std::ostream& os, const resection::ObservationFile& data,
+                              const Outcome& out) {
+  const auto& sc = out.screening;
+  const auto& q = sc.quality;
+  const auto& r = sc.report;
+  const auto& pb = data.problem;
+  const char* stat = q.tau_test ? "τ" : "w";
+  os << fmt("  id             r_x    r_y     %s_x     %s_y    ∇x [mm]  ∇y [mm]  ext [σ]%s\n", stat,
+            stat, out.mode == Outcome::Mode::robust ? tr("  weight") : "");
+  const auto idx = final_index(out, pb.points.size());
+  const resection::Collinearity<double> cam(r.estimate, r.interior);
+  const char* beyond = tr("  <- beyond critical");
+  const PointRecords records(data, out);
+  Row row(os);
+  for (std::size_t i = 0; i < pb.points.size(); ++i) {
+    const auto& pt = pb.points[i];
+    const std::string weight =
+        out.mode == Outcome::Mode::robust ? fmt("  %6.3f", sc.weights[i]) : std::string();
+    if (idx[i] < 0) {
+      const Eigen::Vector2d v = cam(pt.ground) - pt.image;
+      row.raw(fmt(tr("  %-12s  removed: v = (%.4f, %.4f) mm from the final orientation%s\n"),
+                  pt.id.c_str(), v(0), v(1), weight.c_str()));
+      continue;
+    }
+    const auto pq = records[std::size_t(idx[i])];
+    const auto& t = q.tau_test ? pq.tau : pq.w;
+    row.text(pt.id, 12, 2)
+        .num<6, 3>(pq.redundancy(0))
+        .num<6, 3>(pq.redundancy(1))
+        .num<8, 3>(t(0))
+        .num<8, 3>(t(1))
+        .num<9, 4>(pq.mdb(0))
+        .num<8, 4>(pq.mdb(1))
+        .num<8, 2>(pq.external_max)
+        .raw(weight)
+        .raw(pq.flagged ? beyond : "")
+        .end();
+  }
+  row.flush();
+  os << tr(
+      "  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
+      "undetected ∇ on a parameter, in units of its a-priori σ)\n");
+}
+
+/// What the tests found: the largest statistic or the flagged points, the high correlations.
+inline void print_findings(std::ostream& os, const resection::ObservationFile& data,
+                           const Outcome& out) {
+  const auto& q = out.screening.quality;
+  const char* stat = q.tau_test ? "τ" : "w";
+  const std::size_t flagged = q.num_flagged;
+  if (flagged == 0 && q.worst_point < 0)
+    os << tr(
+        "  no observation can be tested (every redundancy number is 0): a blunder would go "
+        "unnoticed\n");
+  else if (flagged == 0)
+    os << fmt(tr("  no observation beyond the critical value; the largest |%s| is %.3f (point %s, "
+                 "%s)\n"),
+              stat, std::fabs(q.worst_statistic),
+              final_problem_of(data, out).points[std::size_t(q.worst_point)].id.c_str(),
+              q.worst_coordinate == 0 ? "x" : "y");
+  else
+    os << fmt(tr("  %zu point(s) beyond the critical value: a blunder is likely; try --snooping or "
+                 "--robust\n"),
+              flagged);
+  for (const auto& f : q.high_correlations)
+    os << fmt(tr("  high correlation ρ(%s, %s) = %.4f: "), resection::theta_name(f.i),
+              resection::theta_name(f.j), f.rho)
+       << comma_text(tr(f.why.c_str())) << "\n";
+}
+
+/// Data snooping or robust estimation: what it did and the points it removed.
+inline void print_screening(std::ostream& os, const Outcome& out) {
+  const auto& sc = out.screening;
+  if (out.mode == Outcome::Mode::plain) return;
+  const bool snooping = out.mode == Outcome::Mode::snooping;
+  os << "\n"
+     << (snooping ? tr("Data snooping") : tr("Robust estimation")) << ": " << comma_text(sc.message)
+     << "\n";
+  for (const auto& rej : sc.rejected)
+    os << fmt(tr("  %s point %s: %s_%s = %.3f\n"), snooping ? tr("removed") : tr("rejected"),
+              rej.id.c_str(), snooping ? (sc.quality.tau_test ? "τ" : "w") : "v/σ",
+              rej.coordinate == 0 ? "x" : "y", rej.statistic);
+  if (out.mode == Outcome::Mode::robust)
+    os << fmt(tr("  weight function %s, c = %g (in units of σ)\n"),
+              resection::to_string(out.robust.function),
+              out.robust.function == resection::RobustFunction::huber ? out.robust.huber_c
+                                                                      : out.robust.danish_c);
+}
+
+/// The quality-control section: global test, points, flags, correlations, screening.
+inline void print_quality(std::ostream& os, const resection::ObservationFile& data,
+                          const Outcome& out) {
+  const auto& q = out.screening.quality;
+  os << tr("\nQuality control\n");
+  const auto& g = q.global;
+  if (g.defined)
+    os << fmt(tr("  global test: vᵀPv/σ0² = %.4f, χ²(%d) bounds at α = %g: [%.3f, %.3f]: %s\n"),
+              g.statistic, g.dof, g.alpha, g.lower, g.upper,
+              g.passed ? tr("passed") : tr("FAILED"));
+  else
+    os << tr("  global test: no redundancy, nothing to test\n");
+  os << fmt(tr("  %s-test of every observation: critical value %.3f (α0 = %g); minimal detectable "
+               "bias with δ0 = %.4f (β = %g)\n"),
+            q.tau_test ? tr("Pope's τ") : tr("Baarda's w"), q.critical, q.alpha0, q.delta0, q.beta);
+  print_point_tests(os, data, out);
+  print_findings(os, data, out);
+  print_screening(os, out);
+}
+
+/// The status line: the library's message in English; in Portuguese the status's own words
+/// (and the library's message after them when the adjustment is not usable).
+inline std::string status_text(const resection::Report<double>& r) {
+  if (!style().portuguese)
+    return r.usable() ? comma_text(r.message)
+                      : std::string(resection::to_string(r.status)) + ": " + comma_text(r.message);
+  std::string s = tr(resection::to_string(r.status));
+  if (r.usable()) return s + fmt(tr(" after %d iteration(s)"), r.iterations);
+  return s + " (" + resection::to_string(r.status) + "): " + comma_text(r.message);
+}
+
+/// Heading, pitch and roll (conventions.hpp) with their a-posteriori standard deviations.
+inline void print_heading_pitch_roll(std::ostream& os, const resection::Report<double>& r) {
+  const auto h = resection::heading_pitch_roll(r.estimate);
+  const Eigen::Matrix3d C =
+      resection::heading_pitch_roll_covariance(r.estimate, r.precision.covariance);
+  os << tr(
+      "\nHeading, pitch, roll (yaw-pitch-roll z-y-x of the camera as a vehicle: forward = "
+      "image +y,\n  right = image +x, down = the viewing direction; ground frame taken as "
+      "east-north-up)\n");
+  const char* names[3] = {tr("heading"), tr("pitch  "), tr("roll   ")};
+  const double v[3] = {h.heading, h.pitch, h.roll};
+  for (int i = 0; i < 3; ++i) {
+    const double sd = std::sqrt(C(i, i));
+    os << "  " << names[i] << " = "
+       << angle_field(v[i], style().angles == Style::Angles::dms ? 17 : 14, 7) << angle_suffix()
+       << "  ± " << (std::isfinite(sd) ? angle_field(sd, 9, 6) + angle_suffix() : std::string("-"))
+       << "\n";
+  }
+}
+
+/// The warning above everything when the global test fails.
+inline void print_global_warning(std::ostream& os, const Outcome& out) {
+  const auto& g = out.screening.quality.global;
+  if (!out.screening.quality.computed || !g.defined || g.passed) return;
+  os << fmt(tr("WARNING: the global test fails: vᵀPv/σ0² = %.4f is outside [%.3f, %.3f] "
+               "(χ²(%d), α = %g): %s\n\n"),
+            g.statistic, g.lower, g.upper, g.dof, g.alpha,
+            g.statistic > g.upper
+                ? tr("the residuals are larger than σ predicts (a blunder, or σ too small)")
+                : tr("the residuals are smaller than σ predicts (σ too large?)"));
+}
+
+/// The approximation the adjustment started from: where it came from, and its values.
+inline void print_approximation(std::ostream& os, const resection::Report<double>& r) {
+  const auto& a = r.approximation;
+  using Source = resection::ApproximationSource;
+  const char* source = r.approximation_source == Source::given ? tr("given")
+                       : r.approximation_source == Source::closed_form
+                           ? tr("closed-form start (P3P + RANSAC), none given")
+                       : r.approximation_source == Source::prior
+                           ? tr("the prior (none given)")
+                           : tr("closed-form start, after the given one failed");
+  os << fmt(tr("  approximation                 %s\n"), source);
+  if (!a.to_vector().allFinite()) return;
+  os << fmt("                                X0 = %.3f m, Y0 = %.3f m, Z0 = %.3f m,\n",
+            a.position(0), a.position(1), a.position(2));
+  os << "                                ω = " << angle_text(a.omega, 6)
+     << ", φ = " << angle_text(a.phi, 6) << ", κ = " << angle_text(a.kappa, 6) << "\n";
+}
+
+/// The stopping rule of the iteration.
+inline void print_stopping_rule(std::ostream& os, const resection::Problem<double>& pb,
+                                const resection::Options<double>& options) {
+  os << fmt(tr("  stopping rule                 |dX0|,|dY0|,|dZ0| <= %g m and |dω|,|dφ|,|dκ| <= %s "
+               "(at most %d iterations)\n\n"),
+            options.position_tolerance,
+            (style().angles == Style::Angles::dms
+                 ? dms(resection::rad_to_deg(options.angle_tolerance), 4)
+                 : fmt("%g", angle_number(options.angle_tolerance)) + angle_suffix())
+                .c_str(),
+            options.gauss_newton.max_iterations);
+  if (resection::num_unknowns(pb) > 0)
+    for (bool e : pb.estimate)
+      if (e) {
+        os << fmt(tr("  (interior parameters: each correction moves the image by <= %g mm)\n\n"),
+                  options.interior_tolerance);
+        break;
+      }
+}
+
+/// The input section: camera, a-priori precision, model, points, approximation, stopping rule.
+inline void print_input(std::ostream& os, const std::string& name,
+                        const resection::ObservationFile& data,
+                        const resection::Options<double>& options, const Outcome& out) {
+  const auto& r = out.screening.report;
+  const auto& pb = data.problem;
+  os << tr("Input: ") << name << "\n";
+  os << fmt(tr("  principal distance f          %.3f mm\n"), pb.interior.f);
+  os << fmt(tr("  principal point x0, y0        %.3f mm, %.3f mm\n"), pb.interior.x0,
+            pb.interior.y0);
+  if (pb.sigma_given)
+    os << fmt(tr("  a-priori std dev of (x, y)    σx = %.3f mm, σy = %.3f mm (σ0 = 1)\n"),
+              pb.image_sigma(0), pb.image_sigma(1));
+  else
+    os << tr(
+        "  a-priori std dev of (x, y)    none given: unit weights, the precision is relative\n");
+  print_model_input(os, data);
+  os << fmt(tr("  control points                %zu"), pb.points.size());
+  const std::size_t kept = final_problem_of(data, out).points.size();
+  if (kept != pb.points.size()) os << fmt(tr(", %zu after screening"), kept);
+  os << fmt(tr(" (n = %d observations, u = %d unknowns, redundancy r = %d)\n"), r.num_observations,
+            r.num_parameters, r.precision.redundancy);
+  print_approximation(os, r);
+  print_stopping_rule(os, pb, options);
+}
+
+/// The iteration table: the corrections and vᵀPv after each.
+inline void print_iterations(std::ostream& os, const resection::Report<double>& r) {
+  os << fmt(tr("Iterations: corrections dX0 dY0 dZ0 [m], dω dφ dκ [%s]; vᵀPv after each "
+               "correction\n"),
+            angle_unit());
+  const int aw = style().angles == Style::Angles::dms   ? 17  // width of an angle column
+                 : style().angles == Style::Angles::rad ? 15
+                                                        : 13;
+  os << "   k          dX0          dY0          dZ0" << pad_left("dω", std::size_t(aw + 1))
+     << pad_left("dφ", std::size_t(aw + 1)) << pad_left("dκ", std::size_t(aw + 1))
+     << "          vᵀPv\n";
+  if (!r.history.empty())
+    os << fmt("   0  %*.6f\n", 51 + 3 * (aw + 1), r.history.front().vtpv_before);
+  for (const auto& it : r.history) {
+    os << fmt("%4d", it.number);
+    for (int i = 0; i < 6; ++i)
+      os << (i < 3 ? fmt(" %12.6f", it.correction(i)) : " " + angle_field(it.correction(i), aw, 9));
+    os << fmt(" %13.6f\n", it.vtpv_after);
+  }
+}
+
+/// One adjusted angle with its standard deviation (or "(fixed)"); in degrees also in ° ′ ″.
+inline void print_adjusted_angle(std::ostream& os, int i, double value, double sd, bool fixed) {
+  const char* fixed_text = tr("(fixed)");
+  if (style().angles != Style::Angles::deg) {
+    const int ew = style().angles == Style::Angles::dms ? 17 : 14;  // width of an angle
+    os << "  " << kSymbols[i] << " = " << angle_field(value, ew, 7) << angle_suffix() << "  "
+       << (fixed ? std::string(fixed_text) : "± " + angle_field(sd, 9, 6) + angle_suffix()) << "\n";
+    return;
+  }
+  const double deg = resection::rad_to_deg(value), sd_deg = resection::rad_to_deg(sd);
+  if (fixed)
+    os << fmt("  %s = %14.7f° = %s  %s\n", kSymbols[i], deg, pad_left(dms(deg), 16).c_str(),
+              fixed_text);
+  else
+    os << fmt("  %s = %14.7f° = %s  ± %9.6f° = %s\n", kSymbols[i], deg,
+              pad_left(dms(deg), 16).c_str(), sd_deg, dms(sd_deg, 1).c_str());
+}
+
+/// The adjusted exterior orientation with its a-posteriori standard deviations, the interior
+/// parameters, the other minima found, and heading, pitch and roll.
+inline void print_orientation(std::ostream& os, const resection::ObservationFile& data,
+                              const resection::Report<double>& r) {
+  const auto& pb = data.problem;
+  const auto& p = r.precision;
+  const auto& e = r.estimate;
+  const double v[6] = {e.position(0), e.position(1), e.position(2), e.omega, e.phi, e.kappa};
+  os << tr("\nAdjusted exterior orientation (± a-posteriori standard deviation)\n");
+  for (int i = 0; i < 3; ++i)
+    os << (pb.fixed[std::size_t(i)]
+               ? fmt("  %s = %14.4f m          %s\n", kSymbols[i], v[i], tr("(fixed)"))
+               : fmt("  %s = %14.4f m          ± %9.4f m\n", kSymbols[i], v[i], p.std_dev(i)));
+  for (int i = 3; i < 6; ++i)
+    print_adjusted_angle(os, i, v[i], p.std_dev(i), pb.fixed[std::size_t(i)]);
+  print_interior(os, data, r);
+  for (std::size_t k = 0; k < r.alternatives.size(); ++k) {
+    const auto& alt = r.alternatives[k];
+    os << fmt(tr("  alternative %zu: X0 = %.4f m, Y0 = %.4f m, Z0 = %.4f m, ω = %s, φ = %s, "
+                 "κ = %s, vᵀPv = %.6g\n"),
+              k + 1, alt.eop.position(0), alt.eop.position(1), alt.eop.position(2),
+              angle_text(alt.eop.omega, 7).c_str(), angle_text(alt.eop.phi, 7).c_str(),
+              angle_text(alt.eop.kappa, 7).c_str(), alt.vtpv);
+  }
+  print_heading_pitch_roll(os, r);
+}
+
+/// Variance factor, standard deviations a posteriori and a priori, correlation matrix.
+inline void print_precision(std::ostream& os, const resection::Report<double>& r) {
+  const auto& p = r.precision;
+  os << tr("\nVariance factor\n");
+  os << fmt(tr("  vᵀPv = %.6f, redundancy r = n − u = %d\n"), p.vtpv, p.redundancy);
+  if (p.redundancy > 0)
+    os << fmt(tr("  σ̂0² = vᵀPv / r = %.6f (σ̂0 = %.6f)\n"), p.sigma0_squared,
+              std::sqrt(p.sigma0_squared));
+  else
+    os << tr("  σ̂0² undefined: no redundancy\n");
+
+  os << tr("\nStandard deviations\n");
+  os << tr("              a posteriori (σ̂0²·N⁻¹)    a priori (σ0²·N⁻¹, σ0 = 1)\n");
+  for (int i = 0; i < 6; ++i) {
+    if (i < 3) {
+      os << fmt("  %s [m]   %17.6f            %17.6f\n", kSymbols[i], p.std_dev(i),
+                p.std_dev_apriori(i));
+    } else {
+      os << "  " << kSymbols[i] << " [" << angle_unit() << "]"
+         << (style().angles == Style::Angles::deg ? "   " : " ") << angle_field(p.std_dev(i), 17, 6)
+         << "            " << angle_field(p.std_dev_apriori(i), 17, 6) << "\n";
+    }
+  }
+  if (r.relative_precision)
+    os << tr("  (no sigma given: the a-priori column assumes σ = 1 mm and is not meaningful)\n");
+
+  os << tr("\nCorrelation matrix\n") << "        X0       Y0       Z0       ω        φ        κ\n";
+  for (int i = 0; i < 6; ++i) {
+    os << "  " << kSymbols[i];
+    for (int j = 0; j < 6; ++j) os << fmt(" %8.4f", p.correlation(i, j));
+    os << "\n";
+  }
+}
+
+/// The residuals v = F(Xa) − Lb and the adjusted photo coordinates of the final adjustment's
+/// points [mm], and v in pixels when the input is in pixels.
+inline void print_residuals(std::ostream& os, const resection::ObservationFile& data,
+                            const Outcome& out) {
+  const auto& r = out.screening.report;
+  const auto& final_problem = final_problem_of(data, out);
+  os << tr("\nResiduals v = F(Xa) − Lb and adjusted photo coordinates [mm]")
+     << (data.pixels ? tr("; v in pixels (column, row)") : "") << "\n";
+  os << tr("  id                 x          y         vx         vy      x adj      y adj")
+     << (data.pixels ? "   vx [px]   vy [px]" : "") << "\n";
+  Row row(os);
+  for (std::size_t i = 0; i < final_problem.points.size(); ++i) {
+    const auto& pt = final_problem.points[i];
+    const auto& res = r.residuals[i];
+    const auto adjusted = r.adjusted_observation(final_problem, i);
+    row.text(pt.id, 12, 2)
+        .num<10, 3>(pt.image(0))
+        .num<10, 3>(pt.image(1))
+        .num<10, 4>(res(0))
+        .num<10, 4>(res(1))
+        .num<10, 4>(adjusted(0))
+        .num<10, 4>(adjusted(1));
+    if (data.pixels) {
+      const Eigen::Vector2d px = data.pixels->pixel_difference(res);
+      row.num<9, 3>(px(0)).num<9, 3>(px(1));
+    }
+    row.end();
+  }
+  row.flush();
+}
+
+/// The whole text report of one input.
+inline void print_text_report(std::ostream& os, const std::string& name,
+                              const resection::ObservationFile& data,
+                              const resection::Options<double>& options, const Outcome& out) {
+  const auto& r = out.screening.report;
+  os << "resect " << resection::version_string
+     << tr(" - space resection by the parametric method (Gauss-Markov, La = F(Xa))\n\n");
+  print_global_warning(os, out);
+  print_input(os, name, data, options, out);
+  print_iterations(os, r);
+  os << tr("\nStatus: ") << status_text(r) << "\n";
+  for (const auto& note : r.notes) os << tr("Note: ") << comma_text(note) << "\n";
+  if (!r.usable()) {
+    if (out.mode != Outcome::Mode::plain) os << comma_text(out.screening.message) << "\n";
+    return;
+  }
+  print_orientation(os, data, r);
+  print_precision(os, r);
+  print_residuals(os, data, out);
+  print_ground_points(os, data, out);
+  print_check_points(os, data, r);
+  print_priors(os, data, out);
+  print_quality(os, data, out);
+}
+
+}  // namespace resect
