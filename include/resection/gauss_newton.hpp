@@ -392,7 +392,14 @@ struct GaussNewtonSummary {
 };
 
 /// Runs Gauss–Newton from x0 until every |dx_i| ≤ tolerance(i) (absolute, in the parameters'
-/// units), or another stopping rule of `options` fires. Never throws on bad data.
+/// units), or another stopping rule of `options` fires: max_iterations corrections, vᵀPv
+/// growing in divergence_increases consecutive iterations, N singular, or a non-finite value.
+/// Never throws on bad data.
+///
+/// Longer than our ~80 lines on purpose: the loop reads as the textbook iteration (linearise,
+/// factorise, correct, test, relinearise) in one place. Splitting it into a class of steps
+/// moved the results by rounding (the compiler inlines and contracts the steps differently)
+/// and cost about 4 % on the exercise, for no gain in clarity.
 template <typename Model>
 GaussNewtonSummary<typename Model::Scalar, Model::kNumParams> gauss_newton(
     const Model& model, const Eigen::Matrix<typename Model::Scalar, Model::kNumParams, 1>& x0,

@@ -1,10 +1,12 @@
 // The translation unit clang-tidy checks (.clang-tidy, run by .ci/run): it includes every
 // library header and instantiates the public templates for double (and the basic ones for
 // float), so that the checks see the code users compile. It is an ordinary program (it solves
-// the seed's exercise every way the library offers), and clang-tidy compiles it: it cannot rot.
+// the seven-point exercise every way the library offers), and clang-tidy compiles it: it cannot
+// rot.
 
 #include <cstdio>
 #include <resection/io.hpp>
+#include <resection/opencv_camera.hpp>
 #include <resection/resection.hpp>
 
 namespace {

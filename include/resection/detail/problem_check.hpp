@@ -65,7 +65,8 @@ PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
       for (int i = 0; i < 3; ++i) sum_dd(i, j) += d(i) * d(j);
     }
     const Scalar e2 = e(0) * e(0) + e(1) * e(1);
-    extent2 = extent2 < e2 || !(e2 == e2) ? e2 : extent2;
+    using std::isnan;
+    extent2 = extent2 < e2 || isnan(e2) ? e2 : extent2;
     visit(p);
   }
   out.model = plain_points && plain_settings(problem) ? ModelKind::plain : ModelKind::general;
