@@ -4,9 +4,9 @@
 // weights (σx = σy in every benchmark scene, so the unweighted OpenCV solve has the same
 // minimum), and converted back to X0 Y0 Z0 ω φ κ. Built only when CMake finds them.
 //
-// OpenCV's camera frame: x right, y down, z forward. With M (object → image, the seed's) the
+// OpenCV's camera frame: x right, y down, z forward. With M (object → image, this library's) the
 // OpenCV rotation is R_cv = diag(1, −1, −1)·M, tvec = −R_cv·(C − g); the photo point (x, y) of
-// the seed's frame is the OpenCV pixel (x, −y) with fx = fy = f, cx = x0, cy = −y0.
+// the library's image frame is the OpenCV pixel (x, −y) with fx = fy = f, cx = x0, cy = −y0.
 
 #include <Eigen/Core>
 #include <memory>

@@ -1,6 +1,6 @@
 #pragma once
 // The benchmark's reference solution: Gauss–Newton in long double (x87, 64-bit mantissa), with
-// the seed's rotation matrix written out again, a central-difference Jacobian and the normal
+// the rotation matrix M = R(κ)R(φ)R(ω) written out again, a central-difference Jacobian and the normal
 // equations summed point by point; iterated until the correction stops shrinking. Independent of
 // the library's solver (it shares only the problem's data), so every solver's answer, resection's
 // included, is compared with it.
@@ -21,7 +21,7 @@ struct Pose {
   bool ok = false;
 };
 
-// x = x0 − f·(M(X − C))₁/(M(X − C))₃ with M = R(κ)R(φ)R(ω) of the seed, in long double.
+// x = x0 − f·(M(X − C))₁/(M(X − C))₃ with M = R(κ)R(φ)R(ω), in long double.
 inline Eigen::Matrix<LD, 2, 1> project_ld(const Vec6L& p, LD f, LD x0, LD y0,
                                           const Eigen::Matrix<LD, 3, 1>& X) {
   const LD so = std::sin(p(3)), co = std::cos(p(3)), sp = std::sin(p(4)), cp = std::cos(p(4)),

@@ -207,7 +207,7 @@ TEST_CASE("a scene with known distortion is solved back to the truth", "[distort
   CHECK((rc.estimate.position - s.truth.position).norm() < 1e-7);
 }
 
-TEST_CASE("the general path gives the seed's answer", "[solve]") {
+TEST_CASE("the general path gives the exercise's answer", "[solve]") {
   // Per-point σ equal to the global one sends the exercise through the general model.
   auto p = testdata::exercise_problem();
   for (auto& c : p.points) c.sigma << 0.40, 0.40;

@@ -121,7 +121,7 @@ TEST_CASE("a point straight below a nadir camera images at the principal point",
   const auto xy = resection::project(eo, io, Eigen::Vector3d(10, 20, 0));
   CHECK(xy(0) == Approx(0.5).margin(1e-15));
   CHECK(xy(1) == Approx(-0.25).margin(1e-15));
-  // x grows with X and y with Y for a nadir image with κ = 0 (the seed's axes): scale f/H.
+  // x grows with X and y with Y for a nadir image with κ = 0 (the library's axes): scale f/H.
   const auto east = resection::project(eo, io, Eigen::Vector3d(110, 20, 0));
   CHECK(east(0) == Approx(0.5 + 150.0 * 100 / 1000).epsilon(1e-14));
   const auto north = resection::project(eo, io, Eigen::Vector3d(10, 120, 0));

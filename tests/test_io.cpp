@@ -38,7 +38,7 @@ void expect_error(const std::string& text, int line, const std::string& words) {
 
 }  // namespace
 
-TEST_CASE("reads the seed's exercise", "[io]") {
+TEST_CASE("reads the seven-point exercise", "[io]") {
   const auto r = resection::read_observation_file(RESECTION_DATA_DIR "/exercise.txt");
   REQUIRE(r.ok());
   const auto& d = r.data;
@@ -62,7 +62,7 @@ TEST_CASE("reads the seed's exercise", "[io]") {
 
 TEST_CASE("decimal commas, tabs, CRLF, a byte-order mark and comments", "[io]") {
   const std::string text =
-      "\xEF\xBB\xBF# the seed's table, as printed\r\n"
+      "\xEF\xBB\xBF# the exercise's table, as printed\r\n"
       "f\t153,010\r\n"
       "pp 0,010 -0,020   # principal point\r\n"
       "sigma 0,40 0,30\r\n"

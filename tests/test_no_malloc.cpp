@@ -64,7 +64,7 @@ TEST_CASE("the counting allocator counts", "[no_malloc]") {
 
 #endif  // RESECTION_TEST_ASAN
 
-TEST_CASE("the seed's fixed-size adjustment makes no Eigen heap allocation",
+TEST_CASE("the plain model's fixed-size adjustment makes no Eigen heap allocation",
           "[gauss_newton][no_malloc]") {
   const auto problem = testdata::exercise_problem();
   const auto approx = testdata::exercise_approximation();
@@ -81,7 +81,7 @@ TEST_CASE("the seed's fixed-size adjustment makes no Eigen heap allocation",
 }
 
 // Under ASan only Eigen's check runs (the sanitizer owns operator new).
-TEST_CASE("solve_compact() of the seed's model makes no heap allocation at all",
+TEST_CASE("solve_compact() of the plain model makes no heap allocation at all",
           "[batch][no_malloc]") {
   const auto exercise = testdata::exercise_problem();
   const auto approx = testdata::exercise_approximation();

@@ -1,4 +1,4 @@
-// quality.hpp: redundancy numbers, w-test, MDB and external reliability on the seed's exercise
+// quality.hpp: redundancy numbers, w-test, MDB and external reliability on the seven-point exercise
 // (figures computed independently, issue 3) and on synthetic scenes; Qvv against a dense
 // computation; external reliability against re-solving with the bias applied; the false-alarm
 // rate of the w-test (Monte Carlo with fixed seeds).
@@ -239,7 +239,7 @@ bool same(const resection::PointQuality<double>& a, const resection::PointQualit
 
 TEST_CASE("PointAssessor gives assess()'s records one at a time; store_points = false keeps none",
           "[quality]") {
-  // Scenes of the fixed-size path (the seed's model, w and τ) and of the general one (weighted
+  // Scenes of the fixed-size path (the plain model, w and τ) and of the general one (weighted
   // ground points), each with a blunder so that some points are flagged.
   struct Case {
     const char* name;
@@ -252,8 +252,8 @@ TEST_CASE("PointAssessor gives assess()'s records one at a time; store_points = 
   {
     auto s = testdata::near_vertical(30, 11, 0.005);
     s.problem.points[7].image(1) += 0.2;  // 40σ
-    cases.push_back({"seed's model, w", s.problem, s.approximation, false, true});
-    cases.push_back({"seed's model, tau", s.problem, s.approximation, true, true});
+    cases.push_back({"plain model, w", s.problem, s.approximation, false, true});
+    cases.push_back({"plain model, tau", s.problem, s.approximation, true, true});
     s.problem.ground_sigma << 0.05, 0.05, 0.1;
     cases.push_back({"weighted ground points", s.problem, s.approximation, false, true});
   }

@@ -1,5 +1,5 @@
-// rotation.hpp: M = R(κ)R(φ)R(ω) entry by entry as the seed writes it, orthonormality, and the
-// derivatives against central differences and automatic differentiation.
+// rotation.hpp: M = R(κ)R(φ)R(ω) entry by entry as the source document writes it, orthonormality,
+// and the derivatives against central differences and automatic differentiation.
 
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
@@ -64,7 +64,7 @@ TEST_CASE("M at written-out angles", "[rotation]") {
   p90 << 0, 0, -1, 0, 1, 0, 1, 0, 0;
   CHECK_THAT(testdata::dense(resection::rotation_matrix(0.0, M_PI / 2, 0.0)),
              testdata::IsApprox(p90, 1e-15));
-  // The seed's matrix at ω = 10°, φ = 20°, κ = 30°, every entry from its printed formula.
+  // The matrix at ω = 10°, φ = 20°, κ = 30°, every entry from its printed formula.
   const double w = 10 * M_PI / 180, p = 20 * M_PI / 180, k = 30 * M_PI / 180;
   const double sw = std::sin(w), cw = std::cos(w), sp = std::sin(p), cp = std::cos(p),
                sk = std::sin(k), ck = std::cos(k);
@@ -182,7 +182,7 @@ TEST_CASE("conventions: OpenCV numbers written out by hand", "[conventions]") {
   S.diagonal() << 0, 0, 0, 1e-8, 4e-8, 9e-8;
   const auto Ca = resection::opencv_covariance(eo, S);
   CHECK(Ca(0, 0) == Approx(1e-8).epsilon(1e-6));
-  // The seed's R(ω) turns by −ω about x in the usual right-handed sense: M = R_x(−190°) =
+  // R(ω) turns by −ω about x in the usual right-handed sense: M = R_x(−190°) =
   // R_x(170°), whose quaternion is (cos 85°, sin 85°, 0, 0).
   const auto q = resection::quaternion_of(eo);
   CHECK(q.w() == Approx(std::cos(resection::deg_to_rad(85.0))).epsilon(1e-12));

@@ -1,4 +1,4 @@
-// solve.hpp: the seed's exercise against the independent 40-digit answer and against a second
+// solve.hpp: the seven-point exercise against the independent 40-digit answer and against a second
 // solver, synthetic truths, invariances (permutation, UTM-sized translation) and one test per
 // status.
 
@@ -38,7 +38,7 @@ reference::Result reference_solve(const resection::Problem<double>& p,
 
 }  // namespace
 
-TEST_CASE("the seed's exercise matches the independent 40-digit answer", "[solve][exercise]") {
+TEST_CASE("the seven-point exercise matches the independent 40-digit answer", "[solve][exercise]") {
   const auto problem = testdata::exercise_problem();
   const auto r = resection::solve(problem, testdata::exercise_approximation());
   REQUIRE(r.status == Status::converged);

@@ -1,18 +1,18 @@
 #pragma once
 /// \file collinearity.hpp
-/// The collinearity equations of the seed and their analytic 2×6 Jacobian.
+/// The collinearity equations and their analytic 2×6 Jacobian.
 ///
 /// With d = (X − X0, Y − Y0, Z − Z0) the ground point relative to the projection centre (ground
-/// frame, m) and Q = M·d (image frame, m), the seed's functional model La = F(Xa) is
+/// frame, m) and Q = M·d (image frame, m), the functional model La = F(Xa) is
 ///
 ///   x − x0 = −f·Qx/Qz,    y − y0 = −f·Qy/Qz            (x, y, x0, y0, f in mm)
 ///
-/// A point in front of the camera has Qz < 0. The Jacobian follows the seed's quotient rule,
+/// A point in front of the camera has Qz < 0. The Jacobian follows the quotient rule,
 ///
 ///   ∂x/∂p = −f·(Qz·∂Qx/∂p − Qx·∂Qz/∂p)/Qz²,   ∂y/∂p = −f·(Qz·∂Qy/∂p − Qy·∂Qz/∂p)/Qz²,
 ///
 /// with ∂Q/∂(X0, Y0, Z0) = −M, ∂Q/∂ω = ∂M/∂ω·d = (−m13·dY + m12·dZ, −m23·dY + m22·dZ,
-/// −m33·dY + m32·dZ), ∂Q/∂φ = ∂M/∂φ·d (the seed's written-out φ terms) and ∂Q/∂κ = (Qy, −Qx, 0).
+/// −m33·dY + m32·dZ), ∂Q/∂φ = ∂M/∂φ·d (the φ terms written out) and ∂Q/∂κ = (Qy, −Qx, 0).
 /// Units of the Jacobian: mm/m for the position columns, mm/rad for the angle columns.
 ///
 /// With lens distortion (InteriorOrientation, distortion.hpp) the photo point is x0 + u with

@@ -5,15 +5,15 @@
 /// analysis of solutions of the three point perspective pose estimation problem", IJCV 13 (1994).
 ///
 /// With unit bearings f_k of the three photo points in the image frame (f ∝ (x − x0, y − y0, −f),
-/// the seed's sign: a point in front has Qz < 0), the distances s_k from the projection centre
-/// satisfy s_j² + s_k² − 2·s_j·s_k·cos θ_jk = |P_j − P_k|². With u = s2/s1, v = s3/s1, eliminating
-/// s1 gives u = N(v)/D(v), N = b²(1 − v²) + (a² − c²)(1 + v² − 2v·cos β), D = 2b²(cos γ − v·cos α),
-/// and a quartic in v, b²N² − 2b²·cos γ·N·D + (b² − c²(1 + v² − 2v·cos β))·D² = 0, whose
-/// coefficients are formed here by polynomial products (no transcribed formulas). Each real
-/// root v > 0 with u > 0 gives s1 = b/√(1 + v² − 2v·cos β), the three points in the image frame
-/// Q_k = s_k·f_k, and the rotation and centre from the two triangles (Q_k = M·(P_k − C)).
-/// The quartic is solved by Ferrari's method (resolvent cubic by Cardano/Viète), each root
-/// polished by Newton's iteration.
+/// the sign of f of this library: a point in front has Qz < 0), the distances s_k from the
+/// projection centre satisfy s_j² + s_k² − 2·s_j·s_k·cos θ_jk = |P_j − P_k|². With u = s2/s1, v =
+/// s3/s1, eliminating s1 gives u = N(v)/D(v), N = b²(1 − v²) + (a² − c²)(1 + v² − 2v·cos β), D =
+/// 2b²(cos γ − v·cos α), and a quartic in v, b²N² − 2b²·cos γ·N·D + (b² − c²(1 + v² − 2v·cos β))·D²
+/// = 0, whose coefficients are formed here by polynomial products (no transcribed formulas). Each
+/// real root v > 0 with u > 0 gives s1 = b/√(1 + v² − 2v·cos β), the three points in the image
+/// frame Q_k = s_k·f_k, and the rotation and centre from the two triangles (Q_k = M·(P_k − C)). The
+/// quartic is solved by Ferrari's method (resolvent cubic by Cardano/Viète), each root polished by
+/// Newton's iteration.
 
 #include <Eigen/Core>
 #include <array>

@@ -31,7 +31,7 @@ function(resection_cli_test name)
   endif()
 endfunction()
 
-# The seed's exercise: the adjusted EOP with its precision (values of the 40-digit reference).
+# The seven-point exercise: the adjusted EOP with its precision (values of the 40-digit reference).
 resection_cli_test(exercise EXIT 0 ARGS "${_data}/exercise.txt"
   STDOUT "converged after [0-9]+ iterations.*X0 = +2429\\.3484 m +± +10\\.6189 m.*κ  = +30\\.0802019° = +30° 04′ 48\\.73″.*σ̂0² = vᵀPv / r = 0\\.557436.*X0 +1\\.0000 .* 0\\.9909 .*\n  4 +-14\\.876 +86\\.594 +-0\\.6765")
 resection_cli_test(exercise_json EXIT 0 ARGS --json "${_data}/exercise.txt"
@@ -152,7 +152,7 @@ foreach(_case IN LISTS _cases)
     STDERR "^resect: [^\n]*/${_name_re}:${CMAKE_MATCH_2}: [^\n]*${CMAKE_MATCH_3}")
 endforeach()
 
-# resect simulate (issue 7): the predicted σ of X0 is the a-priori one of the seed's answer,
+# resect simulate (issue 7): the predicted σ of X0 is the a-priori one of the exercise's answer,
 # 10.6189 m / σ̂0 = 10.6189 / √0.557436 = 14.2227 m; the empirical one must agree within 4 %.
 resection_cli_test(simulate EXIT 0 ARGS simulate --runs 4000 --seed 3 -j 2 "${_data}/exercise.txt"
   STDOUT "4000 noisy realisations \\(seed 3\\).*usable adjustments: 4000 of 4000.*\n  X0 +m +14\\.22[0-9]* +1[34]\\.[0-9]+ +(0\\.9[6-9]|1\\.0[0-4])[0-9]*.*mean σ̂0² = (0\\.9[5-9]|1\\.0[0-5])[0-9]* \\(expected 1; r = 8\\)")
@@ -165,7 +165,7 @@ resection_cli_test(simulate_runs EXIT 2 ARGS simulate --runs 1 "${_data}/exercis
 resection_cli_test(no_file EXIT 2 ARGS --json STDERR "FILE is required")
 
 # Many images (issue 8): photo blocks, several files, -j, JSON Lines, a broken image among good
-# ones. The numbers are the seed's (40-digit reference); `east` is the exercise moved 1000 m east
+# ones. The numbers are the exercise's (40-digit reference); `east` is the exercise moved 1000 m east
 # (X0 + 1000 m); `wide` has σ doubled, so σ̂0 halves (0.7466 / 2) and the EOP stay.
 resection_cli_test(flight EXIT 0 ARGS "${_data}/flight.txt"
   STDOUT "^==== Image 1 of 3: [^\n]*flight\\.txt, photo exercise \\(line 10\\) ====\n\n.*X0 = +2429\\.3484 m +± +10\\.6189 m.*==== Image 3 of 3: [^\n]*photo east \\(line 31\\).*==== Summary: 3 images, 3 usable ====.*\n  exercise +converged +0\\.7466 +2429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +2\\.103 +-\n  blunder +converged +[0-9.]+ .* 7\\.42[0-9] +-\n  east +converged +0\\.7466 +3429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +2\\.103 +-\n$")
@@ -195,12 +195,12 @@ add_test(NAME "cli: man page covers --help"
   COMMAND ${CMAKE_COMMAND} "-DRESECT=$<TARGET_FILE:resect>"
     "-DMAN=${PROJECT_SOURCE_DIR}/src/cli/resect.1" -P "${CMAKE_CURRENT_SOURCE_DIR}/man_page.cmake")
 
-# Other conventions in JSON (conventions.hpp): M and OpenCV's tvec from the seed's 40-digit answer
+# Other conventions in JSON (conventions.hpp): M and OpenCV's tvec from the exercise's 40-digit answer
 # (m11 = cos φ cos κ = 0.8653228, m12 = 0.5012025, tvec_x = −M row 1 · C = −4230.0786 m).
 resection_cli_test(rotation_json EXIT 0 ARGS --json "${_data}/exercise.txt"
   STDOUT "\"rotation\": {\n +\"M\": \\[\n +\\[\n +0\\.8653228[0-9]*,\n +0\\.5012024[0-9]*,.*\"quaternion\": {\n +\"w\": 0\\.96574[0-9]*,.*\"opencv\": {\n +\"rvec\": \\[.*\"tvec\": \\[\n +-4230\\.078[0-9]*,")
 
-# Heading, pitch, roll (conventions.hpp) of the seed's answer, computed independently from the
+# Heading, pitch, roll (conventions.hpp) of the exercise's answer, computed independently from the
 # 40-digit reference's ω φ κ by the axes of M: the image's +y axis is row 2 of M in east-north-up,
 # so heading = atan2(m21, m22) = 329.9198026°, pitch = asin(m23) = 0.1140944°, and roll =
 # atan2(−m13, m33) = −0.2024218°.
@@ -209,7 +209,7 @@ resection_cli_test(heading_pitch_roll EXIT 0 ARGS "${_data}/exercise.txt"
 resection_cli_test(heading_pitch_roll_json EXIT 0 ARGS --json "${_data}/exercise.txt"
   STDOUT "\"heading_pitch_roll\": {\n +\"heading\": 329\\.91980[0-9]*,\n +\"pitch\": 0\\.11409[0-9]*,\n +\"roll\": -0\\.20242[0-9]*,\n +\"std\": {\n +\"heading\": 0\\.0845[0-9]*,.*\"definition\": \"degrees; R_nb = P\\*M\\^T\\*P")
 
-# --angles: the seed's answer (κ = 30.0802019°, ω = 0.2001848°) in gon (× 400/360), radians
+# --angles: the exercise's answer (κ = 30.0802019°, ω = 0.2001848°) in gon (× 400/360), radians
 # (× π/180) and ° ′ ″ (0.0802019° = 4′ 48.727″).
 resection_cli_test(angles_gon EXIT 0 ARGS --angles gon "${_data}/exercise.txt"
   STDOUT "dω dφ dκ \\[gon\\].*ω  = +0\\.222427[56] gon  ± .*κ  = +33\\.422446[67] gon  ± .*ω  \\[gon\\] +0\\.3293[0-9]+.*\n  exercise|\n  κ  \\[gon\\]")
@@ -223,7 +223,7 @@ resection_cli_test(angles_bad EXIT 2 ARGS --angles grad "${_data}/exercise.txt" 
 resection_cli_test(angles_json_degrees EXIT 0 ARGS --json --angles gon "${_data}/exercise.txt"
   STDOUT "\"eop\": {[^}]*\"kappa\": 30\\.0802019[0-9]*")
 
-# --lang pt and --decimal-comma: the seed's answer in the seed's terms with decimal commas;
+# --lang pt and --decimal-comma: the exercise's answer in Portuguese terms with decimal commas;
 # RESECT_STRICT_LANG makes resect name on stderr any text that has no Portuguese translation.
 set(_strict "RESECT_STRICT_LANG=1")
 resection_cli_test(portuguese EXIT 0 ENV "${_strict}" STDERR "^$"

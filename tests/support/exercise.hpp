@@ -1,5 +1,5 @@
 #pragma once
-// The seed's exercise (../shared/seeds/000_1671783ceac59ef2.txt) and its answer computed
+// The seven-point exercise of "Ressecção – Método paramétrico" and its answer computed
 // independently by a 40-digit Gauss–Newton (the numbers quoted in issue 2), for the tests.
 
 #include <resection/observations.hpp>

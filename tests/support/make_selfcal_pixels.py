@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes data/selfcal_pixels.txt: a synthetic close-range image (known truth) in pixels,
 with lens distortion, for self-calibration of f x0 y0 K1 and check points. Pure Python, written
-independently of the library: M = R(kappa) R(phi) R(omega) as in the seed, the ideal point
+independently of the library: M = R(kappa) R(phi) R(omega), the ideal point
 p = -f (Qx, Qy)/Qz and the observed point u solving u + Delta(u) = p by fixed-point iteration.
 Usage: python3 tests/support/make_selfcal_pixels.py > data/selfcal_pixels.txt"""
 import math
@@ -15,7 +15,7 @@ SIGMA_PX = 0.3
 
 def rotation(o, p, k):
     co, so, cp, sp, ck, sk = math.cos(o), math.sin(o), math.cos(p), math.sin(p), math.cos(k), math.sin(k)
-    # The seed's M = R(kappa) R(phi) R(omega), written out.
+    # M = R(kappa) R(phi) R(omega), written out.
     return [[cp * ck, co * sk + so * sp * ck, so * sk - co * sp * ck],
             [-cp * sk, co * ck - so * sp * sk, so * ck + co * sp * sk],
             [sp, -so * cp, co * cp]]
