@@ -73,3 +73,7 @@ foreach(mode IN ITEMS library header_only)
   set_tests_properties("example: README library program (${mode})" PROPERTIES
     PASS_REGULAR_EXPRESSION "X0 = 2429\\.348 m ± 10\\.619 m, kappa = 30\\.080202 deg")
 endforeach()
+add_test(NAME "example: README shows example_readme.cpp"
+  COMMAND ${CMAKE_COMMAND} "-DREADME=${PROJECT_SOURCE_DIR}/README.md"
+    "-DEXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/example_readme.cpp"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake")
