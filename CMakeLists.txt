@@ -119,4 +119,9 @@ if(RESECTION_INSTALL)
   install(FILES "${CMAKE_CURRENT_BINARY_DIR}/resectionConfig.cmake"
                 "${CMAKE_CURRENT_BINARY_DIR}/resectionConfigVersion.cmake"
           DESTINATION "${RESECTION_CMAKE_DIR}")
+  # The documentation (share/doc/resection): what the man page refers to, and the licence.
+  install(FILES README.md LICENSE CHANGELOG.md DESTINATION "${CMAKE_INSTALL_DOCDIR}")
+  install(DIRECTORY docs/ DESTINATION "${CMAKE_INSTALL_DOCDIR}/docs")
+  install(FILES data/exercise.txt data/exercise_noapprox.txt data/flight.txt
+          DESTINATION "${CMAKE_INSTALL_DOCDIR}/examples")
 endif()

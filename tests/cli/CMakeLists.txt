@@ -191,9 +191,10 @@ resection_cli_test(csv_images EXIT 0 ARGS --snooping --csv "${_csv2}" "${_data}/
   OUTFILE "${_csv2}" OUTFILE_MATCH ",7,17\\.817,-77\\.461,[-0-9.e]+,[-0-9.e]+,,,,,,,check\n.*\nblunder,3,-11\\.803,58\\.601,-3\\.[0-9]+,[-0-9.e]+,,,,,,,removed\n.*\neast,7,17\\.817,[^\n]*,control\n$")
 
 # The man page names every option that --help lists (so that the two cannot drift apart).
-add_test(NAME "cli: man page covers --help"
+add_test(NAME "cli: man page covers --help and the file format"
   COMMAND ${CMAKE_COMMAND} "-DRESECT=$<TARGET_FILE:resect>"
-    "-DMAN=${PROJECT_SOURCE_DIR}/src/cli/resect.1" -P "${CMAKE_CURRENT_SOURCE_DIR}/man_page.cmake")
+    "-DMAN=${PROJECT_SOURCE_DIR}/src/cli/resect.1"
+    "-DKEYWORDS=${PROJECT_SOURCE_DIR}/include/resection/io/keywords.hpp" -P "${CMAKE_CURRENT_SOURCE_DIR}/man_page.cmake")
 
 # Other conventions in JSON (conventions.hpp): M and OpenCV's tvec from the exercise's 40-digit answer
 # (m11 = cos φ cos κ = 0.8653228, m12 = 0.5012025, tvec_x = −M row 1 · C = −4230.0786 m).

@@ -17,6 +17,13 @@ if(MODE STREQUAL "find_package")
   if(NOT EXISTS "${WORK_DIR}/stage/share/cmake/resection/resectionConfigVersion.cmake")
     message(FATAL_ERROR "no resectionConfigVersion.cmake in the staged install")
   endif()
+  # The documentation the man page names (share/doc/resection), the licence with it.
+  foreach(doc README.md LICENSE CHANGELOG.md docs/file-format.md docs/model.md docs/cli.md
+              examples/exercise.txt)
+    if(NOT EXISTS "${WORK_DIR}/stage/share/doc/resection/${doc}")
+      message(FATAL_ERROR "no share/doc/resection/${doc} in the staged install")
+    endif()
+  endforeach()
 endif()
 
 foreach(mode ${MODE})
