@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <resection/quality.hpp>
 #include <resection/statistics.hpp>
@@ -308,4 +309,60 @@ TEST_CASE("PointAssessor gives assess()'s records one at a time; store_points = 
     resection::Report<double> unusable;
     CHECK_FALSE(resection::PointAssessor<double>(problem, unusable).valid());
   }
+}
+
+// Issue 23: without an a-priori σ no test may compare with a σ nobody gave. The exercise with
+// unit weights (σ = 1 mm implied) against the same exercise with σ = 0.40 mm: the estimate is
+// the same; τ = v/(σ̂0·√Qvv) does not depend on the scale of the weights, so it must equal the
+// τ of the σ-given adjustment; ∇ = δ0·σ̂0·σ/√r must be the σ-given ∇ (δ0·0.40/√r) times the
+// reference's σ̂0 = √0.557436 = 0.746617 (σ̂0 of unit weights = 0.40 mm · 0.746617).
+TEST_CASE("without sigma: no global test, Pope's tau, the MDB from the data's own sigma0",
+          "[quality]") {
+  const auto given = testdata::exercise_problem();
+  auto unit = given;
+  unit.sigma_given = false;
+  unit.image_sigma << 1.0, 1.0;
+  const auto rg = resection::solve(given, testdata::exercise_approximation());
+  const auto ru = resection::solve(unit, testdata::exercise_approximation());
+  REQUIRE(rg.usable());
+  REQUIRE(ru.usable());
+  CHECK(ru.relative_precision);
+  CHECK_FALSE(rg.relative_precision);
+  resection::QualityOptions<double> tau;
+  tau.tau_test = true;
+  const auto qg = resection::assess(given, rg, tau);
+  const auto qu = resection::assess(unit, ru);  // tau_test not asked: taken anyway
+  REQUIRE(qu.computed);
+  CHECK_FALSE(qu.global.defined);
+  CHECK(qu.global.relative);
+  CHECK(std::isnan(qu.global.statistic));
+  CHECK(qg.global.defined);
+  CHECK(qu.tau_test);
+  CHECK_THAT(qu.critical, WithinRel(double(resection::stats::tau_critical(8, 0.001)), 1e-12));
+  const double s0 = std::sqrt(testdata::Reference::sigma0_squared);
+  for (std::size_t i = 0; i < 7; ++i)
+    for (int k = 0; k < 2; ++k) {
+      CHECK_THAT(qu.points[i].tau(k), WithinAbs(qg.points[i].tau(k), 1e-6));
+      CHECK_THAT(qu.points[i].mdb(k), WithinRel(qg.points[i].mdb(k) * s0, 1e-5));
+    }
+  CHECK_THAT(qu.points[0].external_max, WithinRel(qg.points[0].external_max, 1e-6));
+  CHECK(qu.worst_statistic == qu.points[std::size_t(qu.worst_point)].tau(qu.worst_coordinate));
+}
+
+// Every point with its own σ (sx sy columns) and no `sigma` keyword: the weights are absolute,
+// so the global test is made, with the reference's vᵀPv = 4.459490 for σ = 0.40 mm.
+TEST_CASE("every point with its own sigma is not a relative precision", "[quality]") {
+  auto problem = testdata::exercise_problem();
+  problem.sigma_given = false;
+  problem.image_sigma << 1.0, 1.0;
+  for (auto& p : problem.points) p.sigma << 0.40, 0.40;
+  const auto report = resection::solve(problem, testdata::exercise_approximation());
+  REQUIRE(report.usable());
+  CHECK_FALSE(report.relative_precision);
+  const auto q = resection::assess(problem, report);
+  CHECK(q.global.defined);
+  CHECK_FALSE(q.tau_test);
+  CHECK_THAT(q.global.statistic, WithinRel(testdata::Reference::vtpv, 1e-6));
+  problem.points[3].sigma.setConstant(std::numeric_limits<double>::quiet_NaN());  // one without
+  CHECK(resection::solve(problem, testdata::exercise_approximation()).relative_precision);
 }

@@ -48,7 +48,9 @@ struct QualityOptions {
   Scalar alpha0 = Scalar(0.001);
   /// Power of the w-test against the minimal detectable bias: δ0 = z(1 − α0/2) + z(β).
   Scalar beta = Scalar(0.80);
-  /// Flag with Pope's τ = v/(σ̂0·√Qvv) against τ_crit(r, α0) instead of Baarda's w.
+  /// Flag with Pope's τ = v/(σ̂0·√Qvv) against τ_crit(r, α0) instead of Baarda's w. Without an
+  /// a-priori σ (Solution::relative_precision) τ is used whatever this says: w = v/(σ0·√Qvv)
+  /// would test against a σ nobody gave.
   bool tau_test = false;
   /// Correlations with |ρ| above this are flagged.
   Scalar correlation_limit = Scalar(0.9);
@@ -67,8 +69,12 @@ struct GlobalTest {
   Scalar lower = detail::not_computed<Scalar>();      ///< χ²(dof; α/2)
   Scalar upper = detail::not_computed<Scalar>();      ///< χ²(dof; 1 − α/2)
   Scalar alpha = detail::not_computed<Scalar>();      ///< two-sided level
-  bool defined = false;                               ///< false when dof = 0: nothing to test
-  bool passed = false;                                ///< lower ≤ statistic ≤ upper
+  /// false when dof = 0 (nothing to test) or the precision is relative (no a-priori σ, so vᵀPv
+  /// has no expected value to be tested against): statistic, lower and upper are then NaN.
+  bool defined = false;
+  bool relative =
+      false;  ///< not made because no a-priori σ was given (Solution::relative_precision)
+  bool passed = false;  ///< lower ≤ statistic ≤ upper
 };
 
 /// Statistics of one point's two observations (x, y). NaN until computed.
@@ -152,6 +158,8 @@ class PointAssessor {
   bool valid() const { return valid_; }
   Scalar delta0() const { return delta0_; }      ///< z(1 − α0/2) + z(β)
   Scalar critical() const { return critical_; }  ///< z(1 − α0/2), or τ_crit(r, α0)
+  /// Whether the flags use τ: QualityOptions::tau_test, or a relative precision.
+  bool tau_test() const { return options_.tau_test; }
 
   /// The statistics of point i of the problem (i < number of points; valid() must be true).
   PointQuality<Scalar> point(std::size_t i) const { return compute<true>(i); }
@@ -180,7 +188,9 @@ class PointAssessor {
   std::unique_ptr<detail::GeneralModel<Scalar>> model_;  // else: its design blocks
   Matrix6<Scalar> Q6_;                                   // Q of the fixed-size path
   Collinearity<Scalar> cam_;
-  Vector2<Scalar> var_;                   // σx², σy²
+  Vector2<Scalar> var_;  // σx², σy²
+  // the σ² of the minimal detectable bias per unit of var_: 1, or σ̂0² without an a-priori σ
+  Scalar mdb_scale2_;
   std::array<bool, kNumEop> adjusted_{};  // the exterior parameters in x
   Scalar delta0_, critical_, sigma0_hat_;
 };

@@ -225,7 +225,9 @@ struct Solution {
   /// Index of the point a failure concerns (numerical_failure, point_behind_camera,
   /// invalid_input), else −1.
   std::ptrdiff_t point = -1;
-  /// True when the weights were unit weights (no σ given): only σ̂0²·N⁻¹ is meaningful.
+  /// True when photo coordinates had unit weights (no `sigma`, and not every point with its own
+  /// σ): only σ̂0²·N⁻¹ is meaningful; assess() then makes no global test and tests the
+  /// observations by Pope's τ.
   bool relative_precision = false;
   /// Where the start of the adjustment came from, and the start itself.
   ApproximationSource approximation_source = ApproximationSource::given;

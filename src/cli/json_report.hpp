@@ -222,7 +222,8 @@ inline void add_tests_json(nlohmann::ordered_json& j, const resection::Quality<d
   }
   j["global_test"] = {{"statistic", q.global.statistic}, {"dof", q.global.dof},
                       {"lower", q.global.lower},         {"upper", q.global.upper},
-                      {"alpha", q.global.alpha},         {"passed", q.global.passed}};
+                      {"alpha", q.global.alpha},         {"passed", q.global.passed},
+                      {"defined", q.global.defined},     {"relative", q.global.relative}};
   j["test"] = {{"statistic", q.tau_test ? "tau" : "w"},
                {"critical", q.critical},
                {"alpha0", q.alpha0},

@@ -55,6 +55,10 @@ inline const char* const kPortuguese[][2] = {
     {"FAILED", "REPROVADO"},
     {"  global test: no redundancy, nothing to test\n",
      "  teste global: sem redundância, nada a testar\n"},
+    {"  global test: not made: no a-priori σ was given (`sigma`), so vᵀPv has no expected "
+     "value; the observations are tested by τ, with the data's own σ̂0\n",
+     "  teste global: não realizado: nenhum σ a priori foi dado (`sigma`), então vᵀPv não tem "
+     "valor esperado; as observações são testadas por τ, com o σ̂0 dos próprios dados\n"},
     {"  %s-test of every observation: critical value %.3f (α0 = %g); minimal detectable bias with "
      "δ0 = %.4f (β = %g)\n",
      "  teste %s de cada observação: valor crítico %.3f (α0 = %g); mínimo erro detectável com δ0 = "
@@ -69,6 +73,11 @@ inline const char* const kPortuguese[][2] = {
      "undetected ∇ on a parameter, in units of its a-priori σ)\n",
      "  (r: número de redundância; ∇: mínimo erro detectável; ext: o maior efeito de um ∇ não "
      "detectado sobre um parâmetro, em unidades do seu σ a priori)\n"},
+    {"  (r: redundancy number; ∇: minimal detectable bias with σ̂0 for the unknown σ; ext: the "
+     "largest effect of an undetected ∇ on a parameter, in units of its a-posteriori σ)\n",
+     "  (r: número de redundância; ∇: mínimo erro detectável com σ̂0 no lugar do σ desconhecido; "
+     "ext: o maior efeito de um ∇ não detectado sobre um parâmetro, em unidades do seu σ a "
+     "posteriori)\n"},
     {"  no observation can be tested (every redundancy number is 0): a blunder would go "
      "unnoticed\n",
      "  nenhuma observação pode ser testada (todo número de redundância é 0): um erro grosseiro "

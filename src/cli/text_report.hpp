@@ -187,9 +187,14 @@ inline void print_point_tests(std::ostream& os, const resection::ObservationFile
         .end();
   }
   row.flush();
-  os << tr(
-      "  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
-      "undetected ∇ on a parameter, in units of its a-priori σ)\n");
+  if (out.screening.report.relative_precision)  // ∇ and ext measured with σ̂0 (quality.hpp)
+    os << tr(
+        "  (r: redundancy number; ∇: minimal detectable bias with σ̂0 for the unknown σ; ext: the "
+        "largest effect of an undetected ∇ on a parameter, in units of its a-posteriori σ)\n");
+  else
+    os << tr(
+        "  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
+        "undetected ∇ on a parameter, in units of its a-priori σ)\n");
 }
 
 /// What the tests found: the largest statistic or the flagged points, the high correlations.
@@ -247,6 +252,10 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
     os << fmt(tr("  global test: vᵀPv/σ0² = %.4f, χ²(%d) bounds at α = %g: [%.3f, %.3f]: %s\n"),
               g.statistic, g.dof, g.alpha, g.lower, g.upper,
               g.passed ? tr("passed") : tr("FAILED"));
+  else if (g.relative)
+    os << tr(
+        "  global test: not made: no a-priori σ was given (`sigma`), so vᵀPv has no expected "
+        "value; the observations are tested by τ, with the data's own σ̂0\n");
   else
     os << tr("  global test: no redundancy, nothing to test\n");
   os << fmt(tr("  %s-test of every observation: critical value %.3f (α0 = %g); minimal detectable "

@@ -3,9 +3,10 @@ set(_expect "${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake")
 set(_data "${PROJECT_SOURCE_DIR}/data")
 set(_bad "${CMAKE_CURRENT_SOURCE_DIR}/bad")
 
-# resection_cli_test(NAME EXIT code [STDOUT regex] [STDERR regex] [INPUT file] ARGS args...)
+# resection_cli_test(NAME EXIT code [STDOUT regex] [STDOUT_NOT regex] [STDERR regex]
+#                    [STDERR_NOT regex] [INPUT file] ARGS args...)
 function(resection_cli_test name)
-  cmake_parse_arguments(T "" "EXIT;STDOUT;STDERR;STDERR_NOT;INPUT;OUTFILE;OUTFILE_MATCH;ENV"
+  cmake_parse_arguments(T "" "EXIT;STDOUT;STDOUT_NOT;STDERR;STDERR_NOT;INPUT;OUTFILE;OUTFILE_MATCH;ENV"
     "ARGS" ${ARGN})
   # The command travels as one argument with '|' between its words (a ';' would split it).
   string(REPLACE ";" "|" args "${T_ARGS}")
@@ -21,6 +22,9 @@ function(resection_cli_test name)
   endif()
   if(DEFINED T_STDERR_NOT)
     list(APPEND defs "-DSTDERR_NOT=${T_STDERR_NOT}")
+  endif()
+  if(DEFINED T_STDOUT_NOT)
+    list(APPEND defs "-DSTDOUT_NOT=${T_STDOUT_NOT}")
   endif()
   if(DEFINED T_OUTFILE)
     list(APPEND defs "-DOUTFILE=${T_OUTFILE}" "-DOUTFILE_MATCH=${T_OUTFILE_MATCH}")
@@ -70,6 +74,19 @@ resection_cli_test(robust_danish EXIT 0 ARGS --robust danish "${_data}/exercise_
 resection_cli_test(robust_huber_json EXIT 0 ARGS --json --robust huber "${_data}/exercise_blunder.txt"
   STDOUT "\"method\": \"robust_huber\".*\"rejected\": \\[\n +{\n +\"id\": \"3\".*\"id\": \"1\".*\"weight\": 1\\.0.*\"id\": \"3\".*\"weight\": 0\\.[0-9]+")
 resection_cli_test(tau EXIT 0 ARGS --tau "${_data}/exercise.txt" STDOUT "Pope's τ-test of every observation: critical value 2\\.541")
+# Without `sigma` (issue 23): no global test against the σ = 1 mm that unit weights imply, the
+# τ-test (its critical value for r = 8 as with --tau), no warning; JSON says why. With the
+# blunder, data snooping (τ) and robust estimation (scaled by the median |v|) still find point 3.
+set(_cli "${CMAKE_CURRENT_SOURCE_DIR}")
+resection_cli_test(no_sigma EXIT 0 ARGS "${_cli}/exercise_no_sigma.txt"
+  STDOUT "global test: not made: no a-priori σ was given.*Pope's τ-test of every observation: critical value 2\\.541"
+  STDOUT_NOT "WARNING|FAILED|passed")
+resection_cli_test(no_sigma_json EXIT 0 ARGS --json "${_cli}/exercise_no_sigma.txt"
+  STDOUT "\"relative_precision\": true.*\"global_test\": {\n +\"statistic\": null,.*\"passed\": false,\n +\"defined\": false,\n +\"relative\": true\n.*\"test\": {\n +\"statistic\": \"tau\"")
+resection_cli_test(no_sigma_snooping EXIT 0 ARGS --snooping "${_cli}/blunder_no_sigma.txt"
+  STDOUT "global test: not made.*removed point 3")
+resection_cli_test(no_sigma_robust EXIT 0 ARGS --robust danish "${_cli}/blunder_no_sigma.txt"
+  STDOUT "danish weights, [0-9]+ weighted adjustments: rejected 1 point.*rejected point 3")
 resection_cli_test(robust_bad_function EXIT 2 ARGS --robust tukey "${_data}/exercise.txt")
 resection_cli_test(snooping_and_robust EXIT 2 ARGS --snooping --robust huber "${_data}/exercise.txt")
 resection_cli_test(bad_alpha EXIT 2 ARGS --alpha 2 "${_data}/exercise.txt")
@@ -234,7 +251,8 @@ foreach(_case "pixels|--snooping|${_data}/selfcal_pixels.txt" "prior|${_data}/ex
     "ground|${_data}/exercise_ground.txt" "check|${_data}/exercise_check.txt"
     "robust|--robust|danish|${_data}/exercise_blunder.txt" "blunder|${_data}/exercise_blunder.txt"
     "noapprox|${_data}/exercise_noapprox.txt" "flight|-j|2|${_data}/flight.txt|${_data}/flight_broken.txt"
-    "collinear|${_data}/collinear.txt" "gon|--angles|dms|${_data}/flat_selfcal.txt")
+    "collinear|${_data}/collinear.txt" "gon|--angles|dms|${_data}/flat_selfcal.txt"
+    "no_sigma|--robust|danish|${_cli}/blunder_no_sigma.txt")
   string(REPLACE "|" ";" _words "${_case}")
   list(POP_FRONT _words _name)
   resection_cli_test(portuguese_${_name} EXIT "[0-9]" ENV "${_strict}" STDERR_NOT "no Portuguese"

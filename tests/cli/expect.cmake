@@ -4,6 +4,7 @@
 #   -DSTDOUT=regex        optional, must match standard output
 #   -DSTDERR=regex        optional, must match standard error
 #   -DSTDERR_NOT=regex    optional, must not match standard error
+#   -DSTDOUT_NOT=regex    optional, must not match standard output
 #   -DINPUT=file          optional, fed to standard input
 #   -DOUTFILE=file        optional, a file the command writes (removed first) ...
 #   -DOUTFILE_MATCH=regex ... whose contents must match
@@ -25,6 +26,9 @@ if(DEFINED STDOUT AND NOT out MATCHES "${STDOUT}")
 endif()
 if(DEFINED STDERR AND NOT err MATCHES "${STDERR}")
   message(FATAL_ERROR "stderr does not match '${STDERR}':\n${err}")
+endif()
+if(DEFINED STDOUT_NOT AND out MATCHES "${STDOUT_NOT}")
+  message(FATAL_ERROR "stdout matches '${STDOUT_NOT}':\n${out}")
 endif()
 if(DEFINED STDERR_NOT AND err MATCHES "${STDERR_NOT}")
   message(FATAL_ERROR "stderr matches '${STDERR_NOT}':\n${err}")

@@ -27,6 +27,7 @@ struct PointScan {
   bool finite = true;                  ///< every coordinate finite, every weight factor > 0
   ModelKind model = ModelKind::plain;  ///< the model the problem needs (model_kind())
   int weighted_ground = 0;             ///< ground coordinates with σ > 0 (pseudo-observations)
+  bool all_own_sigma = true;           ///< every point has its own σx σy (sx sy columns)
 };
 
 /// Centroid g of the ground points, their spread E2(S)/tr(S)² where S = Σ(X − g)(X − g)ᵀ and
@@ -47,6 +48,8 @@ PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
     // isfinite and > 0 (NaN fails the first test, ∞ the second)
     weights_positive =
         weights_positive && p.weight > Scalar(0) && p.weight <= std::numeric_limits<Scalar>::max();
+    using std::isnan;
+    out.all_own_sigma = out.all_own_sigma && !isnan(p.sigma(0));
     const bool plain = plain_point(problem, p);
     plain_points = plain_points && plain;
     if (!plain && !ground_fixed(problem, p))
@@ -100,7 +103,8 @@ template <typename Scalar>
 void describe_problem(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
                       Solution<Scalar>& out) {
   out.model = scan.model;
-  out.relative_precision = !problem.sigma_given;
+  // Relative: some photo coordinates have unit weights (neither `sigma` nor their own σ).
+  out.relative_precision = !problem.sigma_given && !scan.all_own_sigma;
   out.num_points = static_cast<int>(problem.points.size());
   out.num_observations = 2 * out.num_points + num_priors(problem) + scan.weighted_ground;
   out.num_parameters = num_unknowns(problem) + scan.weighted_ground;

@@ -162,6 +162,23 @@ struct RobustRun {
   }
 };
 
+/// Without an a-priori σ (unit weights) the residuals have no scale to be standardised by:
+/// after the first, unweighted adjustment the photo σ of the robust run becomes the robust
+/// estimate σ̂ = 1.4826·median |v| over all coordinates (the median absolute deviation, which
+/// one blunder in many does not move), and stays fixed through the reweighting.
+template <typename Scalar>
+void robust_scale(Screening<Scalar>& s) {
+  using std::abs;
+  if (!s.report.relative_precision || s.rounds != 1) return;
+  std::vector<Scalar> a;
+  a.reserve(2 * s.report.residuals.size());
+  for (const auto& v : s.report.residuals) a.push_back(abs(v(0))), a.push_back(abs(v(1)));
+  if (a.empty()) return;
+  std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(a.size() / 2), a.end());
+  const Scalar mad = Scalar(1.4826) * a[a.size() / 2];
+  if (mad > Scalar(0)) s.problem.image_sigma.setConstant(mad);
+}
+
 /// IRLS: weighted adjustments, each followed by new weights ψ(u_i), until the weights change
 /// by at most weight_tolerance (*converged) or max_iterations; false when one failed.
 template <typename Scalar>
@@ -172,6 +189,7 @@ bool reweight(RobustRun<Scalar>& run, const RobustOptions<Scalar>& robust, bool*
   *converged = false;
   while (s.rounds < robust.max_iterations) {
     if (!run.weighted()) return false;
+    robust_scale(s);
     Scalar change(0);
     for (std::size_t i = 0; i < s.problem.points.size(); ++i) {
       const Scalar p = robust_weight(robust, standardised(s.problem, s.report, i, nullptr));
@@ -225,8 +243,10 @@ bool readmit(const Problem<Scalar>& problem, Screening<Scalar>& s, Scalar critic
     const auto& pt = problem.points[rej.index];
     Matrix26<Scalar> A;
     const Vector2<Scalar> v = cam.project(pt.ground, A) - pt.image;
+    // (σ² + A·Q·Aᵀ)·σ̂0² without an a-priori σ: the plain adjustment's own scale
+    const Scalar scale2 = s.report.relative_precision ? s.report.precision.sigma0_squared : 1;
     const Vector2<Scalar> var =
-        point_sigma(problem, rej.index).cwiseAbs2() + (A * Q * A.transpose()).diagonal();
+        (point_sigma(problem, rej.index).cwiseAbs2() + (A * Q * A.transpose()).diagonal()) * scale2;
     const Scalar u = v.cwiseAbs().cwiseQuotient(var.cwiseSqrt()).maxCoeff();
     if (u <= critical)
       keep.push_back(rej.index);

@@ -71,11 +71,15 @@ PointAssessor<Scalar>::PointAssessor(const Problem<Scalar>& problem, const Repor
   theta_ << report.estimate.to_vector(), report.interior.to_vector();
   theta_.template head<3>() -= origin_;
   const int dof = report.precision.redundancy;
+  // Without an a-priori σ the weights are unit weights: the observations are tested by τ (the
+  // data's own σ̂0), and the minimal detectable biases are δ0·σ̂0·σ/√r.
+  options_.tau_test = options.tau_test || report.relative_precision;
   delta0_ = Scalar(stats::baarda_delta0(double(options.alpha0), double(options.beta)));
-  critical_ = options.tau_test ? Scalar(stats::tau_critical(dof, double(options.alpha0)))
-                               : Scalar(stats::normal_quantile(1 - double(options.alpha0) / 2));
+  critical_ = options_.tau_test ? Scalar(stats::tau_critical(dof, double(options.alpha0)))
+                                : Scalar(stats::normal_quantile(1 - double(options.alpha0) / 2));
   sigma0_hat_ =
       dof > 0 ? sqrt(report.precision.sigma0_squared) : std::numeric_limits<Scalar>::quiet_NaN();
+  mdb_scale2_ = report.relative_precision ? report.precision.sigma0_squared : Scalar(1);
   if (valid_ && !plain_) {
     model_ = std::make_unique<detail::GeneralModel<Scalar>>(problem, origin_, theta_, Scalar(0));
     for (const auto& g : report.ground) model_->set_ground(g.index, g.adjusted - origin_);
@@ -110,8 +114,8 @@ void PointAssessor<Scalar>::coordinate(int k, Scalar redundancy, Scalar qvv_kk, 
   const Scalar t = options_.tau_test ? pq.tau(k) : pq.w(k);
   if (abs(t) > critical_) pq.flagged = true;
   if constexpr (kReliability)
-    pq.mdb(k) =
-        r > Scalar(0) ? delta0_ * sqrt(sigma2) / sqrt(r) : std::numeric_limits<Scalar>::infinity();
+    pq.mdb(k) = r > Scalar(0) ? delta0_ * sqrt(sigma2 * mdb_scale2_) / sqrt(r)
+                              : std::numeric_limits<Scalar>::infinity();
 }
 
 /// max_jk |external_jk|/σ_j over the adjusted exterior parameters (NaN quotients ignored), as
@@ -126,7 +130,9 @@ Scalar PointAssessor<Scalar>::external_max(const PointQuality<Scalar>& pq) const
     if (!adjusted_[std::size_t(j)]) continue;
     const Scalar e0 = abs(pq.external(j, 0)), e1 = abs(pq.external(j, 1));
     const Scalar e = (e1 > e0 || isnan(e0)) ? e1 : e0;  // the larger; NaN only if both are
-    em = std::max(em, e / report_.precision.std_dev_apriori(j));
+    // in units of the σ the biases are measured in (a posteriori without an a-priori σ)
+    em = std::max(em, e / (report_.relative_precision ? report_.precision.std_dev(j)
+                                                      : report_.precision.std_dev_apriori(j)));
   }
   return em;
 }
@@ -189,11 +195,16 @@ PointQuality<Scalar> PointAssessor<Scalar>::compute_plain(std::size_t i) const {
 namespace detail {
 
 /// The global test of the variance factor (two-sided χ² at α).
+/// Not made (defined false, `relative`) without an a-priori σ: unit weights give vᵀPv no
+/// expected value.
 template <typename Scalar>
-GlobalTest<Scalar> global_test(const Precision<Scalar, kNumEop>& prec, Scalar alpha) {
+GlobalTest<Scalar> global_test(const Precision<Scalar, kNumEop>& prec, Scalar alpha,
+                               bool relative) {
   GlobalTest<Scalar> g;
   g.dof = prec.redundancy;
   g.alpha = alpha;
+  g.relative = relative;
+  if (relative) return g;
   g.statistic = prec.vtpv;  // / σ0², σ0 = 1
   if (g.dof > 0) {
     g.defined = true;
@@ -219,12 +230,12 @@ void assess_points(const Problem<Scalar>& problem, const Report<Scalar>& report,
   for (std::size_t i = 0; i < problem.points.size(); ++i) {
     const PointQuality<Scalar> pq = options.store_points ? assessor.point(i) : assessor.tests(i);
     for (int k = 0; k < 2; ++k) {
-      const Scalar t = abs(options.tau_test ? pq.tau(k) : pq.w(k));
+      const Scalar t = abs(assessor.tau_test() ? pq.tau(k) : pq.w(k));
       if (t > worst) {
         worst = t;
         q.worst_point = std::ptrdiff_t(i);
         q.worst_coordinate = k;
-        q.worst_statistic = options.tau_test ? pq.tau(k) : pq.w(k);
+        q.worst_statistic = assessor.tau_test() ? pq.tau(k) : pq.w(k);
       }
     }
     q.num_flagged += pq.flagged ? 1 : 0;
@@ -295,7 +306,7 @@ template <typename Scalar>
 Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& report,
                        const QualityOptions<Scalar>& options) {
   Quality<Scalar> q;
-  q.tau_test = options.tau_test;
+  q.tau_test = options.tau_test || report.relative_precision;
   q.alpha0 = options.alpha0;
   q.beta = options.beta;
   if (!report.usable() || report.residuals.size() != problem.points.size()) {
@@ -303,7 +314,7 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
                                 : "the adjustment is not usable: " + report.message;
     return q;
   }
-  q.global = detail::global_test(report.precision, options.alpha);
+  q.global = detail::global_test(report.precision, options.alpha, report.relative_precision);
   detail::assess_points(problem, report, options, q);
   q.high_correlations = detail::high_correlations(report, options.correlation_limit);
   q.prior = detail::prior_test(problem, report, options.alpha);
