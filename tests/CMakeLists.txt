@@ -8,8 +8,11 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 target_link_libraries(resection_catch_main PUBLIC Catch2::Catch2)
 
-set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve kernels io no_malloc
+set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve kernels io
   statistics quality outliers closed_form camera_model reliability)
+if(RESECTION_HEADER_ONLY_TESTS)
+  list(APPEND RESECTION_UNIT_TESTS no_malloc)
+endif()
 # Tests that spend seconds in Monte-Carlo loops: compiled without RESECTION_TEST_COMPILE_OPTIONS,
 # since the linker may keep their copies of the library's inline code (Eigen's, the collinearity
 # function's) for the whole program.
@@ -58,7 +61,11 @@ endif()
 
 # The README's example program, run as a test: with the library as configured (precompiled in
 # the presets) and header-only.
-foreach(mode IN ITEMS library header_only)
+set(_modes library)
+if(RESECTION_HEADER_ONLY_TESTS)
+  list(APPEND _modes header_only)
+endif()
+foreach(mode IN LISTS _modes)
   set(_target example_readme)
   set(_lib resection::resection)
   if(mode STREQUAL "header_only")

@@ -11,6 +11,54 @@
 
 using resection::GaussNewtonStatus;
 
+namespace {
+
+/// The smallest eigenvalue of a symmetric 6×6 matrix by cyclic Jacobi rotations: each rotation
+/// in the (p, q) plane, t = sgn(θ)/(|θ| + √(θ² + 1)) with θ = (a_qq − a_pp)/(2·a_pq), zeroes
+/// a_pq, and the sweeps end when the off-diagonal part has vanished. An independent reference
+/// (about 19 s less to compile than Eigen's SelfAdjointEigenSolver).
+double smallest_eigenvalue(Eigen::Matrix<double, 6, 6> A) {
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    double off = 0;
+    for (int p = 0; p < 6; ++p)
+      for (int q = p + 1; q < 6; ++q) off += A(p, q) * A(p, q);
+    if (off <= 1e-300) break;
+    for (int p = 0; p < 6; ++p)
+      for (int q = p + 1; q < 6; ++q) {
+        if (A(p, q) == 0) continue;
+        const double theta = (A(q, q) - A(p, p)) / (2 * A(p, q));
+        const double t = (theta >= 0 ? 1 : -1) / (std::abs(theta) + std::sqrt(theta * theta + 1));
+        const double c = 1 / std::sqrt(t * t + 1), sn = t * c;
+        for (int k = 0; k < 6; ++k) {  // A·J: columns p and q
+          const double kp = A(k, p), kq = A(k, q);
+          A(k, p) = c * kp - sn * kq;
+          A(k, q) = sn * kp + c * kq;
+        }
+        for (int k = 0; k < 6; ++k) {  // Jᵀ·(A·J): rows p and q
+          const double pk = A(p, k), qk = A(q, k);
+          A(p, k) = c * pk - sn * qk;
+          A(q, k) = sn * pk + c * qk;
+        }
+      }
+  }
+  return A.diagonal().minCoeff();
+}
+
+}  // namespace
+
+TEST_CASE("the Jacobi reference finds the smallest eigenvalue of a known spectrum",
+          "[gauss_newton]") {
+  // Q·diag(λ)·Qᵀ with Q orthogonal (Householder of a fixed vector): the eigenvalues are λ.
+  Eigen::Matrix<double, 6, 1> v;
+  v << 1, -2, 0.5, 3, -1, 2;
+  const Eigen::Matrix<double, 6, 6> Q =
+      Eigen::Matrix<double, 6, 6>::Identity() - 2 * v * v.transpose() / v.squaredNorm();
+  Eigen::Matrix<double, 6, 1> lambda;
+  lambda << 4.0, 0.7, 2.5, 0.013, 1.9, 9.0;
+  const Eigen::Matrix<double, 6, 6> A = Q * lambda.asDiagonal() * Q.transpose();
+  CHECK(smallest_eigenvalue(A) == Approx(0.013).epsilon(1e-12));
+}
+
 TEST_CASE("NormalEquations equals the dense A^T P A, A^T P r, r^T P r", "[gauss_newton]") {
   std::mt19937 rng(31);
   std::normal_distribution<double> G;
@@ -76,9 +124,7 @@ TEST_CASE("ScaledCholesky solves, inverts and measures the conditioning", "[gaus
   const double exact = 1.0 / (Ns.cwiseAbs().colwise().sum().maxCoeff() *
                               Ns.inverse().cwiseAbs().colwise().sum().maxCoeff());
   CHECK(rcond == Approx(exact).epsilon(1e-8));
-  CHECK(chol.min_pivot() >=
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(Ns).eigenvalues()(0) *
-            (1 - 1e-12));
+  CHECK(chol.min_pivot() >= smallest_eigenvalue(Ns) * (1 - 1e-12));
 
   Eigen::Matrix<double, 6, 6> not_pd = N;
   not_pd(5, 5) = -1;
