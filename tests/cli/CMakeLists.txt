@@ -122,6 +122,9 @@ resection_cli_test(check_bad EXIT 2 ARGS --check "${_bad}/duplicate_id.txt"
 resection_cli_test(duplicate_id EXIT 2 ARGS "${_bad}/duplicate_id.txt"
   STDERR "duplicate_id\\.txt:6: point id `2` is used twice: first on line 4, again on line 6")
 resection_cli_test(nan_value EXIT 2 ARGS "${_bad}/nan_value.txt" STDERR "nan_value\\.txt:4: value 2 of point 2, `nan`")
+# Some points with their own σ, others without and no `sigma`: they would get σ = 1 (issue 23).
+resection_cli_test(sigma_some EXIT 2 ARGS "${_bad}/sigma_some.txt"
+  STDERR "sigma_some\\.txt:10: point 7 has no σ of its own .*while point 1 \\(line 4\\) has one")
 resection_cli_test(two_points EXIT 2 ARGS "${_bad}/two_points.txt" STDERR "two_points\\.txt:4: only 2 points")
 resection_cli_test(empty EXIT 2 ARGS "${_bad}/empty.txt" STDERR "empty\\.txt:1: the file is empty")
 resection_cli_test(binary EXIT 2 ARGS "${_bad}/binary.bin" STDERR "binary\\.bin:[0-9]+: ")

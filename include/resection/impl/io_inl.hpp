@@ -74,6 +74,22 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
       }
     out.problem.image_sigma *= g.pixel_size;
   }
+  // Without `sigma`, a point without its own σ would get σ = 1 (mm or px) beside the given σ of
+  // the others: a weighting nobody chose.
+  if (!out.problem.sigma_given) {
+    const ControlPoint<double>* with = nullptr;
+    const ControlPoint<double>* without = nullptr;
+    for (const auto& p : out.problem.points) {  // the first of each kind
+      const ControlPoint<double>*& first = std::isnan(p.sigma(0)) ? without : with;
+      if (first == nullptr) first = &p;
+    }
+    if (with != nullptr && without != nullptr) {
+      *line = without->line;
+      return "point " + without->id + " has no σ of its own (sx `-`) and the file gives no " +
+             "`sigma` for it, while point " + with->id + " (line " + std::to_string(with->line) +
+             ") has one: give sx sy for every point, or a `sigma` line";
+    }
+  }
   *line = last;
   const auto n = out.problem.points.size();
   const bool only_control = out.problem.check_points.empty() && out.off_points.empty();
