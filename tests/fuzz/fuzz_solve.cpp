@@ -5,7 +5,8 @@
 //    covariances, std devs) and finite residuals, and its angles are wrapped into (−π, π];
 //  - a report that is not usable has a message;
 //  - the quality control of a usable report has finite redundancy numbers in [0, 1] (up to
-//    rounding) and a defined global test when the redundancy is positive;
+//    rounding) and a defined global test when the redundancy is positive and σ was given (none
+//    without: the precision is then relative, and the flags use τ);
 //  - without stored records (QualityOptions::store_points = false) it finds the same worst
 //    statistic and number of flagged points, and PointAssessor gives every record bit for bit.
 // Crashes, hangs, leaks and undefined behaviour are caught by libFuzzer and the sanitizers.
@@ -25,7 +26,9 @@ void require(bool condition) {
 }
 
 /// a and b are the same number, or both NaN.
-bool same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+bool same(double a, double b) {
+  return a == b || (std::isnan(a) && std::isnan(b));
+}
 template <class M>
 bool same(const M& a, const M& b) {
   for (Eigen::Index i = 0; i < a.size(); ++i)
@@ -65,7 +68,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
   for (const auto& v : r.residuals) require(v.allFinite());
   const auto q = resection::assess(data.problem, r);
   require(q.computed);
-  require(q.global.defined == (p.redundancy > 0));
+  require(q.global.defined == (p.redundancy > 0 && !r.relative_precision));
+  require(q.global.relative == r.relative_precision);
+  require(!r.relative_precision || q.tau_test);
   std::size_t flagged = 0;
   for (const auto& pq : q.points) {
     for (int k = 0; k < 2; ++k)
