@@ -25,7 +25,8 @@ option(RESECTION_BUILD_BENCH "Build the benchmark programs" ${RESECTION_TOP_LEVE
 option(RESECTION_BENCH_PEERS "Benchmark against OpenCV and Ceres when they are found" ON)
 option(RESECTION_INSTALL "Generate the install target" ${RESECTION_TOP_LEVEL})
 # The tests that exist to compile the library header-only (the README example built that way,
-# and the heap-allocation count, which needs the library compiled with EIGEN_RUNTIME_NO_MALLOC).
+# the heap-allocation count, which needs the library compiled with EIGEN_RUNTIME_NO_MALLOC, and
+# solve() for float).
 # The asan preset leaves them out: the sanitizers check the same code through the precompiled
 # library, and CI builds them once, in the release preset.
 option(RESECTION_HEADER_ONLY_TESTS "Build the tests that compile the library header-only" ON)

@@ -11,7 +11,7 @@ target_link_libraries(resection_catch_main PUBLIC Catch2::Catch2)
 set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve kernels io
   statistics quality outliers closed_form camera_model reliability)
 if(RESECTION_HEADER_ONLY_TESTS)
-  list(APPEND RESECTION_UNIT_TESTS no_malloc)
+  list(APPEND RESECTION_UNIT_TESTS no_malloc solve_float)
 endif()
 # Tests that spend seconds in Monte-Carlo loops: compiled without RESECTION_TEST_COMPILE_OPTIONS,
 # since the linker may keep their copies of the library's inline code (Eigen's, the collinearity

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <random>
 #include <resection/batch.hpp>
-#include <resection/impl/solve_inl.hpp>  // solve() for float (precompiled: double only)
 #include <resection/solve.hpp>
 #include <stdexcept>
 
@@ -414,28 +413,6 @@ TEST_CASE("a default Report is not usable and says so", "[solve]") {
   CHECK(std::isnan(r.estimate.position.x()));
   CHECK(std::isnan(r.precision.covariance(0, 0)));
   CHECK(std::isnan(r.rcond));
-}
-
-TEST_CASE("solve compiles for float", "[solve]") {
-  // float runs out of digits before the double tolerances: looser ones, same answer.
-  resection::Problem<float> p;
-  const auto pd = testdata::exercise_problem();
-  p.interior.f = 153.010f;
-  p.image_sigma << 0.4f, 0.4f;
-  p.sigma_given = true;
-  for (const auto& c : pd.points) {
-    resection::ControlPoint<float> q;
-    q.id = c.id;
-    q.image = c.image.cast<float>();
-    q.ground = c.ground.cast<float>();
-    p.points.push_back(q);
-  }
-  resection::Options<float> o;
-  o.position_tolerance = 1e-2f;
-  o.angle_tolerance = 1e-5f;
-  const auto r = resection::solve(p, testdata::exercise_approximation().cast<float>(), o);
-  REQUIRE(r.status == Status::converged);
-  CHECK_THAT(double(r.estimate.position.x()), Catch::Matchers::WithinAbs(Reference::X0, 0.05));
 }
 
 // ---- the subsample start, solve_compact, solve_batch
