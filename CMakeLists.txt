@@ -67,11 +67,15 @@ function(resection_warnings target)
   endif()
 endfunction()
 
-# Extra compile options of the test programs' own sources and of resect's, after the build
-# type's. The asan preset sets -O0: it halves the instrumented build, and the library code the
-# tests spend their time in is compiled with the build type's flags in the precompiled library.
+# Extra compile options of the test programs' own sources, and of resect's, after the build
+# type's. The library code the tests spend their time in is compiled with the build type's flags
+# in the precompiled library, so the tests' own code needs little optimisation: the release
+# preset sets -O1 for the tests (it cuts their compile by a fifth) and leaves resect at -O3; the
+# asan preset sets -O0 for both (it halves the instrumented build).
 set(RESECTION_TEST_COMPILE_OPTIONS "" CACHE STRING
-  "Compile options of the tests' and resect's own sources (a list), after the build type's")
+  "Compile options of the tests' own sources (a list), after the build type's")
+set(RESECTION_CLI_COMPILE_OPTIONS "" CACHE STRING
+  "Compile options of resect's own sources (a list), after the build type's")
 function(resection_test_options target)
   target_compile_options(${target} PRIVATE ${RESECTION_TEST_COMPILE_OPTIONS})
 endfunction()

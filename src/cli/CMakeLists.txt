@@ -5,7 +5,7 @@ add_executable(resect main.cpp)
 target_link_libraries(resect PRIVATE resection::resection CLI11::CLI11
   nlohmann_json::nlohmann_json)
 resection_warnings(resect)
-resection_test_options(resect)
+target_compile_options(resect PRIVATE ${RESECTION_CLI_COMPILE_OPTIONS})
 # build/<preset>/resect, the path the README's quick start runs.
 set_target_properties(resect PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 

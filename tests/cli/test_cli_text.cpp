@@ -17,6 +17,14 @@
 
 namespace {
 
+/// The random values each formatting test compares with its reference: fewer in the sanitizer
+/// build (Debug, no NDEBUG), where they add no check that the Release run has not made.
+#ifdef NDEBUG
+constexpr int kRandomValues = 20000;
+#else
+constexpr int kRandomValues = 2000;
+#endif
+
 /// The printf conversions of a format, in order ("%-12s", "%.4f", ...).
 std::vector<std::string> conversions(const std::string& format) {
   static const std::regex spec(
@@ -161,7 +169,8 @@ TEST_CASE("Row::num writes what printf's \" %W.Pf\" writes, with either decimal 
   std::uniform_int_distribution<int> exponent(-6, 11);
   std::vector<double> values = {0.0,         -0.0,  0.5, -2.5,     0.125,    -0.0001,
                                 999999999.5, 1e300, NAN, INFINITY, -INFINITY};
-  for (int i = 0; i < 20000; ++i) values.push_back(mantissa(rng) * std::pow(10.0, exponent(rng)));
+  for (int i = 0; i < kRandomValues; ++i)
+    values.push_back(mantissa(rng) * std::pow(10.0, exponent(rng)));
   int checked = 0;
   for (const bool decimal_comma : {false, true}) {
     resect::Style style;
@@ -185,7 +194,7 @@ TEST_CASE("Row::num writes what printf's \" %W.Pf\" writes, with either decimal 
           ++checked;
         }
   }
-  CHECK(checked == 2 * 20011 * 7 * 5);
+  CHECK(checked == 2 * (kRandomValues + 11) * 7 * 5);  // the 11 chosen values, then the random ones
 }
 
 namespace {
@@ -223,7 +232,8 @@ TEST_CASE("Row::num<W, P> (compile-time width and precision) writes what printf 
   std::uniform_int_distribution<int> exponent(-6, 11);
   std::vector<double> values = {0.0,   -0.0, 0.5,      -2.5, 0.125,    -0.0001,  0.0005,
                                 1e300, -1e9, 999999.5, NAN,  INFINITY, -INFINITY};
-  for (int i = 0; i < 20000; ++i) values.push_back(mantissa(rng) * std::pow(10.0, exponent(rng)));
+  for (int i = 0; i < kRandomValues; ++i)
+    values.push_back(mantissa(rng) * std::pow(10.0, exponent(rng)));
   for (const bool decimal_comma : {false, true}) {
     resect::Style style;
     style.decimal_comma = decimal_comma;
@@ -251,7 +261,8 @@ TEST_CASE("fixed_chars writes what std::to_chars writes (fixed, 0-8 decimals)", 
   std::vector<double> values = {0.0,        -0.0,   0.5,      -0.5,      2.5,         0.125,
                                 1.0005,     0.0125, -0.0001,  1e9,       999999999.5, 1e-9,
                                 123456.789, NAN,    INFINITY, -INFINITY, 1e300,       -1e300};
-  for (int i = 0; i < 50000; ++i) values.push_back(mantissa(rng) * std::pow(10.0, exponent(rng)));
+  for (int i = 0; i < 5 * kRandomValues / 2; ++i)
+    values.push_back(mantissa(rng) * std::pow(10.0, exponent(rng)));
   for (int p = 0; p <= 8; ++p)
     for (int d = 0; d < 2000; ++d) {  // ties k/10^p + 5/10^(p+1) and their neighbours
       const double t = (double(d) + 0.5) / std::pow(10.0, p);
