@@ -17,4 +17,6 @@ foreach(name reader solve)
   add_test(NAME "fuzz: ${name}, ${RESECTION_FUZZ_RUNS} inputs"
     COMMAND fuzz_${name} -runs=${RESECTION_FUZZ_RUNS} -seed=1 -max_len=8192 -timeout=10
       -rss_limit_mb=2048 -print_final_stats=1 "${_corpus}" ${_seeds})
+  # The longest tests of the asan run: started first, they overlap the others.
+  set_tests_properties("fuzz: ${name}, ${RESECTION_FUZZ_RUNS} inputs" PROPERTIES COST 100)
 endforeach()
