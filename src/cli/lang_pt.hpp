@@ -123,6 +123,8 @@ inline const char* const kPortuguese[][2] = {
      "  desvio-padrão a priori (x, y) σx = %.3f mm, σy = %.3f mm (σ0 = 1)\n"},
     {"  a-priori std dev of (x, y)    none given: unit weights, the precision is relative\n",
      "  desvio-padrão a priori (x, y) não dado: pesos unitários, a precisão é relativa\n"},
+    {"  a-priori std dev of (x, y)    each point's own (sx sy columns)\n",
+     "  desvio-padrão a priori (x, y) o de cada ponto (colunas sx sy)\n"},
     {"  control points                %zu", "  pontos de apoio               %zu"},
     {", %zu after screening", ", %zu após a depuração"},
     {" (n = %d observations, u = %d unknowns, redundancy r = %d)\n",

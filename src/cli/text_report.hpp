@@ -3,6 +3,7 @@
 // quality control. Positions in metres; photo coordinates and residuals in millimetres; angles
 // in the --angles unit (text.hpp).
 
+#include <algorithm>
 #include <cmath>
 #include <ostream>
 #include <resection/io.hpp>
@@ -360,9 +361,12 @@ inline void print_input(std::ostream& os, const std::string& name,
   if (pb.sigma_given)
     os << fmt(tr("  a-priori std dev of (x, y)    σx = %.3f mm, σy = %.3f mm (σ0 = 1)\n"),
               pb.image_sigma(0), pb.image_sigma(1));
-  else
+  else if (std::any_of(pb.points.begin(), pb.points.end(),
+                       [](const auto& p) { return std::isnan(p.sigma(0)); }))
     os << tr(
         "  a-priori std dev of (x, y)    none given: unit weights, the precision is relative\n");
+  else  // every point has its own sx sy
+    os << tr("  a-priori std dev of (x, y)    each point's own (sx sy columns)\n");
   print_model_input(os, data);
   os << fmt(tr("  control points                %zu"), pb.points.size());
   const std::size_t kept = final_problem_of(data, out).points.size();

@@ -39,6 +39,47 @@ inline std::string read_line(ReadState& s, const Line& line, const Lexer& lexer)
   return read_point_row(s, line, s.first_row_line == 0 ? lexer.remaining_newlines() : 0);
 }
 
+/// The message when the photo coordinates' weights are mixed without a `sigma`: some points
+/// with their own σ and some without (those would get σ = 1, mm or px), or unit photo weights
+/// beside absolute ones (weighted ground points, priors); else empty. *line: the line concerned.
+inline std::string mixed_weights(const Problem<double>& problem, int line_prior, int* line) {
+  // Without `sigma`, a point without its own σ would get σ = 1 (mm or px) beside the given σ of
+  // the others: a weighting nobody chose.
+  if (problem.sigma_given) return {};
+  const ControlPoint<double>* with = nullptr;
+  const ControlPoint<double>* without = nullptr;
+  for (const auto& p : problem.points) {  // the first of each kind
+    const ControlPoint<double>*& first = std::isnan(p.sigma(0)) ? without : with;
+    if (first == nullptr) first = &p;
+  }
+  if (with != nullptr && without != nullptr) {
+    *line = without->line;
+    return "point " + without->id + " has no σ of its own (sx `-`) and the file gives no " +
+           "`sigma` for it, while point " + with->id + " (line " + std::to_string(with->line) +
+           ") has one: give sx sy for every point, or a `sigma` line";
+  }
+  // Unit photo weights beside absolute ones (weighted ground points, priors): the answer
+  // would depend on the σ = 1 (mm or px) that the missing `sigma` implies.
+  if (without != nullptr) {
+    const char* what = nullptr;
+    for (const auto& p : problem.points)
+      if ((ground_sigma(problem, p).array() > 0).any()) {
+        what = "weighted ground points (`sigma_ground` or sX sY sZ)";
+        *line = p.line;
+        break;
+      }
+    if (what == nullptr && problem.prior.array().isFinite().any()) {
+      what = "a `prior`";
+      *line = line_prior;
+    }
+    if (what != nullptr)
+      return std::string("the file gives ") + what + " with their own σ, but no `sigma` for " +
+             "the photo coordinates: their unit weights (σ = 1) would weigh against it; give " +
+             "`sigma`";
+  }
+  return {};
+}
+
 /// The checks of an image once its lines are read (`last`: its last line, `end`: how the
 /// messages call its end); on an error, *line receives the line it concerns. Also converts
 /// pixel rows into photo coordinates.
@@ -74,22 +115,8 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
       }
     out.problem.image_sigma *= g.pixel_size;
   }
-  // Without `sigma`, a point without its own σ would get σ = 1 (mm or px) beside the given σ of
-  // the others: a weighting nobody chose.
-  if (!out.problem.sigma_given) {
-    const ControlPoint<double>* with = nullptr;
-    const ControlPoint<double>* without = nullptr;
-    for (const auto& p : out.problem.points) {  // the first of each kind
-      const ControlPoint<double>*& first = std::isnan(p.sigma(0)) ? without : with;
-      if (first == nullptr) first = &p;
-    }
-    if (with != nullptr && without != nullptr) {
-      *line = without->line;
-      return "point " + without->id + " has no σ of its own (sx `-`) and the file gives no " +
-             "`sigma` for it, while point " + with->id + " (line " + std::to_string(with->line) +
-             ") has one: give sx sy for every point, or a `sigma` line";
-    }
-  }
+  const std::string weights = mixed_weights(out.problem, line_prior, line);
+  if (!weights.empty()) return weights;
   *line = last;
   const auto n = out.problem.points.size();
   const bool only_control = out.problem.check_points.empty() && out.off_points.empty();

@@ -130,9 +130,13 @@ Scalar PointAssessor<Scalar>::external_max(const PointQuality<Scalar>& pq) const
     if (!adjusted_[std::size_t(j)]) continue;
     const Scalar e0 = abs(pq.external(j, 0)), e1 = abs(pq.external(j, 1));
     const Scalar e = (e1 > e0 || isnan(e0)) ? e1 : e0;  // the larger; NaN only if both are
-    // in units of the σ the biases are measured in (a posteriori without an a-priori σ)
-    em = std::max(em, e / (report_.relative_precision ? report_.precision.std_dev(j)
-                                                      : report_.precision.std_dev_apriori(j)));
+    // in units of the σ the biases are measured in: a posteriori without an a-priori σ, where
+    // it exists (with no redundancy it does not, and ∇ is infinite: so is the effect)
+    const Scalar post = report_.precision.std_dev(j);
+    using std::isfinite;
+    em = std::max(em, e / (report_.relative_precision && isfinite(post)
+                               ? post
+                               : report_.precision.std_dev_apriori(j)));
   }
   return em;
 }
