@@ -1,9 +1,9 @@
 #pragma once
 // The benchmark's reference solution: Gauss–Newton in long double (x87, 64-bit mantissa), with
-// the rotation matrix M = R(κ)R(φ)R(ω) written out again, a central-difference Jacobian and the normal
-// equations summed point by point; iterated until the correction stops shrinking. Independent of
-// the library's solver (it shares only the problem's data), so every solver's answer, resection's
-// included, is compared with it.
+// the rotation matrix M = R(κ)R(φ)R(ω) written out again, a central-difference Jacobian and the
+// normal equations summed point by point; iterated until the correction stops shrinking.
+// Independent of the library's solver (it shares only the problem's data), so every solver's
+// answer, resection's included, is compared with it.
 
 #include <Eigen/Core>
 #include <Eigen/Dense>
