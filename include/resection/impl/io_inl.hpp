@@ -115,7 +115,7 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
       }
     out.problem.image_sigma *= g.pixel_size;
   }
-  const std::string weights = mixed_weights(out.problem, line_prior, line);
+  std::string weights = mixed_weights(out.problem, line_prior, line);
   if (!weights.empty()) return weights;
   *line = last;
   const auto n = out.problem.points.size();
