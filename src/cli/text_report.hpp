@@ -361,8 +361,7 @@ inline void print_input(std::ostream& os, const std::string& name,
   if (pb.sigma_given)
     os << fmt(tr("  a-priori std dev of (x, y)    σx = %.3f mm, σy = %.3f mm (σ0 = 1)\n"),
               pb.image_sigma(0), pb.image_sigma(1));
-  else if (std::any_of(pb.points.begin(), pb.points.end(),
-                       [](const auto& p) { return std::isnan(p.sigma(0)); }))
+  else if (r.relative_precision)
     os << tr(
         "  a-priori std dev of (x, y)    none given: unit weights, the precision is relative\n");
   else  // every point has its own sx sy

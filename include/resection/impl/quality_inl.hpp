@@ -45,6 +45,13 @@ inline std::string correlation_reason(int i, int j) {
   return "the geometry of the control points separates these parameters poorly";
 }
 
+/// Whether the observations are tested by Pope's τ: when asked, and always without an a-priori
+/// σ (unit weights), where Baarda's w would test against a σ nobody gave.
+template <typename Scalar>
+bool uses_tau(const QualityOptions<Scalar>& options, const Report<Scalar>& report) {
+  return options.tau_test || report.relative_precision;
+}
+
 }  // namespace detail
 
 template <typename Scalar>
@@ -73,7 +80,7 @@ PointAssessor<Scalar>::PointAssessor(const Problem<Scalar>& problem, const Repor
   const int dof = report.precision.redundancy;
   // Without an a-priori σ the weights are unit weights: the observations are tested by τ (the
   // data's own σ̂0), and the minimal detectable biases are δ0·σ̂0·σ/√r.
-  options_.tau_test = options.tau_test || report.relative_precision;
+  options_.tau_test = detail::uses_tau(options, report);
   delta0_ = Scalar(stats::baarda_delta0(double(options.alpha0), double(options.beta)));
   critical_ = options_.tau_test ? Scalar(stats::tau_critical(dof, double(options.alpha0)))
                                 : Scalar(stats::normal_quantile(1 - double(options.alpha0) / 2));
@@ -310,7 +317,7 @@ template <typename Scalar>
 Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& report,
                        const QualityOptions<Scalar>& options) {
   Quality<Scalar> q;
-  q.tau_test = options.tau_test || report.relative_precision;
+  q.tau_test = detail::uses_tau(options, report);
   q.alpha0 = options.alpha0;
   q.beta = options.beta;
   if (!report.usable() || report.residuals.size() != problem.points.size()) {
