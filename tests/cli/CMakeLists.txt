@@ -127,7 +127,7 @@ resection_cli_test(sigma_some EXIT 2 ARGS "${_bad}/sigma_some.txt"
   STDERR "sigma_some\\.txt:10: point 7 has no σ of its own .*while point 1 \\(line 4\\) has one")
 # Weighted ground points without `sigma`: the unit photo weights would weigh against them.
 resection_cli_test(ground_no_sigma EXIT 2 ARGS "${_bad}/ground_no_sigma.txt"
-  STDERR "ground_no_sigma\\.txt:7: the file gives weighted ground points .* no `sigma`")
+  STDERR "ground_no_sigma\\.txt:7: the file gives weighted ground points .*point 1 first.* no `sigma`")
 resection_cli_test(two_points EXIT 2 ARGS "${_bad}/two_points.txt" STDERR "two_points\\.txt:4: only 2 points")
 resection_cli_test(empty EXIT 2 ARGS "${_bad}/empty.txt" STDERR "empty\\.txt:1: the file is empty")
 resection_cli_test(binary EXIT 2 ARGS "${_bad}/binary.bin" STDERR "binary\\.bin:[0-9]+: ")

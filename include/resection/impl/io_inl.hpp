@@ -61,19 +61,19 @@ inline std::string mixed_weights(const Problem<double>& problem, int line_prior,
   // Unit photo weights beside absolute ones (weighted ground points, priors): the answer
   // would depend on the σ = 1 (mm or px) that the missing `sigma` implies.
   if (without != nullptr) {
-    const char* what = nullptr;
+    std::string what;
     for (const auto& p : problem.points)
       if ((ground_sigma(problem, p).array() > 0).any()) {
-        what = "weighted ground points (`sigma_ground` or sX sY sZ)";
+        what = "weighted ground points (`sigma_ground` or sX sY sZ; point " + p.id + " first)";
         *line = p.line;
         break;
       }
-    if (what == nullptr && problem.prior.array().isFinite().any()) {
+    if (what.empty() && problem.prior.array().isFinite().any()) {
       what = "a `prior`";
       *line = line_prior;
     }
-    if (what != nullptr)
-      return std::string("the file gives ") + what + " with their own σ, but no `sigma` for " +
+    if (!what.empty())
+      return "the file gives " + what + " with their own σ, but no `sigma` for " +
              "the photo coordinates: their unit weights (σ = 1) would weigh against it; give " +
              "`sigma`";
   }
