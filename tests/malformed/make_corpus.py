@@ -178,6 +178,8 @@ case("duplicate_before_error.txt",
      text(replace(11, b"7 17.817 x 3102.065 3517.488 915.447",
                   replace(8, b"1 -14.876 86.594 1730.967 5061.563 911.622"))), 8,
      "point id `1` is used twice")
+case("keyword_like_id.txt", text(insert(5, b"distortion 0.0001 0 0 0 0   # k1 k2 p1 p2 k3")), 5,
+     "the id `distortion`, but `distortion` names a camera parameter")
 case("no_control_points.txt",
      text(HEAD + [b"columns id x y X Y Z use"] + [r + b" check" for r in ROWS]), 12,
      "without any point rows used as control")

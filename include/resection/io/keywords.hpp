@@ -242,30 +242,97 @@ inline int keyword_line(const ReadState& s, std::string_view name) {
   return s.keyword_line[std::size_t(keyword_index(name))];
 }
 
+/// The Levenshtein (edit) distance between a and b.
+inline std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
 /// The keyword a misspelt token most likely is, or an empty string: the nearest by edit
 /// distance, at most max(1, length/3) edits away, for a token that starts like a word (not `2`
 /// → `f`).
 inline std::string closest_keyword(std::string_view token) {
-  // Levenshtein distance.
-  auto distance = [](std::string_view a, std::string_view b) {
-    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      cur[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j)
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-      std::swap(prev, cur);
-    }
-    return prev[b.size()];
-  };
   if (token.empty() || std::isalpha(static_cast<unsigned char>(token[0])) == 0) return {};
   std::string best;
   std::size_t best_d = 3;
   for (const KeywordSpec& k : kKeywordTable) {
-    const std::size_t d = distance(token, k.name);
+    const std::size_t d = edit_distance(token, k.name);
     if (d < best_d && d <= std::max<std::size_t>(1, token.size() / 3)) best = k.name, best_d = d;
   }
   return best;
+}
+
+/// A camera-parameter name of other calibration formats (OpenCV, COLMAP, calibration reports)
+/// and what this format says instead.
+struct ForeignName {
+  const char* name;
+  const char* instead;
+};
+
+inline constexpr const char* kByDistortion =
+    "`radial K1 K2 K3` and `decentering P1 P2` (photogrammetric convention, mm)";
+inline constexpr const char* kByRadial =
+    "`radial K1 K2 K3` (photogrammetric convention, mm^-2 mm^-4 mm^-6)";
+inline constexpr const char* kByF = "`f` [mm] (and `image W H PIXEL_SIZE` for pixels)";
+inline constexpr const char* kByCamera = "`f` and `pp` [mm]";
+inline constexpr const char* kByApprox = "`approx X0 Y0 Z0 omega phi kappa`";
+
+/// The names a point id is not allowed to be by accident (compared without case), with the
+/// keyword of this format that gives the same thing. Letter-digit ids common in surveys (P1,
+/// P2, B1, S1, …) are not in the list: only the k1–k6 of the radial distortion are.
+inline constexpr ForeignName kForeignNames[] = {
+    {"distortion", kByDistortion},
+    {"dist_coeffs", kByDistortion},
+    {"distcoeffs", kByDistortion},
+    {"k1", kByRadial},
+    {"k2", kByRadial},
+    {"k3", kByRadial},
+    {"k4", kByRadial},
+    {"k5", kByRadial},
+    {"k6", kByRadial},
+    {"fx", kByF},
+    {"fy", kByF},
+    {"focal", "`f` [mm]"},
+    {"focal_length", "`f` [mm]"},
+    {"cx", "`pp x0 y0` [mm]"},
+    {"cy", "`pp x0 y0` [mm]"},
+    {"principal_point", "`pp x0 y0` [mm]"},
+    {"camera", kByCamera},
+    {"camera_matrix", kByCamera},
+    {"cameramatrix", kByCamera},
+    {"intrinsics", kByCamera},
+    {"pixel_size", "`image W H PIXEL_SIZE`"},
+    {"skew", "`affinity B1 B2`"},
+    {"omega", kByApprox},
+    {"phi", kByApprox},
+    {"kappa", kByApprox},
+};
+
+/// Why the point id `id` looks like a keyword rather than a point, or an empty string: it is
+/// (without case) a keyword or a name of kForeignNames, or, being at least 4 characters long,
+/// within max(1, length/3) edits of one (a misspelt keyword with as many values as a row).
+inline std::string keyword_like_id(std::string_view id) {
+  if (id.size() < 2 || std::isalpha(static_cast<unsigned char>(id[0])) == 0) return {};
+  std::string lower(id);
+  for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::size_t near = id.size() >= 4 ? std::max<std::size_t>(1, id.size() / 3) : 0;
+  for (const KeywordSpec& k : kKeywordTable)
+    if (edit_distance(lower, k.name) <= near)
+      return "it looks like the keyword `" + std::string(k.name) + "`";
+  for (const ForeignName& n : kForeignNames)
+    if (edit_distance(lower, n.name) <= near)
+      return "`" + std::string(n.name) +
+             "` names a camera parameter in other calibration formats; this format gives it "
+             "by " +
+             n.instead;
+  return {};
 }
 
 /// Reads the keyword line `line` of keyword kKeywordTable[index] into the state: where it may

@@ -122,7 +122,14 @@ inline std::string read_point_row(ReadState& s, const Line& line, std::size_t ro
   // The id is the field of the `id` column, wherever `columns` put it.
   const std::size_t id_field =
       std::size_t(std::find(s.kinds.begin(), s.kinds.end(), Column::id) - s.kinds.begin());
-  const std::string_view id_token = line.tokens[id_field];
+  std::string_view id_token = line.tokens[id_field];
+  if (id_token.size() >= 3 && id_token.front() == '"' && id_token.back() == '"') {
+    id_token = id_token.substr(1, id_token.size() - 2);  // "k1": a point, whatever its name
+  } else if (const std::string why = keyword_like_id(id_token); !why.empty()) {
+    return "a point row with the id `" + std::string(id_token) + "`, but " + why +
+           ": is it meant as a point? (a point may have any id written in double quotes, \"" +
+           std::string(id_token) + "\")";
+  }
   const std::string id(id_token);
   ControlPoint<double> p;
   p.id = id;
