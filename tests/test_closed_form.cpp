@@ -117,12 +117,12 @@ TEST_CASE("without approximations: 10 000 random scenes end at the optimum",
   for (int t = 0; t < 10000; ++t) {
     const int kind = t % 3;
     const auto s = testdata::random_scene(kind, 4 + int(rng() % 30), rng);
-    resection::Options<double> o;
+    resection::Options<double> o = s.options;
     o.closed_form_fallback = false;
     const auto from_truth = resection::solve(s.problem, s.truth, o);
     if (!from_truth.usable()) continue;  // e.g. an ill-conditioned draw: not this test's subject
     ++total;
-    const auto r = resection::solve(s.problem);
+    const auto r = resection::solve(s.problem, s.options);
     if (same_answer(r, from_truth))
       ++good;
     else
@@ -150,7 +150,7 @@ TEST_CASE("with 30 percent gross outliers RANSAC still finds the optimum",
       s.problem.points[i].image +=
           (1 + 9 * std::abs(U(rng))) * Eigen::Vector2d(U(rng), U(rng)).normalized();
     }
-    resection::Options<double> o;
+    resection::Options<double> o = s.options;
     o.closed_form_fallback = false;
     const auto from_truth = resection::solve(s.problem, s.truth, o);
     const auto cf = resection::closed_form_start(s.problem);
@@ -161,7 +161,7 @@ TEST_CASE("with 30 percent gross outliers RANSAC still finds the optimum",
     clean_start += blunders_out;
     if (!from_truth.usable()) continue;
     ++total;
-    good += same_answer(resection::solve(s.problem), from_truth);
+    good += same_answer(resection::solve(s.problem, s.options), from_truth);
   }
   INFO("optimum " << good << " of " << total << "; blunders kept out " << clean_start
                   << " of 1000");

@@ -195,15 +195,19 @@ TEST_CASE("a point id that looks like a keyword is refused, unless quoted", "[io
   expect_error(H + "distortion 0.0001 0 0 0 0\n" + kPoints, 4,
                "a point row with the id `distortion`, but `distortion` names a camera parameter "
                "in other calibration formats; this format gives it by `radial K1 K2 K3`");
-  expect_error(H + "K1 -2.5e-5 0 0 0 0\n" + kPoints, 4, "the id `K1`");
+  expect_error(H + "k1 -2.5e-5 0 0 0 0\n" + kPoints, 4, "the id `k1`");
+  expect_error(H + "fx: 3500 0 0 0 0\n" + kPoints, 4, "the id `fx:`");
+  expect_error(H + "distortion_coefficients 1e-5 0 0 0 0\n" + kPoints, 4, "`distortion` names");
   expect_error(H + "fx 3500 0 0 0 0\n" + kPoints, 4, "gives it by `f` [mm]");
   expect_error(H + "Kappa 1 2 3 4 5\n" + kPoints, 4, "`approx X0 Y0 Z0 omega phi kappa`");
   // A misspelt keyword with five values.
   expect_error(H + "radiall 1e-5 0 0 0 0\n" + kPoints, 4, "looks like the keyword `radial`");
-  expect_error(H + "Distorsion 1e-5 0 0 0 0\n" + kPoints, 4, "`distortion` names a camera");
+
   // Ids that are points: survey names beside the list, and any id in double quotes.
   const auto r = parse_observations(
-      H + "P1 1 2 3 4 5\nB2 1 2 3 4 5\nK101 1 2 3 4 5\n\"k1\" 1 2 3 4 5\n" + kPoints, "x");
+      H + "P1 1 2 3 4 5\nB2 1 2 3 4 5\nK101 1 2 3 4 5\n\"k1\" 1 2 3 4 5\nK1 1 2 3 4 5\n" +
+          "Image1 1 2 3 4 5\nLocal 1 2 3 4 5\nEnigma 1 2 3 4 5\nCX 1 2 3 4 5\n" + kPoints,
+      "x");
   REQUIRE(r.ok());
   CHECK(r.data.problem.points[0].id == "P1");
   CHECK(r.data.problem.points[2].id == "K101");

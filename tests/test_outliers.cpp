@@ -1,6 +1,7 @@
 // outliers.hpp: data snooping on seeded scenes with one blunder, its refusal at low redundancy,
 // and robust estimation with two blunders.
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -147,4 +148,98 @@ TEST_CASE("robust weight functions", "[outliers]") {
   CHECK(resection::robust_weight(o, 2.5) == 1.0);
   CHECK(resection::robust_weight(o, 5.0) == Approx(std::exp(1.0 - 4.0)));
   CHECK(resection::robust_weight(o, 100.0) == o.min_weight);
+}
+
+TEST_CASE("screening stops at a systematic error instead of removing points until the rest agree",
+          "[outliers][limits]") {
+  // Swapped x and y, or swapped E and N: every point is off, none is a blunder. Whatever
+  // screening does, it must not end usable.
+  const double sigma = 0.005;
+  int failed = 0, cases = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed)
+    for (int mistake = 0; mistake < 2; ++mistake) {
+      auto s = testdata::near_vertical(12, 700 + seed, sigma);
+      for (auto& p : s.problem.points)
+        if (mistake == 0)
+          std::swap(p.image.x(), p.image.y());
+        else
+          std::swap(p.ground.x(), p.ground.y());
+      const auto snooped = resection::data_snooping(s.problem, s.approximation);
+      const auto robust = resection::robust_adjustment(s.problem, s.approximation);
+      for (const auto* sc : {&snooped, &robust}) {
+        INFO("seed " << seed << ", mistake " << mistake << ": " << sc->report.message);
+        CHECK_FALSE(sc->report.usable());
+        ++cases;
+        failed += sc->report.status == resection::Status::screening_failed ||
+                  sc->report.status == resection::Status::camera_below_control;
+      }
+    }
+  INFO(failed << " of " << cases << " named screening_failed or camera_below_control");
+  CHECK(failed >= cases * 9 / 10);
+}
+
+TEST_CASE("screening removes at most its share of the points", "[outliers][limits]") {
+  // Three 40σ blunders among 10 points: two may go (max(1, ⌊0.2·10⌋)), a third is refused.
+  const double sigma = 0.005;
+  for (unsigned seed : {31u, 32u, 33u}) {
+    auto s = testdata::near_vertical(10, seed, sigma);
+    for (const std::size_t i : {1u, 4u, 7u}) s.problem.points[i].image(0) += 40 * sigma;
+    const auto sc = resection::data_snooping(s.problem, s.approximation);
+    INFO("seed " << seed << ": " << sc.message);
+    CHECK(sc.report.status == resection::Status::screening_failed);
+    CHECK(sc.rejected.size() == 2);
+    CHECK(sc.message.find("it would remove 3 of 10 points, more than the 2 it may") !=
+          std::string::npos);
+    const auto rb = resection::robust_adjustment(s.problem, s.approximation);
+    CHECK(rb.report.status == resection::Status::screening_failed);
+    // With a larger share the same blunders are all found, and nothing else.
+    resection::QualityOptions<double> q;
+    q.max_removed_share = 0.3;
+    const auto more = resection::data_snooping(s.problem, s.approximation, {}, q);
+    REQUIRE(more.report.usable());
+    REQUIRE(more.rejected.size() == 3);
+    std::vector<std::size_t> removed;
+    for (const auto& r : more.rejected) removed.push_back(r.index);
+    std::sort(removed.begin(), removed.end());
+    CHECK(removed == std::vector<std::size_t>{1, 4, 7});
+  }
+}
+
+TEST_CASE("max_removed and systematic follow their definitions", "[outliers][limits]") {
+  const resection::QualityOptions<double> q;  // 0.2 and 0.5
+  CHECK(resection::max_removed(q, 4) == 1);
+  CHECK(resection::max_removed(q, 9) == 1);
+  CHECK(resection::max_removed(q, 10) == 2);
+  CHECK(resection::max_removed(q, 51) == 10);
+  CHECK_FALSE(resection::systematic(q, 6, 12));
+  CHECK(resection::systematic(q, 7, 12));
+  CHECK_FALSE(resection::systematic(q, 0, 0));
+}
+
+TEST_CASE("snooping finds one gross blunder of any size, from the consensus when it must",
+          "[outliers][limits]") {
+  // The exercise with x of point 3 off by 5 cm to 10 m. From 20 cm on, the adjustment of all
+  // seven points fails (it diverges or N turns singular); snooping then removes the point that
+  // disagrees with the closed-form consensus and starts from there. The answer must be the
+  // adjustment of the six good points.
+  auto six = testdata::exercise_problem();
+  six.points.erase(six.points.begin() + 2);
+  const auto clean = resection::solve(six);
+  REQUIRE(clean.usable());
+  for (const double d : {50.0, 200.0, 400.0, 1000.0, 10000.0}) {
+    auto p = testdata::exercise_problem();
+    p.points[2].image.x() += d;
+    const auto sc = resection::data_snooping(p);
+    INFO("blunder " << d << " mm: " << sc.message);
+    REQUIRE(sc.report.usable());
+    REQUIRE(sc.rejected.size() == 1);
+    CHECK(sc.rejected[0].index == 2);
+    CHECK(sc.rejected[0].coordinate == 0);
+    // Against the consensus v/σ is the blunder in σ = 0.40 mm; a w-test's w = √r·∇/σ with the
+    // point's redundancy number r ≥ 0.25.
+    CHECK(std::abs(sc.rejected[0].statistic) >
+          (sc.rejected[0].by_consensus ? 0.9 : 0.5) * d / 0.40);
+    CHECK(sc.rejected[0].by_consensus == (d >= 200));
+    CHECK((sc.report.estimate.position - clean.estimate.position).norm() < 1e-6);
+  }
 }

@@ -53,7 +53,7 @@ TEST_CASE("Monte-Carlo: empirical precision = predicted σ0²·N⁻¹, E(σ̂0²
     INFO("scene: " << kinds[kind]);
     std::mt19937 rng(1000 + unsigned(kind));
     const testdata::Scene s = testdata::random_scene(kind, 12, rng, 0.0);
-    resection::Options<double> o;
+    resection::Options<double> o = s.options;
     o.store_history = false;
     o.store_residuals = false;
     o.closed_form_fallback = false;
@@ -183,7 +183,8 @@ TEST_CASE("status gimbal_lock at phi = ±90°, converged just outside", "[solve]
       start.position += Eigen::Vector3d(0.3, -0.2, 0.1);
       start.omega += 0.01;
       start.kappa -= 0.01;
-      for (const auto& r : {resection::solve(s.problem, start), resection::solve(s.problem)}) {
+      for (const auto& r : {resection::solve(s.problem, start, s.options),
+                            resection::solve(s.problem, s.options)}) {
         INFO(r.message);
         if (eps_deg >= 0.5) {
           CHECK(r.status == Status::converged);
@@ -293,7 +294,7 @@ TEST_CASE("stress: random and nasty problems never give a usable report with non
           "[stress]") {
   const int count = stress_count();
   std::mt19937 rng(20261213);
-  std::vector<int> by_status(std::size_t(Status::gimbal_lock) + 1, 0);
+  std::vector<int> by_status(resection::kNumStatus, 0);
   resection::Options<double> o;
   o.store_history = false;
   for (int t = 0; t < count; ++t) {

@@ -253,7 +253,7 @@ TEST_CASE("status diverged", "[solve][status]") {
   INFO(r.message);
   CHECK(r.status == Status::diverged);
   CHECK_FALSE(r.usable());
-  CHECK(r.message.find("diverged") != std::string::npos);
+  CHECK(r.message.find("vᵀPv grew in 1 consecutive iterations") == 0);  // not "diverged: " twice
   // With the fallback (the default) the closed-form start rescues it.
   o.closed_form_fallback = true;
   const auto rescued = resection::solve(testdata::exercise_problem(), approx, o);
@@ -337,6 +337,79 @@ TEST_CASE("status point_behind_camera", "[solve][status]") {
   CHECK(r.point == 10);
   CHECK(r.message.find("point high (line 40) is behind the camera") != std::string::npos);
   CHECK_FALSE(r.usable());
+}
+
+TEST_CASE("status camera_below_control: swapped E and N, or x and y, are not an answer",
+          "[solve][status]") {
+  // Swapping two ground axes (or two image axes) mirrors the scene; a camera below the points
+  // looking up mirrors it back (the two reflections are a half turn), so over nearly flat
+  // terrain the swapped data fit that camera almost as well as the truth fits the data.
+  int cases = 0, usable = 0, below = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed)
+    for (const bool swap_ground : {true, false}) {
+      auto s = testdata::near_vertical(12, seed, 0.005);
+      for (auto& p : s.problem.points)
+        if (swap_ground)
+          std::swap(p.ground.x(), p.ground.y());
+        else
+          std::swap(p.image.x(), p.image.y());
+      for (const auto& r : {resection::solve(s.problem), resection::solve(s.problem, s.truth)}) {
+        ++cases;
+        INFO("seed " << seed << (swap_ground ? " E/N" : " x/y") << ": " << r.message);
+        CHECK_FALSE(r.usable());
+        usable += r.usable();
+        below += r.status == Status::camera_below_control;
+      }
+    }
+  INFO(below << " of " << cases << " named camera_below_control");
+  CHECK(usable == 0);
+  CHECK(below >= cases * 9 / 10);
+}
+
+TEST_CASE("an upward-looking camera is allowed when the options say so", "[solve][status]") {
+  // A camera 10 m below a ceiling of control points, looking straight up (ω = 180°).
+  auto s = testdata::near_vertical(12, 5, 0.0, Eigen::Vector3d(100, 200, 0), 10, 0.5);
+  resection::ExteriorOrientation<double> truth = s.truth;
+  truth.position.z() = -10;  // the points are at Z = ±0.5 m
+  truth.omega = resection::deg_to_rad(180.0) - truth.omega;
+  for (auto& p : s.problem.points)
+    p.image = resection::project(truth, s.problem.interior, p.ground);
+  const auto refused = resection::solve(s.problem);
+  CHECK(refused.status == Status::camera_below_control);
+  CHECK(refused.message.find("m below the lowest control point, looking up") != std::string::npos);
+  CHECK(refused.has_estimate());  // the numbers of the converged adjustment stay in the report
+  // A facade photographed from the street, below all its points and tilted up 20°, is a
+  // terrestrial photo, not a mirror pose: accepted.
+  auto facade = s;
+  resection::ExteriorOrientation<double> street = truth;
+  street.omega = resection::deg_to_rad(110.0);  // axis Z component −cos ω: 20° above the horizon
+  street.phi = street.kappa = 0;
+  const Eigen::Matrix3d M = resection::rotation_matrix(street.omega, street.phi, street.kappa);
+  facade.problem.points.clear();
+  for (int i = 0; i < 12; ++i) {
+    resection::ControlPoint<double> c;
+    c.id = std::to_string(i + 1);
+    // rays within the field of view, 15–25 m away, all above the camera
+    const Eigen::Vector3d ray =
+        M.transpose() * Eigen::Vector3d(0.4 * (i % 4 - 1.5), 0.3 * (i / 4 - 1), -1).normalized();
+    c.ground = street.position + (15.0 + (i % 5) * 2.5) * ray;
+    c.image = resection::project(street, facade.problem.interior, c.ground);
+    facade.problem.points.push_back(c);
+  }
+  double lowest = 1e9;
+  for (const auto& c : facade.problem.points) lowest = std::min(lowest, c.ground.z());
+  REQUIRE(lowest > street.position.z());  // the camera is below every point
+  const auto up20 = resection::solve(facade.problem);
+  INFO(up20.message);
+  CHECK(up20.status == Status::converged);
+  CHECK_THAT(testdata::dense(up20.estimate.position), testdata::IsApprox(street.position, 1e-6));
+  resection::Options<double> o;
+  o.allow_upward_view = true;
+  const auto r = resection::solve(s.problem, o);
+  REQUIRE(r.status == Status::converged);
+  CHECK_THAT(testdata::dense(r.estimate.position), testdata::IsApprox(truth.position, 1e-6));
+  CHECK_THAT(r.estimate.omega,
+             Catch::Matchers::WithinAbs(resection::wrap_angle(truth.omega), 1e-9));
 }
 
 TEST_CASE("point_behind_camera names the first point behind, wherever it lies in the pass",

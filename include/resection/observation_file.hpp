@@ -47,6 +47,8 @@ struct ObservationFile {
   std::vector<ControlPoint<double>> off_points;
   /// The `use` of every point row, in file order.
   std::vector<PointUse> uses;
+  /// `allow upward_view`: set Options::allow_upward_view for this image.
+  bool allow_upward_view = false;
 };
 
 /// A parse result: `error.kind == none` and the data, or the first error found.

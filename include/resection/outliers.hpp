@@ -8,7 +8,11 @@
 /// (both coordinates: a blunder is usually a misidentified point) whose |w| (or |τ|) is the
 /// largest above the critical value, adjust again; stop when no statistic exceeds it or when
 /// removing a point would leave a redundancy below 1. With redundancy r ≤ 2 nothing is removed:
-/// the test statistics cannot locate a blunder there (for r = 1 all |w| are equal).
+/// the test statistics cannot locate a blunder there (for r = 1 all |w| are equal). When the
+/// first adjustment of all points fails (a blunder of metres drags it away: divergence, a
+/// singular N), the points that disagree with the closed-form consensus are removed first, if
+/// they are few enough (QualityOptions::max_removed_share), and snooping starts again from the
+/// consensus pose.
 ///
 /// Robust estimation: IRLS on the point weight factors p_i = ψ(u_i), u_i = max(|vx|/σx, |vy|/σy)
 /// the point's larger residual of the current weighted adjustment in units of its a-priori σ
@@ -40,8 +44,13 @@ struct Rejection {
   std::size_t index = 0;  ///< index of the point in the input problem
   std::string id;         ///< its id
   int coordinate = 0;     ///< 0 = x, 1 = y: the observation whose statistic removed it
-  /// That w (or τ); for robust estimation the signed v/σ of the final weighted adjustment.
+  /// That w (or τ); for robust estimation the signed v/σ of the final weighted adjustment; for
+  /// a point removed by the consensus, its signed v/σ against the consensus pose.
   Scalar statistic = detail::not_computed<Scalar>();
+  /// Removed before any test: the first adjustment of all points failed (a gross blunder can
+  /// drag it away), and the point disagrees with the best three-point pose of the closed-form
+  /// start (its RANSAC consensus), from which the screening then started.
+  bool by_consensus = false;
 };
 
 /// The result of data snooping or robust estimation.

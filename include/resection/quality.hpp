@@ -54,6 +54,18 @@ struct QualityOptions {
   bool tau_test = false;
   /// Correlations with |ρ| above this are flagged.
   Scalar correlation_limit = Scalar(0.9);
+  /// Data snooping and robust estimation stop with Status::screening_failed (not usable) when
+  /// they would remove more than max(1, ⌊max_removed_share·n⌋) of the n points: blunders are
+  /// few; more points that do not fit mean a systematic error or the wrong minimum, and removing
+  /// them until the rest agree ends at a confident wrong answer. 0.2: one point of 5–9, two of
+  /// 10–14, …
+  Scalar max_removed_share = Scalar(0.2);
+  /// When more than this share of the points disagree with the consensus of the closed-form
+  /// start (the inliers of its best three-point pose), the data have a systematic error (units,
+  /// swapped columns, f, the principal point), not blunders: screening stops with
+  /// Status::screening_failed. (The flags of the first adjustment cannot tell: one gross blunder
+  /// spreads over every point of a least-squares fit.)
+  Scalar systematic_share = Scalar(0.5);
   /// Keep every point's record in Quality::points. false: Quality::points stays empty,
   /// everything else (the worst statistic, num_flagged) is computed as before, and a
   /// PointAssessor gives any point's record on demand — for a report of 10⁶ points, where
@@ -62,6 +74,26 @@ struct QualityOptions {
 };
 
 /// The global test of the variance factor.
+/// The most points data snooping or robust estimation may remove from n:
+/// max(1, ⌊max_removed_share·n⌋).
+template <typename Scalar>
+std::size_t max_removed(const QualityOptions<Scalar>& o, std::size_t n) {
+  const auto k = std::size_t(double(o.max_removed_share) * double(n));
+  return k > 1 ? k : 1;
+}
+
+/// True when `flagged` (disagreeing) of n points is more than QualityOptions::systematic_share
+/// of them.
+template <typename Scalar>
+bool systematic(const QualityOptions<Scalar>& o, std::size_t flagged, std::size_t n) {
+  return n > 0 && double(flagged) > double(o.systematic_share) * double(n);
+}
+
+/// The advice for a systematic error, in the words of Status::screening_failed.
+inline constexpr const char* kSystematicAdvice =
+    "a systematic error, not blunders: check the units (mm or px, the pixel size), swapped "
+    "columns (E and N, x and y), f and the principal point";
+
 template <typename Scalar = double>
 struct GlobalTest {
   Scalar statistic = detail::not_computed<Scalar>();  ///< vᵀPv/σ0² (σ0 = 1)

@@ -49,10 +49,20 @@ enum class Status {
   /// Options::gimbal_lock_tolerance of ±90°, where ω and κ turn about the same axis: the ω-φ-κ
   /// angles are singular there (the attitude is not, but these angles cannot express it)
   gimbal_lock,
+  /// converged with the projection centre below every control point (Z0 < min Z) and the
+  /// optical axis more than 45° above the horizon (cos ω·cos φ < −sin 45°): with Z the height,
+  /// as in an aerial or
+  /// terrestrial survey, that is the mirror image of the true pose, which swapped E and N (or
+  /// x and y) columns produce; see Options::allow_upward_view
+  camera_below_control,
+  /// data snooping or robust estimation stopped: the first adjustment flagged most points, or
+  /// they would have removed more than QualityOptions::max_removed_share of them — a systematic
+  /// error or the wrong minimum, not blunders
+  screening_failed,
 };
 
 /// The number of Status values (for tables indexed by a status).
-inline constexpr std::size_t kNumStatus = std::size_t(Status::gimbal_lock) + 1;
+inline constexpr std::size_t kNumStatus = std::size_t(Status::screening_failed) + 1;
 
 /// A stable lower-case name for a status ("converged", "max_iterations", ...).
 inline const char* to_string(Status s) {
@@ -85,6 +95,10 @@ inline const char* to_string(Status s) {
       return "undetermined_parameters";
     case Status::gimbal_lock:
       return "gimbal_lock";
+    case Status::camera_below_control:
+      return "camera_below_control";
+    case Status::screening_failed:
+      return "screening_failed";
   }
   return "unknown";
 }
@@ -122,6 +136,10 @@ struct Options {
   /// parallel (at φ = ±90°, R(κ)·R(φ)·R(ω) depends on ω ∓ κ only), so N loses rank: the status
   /// names the cause instead of blaming the control points.
   Scalar gimbal_lock_tolerance = Scalar(0.01);
+  /// false: a converged camera below every control point looking up is camera_below_control
+  /// (not usable). true for upward-looking work (a ceiling, the underside of a bridge) or a
+  /// ground frame whose Z axis is not the height (e.g. a computer-vision reconstruction).
+  bool allow_upward_view = false;
   /// Fill Report::residuals (one pass over the points, 2 scalars each); false keeps the memory
   /// of a solve independent of n.
   bool store_residuals = true;
@@ -237,6 +255,15 @@ struct Solution {
   /// True only when the adjustment converged, well-conditioned, with every point in front of the
   /// camera.
   bool usable() const { return status == Status::converged; }
+
+  /// True when the adjustment converged and its estimate and precision are computed, usable or
+  /// not: converged, and the statuses a converged adjustment is given when something is wrong
+  /// with its answer (point_behind_camera, ill_conditioned, camera_below_control). Reports show
+  /// the numbers of such an answer beside the status that says why not to trust them.
+  bool has_estimate() const {
+    return status == Status::converged || status == Status::point_behind_camera ||
+           status == Status::ill_conditioned || status == Status::camera_below_control;
+  }
 };
 
 /// Everything solve() found: the Solution, the message, residuals, history and all that the

@@ -84,7 +84,8 @@ inline void read_inputs(const std::vector<std::string>& files, Inputs& in) {
 /// Solves one image the way the settings say (plain, snooping or robust); sets job.exit.
 inline void solve_job(Job& job, const Settings& s) {
   const auto& data = *job.data;
-  const auto& options = s.options;
+  resection::Options<double> options = s.options;
+  options.allow_upward_view = options.allow_upward_view || data.allow_upward_view;
   Outcome& out = job.out;
   // The reports compute each point's quality record while writing it (PointRecords).
   resection::QualityOptions<double> qoptions = s.quality;

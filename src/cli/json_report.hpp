@@ -114,13 +114,15 @@ inline void add_run_json(nlohmann::ordered_json& j, const std::string& name,
   j["history"] = hist;
 }
 
-/// The estimate and its precision, "eop" to "correlation_all": only when usable; otherwise null,
-/// with the iterate where the solver stopped in "last_iterate" (never to be taken as an answer).
+/// The estimate and its precision, "eop" to "correlation_all": when the adjustment converged
+/// (usable, or not usable for the reason "status" gives: Solution::has_estimate()); otherwise
+/// null, with the iterate where the solver stopped in "last_iterate" (never to be taken as an
+/// answer).
 inline void add_estimate_json(nlohmann::ordered_json& j, const resection::Problem<double>& pb,
                               const resection::Report<double>& r) {
   using json = nlohmann::ordered_json;
   const auto& p = r.precision;
-  const bool ok = r.usable();
+  const bool ok = r.has_estimate();
   j["eop"] = ok ? eop_json(r.estimate.to_vector()) : json(nullptr);
   j["last_iterate"] = ok ? json(nullptr) : eop_json(r.estimate.to_vector());
   j["std"] = ok ? eop_json(p.std_dev) : json(nullptr);
@@ -253,8 +255,10 @@ inline void add_screening_json(nlohmann::ordered_json& j, const Outcome& out) {
   }
   json rejected = json::array();
   for (const auto& rej : sc.rejected)
-    rejected.push_back(
-        {{"id", rej.id}, {"coordinate", rej.coordinate == 0 ? "x" : "y"}, {"w", rej.statistic}});
+    rejected.push_back({{"id", rej.id},
+                        {"coordinate", rej.coordinate == 0 ? "x" : "y"},
+                        {"w", rej.statistic},
+                        {"by", rej.by_consensus ? "consensus" : "test"}});
   j["rejected"] = rejected;
 }
 

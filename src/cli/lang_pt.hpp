@@ -144,6 +144,23 @@ inline const char* const kPortuguese[][2] = {
      "Iterações: correções dX0 dY0 dZ0 [m], dω dφ dκ [%s]; vᵀPv após cada correção\n"},
     {"\nStatus: ", "\nEstado: "},
     {"Note: ", "Nota: "},
+    {"\nAdjusted exterior orientation (no redundancy and no sigma: no standard deviation can be "
+     "given)\n",
+     "\nPOE ajustados: parâmetros de orientação exterior (sem redundância e sem sigma: nenhum "
+     "desvio-padrão pode ser dado)\n"},
+    {"\nAdjusted exterior orientation (± a-priori standard deviation σ0²·N⁻¹: without redundancy "
+     "the data cannot show their own precision)\n",
+     "\nPOE ajustados: parâmetros de orientação exterior (± desvio-padrão a priori σ0²·N⁻¹: sem "
+     "redundância os dados não podem "
+     "mostrar a própria precisão)\n"},
+    {"  no redundancy (r = 0): the data cannot show their own precision, nor a blunder; nothing "
+     "is tested\n",
+     "  sem redundância (r = 0): os dados não podem mostrar a própria precisão, nem um erro "
+     "grosseiro; nada é testado\n"},
+    {"\nNOT USABLE (see the status): the converged estimate, shown to explain the status, not to "
+     "be used\n",
+     "\nNÃO UTILIZÁVEL (ver o estado): a estimativa convergida, mostrada para explicar o estado, "
+     "não para ser usada\n"},
     {"\nAdjusted exterior orientation (± a-posteriori standard deviation)\n",
      "\nPOE ajustados: parâmetros de orientação exterior (± desvio-padrão a posteriori)\n"},
     {"(fixed)", "(fixo)"},
@@ -185,6 +202,18 @@ inline const char* const kPortuguese[][2] = {
     {"collinear_points", "pontos colineares"},
     {"numerical_failure", "falha numérica"},
     {"point_behind_camera", "ponto atrás da câmara"},
+    {"camera_below_control", "câmara abaixo dos pontos de apoio"},
+    {"    (against the closed-form consensus: the adjustment of all points failed)\n",
+     "    (contra o consenso da solução direta: o ajustamento de todos os pontos falhou)\n"},
+    {"screening_failed", "detecção de erros interrompida"},
+    {"  %zu point(s) beyond the critical value: one gross blunder spreads over every point of a "
+     "least-squares fit, and a systematic error (units, swapped columns, f, the principal point) "
+     "flags them all too; --snooping or --robust tell the two apart\n",
+     "  %zu ponto(s) além do valor crítico: um erro grosseiro grande se espalha por todos os "
+     "pontos de um ajustamento por mínimos quadrados, e um erro sistemático (unidades, colunas "
+     "trocadas, f, o ponto principal) também marca todos; --snooping ou --robust distinguem os "
+     "dois\n"},
+    {"  %zu point(s) beyond the critical value\n", "  %zu ponto(s) além do valor crítico\n"},
     {"ill_conditioned", "mal condicionado"},
     {"coincident_image_points", "fotocoord. coincidentes"},
     {"too_few_points", "pontos insuficientes"},

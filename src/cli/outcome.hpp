@@ -39,7 +39,8 @@ class PointRecords {
   PointRecords(const resection::ObservationFile& data, const Outcome& out)
       : quality_(out.screening.quality) {
     const auto& pb = final_problem_of(data, out);
-    if (quality_.computed && quality_.points.size() != pb.points.size())
+    if (quality_.computed && out.screening.report.usable() &&
+        quality_.points.size() != pb.points.size())
       assessor_.emplace(pb, out.screening.report, out.quality_options);
   }
   /// The record of point k of the final adjustment.

@@ -124,7 +124,8 @@ inline void add_solver_options(CLI::App& app, Settings& s) {
       ->check(CLI::PositiveNumber);
 }
 
-/// Quality control and screening: --snooping, --robust, --alpha, --alpha0, --beta, --tau.
+/// Quality control and screening: --snooping, --robust, --alpha, --alpha0, --beta, the screening
+/// limits, --tau.
 inline void add_quality_options(CLI::App& app, Settings& s) {
   app.add_flag("--snooping", s.snooping,
                "iterative data snooping: remove the point with the largest |w| beyond the "
@@ -143,6 +144,16 @@ inline void add_quality_options(CLI::App& app, Settings& s) {
   app.add_option("--beta", s.quality.beta, "power for the minimal detectable bias")
       ->capture_default_str()
       ->check(CLI::Range(0.5, 0.999999));
+  app.add_option("--max-removed-share", s.quality.max_removed_share,
+                 "screening stops (screening_failed) rather than remove more than this share of "
+                 "the points (at least one)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--systematic-share", s.quality.systematic_share,
+                 "screening stops (screening_failed) when more than this share of the points "
+                 "disagree with the closed-form consensus: a systematic error, not blunders")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--tau", s.quality.tau_test,
                "test the observations with Pope's tau (a-posteriori sigma0) instead of "
                "Baarda's w");

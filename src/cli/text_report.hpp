@@ -214,10 +214,20 @@ inline void print_findings(std::ostream& os, const resection::ObservationFile& d
               stat, std::fabs(q.worst_statistic),
               final_problem_of(data, out).points[std::size_t(q.worst_point)].id.c_str(),
               q.worst_coordinate == 0 ? "x" : "y");
-  else
+  else if (out.mode == Outcome::Mode::plain &&
+           resection::systematic(out.quality_options, flagged,
+                                 final_problem_of(data, out).points.size()))
+    os << fmt(tr("  %zu point(s) beyond the critical value: one gross blunder spreads over every "
+                 "point of a least-squares fit, and a systematic error (units, swapped columns, "
+                 "f, the principal point) flags them all too; --snooping or --robust tell the "
+                 "two apart\n"),
+              flagged);
+  else if (out.mode == Outcome::Mode::plain)
     os << fmt(tr("  %zu point(s) beyond the critical value: a blunder is likely; try --snooping or "
                  "--robust\n"),
               flagged);
+  else
+    os << fmt(tr("  %zu point(s) beyond the critical value\n"), flagged);
   for (const auto& f : q.high_correlations)
     os << fmt(tr("  high correlation ρ(%s, %s) = %.4f: "), resection::theta_name(f.i),
               resection::theta_name(f.j), f.rho)
@@ -234,8 +244,14 @@ inline void print_screening(std::ostream& os, const Outcome& out) {
      << "\n";
   for (const auto& rej : sc.rejected)
     os << fmt(tr("  %s point %s: %s_%s = %.3f\n"), snooping ? tr("removed") : tr("rejected"),
-              rej.id.c_str(), snooping ? (sc.quality.tau_test ? "τ" : "w") : "v/σ",
-              rej.coordinate == 0 ? "x" : "y", rej.statistic);
+              rej.id.c_str(),
+              rej.by_consensus ? "v/σ"
+              : snooping       ? (sc.quality.tau_test ? "τ" : "w")
+                               : "v/σ",
+              rej.coordinate == 0 ? "x" : "y", rej.statistic)
+       << (rej.by_consensus ? tr("    (against the closed-form consensus: the adjustment of all "
+                                 "points failed)\n")
+                            : "");
   if (out.mode == Outcome::Mode::robust)
     os << fmt(tr("  weight function %s, c = %g (in units of σ)\n"),
               resection::to_string(out.robust.function),
@@ -248,6 +264,15 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
                           const Outcome& out) {
   const auto& q = out.screening.quality;
   os << tr("\nQuality control\n");
+  if (out.screening.report.precision.redundancy == 0) {
+    // Nothing to test, and the redundancy numbers, w, ∇ and correlations of a determined
+    // problem say nothing about the data.
+    os << tr(
+        "  no redundancy (r = 0): the data cannot show their own precision, nor a blunder; "
+        "nothing is tested\n");
+    print_screening(os, out);
+    return;
+  }
   const auto& g = q.global;
   if (g.defined)
     os << fmt(tr("  global test: vᵀPv/σ0² = %.4f, χ²(%d) bounds at α = %g: [%.3f, %.3f]: %s\n"),
@@ -281,8 +306,10 @@ inline std::string status_text(const resection::Report<double>& r) {
 /// Heading, pitch and roll (conventions.hpp) with their a-posteriori standard deviations.
 inline void print_heading_pitch_roll(std::ostream& os, const resection::Report<double>& r) {
   const auto h = resection::heading_pitch_roll(r.estimate);
-  const Eigen::Matrix3d C =
-      resection::heading_pitch_roll_covariance(r.estimate, r.precision.covariance);
+  // As the orientation: a posteriori, or a priori when there is no redundancy.
+  const bool apriori = r.precision.redundancy == 0 && !r.relative_precision;
+  const Eigen::Matrix3d C = resection::heading_pitch_roll_covariance(
+      r.estimate, apriori ? r.precision.covariance_apriori : r.precision.covariance);
   os << tr(
       "\nHeading, pitch, roll (yaw-pitch-roll z-y-x of the camera as a vehicle: forward = "
       "image +y,\n  right = image +x, down = the viewing direction; ground frame taken as "
@@ -403,13 +430,16 @@ inline void print_adjusted_angle(std::ostream& os, int i, double value, double s
   if (style().angles != Style::Angles::deg) {
     const int ew = style().angles == Style::Angles::dms ? 17 : 14;  // width of an angle
     os << "  " << kSymbols[i] << " = " << angle_field(value, ew, 7) << angle_suffix() << "  "
-       << (fixed ? std::string(fixed_text) : "± " + angle_field(sd, 9, 6) + angle_suffix()) << "\n";
+       << (fixed               ? std::string(fixed_text)
+           : std::isfinite(sd) ? "± " + angle_field(sd, 9, 6) + angle_suffix()
+                               : std::string("± -"))
+       << "\n";
     return;
   }
   const double deg = resection::rad_to_deg(value), sd_deg = resection::rad_to_deg(sd);
-  if (fixed)
+  if (fixed || !std::isfinite(sd))
     os << fmt("  %s = %14.7f° = %s  %s\n", kSymbols[i], deg, pad_left(dms(deg), 16).c_str(),
-              fixed_text);
+              fixed ? fixed_text : "± -");
   else
     os << fmt("  %s = %14.7f° = %s  ± %9.6f° = %s\n", kSymbols[i], deg,
               pad_left(dms(deg), 16).c_str(), sd_deg, dms(sd_deg, 1).c_str());
@@ -423,13 +453,26 @@ inline void print_orientation(std::ostream& os, const resection::ObservationFile
   const auto& p = r.precision;
   const auto& e = r.estimate;
   const double v[6] = {e.position(0), e.position(1), e.position(2), e.omega, e.phi, e.kappa};
-  os << tr("\nAdjusted exterior orientation (± a-posteriori standard deviation)\n");
+  // Without redundancy the data cannot show their own precision: the a-priori σ0²·N⁻¹ when σ
+  // was given, none when not.
+  const bool none = p.redundancy == 0;
+  const resection::Vector6<double> sd =
+      !none ? p.std_dev
+            : (r.relative_precision ? resection::Vector6<double>::Constant(std::nan(""))
+                                    : p.std_dev_apriori);
+  os << (!none ? tr("\nAdjusted exterior orientation (± a-posteriori standard deviation)\n")
+         : r.relative_precision
+             ? tr("\nAdjusted exterior orientation (no redundancy and no sigma: no standard "
+                  "deviation can be given)\n")
+             : tr("\nAdjusted exterior orientation (± a-priori standard deviation σ0²·N⁻¹: "
+                  "without redundancy the data cannot show their own precision)\n"));
   for (int i = 0; i < 3; ++i)
     os << (pb.fixed[std::size_t(i)]
                ? fmt("  %s = %14.4f m          %s\n", kSymbols[i], v[i], tr("(fixed)"))
-               : fmt("  %s = %14.4f m          ± %9.4f m\n", kSymbols[i], v[i], p.std_dev(i)));
-  for (int i = 3; i < 6; ++i)
-    print_adjusted_angle(os, i, v[i], p.std_dev(i), pb.fixed[std::size_t(i)]);
+           : std::isfinite(sd(i))
+               ? fmt("  %s = %14.4f m          ± %9.4f m\n", kSymbols[i], v[i], sd(i))
+               : fmt("  %s = %14.4f m          ± -\n", kSymbols[i], v[i]));
+  for (int i = 3; i < 6; ++i) print_adjusted_angle(os, i, v[i], sd(i), pb.fixed[std::size_t(i)]);
   print_interior(os, data, r);
   for (std::size_t k = 0; k < r.alternatives.size(); ++k) {
     const auto& alt = r.alternatives[k];
@@ -455,15 +498,17 @@ inline void print_precision(std::ostream& os, const resection::Report<double>& r
 
   os << tr("\nStandard deviations\n");
   os << tr("              a posteriori (σ̂0²·N⁻¹)    a priori (σ0²·N⁻¹, σ0 = 1)\n");
+  // A standard deviation, or `-` where there is none (no redundancy).
+  auto field = [](double sd, bool angle) {
+    if (!std::isfinite(sd)) return pad_left("-", 17);
+    return angle ? angle_field(sd, 17, 6) : fmt("%17.6f", sd);
+  };
   for (int i = 0; i < 6; ++i) {
-    if (i < 3) {
-      os << fmt("  %s [m]   %17.6f            %17.6f\n", kSymbols[i], p.std_dev(i),
-                p.std_dev_apriori(i));
-    } else {
-      os << "  " << kSymbols[i] << " [" << angle_unit() << "]"
-         << (style().angles == Style::Angles::deg ? "   " : " ") << angle_field(p.std_dev(i), 17, 6)
-         << "            " << angle_field(p.std_dev_apriori(i), 17, 6) << "\n";
-    }
+    const bool angle = i >= 3;
+    os << "  " << kSymbols[i] << " [" << (angle ? angle_unit() : "m") << "]"
+       << (!angle || style().angles == Style::Angles::deg ? "   " : " ")
+       << field(p.std_dev(i), angle) << "            " << field(p.std_dev_apriori(i), angle)
+       << "\n";
   }
   if (r.relative_precision)
     os << tr("  (no sigma given: the a-priori column assumes σ = 1 mm and is not meaningful)\n");
@@ -521,6 +566,14 @@ inline void print_text_report(std::ostream& os, const std::string& name,
   for (const auto& note : r.notes) os << tr("Note: ") << comma_text(note) << "\n";
   if (!r.usable()) {
     if (out.mode != Outcome::Mode::plain) os << comma_text(out.screening.message) << "\n";
+    if (!r.has_estimate()) return;
+    // Converged, but not to an answer: its numbers show why (the ± of a weak geometry, the
+    // camera's place), under a heading that says not to use them.
+    os << tr(
+        "\nNOT USABLE (see the status): the converged estimate, shown to explain the "
+        "status, not to be used\n");
+    print_orientation(os, data, r);
+    print_precision(os, r);
     return;
   }
   print_orientation(os, data, r);

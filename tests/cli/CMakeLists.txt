@@ -83,10 +83,20 @@ resection_cli_test(no_sigma EXIT 0 ARGS "${_cli}/exercise_no_sigma.txt"
   STDOUT_NOT "WARNING|FAILED|passed")
 resection_cli_test(no_sigma_json EXIT 0 ARGS --json "${_cli}/exercise_no_sigma.txt"
   STDOUT "\"relative_precision\": true.*\"global_test\": {\n +\"statistic\": null,.*\"passed\": false,\n +\"defined\": false,\n +\"relative\": true\n.*\"test\": {\n +\"statistic\": \"tau\"")
-resection_cli_test(no_sigma_snooping EXIT 0 ARGS --snooping "${_cli}/blunder_no_sigma.txt"
-  STDOUT "global test: not made.*removed point 3")
-resection_cli_test(no_sigma_robust EXIT 0 ARGS --robust danish "${_cli}/blunder_no_sigma.txt"
-  STDOUT "danish weights, [0-9]+ weighted adjustments: rejected 1 point.*rejected point 3")
+resection_cli_test(no_sigma_snooping EXIT 0 ARGS --snooping --max-removed-share 0.3
+  "${_cli}/blunder_no_sigma.txt" STDOUT "global test: not made.*removed point 3")
+# screening_failed in every output format (the JSON, CSV and plot writers once crashed on it).
+resection_cli_test(snooping_limit_json EXIT 1 ARGS --json --snooping "${_cli}/blunder_no_sigma.txt"
+  STDOUT "\"status\": \"screening_failed\".*\"usable\": false")
+resection_cli_test(snooping_limit_csv EXIT 1 ARGS --csv ${CMAKE_CURRENT_BINARY_DIR}/limit.csv
+  --snooping "${_cli}/blunder_no_sigma.txt" STDERR "screening_failed")
+# The same screening within the default limit (one point of seven) stops at the second removal.
+resection_cli_test(snooping_limit EXIT 1 ARGS --snooping "${_cli}/blunder_no_sigma.txt"
+  STDERR "screening_failed: data snooping stopped: it would remove 2 of 7 points, more than the 1 it may")
+# Robust estimation rejects point 3, but (σ̂0 of the others being small) the plain adjustment
+# of the rest still flags a point: not a clean answer.
+resection_cli_test(no_sigma_robust EXIT 1 ARGS --robust danish "${_cli}/blunder_no_sigma.txt"
+  STDERR "screening_failed: robust estimation ended with 1 point\\(s\\) still beyond the critical value")
 resection_cli_test(robust_bad_function EXIT 2 ARGS --robust tukey "${_data}/exercise.txt")
 resection_cli_test(snooping_and_robust EXIT 2 ARGS --snooping --robust huber "${_data}/exercise.txt")
 resection_cli_test(bad_alpha EXIT 2 ARGS --alpha 2 "${_data}/exercise.txt")
@@ -102,8 +112,32 @@ resection_cli_test(kappa180_json EXIT 0 ARGS --json "${_data}/exercise_kappa180.
   STDOUT "\"approximation\": {[^}]*\"kappa\": 210\\.0[0-9]*[^}]*},\n +\"approximation_source\": \"closed_form_after_given_failed\"")
 resection_cli_test(three_points_json EXIT 0 ARGS --json "${_data}/three_points.txt"
   STDOUT "\"sigma0_squared\": null.*\"covariance\": null.*\"alternatives\": \\[\n +{\n +\"eop\": {\n +\"X0\": [0-9.]+,.*\"vtpv\": [0-9.e-]+\n +}.*\"notes\": \\[\n +\"1 other exact solution")
+# E and N swapped: the mirror pose (below the points, looking up) is not an answer; a file that
+# means it says `allow upward_view`.
+resection_cli_test(swapped_en EXIT 1 ARGS "${CMAKE_CURRENT_SOURCE_DIR}/swapped_en.txt"
+  STDOUT "NOT USABLE \\(see the status\\).*\n  Z0 = +-[0-9.]+ m"
+  STDERR "camera_below_control: the adjustment converged to a camera [0-9.]+ m below the lowest control point, looking up.*E and N swapped")
+resection_cli_test(swapped_en_snooping EXIT 1 ARGS --snooping "${CMAKE_CURRENT_SOURCE_DIR}/swapped_en.txt"
+  STDERR "camera_below_control")
+resection_cli_test(swapped_en_allowed EXIT 0 ARGS "${CMAKE_CURRENT_SOURCE_DIR}/swapped_en_allowed.txt"
+  STDOUT "Status: converged")
+resection_cli_test(allow_unknown EXIT 2 ARGS "${CMAKE_CURRENT_SOURCE_DIR}/allow_unknown.txt"
+  STDERR "allow_unknown\\.txt:2: `allow`: unknown check `wide_angle` \\(known: upward_view\\)")
+# Zero redundancy: the a-priori precision (σ is given), no ± nan, no tests, no correlation notes.
 resection_cli_test(three_points_untested EXIT 0 ARGS "${_data}/three_points.txt"
-  STDOUT "global test: no redundancy, nothing to test.*\n  1 +0\.000  0\.000 +nan +nan +inf +inf +inf\n.*no observation can be tested \\(every redundancy number is 0\\)")
+  STDOUT "\\(± a-priori standard deviation σ0²·N⁻¹: without redundancy the data cannot show their own precision\\)\n  X0 = +[0-9.]+ m +± +[0-9]+\\.[0-9]+ m\n.*X0 \\[m\\] +- +[0-9.]+\n.*no redundancy \\(r = 0\\): the data cannot show their own precision, nor a blunder; nothing is tested"
+  STDOUT_NOT "nan|high correlation|w-test")
+resection_cli_test(three_points_no_sigma_snooping EXIT 0 ARGS --snooping
+  "${CMAKE_CURRENT_SOURCE_DIR}/three_points_no_sigma.txt"
+  STDOUT "Data snooping: nothing can be tested \\(no redundancy\\): nothing removed" STDOUT_NOT "nan")
+resection_cli_test(three_points_no_sigma EXIT 0 ARGS "${CMAKE_CURRENT_SOURCE_DIR}/three_points_no_sigma.txt"
+  STDOUT "no redundancy and no sigma: no standard deviation can be given\\)\n  X0 = +[0-9.]+ m +± -\n"
+  STDOUT_NOT "nan|high correlation")
+# A converged adjustment that is not usable shows its numbers, under a heading that says so.
+resection_cli_test(danger_cylinder_numbers EXIT 1 ARGS "${_data}/danger_cylinder.txt"
+  STDOUT "Status: ill_conditioned: .*NOT USABLE \\(see the status\\).*\n  X0 = +[0-9.]+ m")
+resection_cli_test(danger_cylinder_json EXIT 1 ARGS --json "${_data}/danger_cylinder.txt"
+  STDOUT "\"status\": \"ill_conditioned\".*\"usable\": false.*\"eop\": {\n +\"X0\": [0-9.]+,.*\"last_iterate\": null")
 resection_cli_test(danger_cylinder EXIT 1 ARGS "${_data}/danger_cylinder.txt"
   STDERR "ill_conditioned: .*condition number [0-9.]+e\\+[0-9]+\\).*danger cylinder")
 resection_cli_test(coincident EXIT 1 ARGS "${_data}/coincident.txt"

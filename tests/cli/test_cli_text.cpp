@@ -55,7 +55,7 @@ TEST_CASE("the Portuguese catalogue keeps every printf conversion, in order", "[
   }
   CHECK(english.size() > 100);
   // Every status the library can report has its Portuguese name (the summary table uses it).
-  for (int k = 0; k <= int(resection::Status::gimbal_lock); ++k)
+  for (int k = 0; k < int(resection::kNumStatus); ++k)
     CHECK(english.count(resection::to_string(resection::Status(k))) == 1);
 }
 

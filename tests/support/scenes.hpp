@@ -14,6 +14,9 @@ struct Scene {
   resection::Problem<double> problem;
   resection::ExteriorOrientation<double> truth;
   resection::ExteriorOrientation<double> approximation;
+  /// The options a solve of this scene needs: a close-range scene's Z is not the height, so a
+  /// camera below its points looking up is allowed there (Options::allow_upward_view).
+  resection::Options<double> options;
 };
 
 // A near-vertical aerial image: the camera `height` metres above a terrain of ±`relief` metres,
@@ -64,6 +67,7 @@ inline Scene random_scene(int kind, int n, std::mt19937& rng, double noise_mm = 
   std::uniform_real_distribution<double> U(-1, 1);
   std::normal_distribution<double> G;
   Scene s;
+  s.options.allow_upward_view = kind == 2;
   auto& pb = s.problem;
   pb.interior = {kind == 2 ? 35.0 : 150.0, 0.01, -0.02};
   pb.image_sigma << 0.005, 0.005;

@@ -340,6 +340,7 @@ void adjust_from(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
   else
     adjust_general(problem, scan, approximation, options, report);
   mark_gimbal_lock(options, report);
+  mark_camera_below_control(problem, options, report);
   evaluate_check_points(problem, scan.centroid, report);
 }
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 
 #include "../gauss_newton.hpp"
@@ -95,8 +96,7 @@ void conclude(const Problem<Scalar>& problem, const Options<Scalar>& options, co
       break;
     case GaussNewtonStatus::diverged:
       report.status = Status::diverged;
-      report.message = "diverged: vᵀPv grew in " +
-                       std::to_string(options.gauss_newton.divergence_increases) +
+      report.message = "vᵀPv grew in " + std::to_string(options.gauss_newton.divergence_increases) +
                        " consecutive iterations (to " + format_number(double(gn.vtpv)) +
                        "); the approximation is probably too far from the solution";
       break;
@@ -146,6 +146,36 @@ void mark_gimbal_lock(const Options<Scalar>& options, Report<Scalar>& report) {
       ". The image's attitude itself is determined; only these angles cannot express it. "
       "Rotate the ground coordinates (e.g. by 90° about Z: X' = Y, Y' = −X) so that phi is "
       "far from ±90°";
+}
+
+/// A converged adjustment whose projection centre is below every control point (Z0 < min Z)
+/// and whose optical axis points up steeply, more than 45° above the horizon, becomes
+/// camera_below_control, unless Options::allow_upward_view. The optical axis, the ground
+/// direction that images at the principal point in front of the camera, is −m₃ (the third
+/// row of M = R(κ)R(φ)R(ω)); its Z component is −m₃₃ = −cos ω·cos φ, the sine of its
+/// elevation. (A terrestrial photo of a facade from the street, below its points and tilted up
+/// a little, is not refused; the mirror pose of swapped columns looks nearly straight up.)
+template <typename Scalar>
+void mark_camera_below_control(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                               Report<Scalar>& report) {
+  using std::cos;
+  if (options.allow_upward_view || report.status != Status::converged) return;
+  const ExteriorOrientation<Scalar>& e = report.estimate;
+  if (!(cos(e.omega) * cos(e.phi) < -Scalar(0.70710678118654752))) return;  // −sin 45°
+  Scalar lowest = std::numeric_limits<Scalar>::infinity();
+  for (const auto& p : problem.points) lowest = p.ground.z() < lowest ? p.ground.z() : lowest;
+  if (!(e.position.z() < lowest)) return;
+  report.status = Status::camera_below_control;
+  report.message =
+      "the adjustment converged to a camera " + format_number(double(lowest - e.position.z())) +
+      " m below the lowest control point, looking up more than 45° (omega = " +
+      format_number(double(rad_to_deg(e.omega)), "%.3f") +
+      "°, phi = " + format_number(double(rad_to_deg(e.phi)), "%.3f") +
+      "°): with Z the height that is the mirror image of the true pose, which swapped columns "
+      "give — check the order of X Y Z (E and N swapped?) and of x y (column and row "
+      "swapped?), and the sign of the photo coordinates. For upward-looking work, or a ground "
+      "frame whose Z is not the height, write `allow upward_view` (library: "
+      "Options::allow_upward_view)";
 }
 
 }  // namespace resection::detail

@@ -73,12 +73,120 @@ std::string snooping_message(const Screening<Scalar>& s) {
   if (!s.report.usable())
     return "the adjustment failed after removing " + std::to_string(s.rejected.size()) +
            " point(s): " + s.report.message;
+  if (s.rejected.empty() && !(s.quality.critical > 0))  // no critical value: r = 0 without σ
+    return "nothing can be tested (no redundancy): nothing removed";
   if (s.rejected.empty())
     return "no observation beyond the critical value " +
            format_number(double(s.quality.critical), "%.2f") + ": nothing removed";
   return "removed " + std::to_string(s.rejected.size()) +
          " point(s); no observation of the final adjustment is beyond the critical value " +
          format_number(double(s.quality.critical), "%.2f");
+}
+
+/// Stops the screening `s` with Status::screening_failed and the message `why` + `advice`.
+template <typename Scalar>
+Screening<Scalar>& screening_failed(Screening<Scalar>& s, const std::string& why,
+                                    const char* advice) {
+  s.report.status = Status::screening_failed;
+  s.report.message = why + ": " + advice;
+  s.quality = Quality<Scalar>();  // of an adjustment that is no answer: not computed
+  s.message = s.report.message;
+  return s;
+}
+
+/// How many points agree with the consensus of the closed-form start: the inliers of its best
+/// three-point pose (closed_form.hpp, RANSAC), or n when it found none to judge by or the
+/// interior orientation is estimated. Unlike the
+/// flags of a least-squares adjustment, which one gross blunder spreads over every point, the
+/// consensus of minimal subsets tells a few blunders (most points agree) from a systematic
+/// error (no pose fits most of them).
+template <typename Scalar>
+std::size_t consensus(const Problem<Scalar>& problem) {
+  const std::size_t n = problem.points.size();
+  if constexpr (!std::is_same<Scalar, double>::value) {
+    return n;  // the closed-form start is computed in double
+  } else {
+    // Self-calibration: the closed-form start sees the approximate interior orientation only,
+    // so its consensus would measure that, not the data.
+    const bool estimates =
+        std::find(problem.estimate.begin(), problem.estimate.end(), true) != problem.estimate.end();
+    if (estimates) return n;
+    const ClosedFormResult cf = closed_form_start(problem);
+    if (!cf.ok) return n;
+    return std::size_t(std::count(cf.inlier.begin(), cf.inlier.end(), true));
+  }
+}
+
+/// Whether screening may go on with `removed` points removed so far and `agree` points of n in
+/// the consensus; otherwise s is marked screening_failed (see
+/// QualityOptions::max_removed_share and systematic_share). `what`: "data snooping" or
+/// "robust estimation".
+template <typename Scalar>
+bool within_screening_limits(Screening<Scalar>& s, const QualityOptions<Scalar>& q, std::size_t n,
+                             std::size_t agree, std::size_t removed, const char* what) {
+  if (systematic(q, n - agree, n)) {
+    screening_failed(s,
+                     std::string(what) + " stopped: the best pose from three points agrees with " +
+                         std::to_string(agree) + " of " + std::to_string(n) +
+                         " points only (the consensus of the closed-form start)",
+                     kSystematicAdvice);
+    return false;
+  }
+  const std::size_t most = max_removed(q, n);
+  if (removed > most) {
+    screening_failed(
+        s,
+        std::string(what) + " stopped: it would remove " + std::to_string(removed) + " of " +
+            std::to_string(n) + " points, more than the " + std::to_string(most) +
+            " it may (max_removed_share " + format_number(double(q.max_removed_share), "%g") + ")",
+        "so many points that do not fit are a systematic error or the wrong minimum, not "
+        "blunders: check the units, swapped columns (E and N, x and y), f, the principal "
+        "point and the point identification");
+    return false;
+  }
+  return true;
+}
+
+/// σx, σy of point i of a problem (its own, or the problem's).
+template <typename Scalar>
+Vector2<Scalar> point_sigma(const Problem<Scalar>& problem, std::size_t i) {
+  return image_covariance(problem, problem.points[i]).diagonal().cwiseSqrt();
+}
+
+/// After a failed first adjustment: the points that disagree with the closed-form consensus
+/// (at most max_removed of them) removed into s.rejected, and *start set to the consensus
+/// pose; false when there is no consensus to go by (self-calibration, none found, no point
+/// outside it, or too many).
+template <typename Scalar>
+bool remove_consensus_outliers(const Problem<Scalar>& problem, const QualityOptions<Scalar>& q,
+                               Screening<Scalar>& s, ExteriorOrientation<Scalar>* start) {
+  if constexpr (!std::is_same<Scalar, double>::value) {
+    return false;
+  } else {
+    const std::size_t n = problem.points.size();
+    if (consensus(problem) == n) return false;  // also: self-calibration, no consensus
+    const ClosedFormResult cf = closed_form_start(problem);
+    std::vector<std::size_t> keep, out;
+    for (std::size_t i = 0; i < n; ++i) (cf.inlier[i] ? keep : out).push_back(i);
+    if (out.size() > max_removed(q, n)) return false;
+    const Collinearity<double> cam(cf.best.pose, problem.interior);
+    for (const std::size_t i : out) {
+      const auto& p = problem.points[i];
+      const Vector2<double> u = (cam(p.ground) - p.image).cwiseQuotient(point_sigma(problem, i));
+      Rejection<double> rej;
+      rej.index = i;
+      rej.id = p.id;
+      rej.coordinate = std::abs(u(1)) > std::abs(u(0)) ? 1 : 0;
+      rej.statistic = u(rej.coordinate);
+      rej.by_consensus = true;
+      s.rejected.push_back(rej);
+      s.weights[i] = 0;
+    }
+    s.kept = keep;
+    s.problem = subproblem(problem, s.kept);
+    *start = cf.best.pose;
+    return true;
+  }
 }
 
 template <typename Scalar>
@@ -92,44 +200,50 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
   s.problem = subproblem(problem, s.kept);
   ExteriorOrientation<Scalar> previous;
   const ExteriorOrientation<Scalar>* start = approximation;
-  while (adjust(s, start, options, qoptions)) {
-    const auto& q = s.quality;
-    const std::size_t worst = std::size_t(q.worst_point);
-    // the worst point is flagged when its statistic is beyond the critical value
-    if (q.worst_point < 0 || !(std::fabs(q.worst_statistic) > q.critical)) break;
-    const int r = s.report.precision.redundancy;
-    const auto& pt = s.problem.points[worst];
-    if (r - 2 < 1) {
-      s.refused = true;
-      s.message = describe_point(pt) + " has " + (q.tau_test ? "tau" : "w") + "_" +
-                  coordinate_name(q.worst_coordinate) + " = " +
-                  format_number(double(q.worst_statistic), "%.2f") + " beyond " +
-                  format_number(double(q.critical), "%.2f") + ", but with redundancy " +
-                  std::to_string(r) +
-                  " a blunder cannot be located (removing a point would leave " +
-                  std::to_string(r - 2) + "): nothing was removed; add control points";
-      return s;
+  const std::size_t n = problem.points.size();
+  std::size_t agree = n;
+  for (bool restarted = false;; restarted = true) {
+    while (adjust(s, start, options, qoptions)) {
+      const auto& q = s.quality;
+      const std::size_t worst = std::size_t(q.worst_point);
+      // the worst point is flagged when its statistic is beyond the critical value
+      if (q.worst_point < 0 || !(std::fabs(q.worst_statistic) > q.critical)) break;
+      const int r = s.report.precision.redundancy;
+      const auto& pt = s.problem.points[worst];
+      if (r - 2 < 1) {
+        s.refused = true;
+        s.message = describe_point(pt) + " has " + (q.tau_test ? "tau" : "w") + "_" +
+                    coordinate_name(q.worst_coordinate) + " = " +
+                    format_number(double(q.worst_statistic), "%.2f") + " beyond " +
+                    format_number(double(q.critical), "%.2f") + ", but with redundancy " +
+                    std::to_string(r) +
+                    " a blunder cannot be located (removing a point would leave " +
+                    std::to_string(r - 2) + "): nothing was removed; add control points";
+        return s;
+      }
+      if (s.rounds == 1) agree = consensus(problem);  // once, at the first flagged point
+      if (!within_screening_limits(s, qoptions, n, agree, s.rejected.size() + 1, "data snooping"))
+        return s;
+      Rejection<Scalar> rej;
+      rej.index = s.kept[worst];
+      rej.id = pt.id;
+      rej.coordinate = q.worst_coordinate;
+      rej.statistic = q.worst_statistic;
+      s.rejected.push_back(rej);
+      s.weights[rej.index] = Scalar(0);
+      s.kept.erase(s.kept.begin() + std::ptrdiff_t(worst));
+      s.problem = subproblem(problem, s.kept);
+      previous = s.report.estimate;
+      start = &previous;
     }
-    Rejection<Scalar> rej;
-    rej.index = s.kept[worst];
-    rej.id = pt.id;
-    rej.coordinate = q.worst_coordinate;
-    rej.statistic = q.worst_statistic;
-    s.rejected.push_back(rej);
-    s.weights[rej.index] = Scalar(0);
-    s.kept.erase(s.kept.begin() + std::ptrdiff_t(worst));
-    s.problem = subproblem(problem, s.kept);
-    previous = s.report.estimate;
+    // The first adjustment of all points failed: once, start again from the consensus.
+    if (restarted || s.rounds != 1 || s.report.usable() ||
+        !remove_consensus_outliers(problem, qoptions, s, &previous))
+      break;
     start = &previous;
   }
   s.message = snooping_message(s);
   return s;
-}
-
-/// σx, σy of point i of a problem (its own, or the problem's).
-template <typename Scalar>
-Vector2<Scalar> point_sigma(const Problem<Scalar>& problem, std::size_t i) {
-  return image_covariance(problem, problem.points[i]).diagonal().cwiseSqrt();
 }
 
 /// u_i of an adjustment of `problem`: the point's larger |v|/σ, and (when not null) its
@@ -296,6 +410,20 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
       return s;
     }
   }
+  // The rejections after the re-admissions against the limits (QualityOptions); and the plain
+  // adjustment of the points kept must not flag any: then the weights isolated no blunder.
+  const std::size_t n = problem.points.size();
+  const bool clean = s.quality.num_flagged == 0;
+  if (!within_screening_limits(s, qoptions, n, s.rejected.empty() && clean ? n : consensus(problem),
+                               s.rejected.size(), "robust estimation"))
+    return s;
+  if (!clean)
+    return screening_failed(
+        s,
+        "robust estimation ended with " + std::to_string(s.quality.num_flagged) +
+            " point(s) still beyond the critical value in the plain adjustment of the " +
+            std::to_string(s.problem.points.size()) + " points it kept",
+        "the weights did not isolate the blunders; try data snooping, or check the data");
   s.message = std::string(to_string(robust.function)) + " weights, " + std::to_string(irls_rounds) +
               " weighted adjustments" + (converged ? "" : " (the weights did not settle)") +
               ": rejected " + std::to_string(s.rejected.size()) +

@@ -70,7 +70,9 @@ void fall_back_to_closed_form(const Problem<Scalar>& problem, const PointScan<Sc
     search_alternatives(problem, scan, cf, options, others, &approximation);
     if (others.usable()) report.alternatives.push_back({others.estimate, others.precision.vtpv});
     for (const auto& a : others.alternatives) report.alternatives.push_back(a);
-  } else if (better) {
+  } else if (better || (failed && alt.status == Status::camera_below_control)) {
+    // Better, or the given start failed and the closed-form one converged to the mirror pose,
+    // whose status says what is wrong with the data.
     report = std::move(alt);
     report.approximation_source = ApproximationSource::closed_form_after_given_failed;
     report.notes.push_back(

@@ -151,8 +151,9 @@ std::string set_named_flags(std::array<bool, N>& flags, const std::array<const c
         std::find_if(names.begin(), names.end(), [&](const char* n) { return k.tokens[t] == n; });
     const std::string name(k.tokens[t]);
     if (found == names.end())
-      return std::string("`") + keyword + "`: unknown parameter `" + name + "` (known: " + known +
-             ")";
+      return std::string("`") + keyword + "`: unknown " +
+             (std::string(keyword) == "allow" ? "check" : "parameter") + " `" + name +
+             "` (known: " + known + ")";
     bool& flag = flags[std::size_t(found - names.begin())];
     if (flag) return std::string("`") + keyword + "`: `" + name + "` is named twice";
     flag = true;
@@ -169,6 +170,16 @@ inline std::string handle_estimate(ReadState& s, const KeywordLine& k) {
   if (k.previous != 0 && k.previous < s.block_line) s.out.problem.estimate = {};
   return set_named_flags(s.out.problem.estimate, iop_names, "estimate",
                          "f x0 y0 K1 K2 K3 P1 P2 B1 B2", k);
+}
+
+/// The plausibility checks that `allow` switches off, as Options flags of ObservationFile.
+inline constexpr std::array<const char*, 1> kAllowNames = {"upward_view"};
+
+inline std::string handle_allow(ReadState& s, const KeywordLine& k) {
+  std::array<bool, kAllowNames.size()> flags{};
+  std::string err = set_named_flags(flags, kAllowNames, "allow", "upward_view", k);
+  s.out.allow_upward_view = flags[0];
+  return err;
 }
 
 inline std::string handle_columns(ReadState& s, const KeywordLine& k) {
@@ -226,6 +237,8 @@ inline constexpr KeywordSpec kKeywordTable[] = {
      KeywordValues::names, handle_fix},
     {"estimate", kOneOrMore, "the names of parameters: f x0 y0 K1 K2 K3 P1 P2 B1 B2", false,
      KeywordValues::names, handle_estimate},
+    {"allow", kOneOrMore, "the names of checks to switch off: upward_view", false,
+     KeywordValues::names, handle_allow},
     {"columns", kAnyCount, "", false, KeywordValues::names, handle_columns},
 };
 static_assert(std::size(kKeywordTable) == kKeywordCount, "kKeywordCount is the table's size");
@@ -291,6 +304,8 @@ inline constexpr ForeignName kForeignNames[] = {
     {"distortion", kByDistortion},
     {"dist_coeffs", kByDistortion},
     {"distcoeffs", kByDistortion},
+    {"dist", kByDistortion},
+    {"kc", kByDistortion},
     {"k1", kByRadial},
     {"k2", kByRadial},
     {"k3", kByRadial},
@@ -315,19 +330,30 @@ inline constexpr ForeignName kForeignNames[] = {
     {"kappa", kByApprox},
 };
 
-/// Why the point id `id` looks like a keyword rather than a point, or an empty string: it is
-/// (without case) a keyword or a name of kForeignNames, or, being at least 4 characters long,
-/// within max(1, length/3) edits of one (a misspelt keyword with as many values as a row).
+/// Why the point id `id` looks like a keyword rather than a point, or an empty string: it is a
+/// keyword or a name of kForeignNames (without case for names of 3 or more characters, as
+/// written for the short ones: `k1` and `cx`, not the survey names `K1` and `CX`; a `:` or `=`
+/// after it ignored), begins with `distortion`, or, being a word of 5 or more letters without a
+/// digit, is one edit away from a keyword (a misspelt keyword with as many values as a row).
 inline std::string keyword_like_id(std::string_view id) {
   if (id.size() < 2 || std::isalpha(static_cast<unsigned char>(id[0])) == 0) return {};
   std::string lower(id);
-  for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
-  const std::size_t near = id.size() >= 4 ? std::max<std::size_t>(1, id.size() / 3) : 0;
+  while (lower.size() > 1 && (lower.back() == ':' || lower.back() == '=')) lower.pop_back();
+  const std::string as_written = lower;
+  bool digits = false;
+  for (char& c : lower) {
+    digits = digits || std::isdigit(static_cast<unsigned char>(c)) != 0;
+    c = char(std::tolower(static_cast<unsigned char>(c)));
+  }
+  auto same = [&](std::string_view name) {
+    return name.size() >= 3 ? lower == name : as_written == name;
+  };
+  const std::size_t near = id.size() >= 5 && !digits ? 1 : 0;
   for (const KeywordSpec& k : kKeywordTable)
-    if (edit_distance(lower, k.name) <= near)
+    if (same(k.name) || (near > 0 && edit_distance(lower, k.name) <= near))
       return "it looks like the keyword `" + std::string(k.name) + "`";
   for (const ForeignName& n : kForeignNames)
-    if (edit_distance(lower, n.name) <= near)
+    if (same(n.name) || (n.name == std::string_view("distortion") && lower.rfind(n.name, 0) == 0))
       return "`" + std::string(n.name) +
              "` names a camera parameter in other calibration formats; this format gives it "
              "by " +

@@ -25,7 +25,7 @@ struct IdLine {
 };
 
 /// The number of keywords of the format (the entries of kKeywordTable, keywords.hpp).
-inline constexpr std::size_t kKeywordCount = 14;
+inline constexpr std::size_t kKeywordCount = 15;
 
 /// The state of the reader of one image (one segment, or the shared lines and one block).
 struct ReadState {
