@@ -73,7 +73,6 @@ struct QualityOptions {
   bool store_points = true;
 };
 
-/// The global test of the variance factor.
 /// The most points data snooping or robust estimation may remove from n:
 /// max(1, ⌊max_removed_share·n⌋).
 template <typename Scalar>
@@ -94,6 +93,7 @@ inline constexpr const char* kSystematicAdvice =
     "a systematic error, not blunders: check the units (mm or px, the pixel size), swapped "
     "columns (E and N, x and y), f and the principal point";
 
+/// The global test of the variance factor.
 template <typename Scalar = double>
 struct GlobalTest {
   Scalar statistic = detail::not_computed<Scalar>();  ///< vᵀPv/σ0² (σ0 = 1)

@@ -51,13 +51,13 @@ enum class Status {
   gimbal_lock,
   /// converged with the projection centre below every control point (Z0 < min Z) and the
   /// optical axis more than 45° above the horizon (cos ω·cos φ < −sin 45°): with Z the height,
-  /// as in an aerial or
-  /// terrestrial survey, that is the mirror image of the true pose, which swapped E and N (or
-  /// x and y) columns produce; see Options::allow_upward_view
+  /// as in an aerial or terrestrial survey, that is the mirror image of the true pose, which
+  /// swapped E and N (or x and y) columns produce; see Options::allow_upward_view
   camera_below_control,
-  /// data snooping or robust estimation stopped: the first adjustment flagged most points, or
-  /// they would have removed more than QualityOptions::max_removed_share of them — a systematic
-  /// error or the wrong minimum, not blunders
+  /// data snooping or robust estimation stopped: most points disagree with the closed-form
+  /// consensus, they would have removed more than QualityOptions::max_removed_share of the
+  /// points, or robust estimation left a flagged point — a systematic error or the wrong
+  /// minimum, not blunders
   screening_failed,
 };
 
@@ -136,9 +136,10 @@ struct Options {
   /// parallel (at φ = ±90°, R(κ)·R(φ)·R(ω) depends on ω ∓ κ only), so N loses rank: the status
   /// names the cause instead of blaming the control points.
   Scalar gimbal_lock_tolerance = Scalar(0.01);
-  /// false: a converged camera below every control point looking up is camera_below_control
-  /// (not usable). true for upward-looking work (a ceiling, the underside of a bridge) or a
-  /// ground frame whose Z axis is not the height (e.g. a computer-vision reconstruction).
+  /// false: a converged camera below every control point looking up more than 45° above the
+  /// horizon is camera_below_control (not usable). true for upward-looking work (a ceiling, the
+  /// underside of a bridge) or a ground frame whose Z axis is not the height (e.g. a
+  /// computer-vision reconstruction).
   bool allow_upward_view = false;
   /// Fill Report::residuals (one pass over the points, 2 scalars each); false keeps the memory
   /// of a solve independent of n.

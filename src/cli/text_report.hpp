@@ -303,13 +303,19 @@ inline std::string status_text(const resection::Report<double>& r) {
   return s + " (" + resection::to_string(r.status) + "): " + comma_text(r.message);
 }
 
-/// Heading, pitch and roll (conventions.hpp) with their a-posteriori standard deviations.
+/// The covariance of the estimate the report shows beside it [m, rad]: σ̂0²·N⁻¹; without
+/// redundancy, when the data cannot show their own precision, the a-priori σ0²·N⁻¹ if σ was
+/// given (none, NaN, if not).
+inline const resection::Matrix6<double>& shown_covariance(const resection::Report<double>& r) {
+  const auto& p = r.precision;
+  return p.redundancy == 0 && !r.relative_precision ? p.covariance_apriori : p.covariance;
+}
+
+/// Heading, pitch and roll (conventions.hpp) with their standard deviations (shown_covariance()).
 inline void print_heading_pitch_roll(std::ostream& os, const resection::Report<double>& r) {
   const auto h = resection::heading_pitch_roll(r.estimate);
-  // As the orientation: a posteriori, or a priori when there is no redundancy.
-  const bool apriori = r.precision.redundancy == 0 && !r.relative_precision;
-  const Eigen::Matrix3d C = resection::heading_pitch_roll_covariance(
-      r.estimate, apriori ? r.precision.covariance_apriori : r.precision.covariance);
+  const Eigen::Matrix3d C =
+      resection::heading_pitch_roll_covariance(r.estimate, shown_covariance(r));
   os << tr(
       "\nHeading, pitch, roll (yaw-pitch-roll z-y-x of the camera as a vehicle: forward = "
       "image +y,\n  right = image +x, down = the viewing direction; ground frame taken as "
@@ -453,13 +459,8 @@ inline void print_orientation(std::ostream& os, const resection::ObservationFile
   const auto& p = r.precision;
   const auto& e = r.estimate;
   const double v[6] = {e.position(0), e.position(1), e.position(2), e.omega, e.phi, e.kappa};
-  // Without redundancy the data cannot show their own precision: the a-priori σ0²·N⁻¹ when σ
-  // was given, none when not.
   const bool none = p.redundancy == 0;
-  const resection::Vector6<double> sd =
-      !none ? p.std_dev
-            : (r.relative_precision ? resection::Vector6<double>::Constant(std::nan(""))
-                                    : p.std_dev_apriori);
+  const resection::Vector6<double> sd = shown_covariance(r).diagonal().cwiseSqrt();
   os << (!none ? tr("\nAdjusted exterior orientation (± a-posteriori standard deviation)\n")
          : r.relative_precision
              ? tr("\nAdjusted exterior orientation (no redundancy and no sigma: no standard "

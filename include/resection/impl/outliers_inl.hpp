@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -94,27 +95,32 @@ Screening<Scalar>& screening_failed(Screening<Scalar>& s, const std::string& why
   return s;
 }
 
-/// How many points agree with the consensus of the closed-form start: the inliers of its best
-/// three-point pose (closed_form.hpp, RANSAC), or n when it found none to judge by or the
-/// interior orientation is estimated. Unlike the
-/// flags of a least-squares adjustment, which one gross blunder spreads over every point, the
-/// consensus of minimal subsets tells a few blunders (most points agree) from a systematic
-/// error (no pose fits most of them).
+/// The closed-form start whose consensus judges the data (closed_form.hpp, RANSAC: the inliers of
+/// its best three-point pose), or nothing when there is none to judge by: no pose found, another
+/// scalar type than double (the start is computed in double), or self-calibration (the start
+/// sees only the approximate interior orientation, so its consensus would measure that).
+template <typename Scalar>
+std::optional<ClosedFormResult> consensus_start(const Problem<Scalar>& problem) {
+  if constexpr (!std::is_same<Scalar, double>::value) {
+    return std::nullopt;
+  } else {
+    if (std::find(problem.estimate.begin(), problem.estimate.end(), true) != problem.estimate.end())
+      return std::nullopt;
+    ClosedFormResult cf = closed_form_start(problem);
+    if (!cf.ok) return std::nullopt;
+    return cf;
+  }
+}
+
+/// How many points agree with the consensus of the closed-form start (consensus_start()), or n
+/// when there is none. Unlike the flags of a least-squares adjustment, which one gross blunder
+/// spreads over every point, the consensus of minimal subsets tells a few blunders (most points
+/// agree) from a systematic error (no pose fits most of them).
 template <typename Scalar>
 std::size_t consensus(const Problem<Scalar>& problem) {
-  const std::size_t n = problem.points.size();
-  if constexpr (!std::is_same<Scalar, double>::value) {
-    return n;  // the closed-form start is computed in double
-  } else {
-    // Self-calibration: the closed-form start sees the approximate interior orientation only,
-    // so its consensus would measure that, not the data.
-    const bool estimates =
-        std::find(problem.estimate.begin(), problem.estimate.end(), true) != problem.estimate.end();
-    if (estimates) return n;
-    const ClosedFormResult cf = closed_form_start(problem);
-    if (!cf.ok) return n;
-    return std::size_t(std::count(cf.inlier.begin(), cf.inlier.end(), true));
-  }
+  const auto cf = consensus_start(problem);
+  if (!cf) return problem.points.size();
+  return std::size_t(std::count(cf->inlier.begin(), cf->inlier.end(), true));
 }
 
 /// Whether screening may go on with `removed` points removed so far and `agree` points of n in
@@ -155,38 +161,36 @@ Vector2<Scalar> point_sigma(const Problem<Scalar>& problem, std::size_t i) {
 
 /// After a failed first adjustment: the points that disagree with the closed-form consensus
 /// (at most max_removed of them) removed into s.rejected, and *start set to the consensus
-/// pose; false when there is no consensus to go by (self-calibration, none found, no point
-/// outside it, or too many).
+/// pose; false when there is no consensus to go by (consensus_start()), no point outside it, or
+/// too many.
 template <typename Scalar>
 bool remove_consensus_outliers(const Problem<Scalar>& problem, const QualityOptions<Scalar>& q,
                                Screening<Scalar>& s, ExteriorOrientation<Scalar>* start) {
-  if constexpr (!std::is_same<Scalar, double>::value) {
-    return false;
-  } else {
-    const std::size_t n = problem.points.size();
-    if (consensus(problem) == n) return false;  // also: self-calibration, no consensus
-    const ClosedFormResult cf = closed_form_start(problem);
-    std::vector<std::size_t> keep, out;
-    for (std::size_t i = 0; i < n; ++i) (cf.inlier[i] ? keep : out).push_back(i);
-    if (out.size() > max_removed(q, n)) return false;
-    const Collinearity<double> cam(cf.best.pose, problem.interior);
-    for (const std::size_t i : out) {
-      const auto& p = problem.points[i];
-      const Vector2<double> u = (cam(p.ground) - p.image).cwiseQuotient(point_sigma(problem, i));
-      Rejection<double> rej;
-      rej.index = i;
-      rej.id = p.id;
-      rej.coordinate = std::abs(u(1)) > std::abs(u(0)) ? 1 : 0;
-      rej.statistic = u(rej.coordinate);
-      rej.by_consensus = true;
-      s.rejected.push_back(rej);
-      s.weights[i] = 0;
-    }
-    s.kept = keep;
-    s.problem = subproblem(problem, s.kept);
-    *start = cf.best.pose;
-    return true;
+  using std::abs;
+  const auto cf = consensus_start(problem);
+  if (!cf) return false;
+  const std::size_t n = problem.points.size();
+  std::vector<std::size_t> keep, out;
+  for (std::size_t i = 0; i < n; ++i) (cf->inlier[i] ? keep : out).push_back(i);
+  if (out.empty() || out.size() > max_removed(q, n)) return false;
+  const ExteriorOrientation<Scalar> pose = cf->best.pose.template cast<Scalar>();
+  const Collinearity<Scalar> cam(pose, problem.interior);
+  for (const std::size_t i : out) {
+    const auto& p = problem.points[i];
+    const Vector2<Scalar> u = (cam(p.ground) - p.image).cwiseQuotient(point_sigma(problem, i));
+    Rejection<Scalar> rej;
+    rej.index = i;
+    rej.id = p.id;
+    rej.coordinate = abs(u(1)) > abs(u(0)) ? 1 : 0;
+    rej.statistic = u(rej.coordinate);
+    rej.by_consensus = true;
+    s.rejected.push_back(rej);
+    s.weights[i] = Scalar(0);
   }
+  s.kept = keep;
+  s.problem = subproblem(problem, s.kept);
+  *start = pose;
+  return true;
 }
 
 template <typename Scalar>

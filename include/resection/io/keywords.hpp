@@ -142,17 +142,18 @@ inline std::string handle_prior_sigma(ReadState& s, const KeywordLine& k) {
   return store_prior(s.prior_sigma, k, true);
 }
 
-/// `fix` and `estimate`: each name sets its flag in `flags` (names: the parameters' names).
+/// `fix`, `estimate` and `allow`: each name sets its flag in `flags` (names: the names of the
+/// parameters or checks; noun: "parameter" or "check", for the message of an unknown one).
 template <std::size_t N>
 std::string set_named_flags(std::array<bool, N>& flags, const std::array<const char*, N>& names,
-                            const char* keyword, const char* known, const KeywordLine& k) {
+                            const char* keyword, const char* noun, const char* known,
+                            const KeywordLine& k) {
   for (std::size_t t = 1; t < k.tokens.size(); ++t) {
     const auto found =
         std::find_if(names.begin(), names.end(), [&](const char* n) { return k.tokens[t] == n; });
     const std::string name(k.tokens[t]);
     if (found == names.end())
-      return std::string("`") + keyword + "`: unknown " +
-             (std::string(keyword) == "allow" ? "check" : "parameter") + " `" + name +
+      return std::string("`") + keyword + "`: unknown " + noun + " `" + name +
              "` (known: " + known + ")";
     bool& flag = flags[std::size_t(found - names.begin())];
     if (flag) return std::string("`") + keyword + "`: `" + name + "` is named twice";
@@ -162,13 +163,14 @@ std::string set_named_flags(std::array<bool, N>& flags, const std::array<const c
 }
 
 inline std::string handle_fix(ReadState& s, const KeywordLine& k) {
-  return set_named_flags(s.out.problem.fixed, eop_names, "fix", "X0 Y0 Z0 omega phi kappa", k);
+  return set_named_flags(s.out.problem.fixed, eop_names, "fix", "parameter",
+                         "X0 Y0 Z0 omega phi kappa", k);
 }
 
 inline std::string handle_estimate(ReadState& s, const KeywordLine& k) {
   // An image block's `estimate` replaces the list of the shared lines.
   if (k.previous != 0 && k.previous < s.block_line) s.out.problem.estimate = {};
-  return set_named_flags(s.out.problem.estimate, iop_names, "estimate",
+  return set_named_flags(s.out.problem.estimate, iop_names, "estimate", "parameter",
                          "f x0 y0 K1 K2 K3 P1 P2 B1 B2", k);
 }
 
@@ -177,7 +179,7 @@ inline constexpr std::array<const char*, 1> kAllowNames = {"upward_view"};
 
 inline std::string handle_allow(ReadState& s, const KeywordLine& k) {
   std::array<bool, kAllowNames.size()> flags{};
-  std::string err = set_named_flags(flags, kAllowNames, "allow", "upward_view", k);
+  std::string err = set_named_flags(flags, kAllowNames, "allow", "check", "upward_view", k);
   s.out.allow_upward_view = flags[0];
   return err;
 }
@@ -287,6 +289,7 @@ inline std::string closest_keyword(std::string_view token) {
 struct ForeignName {
   const char* name;
   const char* instead;
+  bool prefix = false;  ///< also any id that begins with the name (distortion_coefficients)
 };
 
 inline constexpr const char* kByDistortion =
@@ -301,7 +304,7 @@ inline constexpr const char* kByApprox = "`approx X0 Y0 Z0 omega phi kappa`";
 /// keyword of this format that gives the same thing. Letter-digit ids common in surveys (P1,
 /// P2, B1, S1, …) are not in the list: only the k1–k6 of the radial distortion are.
 inline constexpr ForeignName kForeignNames[] = {
-    {"distortion", kByDistortion},
+    {"distortion", kByDistortion, true},
     {"dist_coeffs", kByDistortion},
     {"distcoeffs", kByDistortion},
     {"dist", kByDistortion},
@@ -337,9 +340,10 @@ inline constexpr ForeignName kForeignNames[] = {
 /// digit, is one edit away from a keyword (a misspelt keyword with as many values as a row).
 inline std::string keyword_like_id(std::string_view id) {
   if (id.size() < 2 || std::isalpha(static_cast<unsigned char>(id[0])) == 0) return {};
-  std::string lower(id);
-  while (lower.size() > 1 && (lower.back() == ':' || lower.back() == '=')) lower.pop_back();
-  const std::string as_written = lower;
+  std::string_view as_written = id;
+  while (as_written.size() > 1 && (as_written.back() == ':' || as_written.back() == '='))
+    as_written.remove_suffix(1);
+  std::string lower(as_written);
   bool digits = false;
   for (char& c : lower) {
     digits = digits || std::isdigit(static_cast<unsigned char>(c)) != 0;
@@ -348,12 +352,12 @@ inline std::string keyword_like_id(std::string_view id) {
   auto same = [&](std::string_view name) {
     return name.size() >= 3 ? lower == name : as_written == name;
   };
-  const std::size_t near = id.size() >= 5 && !digits ? 1 : 0;
+  const std::size_t near = as_written.size() >= 5 && !digits ? 1 : 0;
   for (const KeywordSpec& k : kKeywordTable)
     if (same(k.name) || (near > 0 && edit_distance(lower, k.name) <= near))
       return "it looks like the keyword `" + std::string(k.name) + "`";
   for (const ForeignName& n : kForeignNames)
-    if (same(n.name) || (n.name == std::string_view("distortion") && lower.rfind(n.name, 0) == 0))
+    if (same(n.name) || (n.prefix && lower.rfind(n.name, 0) == 0))
       return "`" + std::string(n.name) +
              "` names a camera parameter in other calibration formats; this format gives it "
              "by " +
