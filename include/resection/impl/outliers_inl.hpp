@@ -145,9 +145,10 @@ bool within_screening_limits(Screening<Scalar>& s, const QualityOptions<Scalar>&
         std::string(what) + " stopped: it would remove " + std::to_string(removed) + " of " +
             std::to_string(n) + " points, more than the " + std::to_string(most) +
             " it may (max_removed_share " + format_number(double(q.max_removed_share), "%g") + ")",
-        "so many points that do not fit are a systematic error or the wrong minimum, not "
-        "blunders: check the units, swapped columns (E and N, x and y), f, the principal "
-        "point and the point identification");
+        "so many points that do not fit are more than blunders usually are: a systematic "
+        "error, the wrong minimum, or more blunders than screening can safely remove — check "
+        "the units, swapped columns (E and N, x and y), f, the principal point and the point "
+        "identification (--max-removed-share allows more)");
     return false;
   }
   return true;
