@@ -2,10 +2,14 @@
 // solver, synthetic truths, invariances (permutation, UTM-sized translation) and one test per
 // status.
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <resection/batch.hpp>
 #include <resection/solve.hpp>
@@ -607,6 +611,45 @@ TEST_CASE("solve_batch() keeps the input order and gives the same answers on any
   approximations.pop_back();
   for (const auto& s : resection::solve_batch(problems, approximations, {}, 2))
     CHECK(s.status == Status::invalid_input);
+}
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define RESECTION_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define RESECTION_TEST_SANITIZED 1
+#endif
+#endif
+
+TEST_CASE("parallel_for() runs on the threads it can create, never terminates", "[batch]") {
+#ifdef RESECTION_TEST_SANITIZED
+  WARN("skipped: a sanitizer's shadow memory does not fit under an address-space limit");
+#else
+  // In a child process whose address space allows about ten more 8 MiB thread stacks:
+  // asking for 1000 threads makes std::thread's constructor throw std::system_error after a
+  // few. Before the fix parallel_for() then destroyed joinable threads (std::terminate).
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    long pages = 0;
+    std::FILE* statm = std::fopen("/proc/self/statm", "r");
+    if (statm == nullptr || std::fscanf(statm, "%ld", &pages) != 1) _exit(2);
+    std::fclose(statm);
+    const rlim_t limit = rlim_t(pages) * rlim_t(sysconf(_SC_PAGESIZE)) + (rlim_t(96) << 20);
+    const rlimit rl{limit, limit};
+    if (setrlimit(RLIMIT_AS, &rl) != 0) _exit(3);
+    std::vector<std::atomic<int>> calls(5000);
+    for (auto& c : calls) c = 0;
+    resection::parallel_for(calls.size(), 1000, [&](std::size_t i) { ++calls[i]; });
+    const bool once =
+        std::all_of(calls.begin(), calls.end(), [](const std::atomic<int>& c) { return c == 1; });
+    _exit(once ? 0 : 1);
+  }
+  int status = 0;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+#endif
 }
 
 TEST_CASE("parallel_for() calls every index once and passes an exception on", "[batch]") {

@@ -17,7 +17,8 @@ namespace resection {
 /// taking the next chunk of indices from a shared counter (guided: the chunks shrink as the
 /// work runs out), so that uneven problems and uneven threads balance.
 /// The calls for different i must be independent. An exception thrown by f stops the loop and
-/// is rethrown on the calling thread.
+/// is rethrown on the calling thread. When fewer threads can be created than asked for, the
+/// loop runs on those that could (never fewer than the calling thread).
 template <class F>
 void parallel_for(std::size_t count, int threads, F&& f) {
   if (threads <= 1 || count < 2) {
@@ -51,9 +52,16 @@ void parallel_for(std::size_t count, int threads, F&& f) {
       stop = true;
     }
   };
+  // A thread that cannot be created (std::system_error: the process or user limit, no
+  // memory for a stack) is not an error: the loop runs on the threads that exist, at least
+  // the calling one. Every started thread is joined before this returns or rethrows.
   std::vector<std::thread> pool;
-  pool.reserve(workers - 1);
-  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  try {
+    pool.reserve(workers - 1);
+    for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  } catch (const std::exception&) {
+    // fewer workers: `work` takes chunks from the shared counter, so none is lost
+  }
   work();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
