@@ -26,12 +26,14 @@
 ///   photo NAME                    starts the block of one image of a file of several images
 /// Numbers take '.' or ',' as the decimal separator (the source document's table writes
 /// 153,010); fields are separated by spaces or tabs; CRLF line ends, a UTF-8 byte-order mark
-/// and trailing comments are accepted. The reader never throws: it returns a ReadResult whose
+/// and trailing comments are accepted; a line holds at most kMaxLineLength bytes (a longer one
+/// ends the reading: the whole file's error, as for binary data). The reader
+/// never throws (not even when memory runs out): it returns a ReadResult whose
 /// error, if any, names the file, the line and the point. docs/file-format.md describes the
 /// format for users.
 ///
-/// The reader's stages live in io/: the lexer (lines, bytes, comments, tokens, numbers), the
-/// keyword table, the point rows and the `photo` blocks.
+/// The reader's stages live in io/: the line sources (texts, streams in chunks), the lexer
+/// (bytes, comments, tokens, numbers), the keyword table, the point rows and the `photo` blocks.
 
 #include <iosfwd>
 #include <string>
@@ -45,7 +47,9 @@ namespace resection {
 /// Parses the text of an observation file of one image; `source` names it in messages.
 RESECTION_INLINE ReadResult parse_observations(std::string_view text, const std::string& source);
 
-/// Reads a whole stream and parses it; `source` names it in messages.
+/// Reads a stream line by line and parses it; `source` names it in messages. The stream is
+/// never held whole: memory is bounded by the longest line (kMaxLineLength) and what the image
+/// keeps, and binary or endless input stops at its first bad line.
 RESECTION_INLINE ReadResult read_observations(std::istream& in, const std::string& source);
 
 /// Opens and parses the file at `path`.
@@ -55,10 +59,14 @@ RESECTION_INLINE ReadResult read_observation_file(const std::string& path);
 /// (its `approx`, priors, `fix` and point rows; point ids are unique within an image); the lines
 /// before the first `photo` line are shared by all images (f, pp, distortion, image, sigma,
 /// sigma_ground, columns, estimate), and a block may give any of them again for its image. A
-/// file without `photo` lines is one image, named `source`.
+/// file without `photo` lines is one image, named `source`. Errors are found in file order,
+/// and reading stops at the first that concerns the whole file (ImagesResult::error): one in a
+/// `photo` line or in a line before the first `photo` line (the shared lines; in a file without
+/// blocks, any line). An error in a block, or at the end of the only image, is that image's.
 RESECTION_INLINE ImagesResult parse_images(std::string_view text, const std::string& source);
 
-/// Reads a whole stream and parses it as a file of one or several images (parse_images()).
+/// Reads a stream line by line as a file of one or several images (parse_images(); memory as
+/// read_observations()).
 RESECTION_INLINE ImagesResult read_images(std::istream& in, const std::string& source);
 
 /// Opens and parses the file at `path` as a file of one or several images (parse_images()).

@@ -220,6 +220,9 @@ struct Validation {
   bool ok = true;
   std::string message;                               ///< empty when ok
   std::size_t point = static_cast<std::size_t>(-1);  ///< index of the offending point, if any
+  /// The keyword of an observation file that gives what is wrong (`f`, `pp`, `sigma`,
+  /// `radial`, `sigma_ground`, `prior_sigma`, `fix`), or null: for the reader's line number.
+  const char* keyword = nullptr;
 };
 
 /// "point ID (line L)" or "point ID": how messages name a point.
@@ -231,46 +234,84 @@ std::string describe_point(const ControlPoint<Scalar>& p) {
 }
 
 namespace detail {
+/// The standard deviations validate() accepts: within [kMinSigma, kMaxSigma] (photo [mm],
+/// ground [m], priors [m, rad]). The answer does not depend on the scale of σ, but the weights
+/// 1/σ² and the variances σ²·N⁻¹ must be numbers: beyond 1e±100 their products overflow or
+/// underflow, and the solver would report a failure of the geometry that is not one.
+inline constexpr double kMinSigma = 1e-100;
+inline constexpr double kMaxSigma = 1e100;
+
+/// True when every entry of the σ vector `s` is finite, > 0 and within [kMinSigma, kMaxSigma]
+/// (as far as Scalar reaches: for float, (0, FLT_MAX]); NaN is not.
+template <typename Derived>
+bool sigma_in_range(const Eigen::MatrixBase<Derived>& s) {
+  using Scalar = typename Derived::Scalar;
+  return s.allFinite() && (s.array() > Scalar(0)).all() && (s.array() >= Scalar(kMinSigma)).all() &&
+         (s.array() <= Scalar(kMaxSigma)).all();
+}
+
+/// The same for ground σ, where 0 (a fixed coordinate) is also accepted.
+template <typename Derived>
+bool ground_sigma_in_range(const Eigen::MatrixBase<Derived>& s) {
+  for (Eigen::Index k = 0; k < s.size(); ++k)
+    if (!(s(k) == 0) && !sigma_in_range(s.row(k))) return false;
+  return true;
+}
+
+/// The message part "… must be within [1e-100, 1e100]".
+inline std::string sigma_range() {
+  return "within [1e-100, 1e100]";
+}
+
 /// The checks of validate() that do not look at the points: f, the principal point, σ and
 /// the number of points.
 template <typename Scalar>
 Validation validate_settings(const Problem<Scalar>& problem) {
   using std::isfinite;
   Validation v;
-  auto fail = [&v](std::string message) {
+  auto fail = [&v](std::string message, const char* keyword) {
     v.ok = false;
     v.message = std::move(message);
+    v.keyword = keyword;
     return v;
   };
   const auto& io = problem.interior;
   if (!isfinite(io.f) || !(io.f > Scalar(0)))
-    return fail("the principal distance f must be a finite number > 0 [mm]");
+    return fail("the principal distance f must be a finite number > 0 [mm]", "f");
   if (!isfinite(io.x0) || !isfinite(io.y0))
-    return fail("the principal point x0, y0 must be finite [mm]");
-  if (!problem.image_sigma.allFinite() || !(problem.image_sigma.minCoeff() > Scalar(0)))
-    return fail("the standard deviations of the photo coordinates must be finite and > 0 [mm]");
+    return fail("the principal point x0, y0 must be finite [mm]", "pp");
+  if (!sigma_in_range(problem.image_sigma))
+    return fail(
+        "the standard deviations of the photo coordinates must be " + sigma_range() + " [mm]",
+        "sigma");
   if (!problem.interior.to_vector().allFinite())
-    return fail("the distortion coefficients must be finite numbers");
-  if (!problem.ground_sigma.allFinite() || problem.ground_sigma.minCoeff() < Scalar(0))
-    return fail("the standard deviations of the ground coordinates must be finite and >= 0 [m]");
+    return fail("the distortion coefficients must be finite numbers", "radial");
+  if (!ground_sigma_in_range(problem.ground_sigma))
+    return fail("the standard deviations of the ground coordinates must be 0 (fixed) or " +
+                    sigma_range() + " [m]",
+                "sigma_ground");
   for (int j = 0; j < kNumEop; ++j)
-    if (isfinite(problem.prior(j)) && !(problem.prior_sigma(j) > Scalar(0)))
+    if (isfinite(problem.prior(j)) && !sigma_in_range(problem.prior_sigma.row(j)))
       return fail(std::string("the prior on ") + eop_names[std::size_t(j)] +
-                  " needs a standard deviation > 0 (to hold a parameter, fix it)");
+                      " needs a standard deviation " + sigma_range() +
+                      " (to hold a parameter, fix it)",
+                  "prior_sigma");
   const int u = num_unknowns(problem);
-  if (u == 0) return fail("every parameter is fixed: there is nothing to adjust");
+  if (u == 0) return fail("every parameter is fixed: there is nothing to adjust", "fix");
   const int m = num_priors(problem);
   if (problem.points.size() < 3 || 2 * int(problem.points.size()) + m < u)
     return fail("at least 3 control points are needed, and 2n + priors >= u unknowns (2n = " +
-                std::to_string(2 * problem.points.size()) + " observations, " + std::to_string(m) +
-                " priors, " + std::to_string(u) + " unknowns): the problem is underdetermined");
+                    std::to_string(2 * problem.points.size()) + " observations, " +
+                    std::to_string(m) + " priors, " + std::to_string(u) +
+                    " unknowns): the problem is underdetermined",
+                nullptr);
   return v;
 }
 }  // namespace detail
 
 /// Checks what the solver needs: f > 0 and finite, a finite principal point and distortion,
-/// σ > 0 and finite, at least 3 points and 2n + priors ≥ u, finite coordinates, a weight factor
-/// > 0, σ > 0, |ρ| < 1 and ground σ ≥ 0 for every point.
+/// every σ within [1e-100, 1e100] (a ground σ may be 0: fixed), at least 3 points and 2n + priors ≥
+/// u, finite coordinates, a weight factor > 0, σ > 0, |ρ| < 1 and ground σ ≥ 0 for every point.
 /// O(n); does not look for duplicate ids (the file reader does).
 template <typename Scalar>
 Validation validate(const Problem<Scalar>& problem) {
@@ -283,13 +324,14 @@ Validation validate(const Problem<Scalar>& problem) {
       why = " has a coordinate that is not a finite number";
     else if (!std::isfinite(p.weight) || !(p.weight > Scalar(0)))
       why = " has a weight factor that is not finite and > 0";
-    else if (!std::isnan(p.sigma(0)) && !(p.sigma.allFinite() && p.sigma.minCoeff() > Scalar(0)))
-      why = " has a standard deviation of its photo coordinates that is not finite and > 0";
+    else if (!std::isnan(p.sigma(0)) && !detail::sigma_in_range(p.sigma))
+      why = " has a standard deviation of its photo coordinates that is not within [1e-100, 1e100]";
     else if (!(std::abs(p.rho) < Scalar(1)))
       why = " has a correlation rxy of its photo coordinates that is not in (-1, 1)";
-    else if (!std::isnan(p.ground_sigma(0)) &&
-             !(p.ground_sigma.allFinite() && p.ground_sigma.minCoeff() >= Scalar(0)))
-      why = " has a standard deviation of its ground coordinates that is not finite and >= 0";
+    else if (!std::isnan(p.ground_sigma(0)) && !detail::ground_sigma_in_range(p.ground_sigma))
+      why =
+          " has a standard deviation of its ground coordinates that is not 0 or within "
+          "[1e-100, 1e100]";
     if (why != nullptr) {
       v.ok = false;
       v.message = describe_point(p) + why;

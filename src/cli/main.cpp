@@ -82,22 +82,13 @@ int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
   return kExitOk;
 }
 
-/// --check: validates every image without adjusting it; prints the first error of each, or its
-/// number of points.
-int run_check(std::vector<Job>& all) {
+/// --check: reads every image without adjusting it (the reader validates what the solver
+/// needs); prints the first error of each, or its number of points.
+int run_check(const std::vector<Job>& all) {
   int worst = kExitOk;
-  for (Job& job : all) {
-    if (job.data != nullptr) {
-      const resection::Validation v = resection::validate(job.data->problem);
-      if (!v.ok) {
-        job.error = {resection::ReadError::Kind::parse, job.label(), 0, v.message};
-        job.exit = kExitBadInput;
-      }
-    }
+  for (const Job& job : all) {
     if (job.exit != kExitOk)
-      std::cerr << "resect: "
-                << (job.data ? job.error.file + ": " + job.error.message : job.error.what())
-                << "\n";
+      std::cerr << "resect: " << job.error.what() << "\n";
     else
       std::cout << job.label() << ": " << job.data->problem.points.size() << " control points, "
                 << job.data->problem.check_points.size() << " check points: ok\n";

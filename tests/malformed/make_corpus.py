@@ -61,7 +61,16 @@ case("invalid_utf8.txt", text(replace(8, b"4 -14.876 86.594 1730.967 5061.563 91
 case("overlong_utf8.txt", text(insert(5, b"# \xc0\xaf overlong slash")), 5, "not valid UTF-8")
 case("surrogate_utf8.txt", text(insert(3, b"# \xed\xa0\x80 surrogate")), 3, "not valid UTF-8")
 case("truncated_utf8.txt", text(GOOD) + b"# Ressec\xc3", 12, "not valid UTF-8")
-case("long_line.txt", text(insert(7, b"# " + b"x" * 5000)), 7, "longer than 4096 bytes \\(5002\\)")
+case("zeros.txt", b"\0" * 20000, 1, "a NUL byte: this is binary data")  # like /dev/zero
+case("binary_after_rows.txt", text(GOOD) + bytes(range(256)) * 40, 12, "a NUL byte")
+case("fix_all.txt", text(insert(5, b"fix X0 Y0 Z0 omega phi kappa")), 5,
+     "every parameter is fixed: there is nothing to adjust")
+case("sigma_tiny.txt", text(replace(3, b"sigma 1e-170")), 3, "must be within \\[1e-100, 1e100\\]")
+case("sigma_huge.txt", text(replace(3, b"sigma 1e200")), 3, "must be within \\[1e-100, 1e100\\]")
+case("ground_offset_1e15.txt",
+     text(replace(7, b"3 -15.803 58.601 1000000000001903.811 4765.178 905.396")), 7,
+     "value 3 of point 3, `1000000000001903.811`, is beyond .+1e12 m")
+case("long_line.txt", text(insert(7, b"# " + b"x" * 5000)), 7, "longer than 4096 bytes: is this an observation file")
 case("megabyte_line.txt", text(insert(2, b"1" * (1 << 20))), 2, "longer than 4096 bytes")
 case("binary.bin", bytes(range(256)) * 4, 1, "NUL byte")
 

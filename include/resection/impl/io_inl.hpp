@@ -1,9 +1,9 @@
 #pragma once
 /// \file impl/io_inl.hpp
-/// The definitions of the reader (io.hpp): an image's lines, through the lexer, to the keyword
-/// table or the point rows, then the checks of the whole image; the images of a file of several;
-/// reading from streams and files. Included by io.hpp (header-only) or compiled once into the
-/// library (RESECTION_PRECOMPILED).
+/// The definitions of the reader (io.hpp): each line, through the lexer, to the keyword table
+/// or the point rows, then the checks of the whole image; the blocks of a file of several
+/// images; texts and streams read line by line (line_source.hpp), never whole. Included by
+/// io.hpp (header-only) or compiled once into the library (RESECTION_PRECOMPILED).
 
 #include <algorithm>
 #include <cerrno>
@@ -22,6 +22,7 @@
 #include "../io/blocks.hpp"
 #include "../io/keywords.hpp"
 #include "../io/lexer.hpp"
+#include "../io/line_source.hpp"
 #include "../io/point_row.hpp"
 #include "../io/read_state.hpp"
 
@@ -30,13 +31,11 @@ namespace detail {
 
 /// One line of an image: a keyword (kKeywordTable) or a point row. The message of an error, or
 /// an empty string.
-inline std::string read_line(ReadState& s, const Line& line, const Lexer& lexer) {
+inline std::string read_line(ReadState& s, const Line& line) {
   const std::string_view key = line.tokens[0];
   const int k = keyword_index(key);
   if (k >= 0) return handle_keyword(s, std::size_t(k), line);
-  if (s.shared && key == "photo") return "internal: a `photo` line inside the shared lines";
-  // The room for the rows is reserved at the first one: count the lines left only then.
-  return read_point_row(s, line, s.first_row_line == 0 ? lexer.remaining_newlines() : 0);
+  return read_point_row(s, line);
 }
 
 /// The message when the photo coordinates' weights are mixed without a `sigma`: some points
@@ -128,47 +127,13 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
            (only_control ? "" : " used as control (check and off points do not count)") +
            ": at least 3 are needed (2n = " + std::to_string(2 * n) +
            " observations < 6 unknowns, underdetermined)";
-  return {};
-}
-
-/// One image, from one segment (a file of one image) or two (the shared lines of a file of
-/// several images, then the image's block: there the block may give again what the shared lines
-/// gave, and `approx`, `prior`, `prior_sigma`, `fix` and point rows belong to the block only).
-/// The ids of the point rows go to `ids`, for the check for duplicates (parse_segments()).
-inline ReadResult read_image(const Segment* segments, std::size_t num_segments,
-                             const std::string& source, std::vector<IdLine>& ids) {
-  ReadResult result;
-  ReadState s;
-  s.ids = &ids;
-  auto fail = [&](int line, std::string message) {
-    result.data = std::move(s.out);
-    result.error = {ReadError::Kind::parse, source, line, std::move(message)};
-    return result;
-  };
-  const bool blocks = num_segments > 1;
-  if (!blocks && without_bom(segments[0].text).empty())
-    return fail(1, "the file is empty: expected `f`, `approx` and point rows");
-  int last = 0;
-  for (std::size_t seg = 0; seg < num_segments; ++seg) {
-    const std::string_view text = seg == 0 ? without_bom(segments[0].text) : segments[seg].text;
-    Lexer lexer(text, segments[seg].first_line);
-    s.block_line = blocks && seg > 0 ? segments[seg].first_line : 0;
-    s.shared = blocks && seg == 0;
-    Line line;
-    std::string error;
-    while (lexer.next(line, error)) {
-      error = read_line(s, line, lexer);
-      if (!error.empty()) return fail(line.number, std::move(error));
-    }
-    if (!error.empty()) return fail(line.number, std::move(error));
-    last = lexer.line_number();
-  }
-  int line = 0;
-  std::string error = finish_image(s, std::max(last, 1),
-                                   blocks ? "end of the image's block" : "end of file", &line);
-  if (!error.empty()) return fail(line, std::move(error));
-  result.data = std::move(s.out);
-  return result;
+  // What the solver would refuse (every parameter fixed, a coordinate that overflowed in the
+  // pixel conversion, ...): an error of the file, at the line it concerns, as --check says.
+  const Validation v = validate(out.problem);
+  if (v.ok) return {};
+  const int given = v.keyword != nullptr ? keyword_line(s, v.keyword) : 0;
+  *line = v.point < n ? out.problem.points[v.point].line : given > 0 ? given : last;
+  return v.message;
 }
 
 /// The first duplicate id in file order, among the rows before line `before`: the id, the line
@@ -189,124 +154,233 @@ inline IdLine first_duplicate(std::vector<IdLine>& ids, int before, int* first_l
   return dup;
 }
 
-/// read_image() over the segments, then the check for duplicate ids.
-inline ReadResult parse_segments(const Segment* segments, std::size_t num_segments,
-                                 const std::string& source) {
-  std::vector<IdLine> ids;
-  ReadResult result = read_image(segments, num_segments, source, ids);
-  // A duplicate id is an error of the line it comes again on: it wins over any later error.
-  const int before = result.ok() ? std::numeric_limits<int>::max() : result.error.line + 1;
-  int first = 0;
-  const IdLine dup = first_duplicate(ids, before, &first);
-  if (dup.line != 0) {
-    result.data = ObservationFile();
-    result.error = {ReadError::Kind::parse, source, dup.line,
-                    "point id `" + std::string(dup.id) + "` is used twice: first on line " +
-                        std::to_string(first) + ", again on line " + std::to_string(dup.line)};
+/// An image being read: what its lines gave so far, and its first error (line and message),
+/// after which the rest of its lines are skipped.
+struct ImageDraft {
+  ReadState state;
+  int error_line = 0;
+  std::string error;
+};
+
+/// Line `number` (`raw`, without its LF) of the draft's image; `line` is scratch space.
+inline void feed(ImageDraft& d, std::string_view raw, int number, Line& line) {
+  if (!d.error.empty()) return;
+  std::string error;
+  if (lex_line(raw, number, line, error)) error = read_line(d.state, line);
+  if (!error.empty()) {
+    d.error_line = number;
+    d.error = std::move(error);
   }
+}
+
+/// The draft's result, its last line being `last` (`end`: how the messages call its end): its
+/// error, or that of the checks of the whole image (finish_image()); a duplicate id wins over
+/// any error of a later line.
+inline ReadResult finish_draft(ImageDraft& d, int last, const std::string& end,
+                               const std::string& source) {
+  ReadResult result;
+  int line = d.error_line;
+  std::string error = std::move(d.error);
+  if (error.empty()) error = finish_image(d.state, std::max(last, 1), end, &line);
+  int first = 0;
+  const IdLine dup = first_duplicate(
+      d.state.ids, error.empty() ? std::numeric_limits<int>::max() : line + 1, &first);
+  if (dup.line != 0) {
+    result.error = {ReadError::Kind::parse, source, dup.line,
+                    "point id `" + dup.id + "` is used twice: first on line " +
+                        std::to_string(first) + ", again on line " + std::to_string(dup.line)};
+    return result;
+  }
+  result.data = std::move(d.state.out);
+  if (!error.empty()) result.error = {ReadError::Kind::parse, source, line, std::move(error)};
   return result;
 }
 
-/// Reads the whole stream into text; false on an I/O error.
-inline bool read_stream(std::istream& in, std::string& text) {
-  const std::istream::pos_type start = in.tellg();  // a file: its size, read without regrowth
-  if (start != std::istream::pos_type(-1) && in.seekg(0, std::ios::end)) {
-    const std::istream::pos_type end = in.tellg();
-    if (end != std::istream::pos_type(-1) && end > start) text.reserve(std::size_t(end - start));
-    in.seekg(start);
+/// The reader of an observation file, fed one line at a time (TextLines, StreamLines): the
+/// lines of one image, or, when `blocks` and from the first `photo` line on, the blocks of
+/// several images. It keeps the images read, the one being read and the lines before the first
+/// `photo` line up to the first point row (the shared lines of the blocks), never the file.
+/// The first error before any `photo` line is the file's: reading stops there.
+class FileReader {
+ public:
+  /// `bytes`: the size of the file when known (0: not), for the room of its rows.
+  FileReader(std::string source, bool blocks, std::size_t bytes)
+      : source_(std::move(source)), blocks_(blocks) {
+    draft_.state.rows_hint = bytes / kBytesPerRowHint;  // not for blocks: they start afresh
   }
-  in.clear();
-  char buffer[1 << 16];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0)
-    text.append(buffer, std::size_t(in.gcount()));
-  return !in.bad();
+
+  /// Line `number` (`raw`, without its LF); false when the rest of the file cannot change the
+  /// result.
+  bool read(std::string_view raw, int number) {
+    if (number == 1) raw = without_bom(raw);
+    if (blocks_ && is_photo_line(raw.substr(0, raw.find('#')))) return photo(raw, number);
+    feed(draft_, raw, number, line_);
+    if (in_blocks_) return true;
+    if (!draft_.error.empty()) return false;
+    // What the blocks would share: kept up to the first point row, which the shared lines may
+    // not hold (replayed at the first `photo` line, that row is the file's error).
+    if (blocks_ && keep_shared_ && !line_.tokens.empty())
+      shared_lines_.push_back({number, std::string(raw)});
+    keep_shared_ = keep_shared_ && draft_.state.first_row_line == 0;
+    return true;
+  }
+
+  /// The result, the lines having ended as `end` says.
+  ImagesResult finish(const LinesEnd& end) {
+    ImagesResult out;
+    if (end.failed) {
+      out.error = {ReadError::Kind::io, source_, 0, "cannot read the input"};
+    } else if (!file_error_.empty()) {
+      out.error = {ReadError::Kind::parse, source_, file_error_line_, file_error_};
+    } else if (!end.too_long.empty()) {  // reading stopped there: the rest is unknown
+      out.error = {ReadError::Kind::parse, source_, end.last, end.too_long};
+    } else if (!in_blocks_) {
+      if (end.empty && draft_.error.empty()) {
+        draft_.error_line = 1;
+        draft_.error = "the file is empty: expected `f`, `approx` and point rows";
+      }
+      const bool stopped = !draft_.error.empty();  // at a line: the file's error (see above)
+      ImageBlock only{source_, 0, finish_draft(draft_, end.last, "end of file", source_)};
+      if (stopped && blocks_)
+        out.error = std::move(only.read.error);
+      else
+        out.images.push_back(std::move(only));
+    } else {
+      finish_block(end.last);
+      out.images = std::move(images_);
+    }
+    return out;
+  }
+
+ private:
+  /// A `photo` line: the end of the block before it (at the first, the shared lines read
+  /// again as such), the start of its own.
+  bool photo(std::string_view raw, int number) {
+    std::string name;
+    file_error_ = read_photo_line(raw, number, names_, &name);
+    file_error_line_ = number;
+    if (file_error_.empty() && !in_blocks_) start_blocks();
+    if (!file_error_.empty()) return false;
+    if (in_blocks_) finish_block(number - 1);
+    in_blocks_ = true;
+    draft_ = ImageDraft();
+    draft_.state = shared_;
+    draft_.state.shared = false;
+    draft_.state.block_line = number + 1;
+    photo_name_ = std::move(name);
+    photo_line_ = number;
+    return true;
+  }
+
+  /// The shared lines read again as such: their state (each block starts from it), or the
+  /// file's error.
+  void start_blocks() {
+    ImageDraft shared;
+    shared.state.shared = true;
+    for (const auto& [number, text] : shared_lines_) feed(shared, text, number, line_);
+    shared_lines_.clear();
+    if (!shared.error.empty()) {
+      file_error_line_ = shared.error_line;
+      file_error_ = std::move(shared.error);
+    }
+    shared_ = std::move(shared.state);
+  }
+
+  void finish_block(int last) {
+    images_.push_back({std::move(photo_name_), photo_line_,
+                       finish_draft(draft_, last, "end of the image's block", source_)});
+  }
+
+  std::string source_;
+  bool blocks_;
+  bool in_blocks_ = false;   ///< a `photo` line was read
+  bool keep_shared_ = true;  ///< no point row yet: the lines still go to shared_lines_
+  std::vector<std::pair<int, std::string>> shared_lines_;  ///< number, text (lines with tokens)
+  ReadState shared_;                                       ///< the state after the shared lines
+  ImageDraft draft_;  ///< the image being read (the only one of a file without blocks)
+  std::string photo_name_;
+  int photo_line_ = 0;
+  PhotoNames names_;
+  std::vector<ImageBlock> images_;
+  std::string file_error_;  ///< an error of the whole file (a `photo` line, the shared lines)
+  int file_error_line_ = 0;
+  Line line_;  ///< scratch space of the lexer
+};
+
+/// The images of `lines` (TextLines, StreamLines) read as a file named `source`. Never
+/// throws: running out of memory is an I/O error naming the line.
+template <class Lines>
+ImagesResult read_lines(Lines& lines, const std::string& source, bool blocks) {
+  try {
+    FileReader reader(source, blocks, lines.size_hint());
+    std::string_view raw;
+    while (lines.next(raw))
+      if (!reader.read(raw, lines.number())) break;
+    return reader.finish(lines.end());
+  } catch (const std::exception&) {  // std::bad_alloc, std::length_error
+    ImagesResult out;
+    out.error = {ReadError::Kind::io, source, lines.number(),
+                 "out of memory while reading the file"};
+    return out;
+  }
 }
 
-/// The text of the file at `path`, or the I/O error.
-inline ReadError read_file(const std::string& path, std::string& text) {
+/// The one image of a file read without `photo` blocks.
+inline ReadResult only_image(ImagesResult&& r) {
+  if (!r.ok() || r.images.empty()) {
+    ReadResult out;
+    out.error = std::move(r.error);
+    return out;
+  }
+  return std::move(r.images.front().read);
+}
+
+/// The images of the file at `path` (read as a stream: never whole), or the I/O error.
+inline ImagesResult read_path(const std::string& path, bool blocks) {
+  ImagesResult r;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    return {ReadError::Kind::io, path, 0, "is a directory, not an observation file"};
+  if (std::filesystem::is_directory(path, ec)) {
+    r.error = {ReadError::Kind::io, path, 0, "is a directory, not an observation file"};
+    return r;
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return {ReadError::Kind::io, path, 0,
-            std::string("cannot open the file for reading: ") + std::strerror(errno)};
-  if (!read_stream(in, text)) return {ReadError::Kind::io, path, 0, "cannot read the input"};
-  return {};
-}
-
-/// parse(text, source) of the whole stream, or the I/O error (Result: ReadResult or
-/// ImagesResult).
-template <class Result, class Parse>
-Result parse_stream(std::istream& in, const std::string& source, Parse parse) {
-  std::string text;
-  if (read_stream(in, text)) return parse(text, source);
-  Result r;
-  r.error = {ReadError::Kind::io, source, 0, "cannot read the input"};
-  return r;
-}
-
-/// parse(text, path) of the file at `path`, or the I/O error.
-template <class Result, class Parse>
-Result parse_file(const std::string& path, Parse parse) {
-  Result r;
-  std::string text;
-  r.error = read_file(path, text);
-  return r.ok() ? parse(text, path) : r;
+  if (!in) {
+    r.error = {ReadError::Kind::io, path, 0,
+               std::string("cannot open the file for reading: ") + std::strerror(errno)};
+    return r;
+  }
+  StreamLines lines(in);
+  return read_lines(lines, path, blocks);
 }
 
 }  // namespace detail
 
 RESECTION_INLINE ReadResult parse_observations(std::string_view text, const std::string& source) {
-  const detail::Segment whole{text, 1};
-  return detail::parse_segments(&whole, 1, source);
+  detail::TextLines lines(text);
+  return detail::only_image(detail::read_lines(lines, source, false));
 }
 
 RESECTION_INLINE ImagesResult parse_images(std::string_view text, const std::string& source) {
-  ImagesResult out;
-  int error_line = 0;
-  std::string error;
-  const std::vector<detail::BlockStart> starts = detail::find_blocks(text, &error_line, &error);
-  if (!error.empty()) {
-    out.error = {ReadError::Kind::parse, source, error_line, error};
-    return out;
-  }
-  if (starts.empty()) {
-    out.images.push_back({source, 0, parse_observations(text, source)});
-    return out;
-  }
-  const detail::Segment shared{text.substr(0, starts.front().line_begin), 1};
-  out.images.reserve(starts.size());
-  for (std::size_t b = 0; b < starts.size(); ++b) {
-    const std::size_t stop = b + 1 < starts.size() ? starts[b + 1].line_begin : text.size();
-    const std::size_t begin = std::min(starts[b].begin, stop);
-    const detail::Segment parts[2] = {shared,
-                                      {text.substr(begin, stop - begin), starts[b].line + 1}};
-    ReadResult r = detail::parse_segments(parts, 2, source);
-    if (!r.ok() && r.error.line < starts.front().line) {  // in the shared lines: the whole file
-      out.error = r.error;
-      out.images.clear();
-      return out;
-    }
-    out.images.push_back({starts[b].name, starts[b].line, std::move(r)});
-  }
-  return out;
+  detail::TextLines lines(text);
+  return detail::read_lines(lines, source, true);
 }
 
 RESECTION_INLINE ReadResult read_observations(std::istream& in, const std::string& source) {
-  return detail::parse_stream<ReadResult>(in, source, parse_observations);
+  detail::StreamLines lines(in);
+  return detail::only_image(detail::read_lines(lines, source, false));
 }
 
 RESECTION_INLINE ReadResult read_observation_file(const std::string& path) {
-  return detail::parse_file<ReadResult>(path, parse_observations);
+  return detail::only_image(detail::read_path(path, false));
 }
 
 RESECTION_INLINE ImagesResult read_images(std::istream& in, const std::string& source) {
-  return detail::parse_stream<ImagesResult>(in, source, parse_images);
+  detail::StreamLines lines(in);
+  return detail::read_lines(lines, source, true);
 }
 
 RESECTION_INLINE ImagesResult read_image_file(const std::string& path) {
-  return detail::parse_file<ImagesResult>(path, parse_images);
+  return detail::read_path(path, true);
 }
 
 }  // namespace resection

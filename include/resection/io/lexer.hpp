@@ -1,7 +1,8 @@
 #pragma once
 /// \file io/lexer.hpp
-/// The first stage of the observation-file reader: the text cut into lines, each checked byte
-/// by byte (tab and printable ASCII, or valid UTF-8), its CR of a CRLF line end and its comment
+/// The first stage of the observation-file reader: each line (line_source.hpp cuts them) checked
+/// byte by byte (tab and printable ASCII, or valid UTF-8), its CR of a CRLF line end and its
+/// comment
 /// ('#' to the end of the line) dropped, the rest split into tokens at spaces and tabs; and the
 /// numbers of the tokens ('.' or ',' as the decimal separator).
 
@@ -84,55 +85,35 @@ inline void split_tokens(std::string_view text, std::vector<std::string_view>& t
   }
 }
 
-/// One line with something on it: its number and its tokens (views into the text).
+/// One line with something on it: its number and its tokens (views into the line's text).
 struct Line {
   int number = 0;
   std::vector<std::string_view> tokens;
 };
 
-/// Reads the lines of a part of an observation file's text whose first line has the number
-/// `first_line`, skipping the blank and comment-only ones.
-class Lexer {
- public:
-  Lexer(std::string_view text, int first_line) : text_(text), number_(first_line - 1) {}
+/// The message of a line longer than kMaxLineLength.
+inline std::string line_too_long() {
+  return "the line is longer than " + std::to_string(kMaxLineLength) +
+         " bytes: is this an observation file?";
+}
 
-  /// The next line with tokens into `line`; false at the end of the text, or when a line is
-  /// not text (then `error` says why, and line.number is its line).
-  bool next(Line& line, std::string& error) {
-    while (pos_ < text_.size()) {
-      ++number_;
-      std::size_t end = text_.find('\n', pos_);
-      if (end == std::string_view::npos) end = text_.size();
-      std::string_view text = text_.substr(pos_, end - pos_);
-      pos_ = end + 1;
-      line.number = number_;
-      if (text.size() > kMaxLineLength) {
-        error = "the line is longer than " + std::to_string(kMaxLineLength) + " bytes (" +
-                std::to_string(text.size()) + "): is this an observation file?";
-        return false;
-      }
-      if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
-      error = check_line_bytes(text);
-      if (!error.empty()) return false;
-      split_tokens(text.substr(0, text.find('#')), line.tokens);
-      if (!line.tokens.empty()) return true;
-    }
+/// Lexes one line (`raw`, without its LF) numbered `number` into `line`: drops the CR of a CRLF
+/// line end and the comment, checks the bytes (check_line_bytes()) and splits the rest into
+/// tokens. False when the line has no tokens (blank, comment only) or is not text (then
+/// `error` says why).
+inline bool lex_line(std::string_view raw, int number, Line& line, std::string& error) {
+  line.number = number;
+  line.tokens.clear();
+  if (raw.size() > kMaxLineLength) {
+    error = line_too_long();
     return false;
   }
-
-  /// The number of the last line read (first_line − 1 before the first).
-  int line_number() const { return number_; }
-  /// The line feeds after the last line read.
-  std::size_t remaining_newlines() const {
-    const std::size_t from = std::min(pos_, text_.size());
-    return std::size_t(std::count(text_.begin() + std::ptrdiff_t(from), text_.end(), '\n'));
-  }
-
- private:
-  std::string_view text_;
-  std::size_t pos_ = 0;
-  int number_;
-};
+  if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);
+  error = check_line_bytes(raw);
+  if (!error.empty()) return false;
+  split_tokens(raw.substr(0, raw.find('#')), line.tokens);
+  return !line.tokens.empty();
+}
 
 /// Parses one number with '.' or ',' as decimal separator; false unless the whole token is a
 /// finite double. *why receives the reason on failure.

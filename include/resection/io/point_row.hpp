@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <iterator>
 #include <limits>
+#include <new>
 #include <string>
 #include <string_view>
 
@@ -34,18 +35,25 @@ inline std::string row_length_error(const ReadState& s, const Line& line) {
   return msg;
 }
 
-/// At the first point row: the kind of every column (compared once, not per row), and room for
-/// the rows (about one per remaining line, `rows`).
-inline void start_rows(ReadState& s, int line, std::size_t rows) {
+/// At the first point row: the kind of every column (compared once, not per row), and the room
+/// s.rows_hint asks for (a hint: when the memory is not there, the rows grow as they come).
+inline void start_rows(ReadState& s, int line) {
   s.first_row_line = line;
   s.kinds.clear();
   for (const auto& c : s.columns)
     for (std::size_t j = 0; j < std::size(kColumnNames); ++j)
       if (c == kColumnNames[j]) s.kinds.push_back(Column(j));
-  s.out.problem.points.reserve(rows);
-  s.out.uses.reserve(rows);
-  s.ids->reserve(rows);
+  try {
+    s.out.problem.points.reserve(s.rows_hint);
+    s.out.uses.reserve(s.rows_hint);
+    s.ids.reserve(s.rows_hint);
+  } catch (const std::bad_alloc&) {
+  }
 }
+
+/// The largest ground coordinate read [m]: a double resolves 1.2·10⁻⁴ m at 10¹² m (UTM and
+/// geocentric coordinates stay below 10⁸ m).
+inline constexpr double kMaxGroundCoordinate = 1e12;
 
 /// Field `t` of column `kind` (named `c`), the k-th value of point p's row (the id not counted),
 /// into p; the message of an error.
@@ -66,6 +74,13 @@ inline std::string read_field(ControlPoint<double>& p, Column kind, const std::s
     case Column::X:
     case Column::Y:
     case Column::Z:  // X Y Z: the ground coordinates, in Column's order
+      // Beyond 10¹² m a double keeps less than 0.1 mm of a coordinate: read as it stands, the
+      // digits of an offset of 10¹⁵ m would be lost without a word.
+      if (std::abs(value) > kMaxGroundCoordinate)
+        return "value " + std::to_string(k) + " of point " + id + ", `" + std::string(t) +
+               "`, is beyond ±1e12 m, where a double keeps less than 0.1 mm of it: subtract "
+               "an offset from the ground coordinates (column " +
+               c + ")";
       p.ground(int(kind) - int(Column::X)) = value;
       break;
     case Column::sx:
@@ -111,14 +126,14 @@ inline std::string read_use(const std::string& id, std::string_view t, PointUse&
   return {};
 }
 
-/// Reads the point row `line` into the state (`rows_left`: the lines after it, for the room
-/// reserved at the first row); returns the message of an error, or an empty string.
-inline std::string read_point_row(ReadState& s, const Line& line, std::size_t rows_left) {
+/// Reads the point row `line` into the state; returns the message of an error, or an empty
+/// string.
+inline std::string read_point_row(ReadState& s, const Line& line) {
   if (s.shared)
     return image_only("a point row (`" + std::string(line.tokens[0]) + "` …)") +
            "; or is it a misspelt keyword?";
   if (line.tokens.size() != s.columns.size()) return row_length_error(s, line);
-  if (s.first_row_line == 0) start_rows(s, line.number, rows_left + 1);
+  if (s.first_row_line == 0) start_rows(s, line.number);
   // The id is the field of the `id` column, wherever `columns` put it.
   const std::size_t id_field =
       std::size_t(std::find(s.kinds.begin(), s.kinds.end(), Column::id) - s.kinds.begin());
@@ -148,7 +163,7 @@ inline std::string read_point_row(ReadState& s, const Line& line, std::size_t ro
     return "point " + id + ": give both sx and sy, or `-` for both";
   if (p.ground_sigma.array().isNaN().any() && !p.ground_sigma.array().isNaN().all())
     return "point " + id + ": give all of sX sY sZ, or `-` for all";
-  s.ids->push_back({id_token, line.number});
+  s.ids.push_back({std::string(id_token), line.number});
   s.out.uses.push_back(use);
   auto& list = use == PointUse::control ? s.out.problem.points
                : use == PointUse::check ? s.out.problem.check_points

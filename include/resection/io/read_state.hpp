@@ -18,24 +18,32 @@ namespace resection::detail {
 /// The columns of kColumnNames, in its order (the ones after Z are optional).
 enum class Column { id, x, y, X, Y, Z, sx, sy, rxy, sX, sY, sZ, use };
 
-/// An id of a point row and its line (the id points into the file's text).
+/// An id of a point row and its line.
 struct IdLine {
-  std::string_view id;
+  std::string id;
   int line = 0;
 };
+
+/// The bytes of file per point row assumed by ReadState::rows_hint: a row of six short numbers
+/// takes about 40, so that a file of rows is reserved for at once and a file of blank lines
+/// reserves (virtual memory) about 5 bytes per byte, not per line.
+inline constexpr std::size_t kBytesPerRowHint = 32;
 
 /// The number of keywords of the format (the entries of kKeywordTable, keywords.hpp).
 inline constexpr std::size_t kKeywordCount = 15;
 
 /// The state of the reader of one image (one segment, or the shared lines and one block).
 struct ReadState {
-  ObservationFile out;                 ///< what was read
-  std::vector<IdLine>* ids = nullptr;  ///< the ids of the point rows, for the duplicate check
+  ObservationFile out;      ///< what was read
+  std::vector<IdLine> ids;  ///< the ids of the point rows, for the duplicate check
   /// The line each keyword was given on (0: not yet), in the order of kKeywordTable.
   std::array<int, kKeywordCount> keyword_line{};
   int first_row_line = 0;  ///< the first point row (0: none yet)
-  int block_line = 0;      ///< the first line of the image's block (0: the shared lines, or none)
-  bool shared = false;     ///< reading the shared lines of a file of several images
+  /// Room to reserve for the rows at the first one (0: none): a hint from the size of the
+  /// file, never more than one row per kBytesPerRowHint bytes of it.
+  std::size_t rows_hint = 0;
+  int block_line = 0;   ///< the first line of the image's block (0: the shared lines, or none)
+  bool shared = false;  ///< reading the shared lines of a file of several images
   bool have_f = false;
   std::vector<std::string> columns = {"id", "x", "y", "X", "Y", "Z"};  ///< the fields of a row
   std::vector<Column> kinds;  ///< the columns as indices into kColumnNames (from the first row)
