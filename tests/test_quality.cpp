@@ -59,6 +59,37 @@ TEST_CASE("the exercise: redundancy numbers, w, MDB and the global test", "[qual
   CHECK(q.high_correlations[0].why.find("near-vertical") != std::string::npos);
 }
 
+TEST_CASE("assess() refuses the report of another problem, in every build", "[quality]") {
+  // Before, a report of 7 points assessed with a problem of 6 (or of other parameters) read
+  // past the ends of its matrices: an assertion in Debug, a heap overflow with -DNDEBUG.
+  const auto problem = testdata::exercise_problem();
+  const auto report = resection::solve(problem, testdata::exercise_approximation());
+  REQUIRE(report.usable());
+  auto fewer = problem;
+  fewer.points.pop_back();
+  auto more = problem;
+  more.points.push_back(problem.points.front());
+  auto calibrating = problem;
+  calibrating.estimate[0] = true;  // f
+  auto holding = problem;
+  holding.fixed[2] = true;  // Z0
+  const std::pair<const resection::Problem<double>*, const char*> others[] = {
+      {&fewer, "7 residuals for 6 control points"},
+      {&more, "7 residuals for 8 control points"},
+      {&calibrating, "parameters are not this problem's"},
+      {&holding, "parameters are not this problem's"}};
+  for (const auto& [other, words] : others) {
+    INFO(words);
+    const auto q = resection::assess(*other, report);
+    CHECK_FALSE(q.computed);
+    CHECK(q.message.find(words) != std::string::npos);
+    CHECK(q.points.empty());
+    const resection::PointAssessor<double> assessor(*other, report);
+    CHECK_FALSE(assessor.valid());
+  }
+  CHECK(resection::assess(problem, report).computed);  // its own problem
+}
+
 TEST_CASE("the sum of the redundancy numbers is n - u on many scenes", "[quality]") {
   for (unsigned seed = 1; seed <= 30; ++seed) {
     const int n = 4 + int(seed % 20);

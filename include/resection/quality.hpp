@@ -185,8 +185,8 @@ class PointAssessor {
   PointAssessor(const PointAssessor&) = delete;
   PointAssessor& operator=(const PointAssessor&) = delete;
 
-  /// False when the report is not usable or its residuals were not stored (point() must then
-  /// not be called).
+  /// False when the report is not usable, its residuals were not stored or it is the report of
+  /// another problem (point() must then not be called).
   bool valid() const { return valid_; }
   Scalar delta0() const { return delta0_; }      ///< z(1 − α0/2) + z(β)
   Scalar critical() const { return critical_; }  ///< z(1 − α0/2), or τ_crit(r, α0)
@@ -228,6 +228,8 @@ class PointAssessor {
 };
 
 /// The quality control of a usable adjustment `report` of `problem` (with its residuals stored).
+/// A report of another problem (other points, other parameters) gives Quality::computed false
+/// and says so in Quality::message, in every build.
 template <typename Scalar>
 Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& report,
                        const QualityOptions<Scalar>& options = {});

@@ -52,6 +52,30 @@ bool uses_tau(const QualityOptions<Scalar>& options, const Report<Scalar>& repor
   return options.tau_test || report.relative_precision;
 }
 
+/// Why `report` cannot be the adjustment of `problem` (another problem's report: other points,
+/// other parameters), or an empty string. Checked in every build: the quality control of one
+/// problem with another's report would read out of bounds.
+template <typename Scalar>
+std::string report_mismatch(const Problem<Scalar>& problem, const Report<Scalar>& report) {
+  if (report.residuals.size() != problem.points.size())
+    return report.residuals.empty()
+               ? "the residuals were not stored (Options::store_residuals)"
+               : "the report has " + std::to_string(report.residuals.size()) + " residuals for " +
+                     std::to_string(problem.points.size()) +
+                     " control points: it is the adjustment of another problem";
+  if (parameter_layout(problem).theta != report.parameter_index)
+    return "the report's parameters are not this problem's (another `fix` or `estimate`): it "
+           "is the adjustment of another problem";
+  const auto u = Eigen::Index(report.parameter_index.size());
+  const auto& Q = report.parameters.covariance_apriori;
+  if (Q.rows() != u || Q.cols() != u) return "the report's covariance is not of its parameters";
+  for (const auto& g : report.ground)
+    if (g.index >= problem.points.size())
+      return "the report adjusts ground point " + std::to_string(g.index) +
+             ", which this problem does not have: it is the adjustment of another problem";
+  return {};
+}
+
 }  // namespace detail
 
 template <typename Scalar>
@@ -61,7 +85,7 @@ PointAssessor<Scalar>::PointAssessor(const Problem<Scalar>& problem, const Repor
       report_(report),
       options_(options),
       valid_(report.usable() && !problem.points.empty() &&
-             report.residuals.size() == problem.points.size()),
+             detail::report_mismatch(problem, report).empty()),
       origin_(valid_ ? problem.points.front().ground : Vector3<Scalar>::Zero()),
       plain_(valid_ && report.model == ModelKind::plain &&
              report.parameter_index.size() == std::size_t(kNumEop) && report.ground.empty()),
@@ -320,11 +344,12 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
   q.tau_test = detail::uses_tau(options, report);
   q.alpha0 = options.alpha0;
   q.beta = options.beta;
-  if (!report.usable() || report.residuals.size() != problem.points.size()) {
-    q.message = report.usable() ? "the residuals were not stored (Options::store_residuals)"
-                                : "the adjustment is not usable: " + report.message;
+  if (!report.usable()) {
+    q.message = "the adjustment is not usable: " + report.message;
     return q;
   }
+  q.message = detail::report_mismatch(problem, report);
+  if (!q.message.empty()) return q;
   q.global = detail::global_test(report.precision, options.alpha, report.relative_precision);
   detail::assess_points(problem, report, options, q);
   q.high_correlations = detail::high_correlations(report, options.correlation_limit);
