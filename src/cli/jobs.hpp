@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <resection/io.hpp>
 #include <resection/resection.hpp>
@@ -32,8 +33,11 @@ struct Job {
   int line = 0;       ///< the photo line
   const resection::ObservationFile* data = nullptr;  ///< null when it could not be read
   resection::ReadError error;                        ///< why not
-  Outcome out;
+  /// The outcome once solved (an image that could not be read has none: 10⁵ unreadable
+  /// blocks cost their error messages, not 10⁵ reports).
+  std::unique_ptr<Outcome> outcome;
   int exit = kExitOk;
+  const Outcome& out() const { return *outcome; }
   /// "FILE" or "FILE, photo NAME": how the reports name the image.
   std::string label() const { return image.empty() ? file : file + ", photo " + image; }
 };
@@ -86,7 +90,8 @@ inline void solve_job(Job& job, const Settings& s) {
   const auto& data = *job.data;
   resection::Options<double> options = s.options;
   options.allow_upward_view = options.allow_upward_view || data.allow_upward_view;
-  Outcome& out = job.out;
+  job.outcome = std::make_unique<Outcome>();
+  Outcome& out = *job.outcome;
   // The reports compute each point's quality record while writing it (PointRecords).
   resection::QualityOptions<double> qoptions = s.quality;
   qoptions.store_points = false;

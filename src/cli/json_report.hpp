@@ -5,10 +5,12 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <resection/io.hpp>
 #include <resection/resection.hpp>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -222,10 +224,15 @@ inline void add_tests_json(nlohmann::ordered_json& j, const resection::Quality<d
     j["high_correlations"] = nullptr;
     return;
   }
-  j["global_test"] = {{"statistic", q.global.statistic}, {"dof", q.global.dof},
-                      {"lower", q.global.lower},         {"upper", q.global.upper},
-                      {"alpha", q.global.alpha},         {"passed", q.global.passed},
-                      {"defined", q.global.defined},     {"relative", q.global.relative}};
+  j["global_test"] = {{"statistic", q.global.statistic},
+                      {"dof", q.global.dof},
+                      {"lower", q.global.lower},
+                      {"upper", q.global.upper},
+                      {"alpha", q.global.alpha},
+                      // not made (zero redundancy, relative precision): neither passed nor failed
+                      {"passed", q.global.defined ? json(q.global.passed) : json(nullptr)},
+                      {"defined", q.global.defined},
+                      {"relative", q.global.relative}};
   j["test"] = {{"statistic", q.tau_test ? "tau" : "w"},
                {"critical", q.critical},
                {"alpha0", q.alpha0},
@@ -267,11 +274,123 @@ inline const char* const kAdjustedKeys[3] = {"X_adjusted", "Y_adjusted", "Z_adju
 inline const char* const kResidualKeys[3] = {"vX", "vY", "vZ"};
 inline const char* const kStdKeys[3] = {"sX", "sY", "sZ"};
 
-/// The "points" array: every input point with what the final adjustment says of it.
-class PointsJson {
+/// Where PointsJson writes a point: into an nlohmann object (DomSink, the plain reference) or
+/// straight into text (TextSink). Building each of 10⁶ points as an nlohmann object and dumping
+/// it took 6× the time of the text report; writing the text directly takes about twice that.
+/// The two agree to the byte (the test "TextSink writes what nlohmann writes").
+class DomSink {
  public:
   using json = nlohmann::ordered_json;
+  void number(const char* key, double v) { j_[key] = v; }
+  void integer(const char* key, long long v) { j_[key] = v; }
+  void boolean(const char* key, bool v) { j_[key] = v; }
+  void null(const char* key) { j_[key] = nullptr; }
+  void text(const char* key, const std::string& v) { j_[key] = v; }
+  /// A nested object under `key`, written by f(sink).
+  template <class F>
+  void object(const char* key, F&& f) {
+    DomSink inner;
+    f(inner);
+    j_[key] = std::move(inner.j_);
+  }
+  const json& result() const { return j_; }
 
+ private:
+  json j_ = json::object();
+};
+
+/// A JSON object written as text into `out`, key by key, as nlohmann's dump() would write it:
+/// `indent` spaces per level (< 0: one line), the object at nesting level `depth`; numbers by
+/// nlohmann's own shortest round-trip formatting (non-finite: null).
+class TextSink {
+ public:
+  TextSink(std::string& out, int indent, int depth) : out_(out), indent_(indent), depth_(depth) {
+    out_ += '{';
+  }
+  void number(const char* key, double v) {
+    this->key(key);
+    if (!std::isfinite(v)) {
+      out_ += "null";
+      return;
+    }
+    char digits[64];
+    out_.append(digits, nlohmann::detail::to_chars(digits, digits + sizeof digits, v));
+  }
+  void integer(const char* key, long long v) {
+    this->key(key);
+    out_ += std::to_string(v);
+  }
+  void boolean(const char* key, bool v) {
+    this->key(key);
+    out_ += v ? "true" : "false";
+  }
+  void null(const char* key) {
+    this->key(key);
+    out_ += "null";
+  }
+  void text(const char* key, const std::string& v) {
+    this->key(key);
+    quoted(v);
+  }
+  template <class F>
+  void object(const char* key, F&& f) {
+    this->key(key);
+    TextSink inner(out_, indent_, depth_ + 1);
+    f(inner);
+    inner.close();
+  }
+  /// The closing brace (on its own line when pretty and not empty).
+  void close() {
+    if (!first_) newline(depth_);
+    out_ += '}';
+  }
+
+ private:
+  void newline(int depth) {
+    if (indent_ < 0) return;
+    out_ += '\n';
+    out_.append(std::size_t(depth * indent_), ' ');
+  }
+  /// The key's separator, line and name (the keys are ASCII names: nothing to escape).
+  void key(const char* k) {
+    if (!first_) out_ += ',';
+    first_ = false;
+    newline(depth_ + 1);
+    out_ += '"';
+    out_ += k;
+    out_ += indent_ < 0 ? "\":" : "\": ";
+  }
+  /// A JSON string as nlohmann writes it (UTF-8 as is; ids and names are valid UTF-8).
+  void quoted(std::string_view v) {
+    out_ += '"';
+    for (const char c : v) {
+      const auto u = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        out_ += '\\';
+        out_ += c;
+      } else if (u < 0x20) {
+        const char* const named[] = {"\\b", "\\t", "\\n", nullptr, "\\f", "\\r"};
+        const char* e = u >= 8 && u <= 13 ? named[u - 8] : nullptr;
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "\\u%04x", u);
+        out_ += e != nullptr ? e : hex;
+      } else {
+        out_ += c;
+      }
+    }
+    out_ += '"';
+  }
+
+  std::string& out_;
+  int indent_;
+  int depth_;
+  bool first_ = true;
+};
+
+/// The "points" array: every input point with what the final adjustment says of it, written
+/// into a sink (DomSink, TextSink) one point at a time.
+class PointsJson {
+ public:
   PointsJson(const resection::ObservationFile& data, const Outcome& out)
       : data_(data),
         out_(out),
@@ -286,99 +405,120 @@ class PointsJson {
         ground_of_[r_.ground[gi].index] = std::ptrdiff_t(gi);
   }
 
-  /// Control points, then check and off points with their use (their differences are under
-  /// "check_points").
-  json all() const {
+  /// The number of points: control, check and off.
+  std::size_t size() const {
+    return data_.problem.points.size() + data_.problem.check_points.size() +
+           data_.off_points.size();
+  }
+
+  /// Point k (control points first, then the check and off points with their use; their
+  /// differences are under "check_points") into `sink`.
+  template <class Sink>
+  void write(std::size_t k, Sink& sink) const {
     const auto& pb = data_.problem;
-    json pts = json::array();
-    for (std::size_t i = 0; i < pb.points.size(); ++i) pts.push_back(control(i));
-    for (const auto* list : {&pb.check_points, &data_.off_points})
-      for (const auto& pt : *list) {
-        json o = position(pt);
-        o["used"] = false;
-        o["use"] = list == &pb.check_points ? "check" : "off";
-        pts.push_back(std::move(o));
-      }
-    return pts;
+    if (k < pb.points.size()) return control(k, sink);
+    k -= pb.points.size();
+    const bool check = k < pb.check_points.size();
+    const auto& pt = check ? pb.check_points[k] : data_.off_points[k - pb.check_points.size()];
+    position(pt, sink);
+    sink.boolean("used", false);
+    sink.text("use", check ? "check" : "off");
   }
 
  private:
-  static json position(const resection::ControlPoint<double>& pt) {
-    return {{"id", pt.id},       {"line", pt.line},   {"x", pt.image(0)}, {"y", pt.image(1)},
-            {"X", pt.ground(0)}, {"Y", pt.ground(1)}, {"Z", pt.ground(2)}};
+  template <class Sink>
+  static void position(const resection::ControlPoint<double>& pt, Sink& sink) {
+    sink.text("id", pt.id);
+    sink.integer("line", pt.line);
+    sink.number("x", pt.image(0));
+    sink.number("y", pt.image(1));
+    sink.number("X", pt.ground(0));
+    sink.number("Y", pt.ground(1));
+    sink.number("Z", pt.ground(2));
   }
 
   /// Input control point i; k = its index in the final adjustment when it was kept.
-  json control(std::size_t i) const {
-    json o = position(data_.problem.points[i]);
-    o["used"] = idx_[i] >= 0;
-    o["use"] = "control";
+  template <class Sink>
+  void control(std::size_t i, Sink& sink) const {
+    position(data_.problem.points[i], sink);
     const bool kept = idx_[i] >= 0;
+    sink.boolean("used", kept);
+    sink.text("use", "control");
     const std::size_t k = std::size_t(idx_[i]);
     if (data_.pixels) {
-      const bool have = ok_ && kept && k < r_.residuals.size();
-      const Eigen::Vector2d px =
-          have ? data_.pixels->pixel_difference(r_.residuals[k]) : Eigen::Vector2d::Zero();
-      o["vx_px"] = have ? json(px(0)) : json(nullptr);
-      o["vy_px"] = have ? json(px(1)) : json(nullptr);
+      if (ok_ && kept && k < r_.residuals.size()) {
+        const Eigen::Vector2d px = data_.pixels->pixel_difference(r_.residuals[k]);
+        sink.number("vx_px", px(0));
+        sink.number("vy_px", px(1));
+      } else {
+        sink.null("vx_px");
+        sink.null("vy_px");
+      }
     }
     if (ok_ && kept && k < ground_of_.size() && ground_of_[k] >= 0) {
       const auto& g = r_.ground[std::size_t(ground_of_[k])];
       const std::pair<const char* const*, const Eigen::Vector3d*> fields[] = {
           {kAdjustedKeys, &g.adjusted}, {kResidualKeys, &g.residual}, {kStdKeys, &g.std_dev}};
       for (const auto& [keys, value] : fields)
-        for (int c = 0; c < 3; ++c) o[keys[c]] = (*value)(c);
+        for (int c = 0; c < 3; ++c) sink.number(keys[c], (*value)(c));
     }
-    add_residuals(o, i, kept, k);
-    add_tests(o, kept, k);
-    if (out_.mode == Outcome::Mode::robust)
-      o["weight"] =
-          out_.screening.weights.empty() ? json(nullptr) : json(out_.screening.weights[i]);
-    return o;
+    add_residuals(sink, i, kept, k);
+    add_tests(sink, kept, k);
+    if (out_.mode == Outcome::Mode::robust) {
+      if (out_.screening.weights.empty())
+        sink.null("weight");
+      else
+        sink.number("weight", out_.screening.weights[i]);
+    }
   }
 
   /// v = F(Xa) − Lb and the adjusted photo coordinates; for a removed point its misclosure
   /// against the final orientation.
-  void add_residuals(json& o, std::size_t i, bool kept, std::size_t k) const {
+  template <class Sink>
+  void add_residuals(Sink& sink, std::size_t i, bool kept, std::size_t k) const {
     if (ok_ && kept && k < r_.residuals.size()) {
       const auto adjusted = r_.adjusted_observation(final_problem_of(data_, out_), k);
-      o["vx"] = r_.residuals[k](0);
-      o["vy"] = r_.residuals[k](1);
-      o["x_adjusted"] = adjusted(0);
-      o["y_adjusted"] = adjusted(1);
+      sink.number("vx", r_.residuals[k](0));
+      sink.number("vy", r_.residuals[k](1));
+      sink.number("x_adjusted", adjusted(0));
+      sink.number("y_adjusted", adjusted(1));
     } else if (ok_) {
       const auto& pt = data_.problem.points[i];
       const Eigen::Vector2d v = cam_(pt.ground) - pt.image;
-      o["vx"] = v(0);
-      o["vy"] = v(1);
-      o["x_adjusted"] = nullptr;
-      o["y_adjusted"] = nullptr;
+      sink.number("vx", v(0));
+      sink.number("vy", v(1));
+      sink.null("x_adjusted");
+      sink.null("y_adjusted");
     } else {
-      for (const char* key : {"vx", "vy", "x_adjusted", "y_adjusted"}) o[key] = nullptr;
+      for (const char* key : {"vx", "vy", "x_adjusted", "y_adjusted"}) sink.null(key);
     }
   }
 
   /// Redundancy numbers, test statistics, MDB and external reliability of a kept point.
-  void add_tests(json& o, bool kept, std::size_t k) const {
+  template <class Sink>
+  void add_tests(Sink& sink, bool kept, std::size_t k) const {
     if (!out_.screening.quality.computed || !kept) {
       for (const char* key : {"r_x", "r_y", "w_x", "w_y", "tau_x", "tau_y", "mdb_x", "mdb_y",
                               "external_x", "external_y", "external_max", "flagged"})
-        o[key] = nullptr;
+        sink.null(key);
       return;
     }
     const auto pq = records_[k];
-    o["r_x"] = pq.redundancy(0);
-    o["r_y"] = pq.redundancy(1);
-    o["w_x"] = pq.w(0);
-    o["w_y"] = pq.w(1);
-    o["tau_x"] = pq.tau(0);
-    o["tau_y"] = pq.tau(1);
-    o["mdb_x"] = pq.mdb(0);
-    o["mdb_y"] = pq.mdb(1);
-    o["external_x"] = eop_json(pq.external.col(0));
-    o["external_y"] = eop_json(pq.external.col(1));
-    o["external_max"] = pq.external_max;
-    o["flagged"] = pq.flagged;
+    sink.number("r_x", pq.redundancy(0));
+    sink.number("r_y", pq.redundancy(1));
+    sink.number("w_x", pq.w(0));
+    sink.number("w_y", pq.w(1));
+    sink.number("tau_x", pq.tau(0));
+    sink.number("tau_y", pq.tau(1));
+    sink.number("mdb_x", pq.mdb(0));
+    sink.number("mdb_y", pq.mdb(1));
+    for (int c = 0; c < 2; ++c)
+      sink.object(c == 0 ? "external_x" : "external_y", [&](auto& inner) {
+        for (int i = 0; i < 6; ++i)
+          inner.number(resection::eop_names[std::size_t(i)], report_units(i, pq.external(i, c)));
+      });
+    sink.number("external_max", pq.external_max);
+    sink.boolean("flagged", pq.flagged);
   }
 
   const resection::ObservationFile& data_;
@@ -392,11 +532,18 @@ class PointsJson {
   std::vector<std::ptrdiff_t> ground_of_;
 };
 
-/// The JSON report of one input (docs/cli.md lists its keys).
-inline nlohmann::ordered_json json_report(const std::string& name,
+/// j as JSON text (indent < 0: one line). Its strings are valid UTF-8 (file names pass through
+/// displayable()); should one not be, its bad bytes become U+FFFD instead of an exception.
+inline std::string json_text(const nlohmann::ordered_json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
+/// The JSON report of the input `name` without its "points" (docs/cli.md lists its keys),
+/// after the keys `head` already holds (write_json_report() adds the points).
+inline nlohmann::ordered_json json_report(const std::string& name, nlohmann::ordered_json head,
                                           const resection::ObservationFile& data,
                                           const Outcome& out) {
-  nlohmann::ordered_json j;
+  nlohmann::ordered_json& j = head;
   const auto& r = out.screening.report;
   add_run_json(j, name, data, r);
   add_estimate_json(j, data.problem, r);
@@ -404,8 +551,37 @@ inline nlohmann::ordered_json json_report(const std::string& name,
   add_priors_json(j, data.problem, r, out.screening.quality);
   add_tests_json(j, out.screening.quality);
   add_screening_json(j, out);
-  j["points"] = PointsJson(data, out).all();
-  return j;
+  return head;
+}
+
+/// Writes the report `j` (json_report()) and then its "points", one point at a time
+/// (TextSink): the JSON of 10⁶ points never exists as one object (that took 4.7 GB). The text
+/// is that of json_text() of the whole object: indented by `indent`, or (indent < 0) on one
+/// line.
+inline void write_json_report(std::ostream& os, const nlohmann::ordered_json& j,
+                              const resection::ObservationFile& data, const Outcome& out,
+                              int indent) {
+  std::string text = json_text(j, indent);
+  const bool pretty = indent >= 0;
+  text.resize(text.size() - (pretty ? 2 : 1));  // the closing brace (and the line feed before)
+  const std::string outer = pretty ? "\n" + std::string(std::size_t(indent), ' ') : "";
+  const std::string inner = pretty ? "\n" + std::string(std::size_t(2 * indent), ' ') : "";
+  os << text << "," << outer << (pretty ? "\"points\": [" : "\"points\":[");
+  const PointsJson points(data, out);
+  std::string chunk;  // written 1 MiB at a time: a write per point cost a fifth of the time
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    chunk += k > 0 ? "," : "";
+    chunk += inner;
+    TextSink sink(chunk, indent, 2);  // an element of "points": two levels deep
+    points.write(k, sink);
+    sink.close();
+    if (chunk.size() > (std::size_t(1) << 20)) {
+      os << chunk;
+      chunk.clear();
+    }
+  }
+  os << chunk;
+  os << (points.size() > 0 ? outer : "") << "]" << (pretty ? "\n}" : "}");
 }
 
 }  // namespace resect

@@ -108,14 +108,11 @@ nlohmann::ordered_json json_line_head(const Job& job) {
 
 /// The JSON of one solved image: one indented object for a single image, else one line.
 void write_json(const Job& job, bool single) {
-  auto j = resect::json_report(job.label(), *job.data, job.out);
-  if (single) {
-    std::cout << j.dump(2) << "\n";
-    return;
-  }
-  nlohmann::ordered_json line = json_line_head(job);
-  for (auto it = j.begin(); it != j.end(); ++it) line[it.key()] = std::move(it.value());
-  std::cout << line.dump() << "\n";
+  const auto j = resect::json_report(
+      job.label(), single ? nlohmann::ordered_json::object() : json_line_head(job), *job.data,
+      job.out());
+  resect::write_json_report(std::cout, j, *job.data, job.out(), single ? 2 : -1);
+  std::cout << "\n";
 }
 
 /// The text report of image k of n, under a heading when there are several.
@@ -126,7 +123,7 @@ void write_text(const Job& job, std::size_t k, std::size_t n, bool single,
               << resect::fmt(resect::tr("==== Image %zu of %zu: %s"), k + 1, n, job.label().c_str())
               << (job.line > 0 ? resect::fmt(resect::tr(" (line %d)"), job.line) : "")
               << " ====\n\n";
-  resect::print_text_report(std::cout, job.label(), *job.data, options, job.out);
+  resect::print_text_report(std::cout, job.label(), *job.data, options, job.out());
 }
 
 /// The report of every image on stdout, its errors on stderr, then the summary table of
@@ -144,11 +141,11 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
         j["status"] = "invalid_input";
         j["usable"] = false;
         j["error"] = job.error.what();
-        std::cout << j.dump() << "\n";
+        std::cout << resect::json_text(j) << "\n";
       }
       continue;
     }
-    const auto& report = job.out.screening.report;
+    const auto& report = job.out().screening.report;
     if (job.exit == kExitBadInput) {
       std::cerr << "resect: " << job.label() << ": " << report.message << "\n";
       if (single) {
@@ -173,7 +170,7 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
 int write_plot(const std::vector<Job>& all, const std::string& file) {
   std::vector<resect::PlotPage> pages;
   for (const Job& job : all)
-    pages.push_back({job.label(), job.data, &job.out, job.data ? "" : job.error.what()});
+    pages.push_back({job.label(), job.data, job.outcome.get(), job.data ? "" : job.error.what()});
   std::ofstream svg(file, std::ios::binary);
   if (svg) resect::write_svg(svg, pages);
   if (svg.flush()) return kExitOk;
@@ -187,7 +184,7 @@ int write_csv(const std::vector<Job>& all, const std::string& file) {
   if (csv) csv << resect::kCsvHeader;
   for (const Job& job : all)
     if (csv && job.data != nullptr)
-      resect::write_csv_rows(csv, job.image.empty() ? job.file : job.image, *job.data, job.out);
+      resect::write_csv_rows(csv, job.image.empty() ? job.file : job.image, *job.data, job.out());
   if (csv.flush()) return kExitOk;
   std::cerr << "resect: " << file << ": cannot write the CSV file\n";
   return kExitIo;

@@ -20,8 +20,8 @@ inline void print_summary_row(std::ostream& os, const Job& j, std::size_t width,
     os << "  " << name << " " << pad_right(tr("unreadable"), 24) << "  " << j.error.what() << "\n";
     return;
   }
-  const auto& r = j.out.screening.report;
-  const auto& q = j.out.screening.quality;
+  const auto& r = j.out().screening.report;
+  const auto& q = j.out().screening.quality;
   const std::string status = pad_right(tr(resection::to_string(r.status)), 24);
   if (!r.usable()) {
     os << "  " << name << " " << status << "\n";

@@ -82,7 +82,7 @@ resection_cli_test(no_sigma EXIT 0 ARGS "${_cli}/exercise_no_sigma.txt"
   STDOUT "global test: not made: no a-priori σ was given.*Pope's τ-test of every observation: critical value 2\\.541"
   STDOUT_NOT "WARNING|FAILED|passed")
 resection_cli_test(no_sigma_json EXIT 0 ARGS --json "${_cli}/exercise_no_sigma.txt"
-  STDOUT "\"relative_precision\": true.*\"global_test\": {\n +\"statistic\": null,.*\"passed\": false,\n +\"defined\": false,\n +\"relative\": true\n.*\"test\": {\n +\"statistic\": \"tau\"")
+  STDOUT "\"relative_precision\": true.*\"global_test\": {\n +\"statistic\": null,.*\"passed\": null,\n +\"defined\": false,\n +\"relative\": true\n.*\"test\": {\n +\"statistic\": \"tau\"")
 resection_cli_test(no_sigma_snooping EXIT 0 ARGS --snooping --max-removed-share 0.3
   "${_cli}/blunder_no_sigma.txt" STDOUT "global test: not made.*removed point 3")
 # screening_failed in every output format (the JSON, CSV and plot writers once crashed on it).
@@ -112,6 +112,9 @@ resection_cli_test(kappa180_json EXIT 0 ARGS --json "${_data}/exercise_kappa180.
   STDOUT "\"approximation\": {[^}]*\"kappa\": 210\\.0[0-9]*[^}]*},\n +\"approximation_source\": \"closed_form_after_given_failed\"")
 resection_cli_test(three_points_json EXIT 0 ARGS --json "${_data}/three_points.txt"
   STDOUT "\"sigma0_squared\": null.*\"covariance\": null.*\"alternatives\": \\[\n +{\n +\"eop\": {\n +\"X0\": [0-9.]+,.*\"vtpv\": [0-9.e-]+\n +}.*\"notes\": \\[\n +\"1 other exact solution")
+# Zero redundancy: the global test is not made, so it neither passed nor failed.
+resection_cli_test(three_points_json_global EXIT 0 ARGS --json "${_data}/three_points.txt"
+  STDOUT "\"global_test\": {[^}]*\"passed\": null,\n +\"defined\": false")
 # E and N swapped: the mirror pose (below the points, looking up) is not an answer; a file that
 # means it says `allow upward_view`.
 resection_cli_test(swapped_en EXIT 1 ARGS "${CMAKE_CURRENT_SOURCE_DIR}/swapped_en.txt"
@@ -343,3 +346,16 @@ resection_test_options(test_cli_text)
 catch_discover_tests(test_cli_text TEST_PREFIX "cli text: ")
 resection_cli_test(plot_unwritable EXIT 3 ARGS --plot /nonexistent-dir/plot.svg "${_data}/exercise.txt"
   STDERR "plot\\.svg: cannot write the SVG file")
+
+# The writers of the CLI (the JSON points written as text against nlohmann's).
+find_package(CLI11 2 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+add_executable(test_cli_reports test_cli_reports.cpp)
+target_link_libraries(test_cli_reports PRIVATE resection::resection resection_catch_main
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_include_directories(test_cli_reports PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
+target_compile_definitions(test_cli_reports PRIVATE RESECTION_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+resection_warnings(test_cli_reports)
+resection_test_options(test_cli_reports)
+catch_discover_tests(test_cli_reports TEST_PREFIX "cli reports: ")
+
