@@ -7,14 +7,21 @@
 #include <resection/io.hpp>
 #include <resection/resection.hpp>
 #include <string>
+#include <string_view>
 
 #include "outcome.hpp"
 #include "text.hpp"
 
 namespace resect {
 
-/// A CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break.
-inline std::string csv_field(const std::string& s) {
+/// A text field of the CSV (an image name, a point id; RFC 4180): quoted when it holds a comma,
+/// a quote or a line break; one that begins with `=`, `+`, `-`, `@`, a tab or a CR gets a
+/// leading `'`, so that a spreadsheet shows it as text instead of running it as a formula
+/// (OWASP's advice against CSV injection).
+inline std::string csv_field(const std::string& text) {
+  const bool formula =
+      !text.empty() && std::string_view("=+-@\t\r").find(text[0]) != std::string_view::npos;
+  const std::string s = formula ? "'" + text : text;
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);

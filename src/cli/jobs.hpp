@@ -56,7 +56,9 @@ struct Inputs {
 inline void read_inputs(const std::vector<std::string>& files, Inputs& in) {
   in.reads.reserve(files.size());
   for (const auto& f : files) {
-    const std::string name = f == "-" ? std::string("<stdin>") : f;
+    // The reports name the file as displayable() text: a name that is not UTF-8 stays legible
+    // and keeps JSON, CSV and SVG valid.
+    const std::string name = f == "-" ? std::string("<stdin>") : displayable(f);
     in.reads.push_back(f == "-" ? resection::read_images(std::cin, name)
                                 : resection::read_image_file(f));
     const auto& r = in.reads.back();
@@ -64,6 +66,7 @@ inline void read_inputs(const std::vector<std::string>& files, Inputs& in) {
       Job j;
       j.file = name;
       j.error = r.error;
+      j.error.file = name;
       j.exit = r.error.kind == resection::ReadError::Kind::io ? kExitIo : kExitBadInput;
       in.jobs.push_back(std::move(j));
       continue;
@@ -78,6 +81,7 @@ inline void read_inputs(const std::vector<std::string>& files, Inputs& in) {
         j.data = &img.read.data;
       } else {
         j.error = img.read.error;
+        j.error.file = name;
         j.exit = kExitBadInput;
       }
       in.jobs.push_back(std::move(j));

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -205,6 +206,38 @@ int run(resect::Settings& s) {
   return worst;
 }
 
+/// `exit`, or kExitIo when standard output or standard error could not be written (a full
+/// device, a closed descriptor, a broken pipe): a report that did not arrive is no success.
+int checked_output(int exit) {
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "resect: standard output: cannot write the report (the device is full, or "
+                 "the output is closed); what was written is incomplete\n";
+    exit = std::max(exit, kExitIo);
+  }
+  if (!std::cerr.flush()) exit = std::max(exit, kExitIo);
+  return exit;
+}
+
+/// The settings' output files that are also input files: refused before anything is written
+/// (--csv or --plot given the observation file would overwrite it). The message, or empty.
+std::string output_over_input(const resect::Settings& s) {
+  namespace fs = std::filesystem;
+  if (!s.csv_file.empty() && s.csv_file == s.plot_file)
+    return "--csv and --plot name the same file " + s.csv_file;
+  for (const auto* out : {&s.csv_file, &s.plot_file}) {
+    std::error_code ec;
+    if (out->empty() || !fs::exists(*out, ec)) continue;
+    for (const std::string& in : s.files)
+      if (in != "-" && fs::equivalent(*out, in, ec))
+        return (out == &s.csv_file ? "--csv " : "--plot ") + *out + ": is the input file " + in +
+               "; it would be overwritten";
+    if (out == &s.csv_file && !s.plot_file.empty() && fs::equivalent(*out, s.plot_file, ec))
+      return "--csv and --plot name the same file " + *out;
+  }
+  return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -212,7 +245,7 @@ int main(int argc, char** argv) {
   resect::Settings s;
   resect::add_options(app, s);
   std::ios::sync_with_stdio(false);  // the report of 10⁶ points: no per-call sync with stdio
-  if (const auto exit = parse(app, argc, argv)) return *exit;
+  if (const auto exit = parse(app, argc, argv)) return checked_output(*exit);
   resect::apply(s);
   if (s.simulate->parsed()) {
     s.files = {s.sim_file};
@@ -220,8 +253,13 @@ int main(int argc, char** argv) {
     std::cerr << "resect: FILE is required\nRun with --help for more information.\n";
     return kExitBadInput;
   }
+  const std::string clash = output_over_input(s);
+  if (!clash.empty()) {
+    std::cerr << "resect: " << clash << "\n";
+    return checked_output(kExitBadInput);
+  }
   try {
-    return run(s);
+    return checked_output(run(s));
   } catch (const std::bad_alloc&) {
     std::cerr << "resect: out of memory\n";
     return kExitIo;

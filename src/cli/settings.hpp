@@ -2,6 +2,8 @@
 // The command line of resect: every setting, the options that set it, and the help text.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <iostream>
 #include <resection/resection.hpp>
 #include <string>
 #include <vector>
@@ -32,6 +34,18 @@ struct Settings {
   resection::SimulationOptions<double> sim_options;
 };
 
+/// Refuses NaN and ±infinity, which CLI11's Range and PositiveNumber let through (every
+/// comparison with NaN is false): a usage error (exit 2), never a test with bounds [nan, nan].
+inline CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double value = 0;
+        if (CLI::detail::lexical_cast(text, value) && std::isfinite(value)) return {};
+        return "a finite number is required, not " + text;
+      },
+      "", "FINITE");
+}
+
 /// The help text's description and examples.
 inline void describe(CLI::App& app) {
   app.description(
@@ -58,7 +72,7 @@ inline void describe(CLI::App& app) {
       "  resect --lang pt --decimal-comma FILE  relatório em português, vírgula decimal\n"
       "  resect simulate --runs 10000 FILE   how precise will it be? Monte-Carlo of its setup\n"
       "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
-      "3 the file cannot be read.");
+      "3 a file cannot be read, or the report cannot be written.");
 }
 
 /// `resect simulate FILE`: predicted against empirical precision of the file's configuration.
@@ -117,10 +131,12 @@ inline void add_solver_options(CLI::App& app, Settings& s) {
   app.add_option("--tol-position", s.options.position_tolerance,
                  "converged when every position correction is <= this [m]")
       ->capture_default_str()
+      ->check(finite_number())
       ->check(CLI::PositiveNumber);
   app.add_option("--tol-angle", s.tol_angle_deg,
                  "... and every angle correction is <= this [degrees]")
       ->capture_default_str()
+      ->check(finite_number())
       ->check(CLI::PositiveNumber);
 }
 
@@ -137,22 +153,27 @@ inline void add_quality_options(CLI::App& app, Settings& s) {
       ->excludes(app.get_option("--snooping"));
   app.add_option("--alpha", s.quality.alpha, "two-sided level of the global chi-square test")
       ->capture_default_str()
+      ->check(finite_number())
       ->check(CLI::Range(1e-12, 0.5));
   app.add_option("--alpha0", s.quality.alpha0, "two-sided level of each observation's test")
       ->capture_default_str()
+      ->check(finite_number())
       ->check(CLI::Range(1e-12, 0.5));
   app.add_option("--beta", s.quality.beta, "power for the minimal detectable bias")
       ->capture_default_str()
+      ->check(finite_number())
       ->check(CLI::Range(0.5, 0.999999));
   app.add_option("--max-removed-share", s.quality.max_removed_share,
                  "screening stops (screening_failed) rather than remove more than this share of "
                  "the points (at least one)")
       ->capture_default_str()
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--systematic-share", s.quality.systematic_share,
                  "screening stops (screening_failed) when more than this share of the points "
                  "disagree with the closed-form consensus: a systematic error, not blunders")
       ->capture_default_str()
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--tau", s.quality.tau_test,
                "test the observations with Pope's tau (a-posteriori sigma0) instead of "
@@ -175,9 +196,21 @@ inline void add_options(CLI::App& app, Settings& s) {
   app.set_version_flag("--version", "resect " RESECTION_VERSION_STRING);
 }
 
-/// Applies the settings that are not the library's options: the angle tolerance in radians and
-/// the style of the text report.
+/// `threads` capped at the hardware's threads, with a note on stderr when it was more: more
+/// threads than cores only cost memory and, at 10⁵, the limit of processes per user.
+inline int capped_threads(int threads, const char* option) {
+  const int hardware = resection::hardware_threads();
+  if (threads <= hardware) return threads;
+  std::cerr << "resect: note: " << option << " " << threads << " is more than the " << hardware
+            << " hardware threads; using " << hardware << "\n";
+  return hardware;
+}
+
+/// Applies the settings that are not the library's options: the angle tolerance in radians,
+/// the thread counts capped at the hardware, and the style of the text report.
 inline void apply(Settings& s) {
+  s.jobs = capped_threads(s.jobs, "-j");
+  s.sim_options.threads = capped_threads(s.sim_options.threads, "simulate -j");
   s.options.angle_tolerance = resection::deg_to_rad(s.tol_angle_deg);
   auto& st = style();
   st.angles = s.angles == "gon"   ? Style::Angles::gon

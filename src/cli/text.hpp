@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <ostream>
+#include <resection/io/lexer.hpp>
 #include <resection/resection.hpp>
 #include <string>
 #include <string_view>
@@ -412,6 +413,30 @@ inline std::string dms(double deg, int decimals = 2) {
   const double s = (rest - static_cast<double>(m) * per_minute) / scale;
   return fmt("%s%lld° %02lld′ %0*.*f″", negative && total > 0 ? "-" : "", d, m, decimals + 3,
              decimals, s);
+}
+
+/// A name the system gave (a file name from the command line) as text every report can hold:
+/// each byte that does not belong to a valid UTF-8 sequence, and each control character
+/// (below 0x20, and 0x7F), written as the four characters \xNN; every other character as it
+/// is. JSON, CSV and SVG need valid UTF-8 and XML forbids most control characters; a name
+/// that is valid UTF-8 without control characters comes back unchanged.
+inline std::string displayable(std::string_view name) {
+  std::string out;
+  out.reserve(name.size());
+  for (std::size_t i = 0; i < name.size();) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    const std::size_t n = resection::detail::utf8_sequence_length(name, i);
+    if (n == 0 || c < 0x20 || c == 0x7F) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02X", c);
+      out += hex;
+      ++i;
+    } else {
+      out.append(name.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
 }
 
 /// The number of characters of s (UTF-8 code points, not bytes).

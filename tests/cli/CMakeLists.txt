@@ -347,7 +347,7 @@ catch_discover_tests(test_cli_text TEST_PREFIX "cli text: ")
 resection_cli_test(plot_unwritable EXIT 3 ARGS --plot /nonexistent-dir/plot.svg "${_data}/exercise.txt"
   STDERR "plot\\.svg: cannot write the SVG file")
 
-# The writers of the CLI (the JSON points written as text against nlohmann's).
+# The writers of the CLI (JSON points as text, names that are not UTF-8, CSV fields, options).
 find_package(CLI11 2 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 add_executable(test_cli_reports test_cli_reports.cpp)
@@ -359,3 +359,13 @@ resection_warnings(test_cli_reports)
 resection_test_options(test_cli_reports)
 catch_discover_tests(test_cli_reports TEST_PREFIX "cli reports: ")
 
+# Issue 24: full and closed outputs, binary and endless input under a memory and a time limit,
+# a directory as standard input, names that are not UTF-8, output files that are the input.
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+  set(_sanitized 1)
+else()
+  set(_sanitized 0)
+endif()
+add_test(NAME "cli: hardening (outputs, endless input, names, limits)"
+  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/hardening.sh" "$<TARGET_FILE:resect>" "${_data}"
+    ${_sanitized})

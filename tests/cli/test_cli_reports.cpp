@@ -1,5 +1,6 @@
-// The CLI's writers on what they are given (src/cli/json_report.hpp): the points' JSON written
-// as text against nlohmann's.
+// The CLI's writers on what they are given (src/cli/json_report.hpp, csv_report.hpp, text.hpp,
+// settings.hpp): the points' JSON written as text against nlohmann's, names that are not UTF-8,
+// CSV fields that a spreadsheet would run, option values that are not finite numbers.
 
 #include <CLI/CLI.hpp>
 #include <catch2/catch.hpp>
@@ -98,4 +99,49 @@ TEST_CASE("TextSink writes what nlohmann writes, point by point and as a whole",
   sink.object("empty", [](auto&) {});
   sink.close();
   CHECK(text == resect::json_text(dom.result(), 2));
+}
+
+TEST_CASE("displayable(): names that are not UTF-8 stay legible and valid", "[cli]") {
+  CHECK(resect::displayable("data/exercise.txt") == "data/exercise.txt");
+  CHECK(resect::displayable("ação/ñ.txt") == "ação/ñ.txt");     // valid UTF-8: unchanged
+  CHECK(resect::displayable("caf\xE9.txt") == "caf\\xE9.txt");  // Latin-1 é
+  CHECK(resect::displayable("a\nb\x7F") == "a\\x0Ab\\x7F");     // control characters
+  CHECK(resect::displayable("\xC3") == "\\xC3");                // a sequence cut short
+  // Whatever the bytes, the result is valid JSON text (nlohmann's strict dump does not throw).
+  std::string all;
+  for (int c = 1; c < 256; ++c) all += char(c);
+  nlohmann::json j = resect::displayable(all);
+  CHECK_NOTHROW(j.dump());
+}
+
+TEST_CASE("csv_field(): quotes, and a leading = + - @ neutralised", "[cli]") {
+  CHECK(resect::csv_field("P1") == "P1");
+  CHECK(resect::csv_field("a,b") == "\"a,b\"");
+  CHECK(resect::csv_field("say \"x\"") == "\"say \"\"x\"\"\"");
+  CHECK(resect::csv_field("=HYPERLINK(\"http://x\")") == "\"'=HYPERLINK(\"\"http://x\"\")\"");
+  CHECK(resect::csv_field("+1") == "'+1");
+  CHECK(resect::csv_field("-5") == "'-5");
+  CHECK(resect::csv_field("@SUM(A1)") == "'@SUM(A1)");
+  CHECK(resect::csv_field("\tx") == "'\tx");
+}
+
+TEST_CASE("every number option refuses NaN and infinity (a usage error)", "[cli]") {
+  const char* const options[] = {"--alpha",           "--alpha0",    "--beta",
+                                 "--tol-position",    "--tol-angle", "--max-removed-share",
+                                 "--systematic-share"};
+  for (const char* option : options)
+    for (const char* value : {"nan", "NaN", "inf", "-inf", "infinity"}) {
+      INFO(option << " " << value);
+      CLI::App app;
+      resect::Settings s;
+      resect::add_options(app, s);
+      std::vector<std::string> args = {"file.txt", value, option};  // CLI11 parses in reverse
+      CHECK_THROWS_AS(app.parse(args), CLI::ValidationError);
+    }
+  CLI::App app;
+  resect::Settings s;
+  resect::add_options(app, s);
+  std::vector<std::string> args = {"file.txt", "0.01", "--alpha"};
+  CHECK_NOTHROW(app.parse(args));
+  CHECK(s.quality.alpha == 0.01);
 }
