@@ -169,8 +169,8 @@ inline const char* const kPortuguese[][2] = {
      "  alternativa %zu: X0 = %.4f m, Y0 = %.4f m, Z0 = %.4f m, ω = %s, φ = %s, κ = %s, vᵀPv = "
      "%.6g\n"},
     {"\nVariance factor\n", "\nFator de variância\n"},
-    {"  vᵀPv = %.6f, redundancy r = n − u = %d\n", "  vᵀPv = %.6f, redundância r = n − u = %d\n"},
-    {"  σ̂0² = vᵀPv / r = %.6f (σ̂0 = %.6f)\n", "  σ̂0² = vᵀPv / r = %.6f (σ̂0 = %.6f)\n"},
+    {"  vᵀPv = %s, redundancy r = n − u = %d\n", "  vᵀPv = %s, redundância r = n − u = %d\n"},
+    {"  σ̂0² = vᵀPv / r = %s (σ̂0 = %s)\n", "  σ̂0² = vᵀPv / r = %s (σ̂0 = %s)\n"},
     {"  σ̂0² undefined: no redundancy\n", "  σ̂0² indefinido: sem redundância\n"},
     {"\nStandard deviations\n", "\nDesvios-padrão\n"},
     {"              a posteriori (σ̂0²·N⁻¹)    a priori (σ0²·N⁻¹, σ0 = 1)\n",

@@ -487,13 +487,20 @@ inline void print_orientation(std::ostream& os, const resection::ObservationFile
 }
 
 /// Variance factor, standard deviations a posteriori and a priori, correlation matrix.
+/// A variance factor with 6 decimals, or 6 significant digits when it is far from 1 (σ in a unit
+/// a million times too large or small): never hundreds of digits.
+inline std::string variance_number(double v) {
+  return fmt(std::abs(v) >= 1e-4 && std::abs(v) < 1e6 ? "%.6f" : "%.6g", v);
+}
+
 inline void print_precision(std::ostream& os, const resection::Report<double>& r) {
   const auto& p = r.precision;
   os << tr("\nVariance factor\n");
-  os << fmt(tr("  vᵀPv = %.6f, redundancy r = n − u = %d\n"), p.vtpv, p.redundancy);
+  os << fmt(tr("  vᵀPv = %s, redundancy r = n − u = %d\n"), variance_number(p.vtpv).c_str(),
+            p.redundancy);
   if (p.redundancy > 0)
-    os << fmt(tr("  σ̂0² = vᵀPv / r = %.6f (σ̂0 = %.6f)\n"), p.sigma0_squared,
-              std::sqrt(p.sigma0_squared));
+    os << fmt(tr("  σ̂0² = vᵀPv / r = %s (σ̂0 = %s)\n"), variance_number(p.sigma0_squared).c_str(),
+              variance_number(std::sqrt(p.sigma0_squared)).c_str());
   else
     os << tr("  σ̂0² undefined: no redundancy\n");
 

@@ -112,6 +112,10 @@ resection_cli_test(kappa180_json EXIT 0 ARGS --json "${_data}/exercise_kappa180.
   STDOUT "\"approximation\": {[^}]*\"kappa\": 210\\.0[0-9]*[^}]*},\n +\"approximation_source\": \"closed_form_after_given_failed\"")
 resection_cli_test(three_points_json EXIT 0 ARGS --json "${_data}/three_points.txt"
   STDOUT "\"sigma0_squared\": null.*\"covariance\": null.*\"alternatives\": \\[\n +{\n +\"eop\": {\n +\"X0\": [0-9.]+,.*\"vtpv\": [0-9.e-]+\n +}.*\"notes\": \\[\n +\"1 other exact solution")
+# σ = 1e-100 mm: the same orientation; σ̂0² = 0.557436·(0.4/1e-100)² = 8.91898e198, written
+# with significant digits (as %.6f it had 200 digits).
+resection_cli_test(sigma_tiny EXIT 0 ARGS "${_cli}/sigma_tiny.txt"
+  STDOUT "X0 = +2429\\.3484 m.*σ̂0² = vᵀPv / r = 8\\.91898e\\+198 \\(σ̂0 = 2\\.98647e\\+99\\)")
 # Zero redundancy: the global test is not made, so it neither passed nor failed.
 resection_cli_test(three_points_json_global EXIT 0 ARGS --json "${_data}/three_points.txt"
   STDOUT "\"global_test\": {[^}]*\"passed\": null,\n +\"defined\": false")
