@@ -492,61 +492,112 @@ void kernels_case(bool quick, std::vector<Row>& rows) {
   }
 }
 
-// The CLI on a file of n points: `resect --check FILE` (read and validate only) against
-// `resect FILE` (read, solve, report), both to /dev/null; median of 5 runs each, interleaved [µs].
-void cli_case(int n, std::vector<Row>& rows) {
 #ifdef RESECTION_BENCH_RESECT
-  const auto scene = testdata::near_vertical(n, 99, 0.005);
+// `sh -c cmd` as a child: its wall time [µs] and peak resident memory [MiB] (wait4's rusage of
+// that child alone).
+std::pair<double, double> run_child(const std::string& cmd) {
+  const auto t0 = Clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  rusage ru{};
+  wait4(pid, &status, 0, &ru);
+  const double us = seconds_since(t0) * 1e6;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) > 2)  // 0 ok; 1, 2: the file's verdict
+    std::fprintf(stderr, "  %s failed (%d)\n", cmd.c_str(), status);
+  return {us, double(ru.ru_maxrss) / 1024.0};
+}
+
+// The point rows of a scene's problem, written the way the reader reads them.
+void write_rows(std::ostream& out, const resection::Problem<double>& problem) {
+  char line[256];
+  for (const auto& p : problem.points) {
+    std::snprintf(line, sizeof line, "%s %.4f %.4f %.3f %.3f %.3f\n", p.id.c_str(), p.image.x(),
+                  p.image.y(), p.ground.x(), p.ground.y(), p.ground.z());
+    out << line;
+  }
+}
+
+// The camera lines of a scene (f, pp, sigma), and its approx line.
+std::string camera_lines(const testdata::Scene& scene) {
+  char line[256];
+  std::snprintf(line, sizeof line, "f %.3f\npp %.3f %.3f\nsigma %.4f\n", scene.problem.interior.f,
+                scene.problem.interior.x0, scene.problem.interior.y0, scene.problem.image_sigma(0));
+  return line;
+}
+std::string approx_line(const testdata::Scene& scene) {
+  const auto& a = scene.approximation;
+  char line[256];
+  std::snprintf(line, sizeof line, "approx %.3f %.3f %.3f %.6f %.6f %.6f\n", a.position.x(),
+                a.position.y(), a.position.z(), resection::rad_to_deg(a.omega),
+                resection::rad_to_deg(a.phi), resection::rad_to_deg(a.kappa));
+  return line;
+}
+
+// Five runs of each mode of `resect MODE FILE > /dev/null`, the modes interleaved (a change of
+// the machine's speed touches them alike); the median time and the largest peak memory.
+void time_modes(const std::string& case_name, const std::string& path,
+                const std::vector<std::pair<const char*, const char*>>& modes,
+                std::vector<Row>& rows) {
+  std::vector<std::vector<double>> t(modes.size());
+  std::vector<double> rss(modes.size(), 0.0);
+  for (int rep = 0; rep < 5; ++rep)
+    for (std::size_t m = 0; m < modes.size(); ++m) {
+      const auto [us, mib] = run_child(std::string("'") + RESECTION_BENCH_RESECT + "' " +
+                                       modes[m].first + " '" + path + "' > /dev/null 2>&1");
+      t[m].push_back(us);
+      rss[m] = std::max(rss[m], mib);
+    }
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    std::sort(t[m].begin(), t[m].end());
+    Row r;
+    r.case_name = case_name;
+    r.solver = modes[m].second;
+    r.median_us = t[m][2];
+    r.min_us = t[m][0];
+    r.peak_rss_mib = rss[m];
+    rows.push_back(r);
+    std::fprintf(stderr, "  %-18s %-22s %12.0f us  %8.1f MiB\n", r.case_name.c_str(),
+                 r.solver.c_str(), r.median_us, r.peak_rss_mib);
+  }
+}
+#endif
+
+// The CLI on a file of n points: `resect --check FILE` (read and validate only), `resect FILE`
+// (read, solve, text report) and `resect --json FILE`; and on a file of `blocks` photo blocks of
+// 6 points each, text against --json. Reading and reporting are linear in the input, and JSON
+// costs about twice the text report (issue 24: it writes 8× the bytes) in the same memory.
+void cli_case(int n, int blocks, std::vector<Row>& rows) {
+#ifdef RESECTION_BENCH_RESECT
   const std::string path = "/tmp/resection-bench-" + std::to_string(getpid()) + ".txt";
   {
+    const auto scene = testdata::near_vertical(n, 99, 0.005);
     std::ofstream out(path);
-    const auto& a = scene.approximation;
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "f %.3f\npp %.3f %.3f\nsigma %.4f\napprox %.3f %.3f %.3f %.6f %.6f %.6f\n",
-                  scene.problem.interior.f, scene.problem.interior.x0, scene.problem.interior.y0,
-                  scene.problem.image_sigma(0), a.position.x(), a.position.y(), a.position.z(),
-                  resection::rad_to_deg(a.omega), resection::rad_to_deg(a.phi),
-                  resection::rad_to_deg(a.kappa));
-    out << line;
-    for (const auto& p : scene.problem.points) {
-      std::snprintf(line, sizeof line, "%s %.4f %.4f %.3f %.3f %.3f\n", p.id.c_str(), p.image.x(),
-                    p.image.y(), p.ground.x(), p.ground.y(), p.ground.z());
-      out << line;
+    out << camera_lines(scene) << approx_line(scene);
+    write_rows(out, scene.problem);
+  }
+  time_modes(
+      "cli_n" + std::to_string(n), path,
+      {{"--check", "resect_cli_parse_only"}, {"", "resect_cli"}, {"--json", "resect_cli_json"}},
+      rows);
+  {
+    std::ofstream out(path);
+    out << camera_lines(testdata::near_vertical(6, 1, 0.005));
+    for (int b = 0; b < blocks; ++b) {
+      const auto scene = testdata::near_vertical(6, unsigned(b + 1), 0.005);
+      out << "photo P" << b << "\n" << approx_line(scene);
+      write_rows(out, scene.problem);
     }
   }
-  // Five runs of each, the two modes interleaved (a change of the machine's speed touches both
-  // alike); the medians.
-  const char* const modes[2] = {"--check", ""};
-  std::array<std::vector<double>, 2> t;
-  for (int rep = 0; rep < 5; ++rep) {
-    for (int m = 0; m < 2; ++m) {
-      const std::string cmd = std::string("'") + RESECTION_BENCH_RESECT + "' " + modes[m] + " '" +
-                              path + "' > /dev/null";
-      const auto t0 = Clock::now();
-      const int rc = std::system(cmd.c_str());
-      t[std::size_t(m)].push_back(seconds_since(t0) * 1e6);
-      if (rc != 0) std::fprintf(stderr, "  %s failed (%d)\n", cmd.c_str(), rc);
-    }
-  }
-  for (int m = 0; m < 2; ++m) {
-    std::vector<double>& times = t[std::size_t(m)];
-    std::sort(times.begin(), times.end());
-    Row r;
-    r.case_name = "cli_n" + std::to_string(n);
-    r.solver = m == 0 ? "resect_cli_parse_only" : "resect_cli";
-    r.median_us = times[2];
-    r.min_us = times[0];
-    rows.push_back(r);
-    std::fprintf(stderr, "  %-18s %-22s runs [s], sorted:", r.case_name.c_str(), r.solver.c_str());
-    for (const double x : t[std::size_t(m)]) std::fprintf(stderr, " %.3f", x * 1e-6);
-    std::fprintf(stderr, "\n");
-    std::fprintf(stderr, "  %-18s %-22s %12.0f us\n", r.case_name.c_str(), r.solver.c_str(),
-                 r.median_us);
-  }
+  time_modes("cli_blocks" + std::to_string(blocks), path,
+             {{"", "resect_cli"}, {"--json", "resect_cli_json"}}, rows);
   std::remove(path.c_str());
 #else
   (void)n;
+  (void)blocks;
   (void)rows;
 #endif
 }
@@ -730,7 +781,7 @@ int main(int argc, char** argv) {
   }
   if (wanted("cli")) {
     pin_to_fastest("before the CLI case");
-    cli_case(quick ? 10000 : 1000000, rows);
+    cli_case(quick ? 10000 : 1000000, quick ? 1000 : 100000, rows);
     probe("after the CLI case");
   }
   if (json)
