@@ -70,6 +70,26 @@ case("sigma_huge.txt", text(replace(3, b"sigma 1e200")), 3, "must be within \\[1
 case("ground_offset_1e15.txt",
      text(replace(7, b"3 -15.803 58.601 1000000000001903.811 4765.178 905.396")), 7,
      "value 3 of point 3, `1000000000001903.811`, is beyond .+1e12 m")
+# Plausibility (issue 23): numbers valid one by one, together in the wrong unit.
+PX_HEAD = [b"f 35.0", b"image 6000 4000 0.006", b"sigma 0.3", b"approx 0 0 10 0 0 0"]
+PX_ROWS = [b"1 1000 1000 -3 2 0", b"2 5000 1000 3 2 0", b"3 3000 3000 0 -1 0",
+           b"4 1500 3500 -2 -2 0.5"]
+PX_GOOD = PX_HEAD + PX_ROWS  # lines 1-4 the keywords, 5-8 the points
+case("pixel_size_um.txt", text(replace(2, b"image 6000 4000 6", PX_GOOD)), 2,
+     "the pixel size 6 mm is outside 0.0005.+0.1 mm .* is it in .+m")
+case("pp_in_pixels.txt", text(insert(2, b"pp 3000 2000", PX_GOOD)), 2,
+     "the principal point \\(3000, 2000\\) mm lies outside the image .*is it in pixels")
+case("point_outside_image.txt", text(replace(7, b"3 9000 3000 0 -1 0", PX_GOOD)), 7,
+     "point 3 lies at \\(column 9000, row 3000\\), outside the image of 6000 .+ 4000 px")
+# The exercise with its photo coordinates in hundredths of a mm (like pixels) and no `image`:
+# point 6, (-10409, 625.1), is √(10409² + 625.1²) = 10427.75 mm from the principal point:
+# atan(10427.75/153.01) = 89.16°.
+case("fov_pixels_without_image.txt",
+     text(HEAD + [b"%s %.1f %.1f %s" % (r.split()[0], float(r.split()[1]) * 100,
+                                        float(r.split()[2]) * 100, b" ".join(r.split()[3:]))
+                  for r in ROWS]), 10,
+     "point 6 is 10427.8 mm from the principal point with f = 153.01 mm: a half field of "
+     "view of 89.2.+over 85.*pixel coordinates without an `image")
 case("long_line.txt", text(insert(7, b"# " + b"x" * 5000)), 7, "longer than 4096 bytes: is this an observation file")
 case("megabyte_line.txt", text(insert(2, b"1" * (1 << 20))), 2, "longer than 4096 bytes")
 case("binary.bin", bytes(range(256)) * 4, 1, "NUL byte")

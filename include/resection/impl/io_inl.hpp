@@ -23,6 +23,7 @@
 #include "../io/keywords.hpp"
 #include "../io/lexer.hpp"
 #include "../io/line_source.hpp"
+#include "../io/plausibility.hpp"
 #include "../io/point_row.hpp"
 #include "../io/read_state.hpp"
 
@@ -103,6 +104,9 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
   *line = keyword_line(s, "fix");
   if (*line != 0 && !out.approximation)
     return "`fix` holds parameters at the approximation: add an `approx` line";
+  // Pixels, principal point and rows against the image, before the rows become mm.
+  std::string odd = out.pixels ? implausible(s, true, line) : std::string();
+  if (!odd.empty()) return odd;
   if (out.pixels) {
     // Rows in (column, row) px and σ in px: into photo coordinates [mm].
     const PixelGrid& g = *out.pixels;
@@ -114,6 +118,8 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
       }
     out.problem.image_sigma *= g.pixel_size;
   }
+  odd = implausible(s, false, line);  // the field of view, in mm
+  if (!odd.empty()) return odd;
   std::string weights = mixed_weights(out.problem, line_prior, line);
   if (!weights.empty()) return weights;
   *line = last;

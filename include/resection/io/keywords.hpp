@@ -174,13 +174,18 @@ inline std::string handle_estimate(ReadState& s, const KeywordLine& k) {
                          "f x0 y0 K1 K2 K3 P1 P2 B1 B2", k);
 }
 
-/// The plausibility checks that `allow` switches off, as Options flags of ObservationFile.
-inline constexpr std::array<const char*, 1> kAllowNames = {"upward_view"};
+/// The plausibility checks that `allow` switches off: upward_view (Options::allow_upward_view,
+/// after the adjustment), and the reader's (io/plausibility.hpp): wide_angle (a half field of
+/// view over 85°), any_pixel_size (outside 0.5–100 µm), outside_image (the principal point or a
+/// point outside the image of `image`).
+inline constexpr std::array<const char*, kAllowCount> kAllowNames = {
+    "upward_view", "wide_angle", "any_pixel_size", "outside_image"};
 
 inline std::string handle_allow(ReadState& s, const KeywordLine& k) {
-  std::array<bool, kAllowNames.size()> flags{};
-  std::string err = set_named_flags(flags, kAllowNames, "allow", "check", "upward_view", k);
-  s.out.allow_upward_view = flags[0];
+  s.allowed = {};
+  std::string err = set_named_flags(s.allowed, kAllowNames, "allow", "check",
+                                    "upward_view wide_angle any_pixel_size outside_image", k);
+  s.out.allow_upward_view = s.allowed[0];
   return err;
 }
 

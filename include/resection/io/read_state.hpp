@@ -29,6 +29,9 @@ struct IdLine {
 /// reserves (virtual memory) about 5 bytes per byte, not per line.
 inline constexpr std::size_t kBytesPerRowHint = 32;
 
+/// The number of checks `allow` can switch off (kAllowNames, keywords.hpp).
+inline constexpr std::size_t kAllowCount = 4;
+
 /// The number of keywords of the format (the entries of kKeywordTable, keywords.hpp).
 inline constexpr std::size_t kKeywordCount = 15;
 
@@ -45,6 +48,7 @@ struct ReadState {
   int block_line = 0;   ///< the first line of the image's block (0: the shared lines, or none)
   bool shared = false;  ///< reading the shared lines of a file of several images
   bool have_f = false;
+  std::array<bool, kAllowCount> allowed{};  ///< `allow`: the checks switched off (kAllowNames)
   std::vector<std::string> columns = {"id", "x", "y", "X", "Y", "Z"};  ///< the fields of a row
   std::vector<Column> kinds;  ///< the columns as indices into kColumnNames (from the first row)
   /// `prior` and `prior_sigma`: X0 Y0 Z0 [m], ω φ κ [rad]; NaN: none.
