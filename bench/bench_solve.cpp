@@ -492,23 +492,38 @@ void kernels_case(bool quick, std::vector<Row>& rows) {
   }
 }
 
-#ifdef RESECTION_BENCH_RESECT
-// `sh -c cmd` as a child: its wall time [µs] and peak resident memory [MiB] (wait4's rusage of
-// that child alone).
-std::pair<double, double> run_child(const std::string& cmd) {
-  const auto t0 = Clock::now();
+// `resection-bench --child-rss CMD`: runs `sh -c CMD` as a child of this freshly started,
+// small process, and prints the child's peak resident memory [KiB]. A child forked straight from
+// the benchmark would count the benchmark's own resident pages (466 MiB after the solve cases).
+int child_rss_main(const char* cmd) {
   const pid_t pid = fork();
   if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    execl("/bin/sh", "sh", "-c", cmd, static_cast<char*>(nullptr));
     _exit(127);
   }
   int status = 0;
   rusage ru{};
   wait4(pid, &status, 0, &ru);
+  std::printf("%ld\n", ru.ru_maxrss);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+#ifdef RESECTION_BENCH_RESECT
+// `sh -c cmd` measured through --child-rss: its wall time [µs] and peak resident memory [MiB].
+std::pair<double, double> run_child(const std::string& cmd) {
+  std::string quoted;  // cmd in single quotes for the outer shell
+  for (const char c : cmd) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  const std::string outer =
+      "'/proc/" + std::to_string(getpid()) + "/exe' --child-rss '" + quoted + "'";
+  const auto t0 = Clock::now();
+  FILE* pipe = popen(outer.c_str(), "r");
+  long kib = 0;
+  if (pipe == nullptr || std::fscanf(pipe, "%ld", &kib) != 1) kib = 0;
+  const int status = pipe != nullptr ? pclose(pipe) : -1;
   const double us = seconds_since(t0) * 1e6;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) > 2)  // 0 ok; 1, 2: the file's verdict
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) > 2)  // 1, 2: the file's verdict
     std::fprintf(stderr, "  %s failed (%d)\n", cmd.c_str(), status);
-  return {us, double(ru.ru_maxrss) / 1024.0};
+  return {us, double(kib) / 1024.0};
 }
 
 // The point rows of a scene's problem, written the way the reader reads them.
@@ -619,7 +634,7 @@ void print_json(const std::vector<Row>& rows) {
         num(r.diff_deg).c_str());
     if (std::isfinite(r.peak_rss_mib))
       std::printf(", \"peak_rss_mib\": %s, \"input_rss_mib\": %s", num(r.peak_rss_mib).c_str(),
-                  num(r.input_rss_mib).c_str());
+                  num(r.input_rss_mib).c_str());  // input: null for the CLI
     if (r.case_name.rfind("batch", 0) == 0)
       std::printf(", \"failures\": %d, \"threads\": %d", r.failures, r.threads);
     if (std::isfinite(r.min_us)) std::printf(", \"min_us\": %s", num(r.min_us).c_str());
@@ -649,7 +664,7 @@ void print_table(const std::vector<Row>& rows) {
     if (std::isfinite(r.peak_rss_mib)) std::snprintf(rss, sizeof rss, "%.0f MiB", r.peak_rss_mib);
     std::printf("%-18s %-22s %13.3f %10.2g %10.2g %10s %14s", r.case_name.c_str(), r.solver.c_str(),
                 r.median_us, r.diff_m, r.diff_deg, rss, ratio);
-    if (std::isfinite(r.peak_rss_mib)) std::printf("  (input %.0f MiB)", r.input_rss_mib);
+    if (std::isfinite(r.input_rss_mib)) std::printf("  (input %.0f MiB)", r.input_rss_mib);
     if (r.failures > 0) std::printf("  %d failed", r.failures);
     std::printf("\n");
   }
@@ -708,6 +723,7 @@ void print_table(const std::vector<Row>& rows) {
 int main(int argc, char** argv) {
   static const char* const kCases[] = {"exercise", "n7",       "n100",  "n1000", "n10000",
                                        "n100000",  "n1000000", "batch", "cli",   "kernels"};
+  if (argc == 3 && std::strcmp(argv[1], "--child-rss") == 0) return child_rss_main(argv[2]);
   bool json = false, quick = false, pin = true;
   std::vector<std::string> only;  // --case NAME: run these cases alone
   for (int i = 1; i < argc; ++i) {
