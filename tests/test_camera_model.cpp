@@ -492,7 +492,7 @@ TEST_CASE("fixed parameters are held at the approximation", "[fix]") {
   auto q = testdata::exercise_problem();
   q.prior(resection::kKappa) = approx.kappa;
   q.prior(resection::kZ0) = approx.position.z();
-  q.prior_sigma(resection::kKappa) = 1e-12;
+  q.prior_sigma(resection::kKappa) = resection::deg_to_rad(1e-9);  // the smallest σ taken
   q.prior_sigma(resection::kZ0) = 1e-9;
   const auto rq = resection::solve(q, approx);
   REQUIRE(rq.status == Status::converged);

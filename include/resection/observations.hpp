@@ -234,12 +234,13 @@ std::string describe_point(const ControlPoint<Scalar>& p) {
 }
 
 namespace detail {
-/// The standard deviations validate() accepts: within [kMinSigma, kMaxSigma] (photo [mm],
-/// ground [m], priors [m, rad]). The answer does not depend on the scale of σ, but the weights
-/// 1/σ² and the variances σ²·N⁻¹ must be numbers: beyond 1e±100 their products overflow or
-/// underflow, and the solver would report a failure of the geometry that is not one.
-inline constexpr double kMinSigma = 1e-100;
-inline constexpr double kMaxSigma = 1e100;
+/// The standard deviations validate() accepts: within [kMinSigma, kMaxSigma] of their unit
+/// (photo [mm], ground [m], prior positions [m]; prior angles: the same in degrees, as
+/// radians). A nanometre of a millimetre to a thousand kilometres is more than any survey needs;
+/// beyond it the weights 1/σ² of different observations differ by more than the 16 digits of a
+/// double, or overflow, and the solver would report a failure of the geometry that is not one.
+inline constexpr double kMinSigma = 1e-9;
+inline constexpr double kMaxSigma = 1e9;
 
 /// True when every entry of the σ vector `s` is finite, > 0 and within [kMinSigma, kMaxSigma]
 /// (as far as Scalar reaches: for float, (0, FLT_MAX]); NaN is not.
@@ -258,9 +259,9 @@ bool ground_sigma_in_range(const Eigen::MatrixBase<Derived>& s) {
   return true;
 }
 
-/// The message part "… must be within [1e-100, 1e100]".
+/// The message part "… must be within [1e-9, 1e9]".
 inline std::string sigma_range() {
-  return "within [1e-100, 1e100]";
+  return "within [1e-9, 1e9]";
 }
 
 /// The checks of validate() that do not look at the points: f, the principal point, σ and
@@ -290,8 +291,13 @@ Validation validate_settings(const Problem<Scalar>& problem) {
     return fail("the standard deviations of the ground coordinates must be 0 (fixed) or " +
                     sigma_range() + " [m]",
                 "sigma_ground");
+  // The angles' σ [rad] against the range in degrees.
+  const Vector6<Scalar> prior_sigma_units =
+      (Vector6<Scalar>() << problem.prior_sigma.template head<3>(),
+       problem.prior_sigma.template tail<3>() * Scalar(180 / 3.14159265358979323846))
+          .finished();
   for (int j = 0; j < kNumEop; ++j)
-    if (isfinite(problem.prior(j)) && !sigma_in_range(problem.prior_sigma.row(j)))
+    if (isfinite(problem.prior(j)) && !sigma_in_range(prior_sigma_units.row(j)))
       return fail(std::string("the prior on ") + eop_names[std::size_t(j)] +
                       " needs a standard deviation " + sigma_range() +
                       " (to hold a parameter, fix it)",
@@ -310,9 +316,9 @@ Validation validate_settings(const Problem<Scalar>& problem) {
 }  // namespace detail
 
 /// Checks what the solver needs: f > 0 and finite, a finite principal point and distortion,
-/// every σ within [1e-100, 1e100] (a ground σ may be 0: fixed), at least 3 points and 2n + priors ≥
-/// u, finite coordinates, a weight factor > 0, σ > 0, |ρ| < 1 and ground σ ≥ 0 for every point.
-/// O(n); does not look for duplicate ids (the file reader does).
+/// every σ within [1e-9, 1e9] of its unit (a ground σ may be 0: fixed), at least 3 points and 2n +
+/// priors ≥ u, finite coordinates, a weight factor > 0, σ > 0, |ρ| < 1 and ground σ ≥ 0 for every
+/// point. O(n); does not look for duplicate ids (the file reader does).
 template <typename Scalar>
 Validation validate(const Problem<Scalar>& problem) {
   Validation v = detail::validate_settings(problem);
@@ -325,13 +331,13 @@ Validation validate(const Problem<Scalar>& problem) {
     else if (!std::isfinite(p.weight) || !(p.weight > Scalar(0)))
       why = " has a weight factor that is not finite and > 0";
     else if (!std::isnan(p.sigma(0)) && !detail::sigma_in_range(p.sigma))
-      why = " has a standard deviation of its photo coordinates that is not within [1e-100, 1e100]";
+      why = " has a standard deviation of its photo coordinates that is not within [1e-9, 1e9]";
     else if (!(std::abs(p.rho) < Scalar(1)))
       why = " has a correlation rxy of its photo coordinates that is not in (-1, 1)";
     else if (!std::isnan(p.ground_sigma(0)) && !detail::ground_sigma_in_range(p.ground_sigma))
       why =
           " has a standard deviation of its ground coordinates that is not 0 or within "
-          "[1e-100, 1e100]";
+          "[1e-9, 1e9]";
     if (why != nullptr) {
       v.ok = false;
       v.message = describe_point(p) + why;

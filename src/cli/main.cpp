@@ -1,8 +1,12 @@
 // resect: space resection of the images of one or more observation files (see README.md and
 // docs/cli.md). Exit codes: jobs.hpp.
 
+#include <sys/stat.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -219,21 +223,36 @@ int checked_output(int exit) {
   return exit;
 }
 
+/// The file behind `path` (device, inode), or none when it does not exist.
+std::optional<std::pair<dev_t, ino_t>> file_id(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return std::nullopt;
+  return std::make_pair(st.st_dev, st.st_ino);
+}
+
 /// The settings' output files that are also input files: refused before anything is written
-/// (--csv or --plot given the observation file would overwrite it). The message, or empty.
+/// (--csv or --plot given the observation file, also behind `-`, would overwrite it; the two
+/// given one file, however spelt, would overwrite each other). The message, or empty.
 std::string output_over_input(const resect::Settings& s) {
   namespace fs = std::filesystem;
-  if (!s.csv_file.empty() && s.csv_file == s.plot_file)
+  std::error_code ec;
+  if (!s.csv_file.empty() && !s.plot_file.empty() &&
+      (s.csv_file == s.plot_file ||
+       fs::weakly_canonical(s.csv_file, ec) == fs::weakly_canonical(s.plot_file, ec) ||
+       (file_id(s.csv_file) && file_id(s.csv_file) == file_id(s.plot_file))))
     return "--csv and --plot name the same file " + s.csv_file;
+  struct stat in {};
+  const bool stdin_file = fstat(STDIN_FILENO, &in) == 0;
   for (const auto* out : {&s.csv_file, &s.plot_file}) {
-    std::error_code ec;
-    if (out->empty() || !fs::exists(*out, ec)) continue;
-    for (const std::string& in : s.files)
-      if (in != "-" && fs::equivalent(*out, in, ec))
-        return (out == &s.csv_file ? "--csv " : "--plot ") + *out + ": is the input file " + in +
-               "; it would be overwritten";
-    if (out == &s.csv_file && !s.plot_file.empty() && fs::equivalent(*out, s.plot_file, ec))
-      return "--csv and --plot name the same file " + *out;
+    const auto id = out->empty() ? std::nullopt : file_id(*out);
+    if (!id) continue;
+    for (const std::string& name : s.files) {
+      const bool same = name == "-" ? stdin_file && id == std::make_pair(in.st_dev, in.st_ino)
+                                    : id == file_id(name);
+      if (same)
+        return (out == &s.csv_file ? "--csv " : "--plot ") + *out + ": is the input file " +
+               (name == "-" ? std::string("(standard input)") : name) + "; it would be overwritten";
+    }
   }
   return {};
 }
@@ -241,6 +260,8 @@ std::string output_over_input(const resect::Settings& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A reader that went away (`resect FILE | head`) is a failed write (exit 3), not SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"", "resect"};
   resect::Settings s;
   resect::add_options(app, s);

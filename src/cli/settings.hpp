@@ -124,10 +124,12 @@ inline void add_output_options(CLI::App& app, Settings& s) {
 
 /// The stopping rule: --max-iterations, --tol-position, --tol-angle.
 inline void add_solver_options(CLI::App& app, Settings& s) {
+  // At most 10000: each iteration keeps a line of history, and an adjustment that has not
+  // converged in 10000 will not.
   app.add_option("--max-iterations", s.options.gauss_newton.max_iterations,
-                 "stop after this many iterations")
+                 "stop after this many iterations (at most 10000)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 10000));
   app.add_option("--tol-position", s.options.position_tolerance,
                  "converged when every position correction is <= this [m]")
       ->capture_default_str()

@@ -416,17 +416,19 @@ inline std::string dms(double deg, int decimals = 2) {
 }
 
 /// A name the system gave (a file name from the command line) as text every report can hold:
-/// each byte that does not belong to a valid UTF-8 sequence, and each control character
-/// (below 0x20, and 0x7F), written as the four characters \xNN; every other character as it
-/// is. JSON, CSV and SVG need valid UTF-8 and XML forbids most control characters; a name
-/// that is valid UTF-8 without control characters comes back unchanged.
+/// each byte that does not belong to a valid UTF-8 sequence, and each byte of a control
+/// character (C0: below 0x20 and 0x7F; C1: U+0080–U+009F), written as the four characters \xNN;
+/// every other character as it is. JSON, CSV and SVG need valid UTF-8 and XML forbids most control
+/// characters; a name that is valid UTF-8 without control characters comes back unchanged.
 inline std::string displayable(std::string_view name) {
   std::string out;
   out.reserve(name.size());
   for (std::size_t i = 0; i < name.size();) {
     const auto c = static_cast<unsigned char>(name[i]);
     const std::size_t n = resection::detail::utf8_sequence_length(name, i);
-    if (n == 0 || c < 0x20 || c == 0x7F) {
+    // C1 controls U+0080–U+009F (UTF-8 C2 80 … C2 9F; U+009B is a terminal's CSI): bytes too
+    const bool c1 = n == 2 && c == 0xC2 && static_cast<unsigned char>(name[i + 1]) <= 0x9F;
+    if (n == 0 || c < 0x20 || c == 0x7F || c1) {
       char hex[5];
       std::snprintf(hex, sizeof hex, "\\x%02X", c);
       out += hex;

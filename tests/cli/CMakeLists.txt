@@ -112,10 +112,10 @@ resection_cli_test(kappa180_json EXIT 0 ARGS --json "${_data}/exercise_kappa180.
   STDOUT "\"approximation\": {[^}]*\"kappa\": 210\\.0[0-9]*[^}]*},\n +\"approximation_source\": \"closed_form_after_given_failed\"")
 resection_cli_test(three_points_json EXIT 0 ARGS --json "${_data}/three_points.txt"
   STDOUT "\"sigma0_squared\": null.*\"covariance\": null.*\"alternatives\": \\[\n +{\n +\"eop\": {\n +\"X0\": [0-9.]+,.*\"vtpv\": [0-9.e-]+\n +}.*\"notes\": \\[\n +\"1 other exact solution")
-# σ = 1e-100 mm: the same orientation; σ̂0² = 0.557436·(0.4/1e-100)² = 8.91898e198, written
-# with significant digits (as %.6f it had 200 digits).
+# σ = 1e-9 mm (the smallest the reader takes): the same orientation; σ̂0² = 0.557436·(0.4/1e-9)²
+# = 8.91898e16, written with significant digits (as %.6f it had 24 digits).
 resection_cli_test(sigma_tiny EXIT 0 ARGS "${_cli}/sigma_tiny.txt"
-  STDOUT "X0 = +2429\\.3484 m.*σ̂0² = vᵀPv / r = 8\\.91898e\\+198 \\(σ̂0 = 2\\.98647e\\+99\\)")
+  STDOUT "X0 = +2429\\.3484 m.*σ̂0² = vᵀPv / r = 8\\.91898e\\+16 \\(σ̂0 = 2\\.98647e\\+08\\)")
 # `allow wide_angle` switches the field-of-view check off (the file is then adjusted, badly).
 resection_cli_test(wide_angle_allowed EXIT "0|1" ARGS "${_cli}/wide_angle_allowed.txt"
   STDERR_NOT "field of view")

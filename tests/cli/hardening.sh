@@ -53,6 +53,16 @@ fi
 rc=$?
 expect "resect with standard output closed" 3 "standard output: cannot write"
 
+# A reader that goes away: exit 3 with a message, not death by SIGPIPE (a report of 8 images,
+# 144 KB, fills the pipe after head has gone).
+f=$data/flight.txt
+{
+  "$resect" "$f" "$f" "$f" "$f" "$f" "$f" "$f" "$f" 2> "$tmp/err"
+  echo $? > "$tmp/rc"
+} | head -c 10 > /dev/null
+rc=$(cat "$tmp/rc")
+expect "resect ... | head -c 10" 3 "standard output: cannot write"
+
 # Binary and endless input: refused within the first line, in bounded memory and time.
 limited "$resect" /dev/zero > /dev/null 2> "$tmp/err"
 rc=$?
@@ -63,6 +73,23 @@ expect "resect /dev/urandom" 2 "/dev/urandom:[0-9]+: "
 yes | limited "$resect" - > /dev/null 2> "$tmp/err"
 rc=$?
 expect "yes | resect -" 2 "<stdin>:1: a point row has 6 fields"
+
+# Binary data inside a photo block ends the reading too (an endless stream of them).
+{
+  printf 'f 153.010\nphoto a\n'
+  yes "$(printf '\001')"
+} | limited "$resect" - > /dev/null 2> "$tmp/err"
+rc=$?
+expect "binary data in a photo block, endless" 2 "<stdin>:3: a control character"
+
+# The CR of a CRLF line end does not count towards the 4096 bytes of a line.
+{
+  printf '#%4095s\r\n' ''
+  sed 's/$/\r/' "$ex"
+} > "$tmp/crlf.txt"
+"$resect" "$tmp/crlf.txt" > /dev/null 2> "$tmp/err"
+rc=$?
+expect "a CRLF file with a line of 4096 bytes" 0 ""
 
 # A valid file followed by endless blank lines (2·10⁸, 10⁶ under ASan) is read in bounded memory.
 blank=200000000
@@ -109,6 +136,25 @@ cp "$ex" "$tmp/input.txt"
 rc=$?
 expect "--csv naming the input" 2 "--csv .*input.txt: is the input file"
 cmp -s "$ex" "$tmp/input.txt" || fail "--csv naming the input: the input was changed"
+
+# ... also when the input comes through standard input, and --csv and --plot naming one new
+# file under two spellings.
+"$resect" --csv "$tmp/input.txt" - < "$tmp/input.txt" > /dev/null 2> "$tmp/err"
+rc=$?
+expect "--csv naming the file behind standard input" 2 "is the input file \\(standard input\\)"
+cmp -s "$ex" "$tmp/input.txt" || fail "--csv naming standard input's file: the input was changed"
+rm -f "$tmp/same.out"
+"$resect" --csv "$tmp/same.out" --plot "$tmp/./same.out" "$ex" > /dev/null 2> "$tmp/err"
+rc=$?
+expect "--csv and --plot naming one new file" 2 "--csv and --plot name the same file"
+
+# A C1 control character in a file name (U+009B, a terminal's CSI) is escaped too.
+c1=$(printf 'c1\302\233x.txt')
+cp "$ex" "$tmp/$c1"
+"$resect" "$tmp/$c1" > "$tmp/out" 2> "$tmp/err"
+rc=$?
+expect "a file name with U+009B" 0 ""
+grep -q 'c1\\xC2\\x9Bx\.txt' "$tmp/out" || fail "U+009B in a file name is not escaped"
 
 # Ids that a spreadsheet would run as formulas get a leading ' in the CSV.
 sed 's/^1 /=1+2 /; s/^2 /@SUM(A1) /' "$ex" > "$tmp/formula.txt"

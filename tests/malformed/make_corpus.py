@@ -65,8 +65,8 @@ case("zeros.txt", b"\0" * 20000, 1, "a NUL byte: this is binary data")  # like /
 case("binary_after_rows.txt", text(GOOD) + bytes(range(256)) * 40, 12, "a NUL byte")
 case("fix_all.txt", text(insert(5, b"fix X0 Y0 Z0 omega phi kappa")), 5,
      "every parameter is fixed: there is nothing to adjust")
-case("sigma_tiny.txt", text(replace(3, b"sigma 1e-170")), 3, "must be within \\[1e-100, 1e100\\]")
-case("sigma_huge.txt", text(replace(3, b"sigma 1e200")), 3, "must be within \\[1e-100, 1e100\\]")
+case("sigma_tiny.txt", text(replace(3, b"sigma 1e-170")), 3, "must be within \\[1e-9, 1e9\\]")
+case("sigma_huge.txt", text(replace(3, b"sigma 1e200")), 3, "must be within \\[1e-9, 1e9\\]")
 case("ground_offset_1e15.txt",
      text(replace(7, b"3 -15.803 58.601 1000000000001903.811 4765.178 905.396")), 7,
      "value 3 of point 3, `1000000000001903.811`, is beyond .+1e12 m")

@@ -168,13 +168,12 @@ struct ImageDraft {
   std::string error;
 };
 
-/// Line `number` (`raw`, without its LF) of the draft's image; `line` is scratch space.
-inline void feed(ImageDraft& d, std::string_view raw, int number, Line& line) {
+/// The lexed `line` of the draft's image (skipped after its first error).
+inline void parse_into(ImageDraft& d, const Line& line) {
   if (!d.error.empty()) return;
-  std::string error;
-  if (lex_line(raw, number, line, error)) error = read_line(d.state, line);
+  std::string error = read_line(d.state, line);
   if (!error.empty()) {
-    d.error_line = number;
+    d.error_line = line.number;
     d.error = std::move(error);
   }
 }
@@ -220,7 +219,16 @@ class FileReader {
   bool read(std::string_view raw, int number) {
     if (number == 1) raw = without_bom(raw);
     if (blocks_ && is_photo_line(raw.substr(0, raw.find('#')))) return photo(raw, number);
-    feed(draft_, raw, number, line_);
+    std::string bad;
+    if (!lex_line(raw, number, line_, bad)) {
+      if (bad.empty()) return true;  // blank, or a comment
+      // Not text (binary data, a control character): the rest of the file is not read, in
+      // a block as before the first `photo` line.
+      file_error_ = std::move(bad);
+      file_error_line_ = number;
+      return false;
+    }
+    parse_into(draft_, line_);
     if (in_blocks_) return true;
     if (!draft_.error.empty()) return false;
     // What the blocks would share: kept up to the first point row, which the shared lines may
@@ -283,7 +291,10 @@ class FileReader {
   void start_blocks() {
     ImageDraft shared;
     shared.state.shared = true;
-    for (const auto& [number, text] : shared_lines_) feed(shared, text, number, line_);
+    for (const auto& [number, text] : shared_lines_) {
+      std::string bad;  // they were lexed once already
+      if (lex_line(text, number, line_, bad)) parse_into(shared, line_);
+    }
     shared_lines_.clear();
     if (!shared.error.empty()) {
       file_error_line_ = shared.error_line;

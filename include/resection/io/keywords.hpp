@@ -244,8 +244,10 @@ inline constexpr KeywordSpec kKeywordTable[] = {
      KeywordValues::names, handle_fix},
     {"estimate", kOneOrMore, "the names of parameters: f x0 y0 K1 K2 K3 P1 P2 B1 B2", false,
      KeywordValues::names, handle_estimate},
-    {"allow", kOneOrMore, "the names of checks to switch off: upward_view", false,
-     KeywordValues::names, handle_allow},
+    {"allow", kOneOrMore,
+     "the names of checks to switch off: upward_view, wide_angle, any_pixel_size, "
+     "outside_image",
+     false, KeywordValues::names, handle_allow},
     {"columns", kAnyCount, "", false, KeywordValues::names, handle_columns},
 };
 static_assert(std::size(kKeywordTable) == kKeywordCount, "kKeywordCount is the table's size");

@@ -104,11 +104,11 @@ inline std::string line_too_long() {
 inline bool lex_line(std::string_view raw, int number, Line& line, std::string& error) {
   line.number = number;
   line.tokens.clear();
+  if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);  // CRLF: the CR not counted
   if (raw.size() > kMaxLineLength) {
     error = line_too_long();
     return false;
   }
-  if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);
   error = check_line_bytes(raw);
   if (!error.empty()) return false;
   split_tokens(raw.substr(0, raw.find('#')), line.tokens);

@@ -43,7 +43,8 @@ class TextLines {
     std::size_t stop = text_.find('\n', pos_);
     if (stop == std::string_view::npos) stop = text_.size();
     ++number_;
-    if (stop - pos_ > kMaxLineLength) {
+    const bool cr = stop > pos_ && text_[stop - 1] == '\r';  // a CRLF line end: the CR not counted
+    if (stop - pos_ > kMaxLineLength + (cr ? 1 : 0)) {
       too_long_ = overlong_line(text_.substr(pos_, kMaxLineLength));
       return false;
     }
@@ -89,7 +90,9 @@ class StreamLines {
       pos_ = std::min(pos_, buffer_.size());  // past the end after a last line without LF
       const std::size_t stop = buffer_.find('\n', pos_);
       const std::size_t length = (stop == std::string::npos ? buffer_.size() : stop) - pos_;
-      if (length > kMaxLineLength) {
+      // The CR of a CRLF line end is not counted (an unfinished line may still end in one).
+      const bool cr = length > 0 && buffer_[pos_ + length - 1] == '\r';
+      if (length > kMaxLineLength + (cr || stop == std::string::npos ? 1 : 0)) {
         ++number_;
         too_long_ = overlong_line(std::string_view(buffer_).substr(pos_, kMaxLineLength));
         return false;
