@@ -235,10 +235,11 @@ std::optional<std::pair<dev_t, ino_t>> file_id(const std::string& path) {
 /// given one file, however spelt, would overwrite each other). The message, or empty.
 std::string output_over_input(const resect::Settings& s) {
   namespace fs = std::filesystem;
-  std::error_code ec;
+  std::error_code ec_csv, ec_plot;  // a path that cannot be resolved is compared as written
+  const fs::path csv = fs::weakly_canonical(s.csv_file, ec_csv);
+  const fs::path plot = fs::weakly_canonical(s.plot_file, ec_plot);
   if (!s.csv_file.empty() && !s.plot_file.empty() &&
-      (s.csv_file == s.plot_file ||
-       fs::weakly_canonical(s.csv_file, ec) == fs::weakly_canonical(s.plot_file, ec) ||
+      (s.csv_file == s.plot_file || (!ec_csv && !ec_plot && csv == plot) ||
        (file_id(s.csv_file) && file_id(s.csv_file) == file_id(s.plot_file))))
     return "--csv and --plot name the same file " + s.csv_file;
   struct stat in {};
