@@ -294,7 +294,7 @@ Validation validate_settings(const Problem<Scalar>& problem) {
   // The angles' σ [rad] against the range in degrees.
   const Vector6<Scalar> prior_sigma_units =
       (Vector6<Scalar>() << problem.prior_sigma.template head<3>(),
-       problem.prior_sigma.template tail<3>() * Scalar(180 / 3.14159265358979323846))
+       problem.prior_sigma.template tail<3>() * rad_to_deg(Scalar(1)))
           .finished();
   for (int j = 0; j < kNumEop; ++j)
     if (isfinite(problem.prior(j)) && !sigma_in_range(prior_sigma_units.row(j)))

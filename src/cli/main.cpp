@@ -230,26 +230,31 @@ std::optional<std::pair<dev_t, ino_t>> file_id(const std::string& path) {
   return std::make_pair(st.st_dev, st.st_ino);
 }
 
+/// Whether paths a and b name one file: the same text, the same resolved path (also for a file
+/// not written yet; a path that cannot be resolved is compared as written), or the same device
+/// and inode (a hard link).
+bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ea, eb;
+  const fs::path pa = fs::weakly_canonical(a, ea), pb = fs::weakly_canonical(b, eb);
+  const auto ia = file_id(a);
+  return a == b || (!ea && !eb && pa == pb) || (ia && ia == file_id(b));
+}
+
 /// The settings' output files that are also input files: refused before anything is written
 /// (--csv or --plot given the observation file, also behind `-`, would overwrite it; the two
-/// given one file, however spelt, would overwrite each other). The message, or empty.
+/// given one file would overwrite each other). The message, or empty.
 std::string output_over_input(const resect::Settings& s) {
-  namespace fs = std::filesystem;
-  std::error_code ec_csv, ec_plot;  // a path that cannot be resolved is compared as written
-  const fs::path csv = fs::weakly_canonical(s.csv_file, ec_csv);
-  const fs::path plot = fs::weakly_canonical(s.plot_file, ec_plot);
-  if (!s.csv_file.empty() && !s.plot_file.empty() &&
-      (s.csv_file == s.plot_file || (!ec_csv && !ec_plot && csv == plot) ||
-       (file_id(s.csv_file) && file_id(s.csv_file) == file_id(s.plot_file))))
+  if (!s.csv_file.empty() && !s.plot_file.empty() && same_file(s.csv_file, s.plot_file))
     return "--csv and --plot name the same file " + s.csv_file;
   struct stat in {};
   const bool stdin_file = fstat(STDIN_FILENO, &in) == 0;
   for (const auto* out : {&s.csv_file, &s.plot_file}) {
-    const auto id = out->empty() ? std::nullopt : file_id(*out);
-    if (!id) continue;
+    if (out->empty()) continue;
     for (const std::string& name : s.files) {
-      const bool same = name == "-" ? stdin_file && id == std::make_pair(in.st_dev, in.st_ino)
-                                    : id == file_id(name);
+      const bool same = name == "-"
+                            ? stdin_file && file_id(*out) == std::make_pair(in.st_dev, in.st_ino)
+                            : same_file(*out, name);
       if (same)
         return (out == &s.csv_file ? "--csv " : "--plot ") + *out + ": is the input file " +
                (name == "-" ? std::string("(standard input)") : name) + "; it would be overwritten";

@@ -133,13 +133,11 @@ inline void add_solver_options(CLI::App& app, Settings& s) {
   app.add_option("--tol-position", s.options.position_tolerance,
                  "converged when every position correction is <= this [m]")
       ->capture_default_str()
-      ->check(finite_number())
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number() & CLI::PositiveNumber);
   app.add_option("--tol-angle", s.tol_angle_deg,
                  "... and every angle correction is <= this [degrees]")
       ->capture_default_str()
-      ->check(finite_number())
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number() & CLI::PositiveNumber);
 }
 
 /// Quality control and screening: --snooping, --robust, --alpha, --alpha0, --beta, the screening
@@ -155,28 +153,23 @@ inline void add_quality_options(CLI::App& app, Settings& s) {
       ->excludes(app.get_option("--snooping"));
   app.add_option("--alpha", s.quality.alpha, "two-sided level of the global chi-square test")
       ->capture_default_str()
-      ->check(finite_number())
-      ->check(CLI::Range(1e-12, 0.5));
+      ->check(finite_number() & CLI::Range(1e-12, 0.5));
   app.add_option("--alpha0", s.quality.alpha0, "two-sided level of each observation's test")
       ->capture_default_str()
-      ->check(finite_number())
-      ->check(CLI::Range(1e-12, 0.5));
+      ->check(finite_number() & CLI::Range(1e-12, 0.5));
   app.add_option("--beta", s.quality.beta, "power for the minimal detectable bias")
       ->capture_default_str()
-      ->check(finite_number())
-      ->check(CLI::Range(0.5, 0.999999));
+      ->check(finite_number() & CLI::Range(0.5, 0.999999));
   app.add_option("--max-removed-share", s.quality.max_removed_share,
                  "screening stops (screening_failed) rather than remove more than this share of "
                  "the points (at least one)")
       ->capture_default_str()
-      ->check(finite_number())
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(finite_number() & CLI::Range(0.0, 1.0));
   app.add_option("--systematic-share", s.quality.systematic_share,
                  "screening stops (screening_failed) when more than this share of the points "
                  "disagree with the closed-form consensus: a systematic error, not blunders")
       ->capture_default_str()
-      ->check(finite_number())
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(finite_number() & CLI::Range(0.0, 1.0));
   app.add_flag("--tau", s.quality.tau_test,
                "test the observations with Pope's tau (a-posteriori sigma0) instead of "
                "Baarda's w");

@@ -179,13 +179,13 @@ inline std::string handle_estimate(ReadState& s, const KeywordLine& k) {
 /// view over 85°), any_pixel_size (outside 0.5–100 µm), outside_image (the principal point or a
 /// point outside the image of `image`).
 inline constexpr std::array<const char*, kAllowCount> kAllowNames = {
-    "upward_view", "wide_angle", "any_pixel_size", "outside_image"};
+    "upward_view", "wide_angle", "any_pixel_size", "outside_image"};  // in Allow's order
 
 inline std::string handle_allow(ReadState& s, const KeywordLine& k) {
   s.allowed = {};
   std::string err = set_named_flags(s.allowed, kAllowNames, "allow", "check",
                                     "upward_view wide_angle any_pixel_size outside_image", k);
-  s.out.allow_upward_view = s.allowed[0];
+  s.out.allow_upward_view = allows(s, Allow::upward_view);
   return err;
 }
 

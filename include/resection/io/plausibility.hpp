@@ -5,7 +5,6 @@
 /// photo coordinates in pixels, f in metres). Each is an error naming the line and the likely
 /// cause; a file that means it says `allow NAME` (kAllowNames).
 
-#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -25,19 +24,15 @@ inline constexpr double kMaxHalfFieldOfView = 85;
 /// How far outside the image (a share of its width or height) a measured point may lie.
 inline constexpr double kImageMargin = 0.05;
 
-/// A number of a message (format_number(), 6 significant digits).
-inline std::string num(double v) {
-  return format_number(v);
-}
-
 /// With `image`: a pixel size outside [kMinPixelSize, kMaxPixelSize] mm.
 inline std::string check_pixel_size(const ReadState& s, int* line) {
   const PixelGrid& g = *s.out.pixels;
   if (g.pixel_size >= kMinPixelSize && g.pixel_size <= kMaxPixelSize) return {};
   *line = keyword_line(s, "image");
-  return "the pixel size " + num(g.pixel_size) + " mm is outside " + num(kMinPixelSize) + "–" +
-         num(kMaxPixelSize) + " mm (0.5–100 µm): is it in µm (" + num(g.pixel_size) +
-         " µm = " + num(g.pixel_size / 1000) +
+  return "the pixel size " + format_number(g.pixel_size) + " mm is outside " +
+         format_number(kMinPixelSize) + "–" + format_number(kMaxPixelSize) +
+         " mm (0.5–100 µm): is it in µm (" + format_number(g.pixel_size) +
+         " µm = " + format_number(g.pixel_size / 1000) +
          " mm)? `image W H PIXEL_SIZE` takes it in mm (`allow any_pixel_size` if it is right)";
 }
 
@@ -48,12 +43,14 @@ inline std::string check_principal_point(const ReadState& s, int* line) {
   const double half_w = g.width * g.pixel_size / 2, half_h = g.height * g.pixel_size / 2;
   if (std::abs(io.x0) <= half_w && std::abs(io.y0) <= half_h) return {};
   *line = keyword_line(s, "pp");
-  return "the principal point (" + num(io.x0) + ", " + num(io.y0) +
-         ") mm lies outside the image (±" + num(half_w) + " mm × ±" + num(half_h) +
+  return "the principal point (" + format_number(io.x0) + ", " + format_number(io.y0) +
+         ") mm lies outside the image (±" + format_number(half_w) + " mm × ±" +
+         format_number(half_h) +
          " mm from its centre): is it in pixels? `pp` takes mm from the image centre; (column " +
-         num(io.x0) + ", row " + num(io.y0) + ") would be (" +
-         num((io.x0 - g.width / 2) * g.pixel_size) + ", " +
-         num((g.height / 2 - io.y0) * g.pixel_size) + ") mm (`allow outside_image` if it is right)";
+         format_number(io.x0) + ", row " + format_number(io.y0) + ") would be (" +
+         format_number((io.x0 - g.width / 2) * g.pixel_size) + ", " +
+         format_number((g.height / 2 - io.y0) * g.pixel_size) +
+         ") mm (`allow outside_image` if it is right)";
 }
 
 /// With `image`, before the rows are converted: a point whose (column, row) lies more than
@@ -66,8 +63,9 @@ inline std::string check_points_in_image(const ReadState& s, int* line) {
       const double c = p.image(0), r = p.image(1);
       if (c >= -mw && c <= g.width + mw && r >= -mh && r <= g.height + mh) continue;
       *line = p.line;
-      return "point " + p.id + " lies at (column " + num(c) + ", row " + num(r) +
-             "), outside the image of " + num(g.width) + " × " + num(g.height) +
+      return "point " + p.id + " lies at (column " + format_number(c) + ", row " +
+             format_number(r) + "), outside the image of " + format_number(g.width) + " × " +
+             format_number(g.height) +
              " px given by `image`: are its photo coordinates in mm, or the image's size "
              "wrong? (`allow outside_image` if it is right)";
     }
@@ -85,13 +83,13 @@ inline std::string check_field_of_view(const ReadState& s, int* line) {
       const double r = std::hypot(p.image(0) - pb.interior.x0, p.image(1) - pb.interior.y0);
       if (r > r_max) r_max = r, far = &p;
     }
-  const double half_angle = std::atan2(r_max, pb.interior.f) * 180 / 3.14159265358979323846;
+  const double half_angle = rad_to_deg(std::atan2(r_max, pb.interior.f));
   if (far == nullptr || half_angle <= kMaxHalfFieldOfView) return {};
   *line = far->line;
-  return "point " + far->id + " is " + num(r_max) +
-         " mm from the principal point with f = " + num(pb.interior.f) +
+  return "point " + far->id + " is " + format_number(r_max) +
+         " mm from the principal point with f = " + format_number(pb.interior.f) +
          " mm: a half field of view of " + format_number(half_angle, "%.1f") + "° (over " +
-         num(kMaxHalfFieldOfView) +
+         format_number(kMaxHalfFieldOfView) +
          "°). f or the photo coordinates are in the wrong unit: pixel coordinates without an "
          "`image W H PIXEL_SIZE` line? f in metres? (`allow wide_angle` if it is right)";
 }
@@ -99,17 +97,12 @@ inline std::string check_field_of_view(const ReadState& s, int* line) {
 /// The first implausible combination of the image's numbers (before the pixel rows are
 /// converted when `pixel_rows`, else after), or empty; *line: the line it concerns.
 inline std::string implausible(const ReadState& s, bool pixel_rows, int* line) {
-  auto allowed = [&](const char* name) {
-    const auto at = std::find_if(kAllowNames.begin(), kAllowNames.end(),
-                                 [&](const char* n) { return std::string(n) == name; });
-    return s.allowed[std::size_t(at - kAllowNames.begin())];
-  };
   std::string why;
   if (pixel_rows) {
-    if (!allowed("any_pixel_size")) why = check_pixel_size(s, line);
-    if (why.empty() && !allowed("outside_image")) why = check_principal_point(s, line);
-    if (why.empty() && !allowed("outside_image")) why = check_points_in_image(s, line);
-  } else if (!allowed("wide_angle")) {
+    if (!allows(s, Allow::any_pixel_size)) why = check_pixel_size(s, line);
+    if (why.empty() && !allows(s, Allow::outside_image)) why = check_principal_point(s, line);
+    if (why.empty() && !allows(s, Allow::outside_image)) why = check_points_in_image(s, line);
+  } else if (!allows(s, Allow::wide_angle)) {
     why = check_field_of_view(s, line);
   }
   return why;

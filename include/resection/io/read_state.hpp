@@ -29,7 +29,8 @@ struct IdLine {
 /// reserves (virtual memory) about 5 bytes per byte, not per line.
 inline constexpr std::size_t kBytesPerRowHint = 32;
 
-/// The number of checks `allow` can switch off (kAllowNames, keywords.hpp).
+/// The checks `allow` can switch off, in the order of their names (kAllowNames, keywords.hpp).
+enum class Allow { upward_view, wide_angle, any_pixel_size, outside_image };
 inline constexpr std::size_t kAllowCount = 4;
 
 /// The number of keywords of the format (the entries of kKeywordTable, keywords.hpp).
@@ -56,6 +57,11 @@ struct ReadState {
       Eigen::Matrix<double, 6, 1>::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Matrix<double, 6, 1> prior_sigma = prior;
 };
+
+/// Whether the image's `allow` switched check `a` off.
+inline bool allows(const ReadState& s, Allow a) {
+  return s.allowed[std::size_t(a)];
+}
 
 /// "… belongs to an image: put it after the image's `photo` line …": the message for what the
 /// shared lines of a file of several images may not hold.
