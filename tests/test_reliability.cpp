@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <resection/detail/weak_geometry.hpp>
 #include <resection/resection.hpp>
 #include <resection/simulation.hpp>
 #include <string>
@@ -198,6 +199,42 @@ TEST_CASE("status gimbal_lock at phi = ±90°, converged just outside", "[solve]
         }
       }
     }
+}
+
+TEST_CASE("weak geometry: eigenvalues, the plane's normal, the danger cylinder's offset",
+          "[solve][status]") {
+  using resection::detail::GeometryFigures;
+  // S = R·diag(9, 4, 1e-6)·Rᵀ: the eigenvalues are the diagonal, the normal R's third column.
+  const Eigen::Matrix3d R = resection::rotation_matrix(0.3, -0.7, 1.9);
+  const Eigen::Matrix3d S = R * Eigen::Vector3d(9, 4, 1e-6).asDiagonal() * R.transpose();
+  const Eigen::Vector3d l = resection::detail::symmetric_eigenvalues(S);
+  CHECK(l(0) == Approx(9).epsilon(1e-12));
+  CHECK(l(1) == Approx(4).epsilon(1e-12));
+  CHECK(l(2) == Approx(1e-6).margin(1e-12));
+  const Eigen::Vector3d n = resection::detail::eigenvector(S, l(2));
+  CHECK(std::abs(n.dot(R.col(2))) == Approx(1).epsilon(1e-9));
+  CHECK(resection::detail::symmetric_eigenvalues(Eigen::Matrix3d(2 * Eigen::Matrix3d::Identity()))
+            .isApprox(Eigen::Vector3d::Constant(2)));
+
+  // Three points on the circle of radius 50 about (10, 20, 5) in a plane tilted about X by
+  // 30°; a camera on the normal through the centre, then 3 m outside the cylinder.
+  const Eigen::Vector3d c(10, 20, 5);
+  const Eigen::Matrix3d T = resection::rotation_matrix(resection::deg_to_rad(30.0), 0.0, 0.0);
+  Problem<double> pb;
+  for (double t : {0.2, 2.3, 4.1}) {
+    resection::ControlPoint<double> p;
+    p.ground = c + T.transpose() * Eigen::Vector3d(50 * std::cos(t), 50 * std::sin(t), 0);
+    pb.points.push_back(p);
+  }
+  const Eigen::Vector3d axis = T.transpose() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d out = T.transpose() * Eigen::Vector3d(53, 0, 0);
+  GeometryFigures<double> g;
+  resection::detail::measure_cylinder(pb, Eigen::Vector3d(c + 400 * axis + out), g);
+  CHECK(g.cylinder_radius == Approx(50).epsilon(1e-12));
+  CHECK(g.cylinder_offset == Approx(3).epsilon(1e-9));
+  resection::detail::measure_spread(pb, g);
+  CHECK(g.relief == Approx(0).margin(1e-7));
+  CHECK(std::abs(g.normal.dot(axis)) == Approx(1).epsilon(1e-9));
 }
 
 namespace {

@@ -37,7 +37,7 @@ enum class Status {
   collinear_points,         ///< the ground points lie on one line (or coincide)
   numerical_failure,        ///< a non-finite value: a point in the plane Qz = 0, or overflow
   point_behind_camera,      ///< converged, but a point has Qz ≥ 0 at the solution
-  ill_conditioned,          ///< converged, but N is nearly singular (near the danger cylinder)
+  ill_conditioned,          ///< converged, but N is nearly singular (weak_geometry.hpp: why)
   coincident_image_points,  ///< all photo points at one place
   too_few_points,           ///< fewer than 3 points (2n < 6 unknowns)
   no_solution,              ///< no closed-form start found (no approximation given)

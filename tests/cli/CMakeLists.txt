@@ -149,7 +149,24 @@ resection_cli_test(danger_cylinder_numbers EXIT 1 ARGS "${_data}/danger_cylinder
 resection_cli_test(danger_cylinder_json EXIT 1 ARGS --json "${_data}/danger_cylinder.txt"
   STDOUT "\"status\": \"ill_conditioned\".*\"usable\": false.*\"eop\": {\n +\"X0\": [0-9.]+,.*\"last_iterate\": null")
 resection_cli_test(danger_cylinder EXIT 1 ARGS "${_data}/danger_cylinder.txt"
-  STDERR "ill_conditioned: .*condition number [0-9.]+e\\+[0-9]+\\).*danger cylinder")
+  STDERR "ill_conditioned: .*condition number [0-9.]+e\\+[0-9]+\\): the camera is [0-9.]+ m from the danger cylinder through the three control points \\(.*radius 1000 m")
+# The cause of a weak geometry, named from the numbers of each constructed scene
+# (geometry/make_scenes.py): not the danger cylinder unless three points make one.
+set(_geo "${CMAKE_CURRENT_SOURCE_DIR}/geometry")
+resection_cli_test(weak_near_line EXIT 1 ARGS "${_geo}/near_line.txt"
+  STDERR "ill_conditioned: .*: the control points lie nearly on a line \\(their width across it is 0\\.[0-9]+ % of their length"
+  STDERR_NOT "danger")
+resection_cli_test(weak_flat_oblique_selfcal EXIT 1 ARGS "${_geo}/flat_oblique_selfcal.txt"
+  STDERR "undetermined_parameters: .*the control points are flat \\(relief 0 % .*homography")
+resection_cli_test(weak_few_points_selfcal EXIT 1 ARGS "${_geo}/few_points_selfcal.txt"
+  STDERR "undetermined_parameters: .*too few points for the self-calibration: 5 points leave a redundancy of 0 for 4 interior parameters")
+resection_cli_test(weak_flat_square_on EXIT 1 ARGS "${_data}/flat_selfcal.txt"
+  STDERR "undetermined_parameters: .*Z0 and f .*flat .*seen square-on \\(the optical axis 0\\.[0-9]+° from their normal\\)")
+resection_cli_test(weak_narrow_bundle EXIT 1 ARGS "${_geo}/narrow_bundle.txt"
+  STDERR "ill_conditioned: .*the rays to the control points lie within 0\\.0[0-9]+° of their mean direction \\(a narrow bundle\\)"
+  STDERR_NOT "danger")
+resection_cli_test(weak_gimbal_lock EXIT 1 ARGS "${_geo}/gimbal_lock.txt"
+  STDERR "gimbal_lock: phi = 90\\.0+° .*Rotate the ground coordinates")
 resection_cli_test(coincident EXIT 1 ARGS "${_data}/coincident.txt"
   STDERR "coincident_image_points: all photo points are at one place")
 resection_cli_test(behind_camera EXIT 1 ARGS "${_data}/behind_camera.txt"

@@ -186,8 +186,8 @@ void exterior_precision(Report<Scalar>& report) {
 /// Self-calibration singular: the parameter whose pivot failed and its closest partner (by
 /// the correlation of their columns of N) are refused as undetermined_parameters.
 template <typename Scalar, class Summary>
-void refuse_singular_self_calibration(const Summary& gn, const ParameterLayout& layout,
-                                      Report<Scalar>& report) {
+void refuse_singular_self_calibration(const Problem<Scalar>& problem, const Summary& gn,
+                                      const ParameterLayout& layout, Report<Scalar>& report) {
   using std::abs;
   using std::sqrt;
   const int u = layout.size();
@@ -209,15 +209,17 @@ void refuse_singular_self_calibration(const Summary& gn, const ParameterLayout& 
       theta_name(layout.theta[std::size_t(std::max(j, partner))]) +
       " cannot be separated by this geometry (the normal matrix is singular; their design "
       "columns correlate at " +
-      format_number(double(best), "%.6f") +
-      "); for example, f and Z0 are one for flat ground seen vertically: fix one of "
-      "them, or add control points at other depths or an oblique view";
+      format_number(double(best), "%.6f") + "): " +
+      geometry_cause(problem, report,
+                     "fix one of them, or add control points at other depths or an oblique "
+                     "view");
 }
 
 /// Self-calibration converged: refused as undetermined_parameters when an interior parameter
 /// correlates with another beyond Options::max_iop_correlation.
 template <typename Scalar>
-void refuse_correlated_self_calibration(const ParameterLayout& layout,
+void refuse_correlated_self_calibration(const Problem<Scalar>& problem,
+                                        const ParameterLayout& layout,
                                         const Options<Scalar>& options, Report<Scalar>& report) {
   using std::abs;
   const int u = layout.size();
@@ -236,8 +238,10 @@ void refuse_correlated_self_calibration(const ParameterLayout& layout,
       " and " + theta_name(layout.theta[std::size_t(wb)]) +
       " correlate at ρ = " + format_number(double(report.parameters.correlation(wa, wb)), "%.6f") +
       " (limit " + format_number(double(options.max_iop_correlation), "%g") +
-      "): the geometry cannot tell them apart; fix one of them, or add control points at "
-      "other depths or an oblique view";
+      "): the geometry cannot tell them apart; " +
+      geometry_cause(problem, report,
+                     "fix one of them, or add control points at other depths or an oblique "
+                     "view");
 }
 
 /// The weighted ground points of the general model: adjusted coordinates, residuals and std
@@ -296,9 +300,9 @@ void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
   conclude(problem, options, model, gn, report);
   const bool self_calibration = layout.size() > 0 && layout.theta.back() >= kNumEop;
   if (self_calibration && gn.status == GaussNewtonStatus::singular)
-    refuse_singular_self_calibration(gn, layout, report);
+    refuse_singular_self_calibration(problem, gn, layout, report);
   else if (self_calibration && report.usable())
-    refuse_correlated_self_calibration(layout, options, report);
+    refuse_correlated_self_calibration(problem, layout, options, report);
   ground_results(problem, model, g, report);
   for (int j = 0; j < kNumEop; ++j)
     if (has_prior(problem, j)) report.prior_residuals(j) = model.prior_residual(t, j);

@@ -14,6 +14,7 @@
 #include "../solve.hpp"
 #include "../statistics.hpp"
 #include "format.hpp"
+#include "weak_geometry.hpp"
 
 namespace resection::detail {
 
@@ -26,6 +27,16 @@ Status converged_status(const Options<Scalar>& options, const Model& model, cons
   if (*point >= 0) return Status::point_behind_camera;
   if (gn.rcond < options.ill_conditioned_rcond) return Status::ill_conditioned;
   return Status::converged;
+}
+
+/// What makes the normal matrix of `report`'s adjustment (nearly) singular: the causes that
+/// weak_geometry_cause() finds at its estimate, or, when none applies, `otherwise`.
+template <typename Scalar>
+std::string geometry_cause(const Problem<Scalar>& problem, const Report<Scalar>& report,
+                           const char* otherwise) {
+  std::string cause =
+      weak_geometry_cause(problem, report.estimate, report.interior, report.precision.redundancy);
+  return cause.empty() ? std::string(otherwise) : cause;
 }
 
 /// The status and message of a converged adjustment.
@@ -42,10 +53,12 @@ void conclude_converged(const Problem<Scalar>& problem, const Options<Scalar>& o
   } else if (report.status == Status::ill_conditioned) {
     report.message =
         "converged, but the normal matrix is ill-conditioned (condition number " +
-        format_number(1.0 / double(gn.rcond), "%.3g") +
-        "): the camera is on or near the danger cylinder (the circular cylinder through "
-        "the control points with its axis perpendicular to their plane), where the "
-        "resection is indeterminate; use other or more control points";
+        format_number(1.0 / double(gn.rcond), "%.3g") + "): " +
+        geometry_cause(problem, report,
+                       "the control points determine the pose only weakly, though none of the "
+                       "usual causes applies (points nearly on a line, the danger cylinder of "
+                       "three points, a flat field seen square-on, a narrow bundle): check the "
+                       "points' identification, or add control points");
   } else {
     report.message = "converged after " + std::to_string(gn.iterations) + " iterations";
   }
@@ -93,6 +106,8 @@ void conclude(const Problem<Scalar>& problem, const Options<Scalar>& options, co
       report.status = Status::max_iterations;
       report.message = "did not converge in " + std::to_string(gn.iterations) + " iterations" +
                        last_correction(report);
+      if (const std::string cause = geometry_cause(problem, report, ""); !cause.empty())
+        report.message += "; the geometry is weak: " + cause;
       break;
     case GaussNewtonStatus::diverged:
       report.status = Status::diverged;
@@ -105,9 +120,12 @@ void conclude(const Problem<Scalar>& problem, const Options<Scalar>& options, co
       report.message =
           "the normal matrix is singular (reciprocal condition number " +
           format_number(double(gn.rcond)) + ", limit " +
-          format_number(double(options.gauss_newton.min_rcond)) +
-          "): the control points do not determine all six parameters (for example, the "
-          "camera is on the danger cylinder through the points)";
+          format_number(double(options.gauss_newton.min_rcond)) + "): " +
+          geometry_cause(problem, report,
+                         "the control points do not determine all six parameters, though none "
+                         "of the usual causes applies (points nearly on a line, the danger "
+                         "cylinder of three points, a flat field seen square-on, a narrow "
+                         "bundle): check for duplicated or misidentified points");
       break;
     case GaussNewtonStatus::non_finite:
       conclude_non_finite(problem, model, gn, report);
