@@ -220,19 +220,35 @@ TEST_CASE("max_removed and systematic follow their definitions", "[outliers][lim
   CHECK_FALSE(resection::systematic(q, 0, 0));
 }
 
+namespace {
+
+// The plain adjustment of the exercise without point 3: the answer a screening of the exercise
+// with a blunder in point 3 must reach.
+resection::Report<double> six_good_points() {
+  auto six = testdata::exercise_problem();
+  six.points.erase(six.points.begin() + 2);
+  return resection::solve(six);
+}
+
+// The exercise with x of point 3 off by d [mm].
+resection::Problem<double> blunder_in_point_3(double d) {
+  auto p = testdata::exercise_problem();
+  p.points[2].image.x() += d;
+  return p;
+}
+
+}  // namespace
+
 TEST_CASE("snooping finds one gross blunder of any size, from the consensus when it must",
           "[outliers][limits]") {
   // The exercise with x of point 3 off by 5 cm to 10 m. From 20 cm on, the adjustment of all
   // seven points fails (it diverges or N turns singular); snooping then removes the point that
   // disagrees with the closed-form consensus and starts from there. The answer must be the
   // adjustment of the six good points.
-  auto six = testdata::exercise_problem();
-  six.points.erase(six.points.begin() + 2);
-  const auto clean = resection::solve(six);
+  const auto clean = six_good_points();
   REQUIRE(clean.usable());
   for (const double d : {50.0, 200.0, 400.0, 1000.0, 10000.0}) {
-    auto p = testdata::exercise_problem();
-    p.points[2].image.x() += d;
+    const auto p = blunder_in_point_3(d);
     const auto sc = resection::data_snooping(p);
     INFO("blunder " << d << " mm: " << sc.message);
     REQUIRE(sc.report.usable());
@@ -246,4 +262,28 @@ TEST_CASE("snooping finds one gross blunder of any size, from the consensus when
     CHECK(sc.rejected[0].by_consensus == (d >= 200));
     CHECK((sc.report.estimate.position - clean.estimate.position).norm() < 1e-6);
   }
+}
+
+TEST_CASE("robust estimation finds one gross blunder of any size, from the consensus when it must",
+          "[outliers][limits]") {
+  // As above, with Danish and Huber weights: from 5 cm on the adjustment of all seven points
+  // fails or fits far worse than σ = 0.40 mm says (a blunder of 125σ and more), so the IRLS
+  // starts from the consensus pose and its weights. The answer must be the adjustment of the
+  // six good points.
+  const auto clean = six_good_points();
+  REQUIRE(clean.usable());
+  for (const auto function : {resection::RobustFunction::danish, resection::RobustFunction::huber})
+    for (const double d : {50.0, 100.0, 200.0, 400.0, 1000.0, 10000.0}) {
+      const auto p = blunder_in_point_3(d);
+      resection::RobustOptions<double> robust;
+      robust.function = function;
+      const auto sc = resection::robust_adjustment(p, resection::Options<double>(), {}, robust);
+      INFO(resection::to_string(function) << ", blunder " << d << " mm: " << sc.message);
+      REQUIRE(sc.report.usable());
+      REQUIRE(sc.rejected.size() == 1);
+      CHECK(sc.rejected[0].index == 2);
+      CHECK(sc.rejected[0].coordinate == 0);
+      CHECK(sc.message.find("from the consensus") != std::string::npos);
+      CHECK((sc.report.estimate.position - clean.estimate.position).norm() < 1e-6);
+    }
 }

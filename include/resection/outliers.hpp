@@ -21,7 +21,11 @@
 ///   Huber:  ψ(u) = 1 for u ≤ c, c/u beyond (c = 1.5 by default);
 ///   Danish: ψ(u) = 1 for u ≤ c, exp(1 − (u/c)²) beyond (c = 2.5 by default; Krarup, Juhl & Kubik
 ///           1980, in the continuous form of Jørgensen et al.),
-/// until the weights change by less than weight_tolerance. A point is rejected when its u in the
+/// until the weights change by less than weight_tolerance. When the first, unweighted
+/// adjustment fails or fits far worse than σ says (vᵀPv beyond Options::fallback_vtpv_factor
+/// times χ²(r; 0.999)), the IRLS starts from the closed-form consensus instead: its pose, and
+/// the weights ψ(u) of the residuals there (one gross blunder drags a least-squares start away
+/// from every point, and the weights of that start would down-weight the good points). A point is rejected when its u in the
 /// final weighted adjustment exceeds the w-test's critical value z(1 − α0/2); the others get a
 /// last plain adjustment, against which each rejected point is tested once more as a check
 /// point, v/√(σ² + (A·Q·Aᵀ)_kk): those within the critical value are re-admitted.

@@ -268,6 +268,7 @@ struct RobustRun {
   Options<Scalar> options;  // with store_residuals
   ExteriorOrientation<Scalar> previous;
   const ExteriorOrientation<Scalar>* start;
+  const char* restart = nullptr;  // why the IRLS restarted from the consensus, or null
 
   /// One weighted adjustment of s.problem; the next one starts from its estimate.
   bool weighted() {
@@ -286,16 +287,41 @@ struct RobustRun {
 /// estimate σ̂ = 1.4826·median |v| over all coordinates (the median absolute deviation, which
 /// one blunder in many does not move), and stays fixed through the reweighting.
 template <typename Scalar>
-void robust_scale(Screening<Scalar>& s) {
+void robust_scale(Screening<Scalar>& s, const std::vector<Vector2<Scalar>>& residuals) {
   using std::abs;
-  if (!s.report.relative_precision || s.rounds != 1) return;
+  if (!s.report.relative_precision) return;
   std::vector<Scalar> a;
-  a.reserve(2 * s.report.residuals.size());
-  for (const auto& v : s.report.residuals) a.push_back(abs(v(0))), a.push_back(abs(v(1)));
+  a.reserve(2 * residuals.size());
+  for (const auto& v : residuals) a.push_back(abs(v(0))), a.push_back(abs(v(1)));
   if (a.empty()) return;
   std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(a.size() / 2), a.end());
   const Scalar mad = Scalar(1.4826) * a[a.size() / 2];
   if (mad > Scalar(0)) s.problem.image_sigma.setConstant(mad);
+}
+
+/// When the adjustment of all points failed, or fits far worse than its σ says (poor_fit()),
+/// one gross blunder may have pulled it away from every point: the IRLS then starts from the
+/// consensus of the closed-form start instead (consensus_start(), MSAC over three-point poses),
+/// with its pose as the approximation and the weights ψ(u) of the residuals there (without an
+/// a-priori σ, standardised by their MAD as in robust_scale()). False when there is no consensus.
+template <typename Scalar>
+bool start_from_consensus(const RobustOptions<Scalar>& robust, RobustRun<Scalar>& run,
+                          const char* why) {
+  auto& s = run.s;
+  const auto cf = consensus_start(s.problem);
+  if (!cf) return false;
+  run.previous = cf->best.pose.template cast<Scalar>();
+  run.start = &run.previous;
+  run.restart = why;
+  const Collinearity<Scalar> cam(run.previous, s.problem.interior);
+  std::vector<Vector2<Scalar>> v;
+  v.reserve(s.problem.points.size());
+  for (const auto& p : s.problem.points) v.push_back(cam(p.ground) - p.image);
+  robust_scale(s, v);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    s.problem.points[i].weight = robust_weight(
+        robust, Scalar(v[i].cwiseAbs().cwiseQuotient(point_sigma(s.problem, i)).maxCoeff()));
+  return true;
 }
 
 /// IRLS: weighted adjustments, each followed by new weights ψ(u_i), until the weights change
@@ -307,8 +333,14 @@ bool reweight(RobustRun<Scalar>& run, const RobustOptions<Scalar>& robust, bool*
   auto& s = run.s;
   *converged = false;
   while (s.rounds < robust.max_iterations) {
-    if (!run.weighted()) return false;
-    robust_scale(s);
+    const bool first = s.rounds == 0;
+    const bool usable = run.weighted();
+    if (first && !usable && start_from_consensus(robust, run, "failed")) continue;
+    if (first && !s.report.relative_precision && poor_fit(run.options, s.report) &&
+        start_from_consensus(robust, run, "fit far worse than its sigma says"))
+      continue;
+    if (!usable) return false;
+    if (first) robust_scale(s, s.report.residuals);
     Scalar change(0);
     for (std::size_t i = 0; i < s.problem.points.size(); ++i) {
       const Scalar p = robust_weight(robust, standardised(s.problem, s.report, i, nullptr));
@@ -431,6 +463,10 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
         "the weights did not isolate the blunders; try data snooping, or check the data");
   s.message = std::string(to_string(robust.function)) + " weights, " + std::to_string(irls_rounds) +
               " weighted adjustments" + (converged ? "" : " (the weights did not settle)") +
+              (run.restart != nullptr ? std::string(" from the consensus of the closed-form start "
+                                                    "(the adjustment of all points ") +
+                                            run.restart + ")"
+                                      : std::string()) +
               ": rejected " + std::to_string(s.rejected.size()) +
               " point(s); the precision is that of a plain adjustment of the others";
   return s;
