@@ -2,12 +2,14 @@
 // solvers, 10 000 random scenes of every kind, 30 % gross outliers, the exercise without its
 // approximation, κ + 180°, three points, and the degeneracy diagnostics.
 
+#include <Eigen/Cholesky>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 #include <resection/closed_form.hpp>
 #include <resection/p3p.hpp>
 #include <resection/solve.hpp>
+#include <resection/statistics.hpp>
 
 #include "support/exercise.hpp"
 #include "support/scenes.hpp"
@@ -281,4 +283,189 @@ TEST_CASE("status no_solution, or an unconfirmed start that the adjustment settl
     CHECK(r.status == Status::no_solution);
     CHECK(r.message.find("no closed-form start is confirmed") != std::string::npos);
   }
+}
+
+namespace {
+
+// The planar two-fold ambiguity's scenes: a flat (or nearly flat: relief up to 0.5 % of the
+// extent) field seen obliquely (tilt 20°–70°) through a narrow bundle (a square of half-angle
+// 2°–25°, beyond Options::mirror_max_bundle at the corners)
+// from 300–3000 m, with n points and noise σ.
+testdata::Scene planar_oblique(std::mt19937& rng, int n, double sigma) {
+  std::uniform_real_distribution<double> U(-1, 1), P(0, 1);
+  testdata::Scene s;
+  auto& pb = s.problem;
+  pb.interior = {150.0, 0.0, 0.0};
+  pb.image_sigma << sigma, sigma;
+  pb.sigma_given = true;
+  auto& eo = s.truth;
+  eo.omega = resection::deg_to_rad(20 + 50 * P(rng)) * (U(rng) < 0 ? -1 : 1);
+  eo.phi = resection::deg_to_rad(10 * U(rng));
+  eo.kappa = resection::deg_to_rad(180 * U(rng));
+  const double distance = 300 + 2700 * P(rng);
+  const double half = std::tan(resection::deg_to_rad(2 + 23 * P(rng)));
+  const double relief = P(rng) < 0.5 ? 0.0 : 0.005 * P(rng);
+  const Eigen::Matrix3d M = resection::rotation_matrix(eo.omega, eo.phi, eo.kappa);
+  const Eigen::Vector3d axis = -M.row(2).transpose();  // the optical axis in the ground frame
+  eo.position = Eigen::Vector3d(5000, 8000, 200) - distance * axis;
+  std::normal_distribution<double> G;
+  while (int(pb.points.size()) < n) {
+    const Eigen::Vector3d ray =
+        M.transpose() * Eigen::Vector3d(half * U(rng), half * U(rng), -1).normalized();
+    if (ray.z() > -1e-3) continue;
+    const double extent = 2 * half * distance;
+    const double z = 200 + relief * extent * U(rng);
+    resection::ControlPoint<double> c;
+    c.id = std::to_string(pb.points.size() + 1);
+    c.ground = eo.position + (z - eo.position.z()) / ray.z() * ray;
+    c.image =
+        resection::project(eo, pb.interior, c.ground) + sigma * Eigen::Vector2d(G(rng), G(rng));
+    pb.points.push_back(c);
+  }
+  return s;
+}
+
+// An independent least-squares solver for the test: Levenberg–Marquardt with central
+// differences on the collinearity equations written here from the elementary rotations
+// (M = R(κ)·R(φ)·R(ω) multiplied out by Eigen, not the library's expanded matrix), the position
+// reduced to the centroid. Returns vᵀPv at its minimum and the pose in *out.
+struct Reference {
+  const resection::Problem<double>& pb;
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+
+  explicit Reference(const resection::Problem<double>& problem) : pb(problem) {
+    for (const auto& p : pb.points) g += p.ground;
+    g /= double(pb.points.size());
+  }
+  static Eigen::Matrix3d R(int axis, double a) {
+    const double c = std::cos(a), s = std::sin(a);
+    Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+    const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+    r(i, i) = c, r(i, j) = s, r(j, i) = -s, r(j, j) = c;
+    return r;
+  }
+  Eigen::VectorXd residuals(const Eigen::Matrix<double, 6, 1>& x) const {
+    // R(ω) about X, R(φ) about Y (its sine sign as in the source document), R(κ) about Z
+    const Eigen::Matrix3d M = R(2, x(5)) * R(1, x(4)).transpose() * R(0, x(3));
+    Eigen::VectorXd v(2 * pb.points.size());
+    for (std::size_t i = 0; i < pb.points.size(); ++i) {
+      const Eigen::Vector3d q = M * (pb.points[i].ground - g - x.head<3>());
+      const double s = -pb.interior.f / q.z();
+      v(2 * i) = (s * q.x() - pb.points[i].image.x()) / pb.image_sigma.x();
+      v(2 * i + 1) = (s * q.y() - pb.points[i].image.y()) / pb.image_sigma.y();
+      if (!(q.z() < 0)) v(2 * i) = v(2 * i + 1) = 1e6;  // behind the camera
+    }
+    return v;
+  }
+  double minimise(const resection::ExteriorOrientation<double>& start,
+                  resection::ExteriorOrientation<double>* out) const {
+    Eigen::Matrix<double, 6, 1> x;
+    x << start.position - g, start.omega, start.phi, start.kappa;
+    Eigen::VectorXd v = residuals(x);
+    double cost = v.squaredNorm(), lambda = 1e-3;
+    for (int it = 0; it < 200 && lambda < 1e12; ++it) {
+      Eigen::MatrixXd J(v.size(), 6);
+      for (int k = 0; k < 6; ++k) {
+        const double h = k < 3 ? 1e-4 : 1e-8;
+        Eigen::Matrix<double, 6, 1> a = x, b = x;
+        a(k) += h, b(k) -= h;
+        J.col(k) = (residuals(a) - residuals(b)) / (2 * h);
+      }
+      const Eigen::Matrix<double, 6, 6> N = J.transpose() * J;
+      const Eigen::Matrix<double, 6, 1> grad = J.transpose() * v;
+      Eigen::Matrix<double, 6, 6> A = N;
+      A.diagonal() *= 1 + lambda;
+      const Eigen::Matrix<double, 6, 1> dx = -A.ldlt().solve(grad);
+      const Eigen::VectorXd vn = residuals(x + dx);
+      const double cn = vn.squaredNorm();
+      if (cn < cost) {
+        const bool done = cost - cn <= 1e-13 * cost;
+        x += dx, v = vn, cost = cn, lambda *= 0.1;
+        if (done) break;
+      } else {
+        lambda *= 10;
+      }
+    }
+    out->position = x.head<3>() + g;
+    out->omega = x(3), out->phi = x(4), out->kappa = x(5);
+    return cost;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("planar oblique scenes: the least-squares optimum every time, the mirror listed",
+          "[closed_form][monte_carlo][planar]") {
+  std::mt19937 rng(2026);
+  const double sigmas[] = {0.005, 0.05, 0.15};
+  int missed = 0, unlisted = 0, total = 0, other_minima = 0;
+  for (int t = 0; t < 3000; ++t) {
+    const int n = 4 + int(rng() % 47);
+    const auto s = planar_oblique(rng, n, sigmas[t % 3]);
+    const auto r = resection::solve(s.problem);
+    const Reference ref(s.problem);
+    resection::ExteriorOrientation<double> at_truth, at_answer;
+    const double from_truth = ref.minimise(s.truth, &at_truth);
+    ++total;
+    if (!r.usable()) {
+      ++missed;
+      UNSCOPED_INFO("scene " << t << " (n " << n << "): " << r.message);
+      continue;
+    }
+    const double from_answer = ref.minimise(r.estimate, &at_answer);
+    // The other minimum of the ambiguity, from the truth's mirror pose: the scene reflected in
+    // the plane through the points' centroid P0 perpendicular to the line of sight v, then in
+    // the field's plane (normal n = Z, by construction): G = (I − 2vvᵀ)(I − 2nnᵀ), the camera
+    // moved by G⁻¹.
+    Eigen::Vector3d P0 = Eigen::Vector3d::Zero();
+    for (const auto& p : s.problem.points) P0 += p.ground;
+    P0 /= double(n);
+    const Eigen::Vector3d v = (P0 - s.truth.position).normalized(), nz = Eigen::Vector3d::UnitZ();
+    const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d G = (I - 2 * v * v.transpose()) * (I - 2 * nz * nz.transpose());
+    resection::ExteriorOrientation<double> mirror, at_mirror;
+    mirror.position = P0 + G.transpose() * (s.truth.position - P0);
+    resection::angles_from_rotation(
+        Eigen::Matrix3d(resection::rotation_matrix(s.truth.omega, s.truth.phi, s.truth.kappa) * G),
+        mirror.omega, mirror.phi, mirror.kappa);
+    const double from_mirror = ref.minimise(mirror, &at_mirror);
+    const double best = std::min({from_truth, from_answer, from_mirror});
+    if (r.precision.vtpv > best * (1 + 1e-6) + 1e-9) {
+      ++missed;
+      UNSCOPED_INFO("scene " << t << " (n " << n << ", sigma " << sigmas[t % 3] << "): vtpv "
+                             << r.precision.vtpv << " against " << best << " at X0 "
+                             << at_truth.position.transpose() << ", resect at "
+                             << r.estimate.position.transpose());
+      continue;
+    }
+    // The minima near the truth and its mirror, when another one than the answer and not
+    // clearly worse (within the ratio 4 of the alternatives, or passing the global test at
+    // 99.9 %), must be listed among the alternatives.
+    const int red = r.precision.redundancy;
+    const double scale = (s.truth.position - P0).norm();
+    for (const auto& [at, cost] :
+         {std::make_pair(at_truth, from_truth), std::make_pair(at_mirror, from_mirror)}) {
+      auto near = [&, at = at](const resection::ExteriorOrientation<double>& e) {
+        return (e.position - at.position).norm() <= 1e-5 * scale;
+      };
+      if (near(r.estimate) ||
+          !(cost <= 4 * r.precision.vtpv || cost <= resection::stats::chi2_quantile(0.999, red)))
+        continue;
+      ++other_minima;
+      bool listed = false;
+      for (const auto& a : r.alternatives) listed = listed || near(a.eop);
+      if (!listed) {
+        ++unlisted;
+        UNSCOPED_INFO("scene " << t << " (n " << n << "): the minimum at "
+                               << at.position.transpose() << " (vtpv " << cost
+                               << ") is not listed; resect at " << r.estimate.position.transpose()
+                               << " (vtpv " << r.precision.vtpv << ")");
+      }
+    }
+  }
+  INFO(missed << " of " << total << " scenes missed the optimum; " << unlisted << " of "
+              << other_minima << " other minima worth listing were not listed");
+  CHECK(missed == 0);
+  CHECK(unlisted == 0);
+  CHECK(other_minima >= 50);  // the ambiguity is what these scenes test (75 with seed 2026)
 }

@@ -165,6 +165,17 @@ struct Options {
   /// vᵀPv as alternatives (the planar ambiguity of few points).
   int alternatives_max_points = 8;
   Scalar alternative_vtpv_ratio = Scalar(4);
+  /// With a nearly flat field of control points (√(λ3/λ1) below this, λ1 ≥ λ2 ≥ λ3 the
+  /// eigenvalues of their scatter matrix: relief over extent), the other pose of the planar
+  /// two-fold ambiguity is adjusted too and the better one is the answer (see
+  /// detail/planar_ambiguity.hpp) when it is seen obliquely, the line of sight to the points'
+  /// centroid at least mirror_min_tilt [rad] from the field's normal (square-on, the two poses
+  /// are one), through a bundle narrower than mirror_max_bundle [rad] (the largest angle of a
+  /// ray to a photo point from their mean direction; wider, the perspective tells the two
+  /// apart). mirror_relief = 0 switches that off.
+  Scalar mirror_relief = Scalar(0.05);
+  Scalar mirror_min_tilt = Scalar(0.087266462599716479);   // 5°
+  Scalar mirror_max_bundle = Scalar(0.43633231299858238);  // 25°
 };
 
 /// Where the approximation of an adjustment came from.
@@ -318,8 +329,9 @@ struct Report : Solution<Scalar> {
 /// adjustment from the approximation fails (diverges, does not converge, ends with points behind
 /// the camera or fails numerically) or ends far from fitting (vᵀPv/σ0² above the χ²(r; 0.999)
 /// bound times Options::fallback_vtpv_factor), the closed-form start is tried as well and the
-/// better minimum kept (approximation_source = closed_form_after_given_failed). Never throws on
-/// bad data.
+/// better minimum kept (approximation_source = closed_form_after_given_failed). With a nearly
+/// flat field (Options::mirror_relief) the other pose of the planar two-fold ambiguity is
+/// adjusted too and the better one kept (detail/planar_ambiguity.hpp). Never throws on bad data.
 template <typename Scalar>
 Report<Scalar> solve(const Problem<Scalar>& problem,
                      const ExteriorOrientation<Scalar>& approximation,
@@ -328,7 +340,8 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
 /// Space resection without an approximation: the closed-form start (closed_form.hpp), then
 /// Gauss–Newton; with few points (Options::alternatives_max_points) every distinct closed-form
 /// hypothesis is adjusted too, and the other minima within Options::alternative_vtpv_ratio of the
-/// best are listed as `alternatives` (for exactly 3 points: the other exact solutions). A
+/// best are listed as `alternatives` (for exactly 3 points: the other exact solutions), and
+/// with a nearly flat field the planar ambiguity's other pose is compared as above. A
 /// complete prior (Problem::prior) is the approximation instead. Scalar: a floating-point type
 /// (the closed-form start is computed in double).
 template <typename Scalar>

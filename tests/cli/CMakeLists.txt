@@ -165,6 +165,14 @@ resection_cli_test(weak_flat_square_on EXIT 1 ARGS "${_data}/flat_selfcal.txt"
 resection_cli_test(weak_narrow_bundle EXIT 1 ARGS "${_geo}/narrow_bundle.txt"
   STDERR "ill_conditioned: .*the rays to the control points lie within 0\\.0[0-9]+° of their mean direction \\(a narrow bundle\\)"
   STDERR_NOT "danger")
+# The planar two-fold ambiguity: the mirror pose of the start's minimum adjusted and preferred
+# when better (the optimum, X0 = 5043.4 m, from an independent solver), listed, and a warning
+# when the two cannot be told apart.
+resection_cli_test(planar_mirror EXIT 0 ARGS "${_geo}/planar_mirror.txt"
+  STDOUT "Note: planar ambiguity: .*fits better .*\n  X0 = +504[0-9]\\.[0-9]+ m .*alternative 1: X0 = 4755\\.[0-9]+ m"
+  STDOUT_NOT "cannot be told apart")
+resection_cli_test(planar_ambiguous EXIT 0 ARGS "${_geo}/planar_ambiguous.txt"
+  STDOUT "WARNING: the two cannot be told apart .*\n  X0 = +4999\\.[0-9]+ m .*alternative 1: X0 = 5025\\.[0-9]+ m")
 resection_cli_test(weak_gimbal_lock EXIT 1 ARGS "${_geo}/gimbal_lock.txt"
   STDERR "gimbal_lock: phi = 90\\.0+° .*Rotate the ground coordinates")
 resection_cli_test(coincident EXIT 1 ARGS "${_data}/coincident.txt"

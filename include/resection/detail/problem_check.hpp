@@ -22,8 +22,9 @@ namespace resection::detail {
 template <typename Scalar>
 struct PointScan {
   Vector3<Scalar> centroid = Vector3<Scalar>::Zero();  ///< g [m]
-  Scalar spread = Scalar(0);           ///< E2(S)/tr(S)², see Options::collinearity_tolerance
-  Scalar image_extent = Scalar(0);     ///< max |(x, y)_i − (x, y)_0| [mm]
+  Scalar spread = Scalar(0);  ///< E2(S)/tr(S)², see Options::collinearity_tolerance
+  Matrix3<Scalar> scatter = Matrix3<Scalar>::Zero();  ///< S = Σ(X − g)(X − g)ᵀ [m²]
+  Scalar image_extent = Scalar(0);                    ///< max |(x, y)_i − (x, y)_0| [mm]
   bool finite = true;                  ///< every coordinate finite, every weight factor > 0
   ModelKind model = ModelKind::plain;  ///< the model the problem needs (model_kind())
   int weighted_ground = 0;             ///< ground coordinates with σ > 0 (pseudo-observations)
@@ -89,6 +90,7 @@ PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
   const Scalar e2 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1) + S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2) +
                     S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
   out.spread = tr > Scalar(0) ? e2 / (tr * tr) : Scalar(0);
+  out.scatter = S;
   out.image_extent = sqrt(extent2);
   out.finite = weights_positive && isfinite(extent2) && isfinite(sum_S) &&
                isfinite(out.centroid(0)) && isfinite(out.centroid(1)) &&

@@ -87,11 +87,22 @@ Vector3<Scalar> eigenvector(const Matrix3<Scalar>& S, const Scalar& lambda) {
 }
 
 /// √(λ2/λ1), √(λ3/λ1) and the direction of λ3 (the normal of a flat field) of the ground
-/// points' scatter (taken about the first point, then the centroid, so that UTM-sized
-/// coordinates lose no digits).
+/// points' scatter matrix S = Σ(X − g)(X − g)ᵀ (PointScan::scatter).
+template <typename Scalar>
+void spread_of(const Matrix3<Scalar>& S, GeometryFigures<Scalar>& out) {
+  using std::sqrt;
+  const Vector3<Scalar> l = symmetric_eigenvalues(S);
+  const Scalar l2 = l(1) > Scalar(0) ? l(1) : Scalar(0);
+  const Scalar l3 = l(2) > Scalar(0) ? l(2) : Scalar(0);
+  out.width = l(0) > Scalar(0) ? sqrt(l2 / l(0)) : Scalar(0);
+  out.relief = l(0) > Scalar(0) ? sqrt(l3 / l(0)) : Scalar(0);
+  out.normal = eigenvector(S, l(2));
+}
+
+/// spread_of() the ground points' scatter matrix (taken about the first point, then the
+/// centroid, so that UTM-sized coordinates lose no digits).
 template <typename Scalar>
 void measure_spread(const Problem<Scalar>& problem, GeometryFigures<Scalar>& out) {
-  using std::sqrt;
   const Vector3<Scalar> origin = problem.points.front().ground;
   Vector3<Scalar> mean = Vector3<Scalar>::Zero();
   for (const auto& p : problem.points) mean += p.ground - origin;
@@ -101,12 +112,7 @@ void measure_spread(const Problem<Scalar>& problem, GeometryFigures<Scalar>& out
     const Vector3<Scalar> d = p.ground - origin - mean;
     S += d * d.transpose();
   }
-  const Vector3<Scalar> l = symmetric_eigenvalues(S);
-  const Scalar l2 = l(1) > Scalar(0) ? l(1) : Scalar(0);
-  const Scalar l3 = l(2) > Scalar(0) ? l(2) : Scalar(0);
-  out.width = l(0) > Scalar(0) ? sqrt(l2 / l(0)) : Scalar(0);
-  out.relief = l(0) > Scalar(0) ? sqrt(l3 / l(0)) : Scalar(0);
-  out.normal = eigenvector(S, l(2));
+  spread_of(S, out);
 }
 
 /// The danger cylinder of three points a, b, c: its radius R (of the circle through them) and

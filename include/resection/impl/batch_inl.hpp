@@ -11,6 +11,7 @@
 #include "../batch.hpp"
 #include "../detail/adjustment.hpp"
 #include "../detail/diagnosis.hpp"
+#include "../detail/planar_ambiguity.hpp"
 #include "../detail/problem_check.hpp"
 #include "../models/plain_model.hpp"
 #include "../parallel.hpp"
@@ -22,7 +23,9 @@ namespace resection {
 namespace detail {
 
 /// The fast path of solve_compact() into s: the plain model from a finite
-/// approximation, converged with a plausible fit and redundancy > 0. True when it settled the
+/// approximation, converged with a plausible fit and redundancy > 0, the field not a nearly flat
+/// one seen obliquely (solve() compares the planar ambiguity's mirror pose there). True when it
+/// settled the
 /// problem (then every field of s is written, whatever s held before); false when solve() must
 /// (s then partly written). No heap allocation.
 template <typename Scalar>
@@ -43,7 +46,8 @@ bool solve_compact_plain(const Problem<Scalar>& problem,
   const auto gn = adjust_plain(problem, scan, approximation, options, s, model, no_history);
   if (gn.status != GaussNewtonStatus::converged) return false;
   s.status = converged_status(options, model, gn, &s.point);
-  return s.usable() && !poor_fit(options, s);
+  return s.usable() && !poor_fit(options, s) &&
+         ambiguous_plane(problem, scan, options, s.estimate).isZero();
 }
 
 /// The Solution part of solve()'s Report (no residuals or history kept).
