@@ -20,7 +20,8 @@
 ///   fix NAME…                     hold X0 Y0 Z0 omega phi kappa (any subset) at `approx`
 ///   estimate NAME…                self-calibrate f x0 y0 K1 K2 K3 P1 P2 B1 B2 (any subset)
 ///   allow CHECK…                  switch off plausibility checks: upward_view, wide_angle,
-///                                 any_pixel_size, outside_image (io/plausibility.hpp)
+///                                 narrow_angle, any_pixel_size, outside_image
+///                                 (io/plausibility.hpp)
 ///   columns NAME…                 the fields of the point rows (before the first row): id x y
 ///                                 X Y Z (required), sx sy [mm or px], rxy, sX sY sZ [m], use
 ///                                 (control, check or off); `-` in an optional field: not given

@@ -132,7 +132,7 @@ resection_cli_test(swapped_en_snooping EXIT 1 ARGS --snooping "${CMAKE_CURRENT_S
 resection_cli_test(swapped_en_allowed EXIT 0 ARGS "${CMAKE_CURRENT_SOURCE_DIR}/swapped_en_allowed.txt"
   STDOUT "Status: converged")
 resection_cli_test(allow_unknown EXIT 2 ARGS "${CMAKE_CURRENT_SOURCE_DIR}/allow_unknown.txt"
-  STDERR "allow_unknown\\.txt:2: `allow`: unknown check `fish_eye` \\(known: upward_view wide_angle any_pixel_size outside_image\\)")
+  STDERR "allow_unknown\\.txt:2: `allow`: unknown check `fish_eye` \\(known: upward_view wide_angle narrow_angle any_pixel_size outside_image\\)")
 # Zero redundancy: the a-priori precision (σ is given), no ± nan, no tests, no correlation notes.
 resection_cli_test(three_points_untested EXIT 0 ARGS "${_data}/three_points.txt"
   STDOUT "\\(± a-priori standard deviation σ0²·N⁻¹: without redundancy the data cannot show their own precision\\)\n  X0 = +[0-9.]+ m +± +[0-9]+\\.[0-9]+ m\n.*X0 \\[m\\] +- +[0-9.]+\n.*no redundancy \\(r = 0\\): the data cannot show their own precision, nor a blunder; nothing is tested"

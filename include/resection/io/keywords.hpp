@@ -146,15 +146,17 @@ inline std::string handle_prior_sigma(ReadState& s, const KeywordLine& k) {
 /// parameters or checks; noun: "parameter" or "check", for the message of an unknown one).
 template <std::size_t N>
 std::string set_named_flags(std::array<bool, N>& flags, const std::array<const char*, N>& names,
-                            const char* keyword, const char* noun, const char* known,
-                            const KeywordLine& k) {
+                            const char* keyword, const char* noun, const KeywordLine& k) {
   for (std::size_t t = 1; t < k.tokens.size(); ++t) {
     const auto found =
         std::find_if(names.begin(), names.end(), [&](const char* n) { return k.tokens[t] == n; });
     const std::string name(k.tokens[t]);
-    if (found == names.end())
+    if (found == names.end()) {
+      std::string known;
+      for (const char* n : names) known += (known.empty() ? "" : " ") + std::string(n);
       return std::string("`") + keyword + "`: unknown " + noun + " `" + name +
              "` (known: " + known + ")";
+    }
     bool& flag = flags[std::size_t(found - names.begin())];
     if (flag) return std::string("`") + keyword + "`: `" + name + "` is named twice";
     flag = true;
@@ -163,28 +165,26 @@ std::string set_named_flags(std::array<bool, N>& flags, const std::array<const c
 }
 
 inline std::string handle_fix(ReadState& s, const KeywordLine& k) {
-  return set_named_flags(s.out.problem.fixed, eop_names, "fix", "parameter",
-                         "X0 Y0 Z0 omega phi kappa", k);
+  return set_named_flags(s.out.problem.fixed, eop_names, "fix", "parameter", k);
 }
 
 inline std::string handle_estimate(ReadState& s, const KeywordLine& k) {
   // An image block's `estimate` replaces the list of the shared lines.
   if (k.previous != 0 && k.previous < s.block_line) s.out.problem.estimate = {};
-  return set_named_flags(s.out.problem.estimate, iop_names, "estimate", "parameter",
-                         "f x0 y0 K1 K2 K3 P1 P2 B1 B2", k);
+  return set_named_flags(s.out.problem.estimate, iop_names, "estimate", "parameter", k);
 }
 
 /// The plausibility checks that `allow` switches off: upward_view (Options::allow_upward_view,
 /// after the adjustment), and the reader's (io/plausibility.hpp): wide_angle (a half field of
-/// view over 85°), any_pixel_size (outside 0.5–100 µm), outside_image (the principal point or a
-/// point outside the image of `image`).
+/// view over 85°), narrow_angle (under 0.5°), any_pixel_size (outside 0.5–100 µm), outside_image
+/// (the principal point or a point outside the image of `image`).
 inline constexpr std::array<const char*, kAllowCount> kAllowNames = {
-    "upward_view", "wide_angle", "any_pixel_size", "outside_image"};  // in Allow's order
+    "upward_view", "wide_angle", "narrow_angle", "any_pixel_size",
+    "outside_image"};  // in Allow's order
 
 inline std::string handle_allow(ReadState& s, const KeywordLine& k) {
   s.allowed = {};
-  std::string err = set_named_flags(s.allowed, kAllowNames, "allow", "check",
-                                    "upward_view wide_angle any_pixel_size outside_image", k);
+  std::string err = set_named_flags(s.allowed, kAllowNames, "allow", "check", k);
   s.out.allow_upward_view = allows(s, Allow::upward_view);
   return err;
 }

@@ -2,9 +2,10 @@
 /// \file io/plausibility.hpp
 /// The reader's plausibility checks of a whole image: numbers that are valid one by one but
 /// together say that something is in the wrong unit (a pixel size in µm, a principal point or
-/// photo coordinates in pixels, f in metres). Each is an error naming the line and the likely
-/// cause; a file that means it says `allow NAME` (kAllowNames).
+/// photo coordinates in pixels, f in metres or in µm). Each is an error naming the line and the
+/// likely cause; a file that means it says `allow NAME` (kAllowNames).
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -21,6 +22,10 @@ inline constexpr double kMaxPixelSize = 0.1;
 /// The widest plausible half field of view [degrees]: the collinearity model cannot see a
 /// point 90° off the axis, and beyond 85° f or the photo coordinates are in the wrong unit.
 inline constexpr double kMaxHalfFieldOfView = 85;
+/// The narrowest plausible half field of view [degrees]: below it f is in µm or pixels, or the
+/// photo coordinates in metres (a 1200 mm lens on a 36 mm sensor sees 0.9°, a satellite
+/// camera about 1°; narrower is written `allow narrow_angle`).
+inline constexpr double kMinHalfFieldOfView = 0.5;
 /// How far outside the image (a share of its width or height) a measured point may lie.
 inline constexpr double kImageMargin = 0.05;
 
@@ -72,17 +77,24 @@ inline std::string check_points_in_image(const ReadState& s, int* line) {
   return {};
 }
 
-/// After the rows are in mm: a half field of view atan(r/f) beyond kMaxHalfFieldOfView, r the
-/// largest distance of a point from the principal point.
-inline std::string check_field_of_view(const ReadState& s, int* line) {
-  const auto& pb = s.out.problem;
+/// The point farthest from the principal point and that distance r [mm] (null when none).
+inline const ControlPoint<double>* farthest_point(const Problem<double>& pb, double* r_max) {
   const ControlPoint<double>* far = nullptr;
-  double r_max = 0;
+  *r_max = 0;
   for (const auto* list : {&pb.points, &pb.check_points})
     for (const auto& p : *list) {
       const double r = std::hypot(p.image(0) - pb.interior.x0, p.image(1) - pb.interior.y0);
-      if (r > r_max) r_max = r, far = &p;
+      if (r > *r_max) *r_max = r, far = &p;
     }
+  return far;
+}
+
+/// After the rows are in mm: a half field of view atan(r/f) beyond kMaxHalfFieldOfView, r the
+/// largest distance of a point from the principal point.
+inline std::string check_wide_angle(const ReadState& s, int* line) {
+  const auto& pb = s.out.problem;
+  double r_max = 0;
+  const ControlPoint<double>* far = farthest_point(pb, &r_max);
   const double half_angle = rad_to_deg(std::atan2(r_max, pb.interior.f));
   if (far == nullptr || half_angle <= kMaxHalfFieldOfView) return {};
   *line = far->line;
@@ -94,6 +106,29 @@ inline std::string check_field_of_view(const ReadState& s, int* line) {
          "`image W H PIXEL_SIZE` line? f in metres? (`allow wide_angle` if it is right)";
 }
 
+/// After the rows are in mm: a half field of view below kMinHalfFieldOfView, that of the image
+/// (its half diagonal) with `image`, else that of the point farthest from the principal point
+/// (none when all points are at the principal point: the solver names that).
+inline std::string check_narrow_angle(const ReadState& s, int* line) {
+  const auto& pb = s.out.problem;
+  double r = 0;
+  const ControlPoint<double>* far = farthest_point(pb, &r);
+  const auto& grid = s.out.pixels;
+  if (grid) r = std::max(r, std::hypot(grid->width, grid->height) * grid->pixel_size / 2);
+  const double half_angle = rad_to_deg(std::atan2(r, pb.interior.f));
+  if (far == nullptr || !(r > 0) || half_angle >= kMinHalfFieldOfView) return {};
+  *line = keyword_line(s, "f");
+  return std::string("f = ") + format_number(pb.interior.f) + " mm and " +
+         (grid ? "an image whose half diagonal is " + format_number(r) + " mm"
+               : "photo coordinates at most " + format_number(r) + " mm (point " + far->id +
+                     ") from the principal point") +
+         " give a half field of view of " + format_number(half_angle, "%.3g") + "° (under " +
+         format_number(kMinHalfFieldOfView) +
+         "°). f or the photo coordinates are in the wrong unit: f in µm or in pixels (`f` "
+         "takes mm)? photo coordinates in metres? (`allow narrow_angle` if it is right: a long "
+         "telephoto or a satellite camera)";
+}
+
 /// The first implausible combination of the image's numbers (before the pixel rows are
 /// converted when `pixel_rows`, else after), or empty; *line: the line it concerns.
 inline std::string implausible(const ReadState& s, bool pixel_rows, int* line) {
@@ -102,8 +137,9 @@ inline std::string implausible(const ReadState& s, bool pixel_rows, int* line) {
     if (!allows(s, Allow::any_pixel_size)) why = check_pixel_size(s, line);
     if (why.empty() && !allows(s, Allow::outside_image)) why = check_principal_point(s, line);
     if (why.empty() && !allows(s, Allow::outside_image)) why = check_points_in_image(s, line);
-  } else if (!allows(s, Allow::wide_angle)) {
-    why = check_field_of_view(s, line);
+  } else {
+    if (!allows(s, Allow::wide_angle)) why = check_wide_angle(s, line);
+    if (why.empty() && !allows(s, Allow::narrow_angle)) why = check_narrow_angle(s, line);
   }
   return why;
 }

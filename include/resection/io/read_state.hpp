@@ -30,8 +30,8 @@ struct IdLine {
 inline constexpr std::size_t kBytesPerRowHint = 32;
 
 /// The checks `allow` can switch off, in the order of their names (kAllowNames, keywords.hpp).
-enum class Allow { upward_view, wide_angle, any_pixel_size, outside_image };
-inline constexpr std::size_t kAllowCount = 4;
+enum class Allow { upward_view, wide_angle, narrow_angle, any_pixel_size, outside_image };
+inline constexpr std::size_t kAllowCount = 5;
 
 /// The number of keywords of the format (the entries of kKeywordTable, keywords.hpp).
 inline constexpr std::size_t kKeywordCount = 15;

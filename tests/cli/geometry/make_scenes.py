@@ -69,7 +69,7 @@ photo points alike (ill-conditioned).""",
       300, (10, -20, 50000, 0.5, -0.3, 15),
       [(-40, -35, 3), (38, -30, 12), (45, 41, 0), (-36, 44, 8), (2, -3, 20), (20, 10, 5),
        (-15, 25, 15), (30, -5, 2)],
-      0.002, 5)
+      0.002, 5, "allow narrow_angle   # a half field of view of 0.07 degrees is meant\n")
 
 # phi = 90 degrees: omega and kappa turn about the same axis.
 write("gimbal_lock.txt", """Gimbal lock: a terrestrial photo whose optical axis is horizontal along X (phi = 90 degrees),
