@@ -166,13 +166,18 @@ resection_cli_test(weak_narrow_bundle EXIT 1 ARGS "${_geo}/narrow_bundle.txt"
   STDERR "ill_conditioned: .*the rays to the control points lie within 0\\.0[0-9]+° of their mean direction \\(a narrow bundle\\)"
   STDERR_NOT "danger")
 # The planar two-fold ambiguity: the mirror pose of the start's minimum adjusted and preferred
-# when better (the optimum, X0 = 5043.4 m, from an independent solver), listed, and a warning
-# when the two cannot be told apart.
+# when better (the optimum, X0 = 5043.4 m, from an independent solver), listed; a warning when
+# an alternative cannot be told apart (found by the mirror or by the closed-form hypotheses);
+# a note when `fix` keeps the mirror from being compared.
 resection_cli_test(planar_mirror EXIT 0 ARGS "${_geo}/planar_mirror.txt"
   STDOUT "Note: planar ambiguity: .*fits better .*\n  X0 = +504[0-9]\\.[0-9]+ m .*alternative 1: X0 = 4755\\.[0-9]+ m"
-  STDOUT_NOT "cannot be told apart")
+  STDOUT_NOT "cannot tell")
 resection_cli_test(planar_ambiguous EXIT 0 ARGS "${_geo}/planar_ambiguous.txt"
-  STDOUT "WARNING: the two cannot be told apart .*\n  X0 = +4999\\.[0-9]+ m .*alternative 1: X0 = 5025\\.[0-9]+ m")
+  STDOUT "WARNING: the data cannot tell the answer from an alternative \\(X0 = 5025\\.[0-9]+ m.*\n  X0 = +4999\\.[0-9]+ m .*alternative 1: X0 = 5025\\.[0-9]+ m")
+resection_cli_test(planar_few_points EXIT 0 ARGS "${_geo}/planar_few_points.txt"
+  STDOUT "WARNING: the data cannot tell the answer from an alternative \\(X0 = 4880\\.[0-9]+ m, Y0 = 5495\\.[0-9]+ m\\)")
+resection_cli_test(planar_fixed EXIT 0 ARGS "${_geo}/planar_fixed.txt"
+  STDOUT "Note: planar ambiguity not checked: .*some are fixed")
 resection_cli_test(weak_gimbal_lock EXIT 1 ARGS "${_geo}/gimbal_lock.txt"
   STDERR "gimbal_lock: phi = 90\\.0+° .*Rotate the ground coordinates")
 resection_cli_test(coincident EXIT 1 ARGS "${_data}/coincident.txt"

@@ -70,17 +70,12 @@ Vector3<Scalar> ambiguous_plane(const Problem<Scalar>& problem, const PointScan<
   return n;
 }
 
-/// The note of a mirror minimum: it replaced the answer (`replaced`), or it is listed; and when
-/// the difference Δ of vᵀPv is below the 95 % quantile of χ²(1) (in units of σ̂0² without an
-/// a-priori σ), that the data cannot tell the two apart.
+/// The note of a mirror minimum: it replaced the answer (`replaced`), or it is listed.
 template <typename Scalar>
 std::string mirror_note(const Report<Scalar>& best, const Report<Scalar>& other, bool replaced) {
-  const double delta = double(other.precision.vtpv - best.precision.vtpv);
-  const double unit = best.relative_precision ? double(best.precision.sigma0_squared) : 1.0;
-  const double limit = stats::chi2_quantile(0.95, 1);
   std::string s =
-      "planar ambiguity: the control points are nearly flat, and the other pose of "
-      "their two-fold ambiguity ";
+      "planar ambiguity: the control points are nearly flat, and the other pose of their "
+      "two-fold ambiguity ";
   s += replaced
            ? "fits better (vᵀPv " + format_number(double(best.precision.vtpv)) + " against " +
                  format_number(double(other.precision.vtpv)) +
@@ -88,13 +83,29 @@ std::string mirror_note(const Report<Scalar>& best, const Report<Scalar>& other,
                  "alternative"
            : "is a minimum too (vᵀPv " + format_number(double(other.precision.vtpv)) + " against " +
                  format_number(double(best.precision.vtpv)) + "), listed as an alternative";
-  if (delta < limit * unit)
-    s += ". WARNING: the two cannot be told apart (the difference " + format_number(delta) +
-         " is below χ²(0.95; 1) = " + format_number(limit, "%.2f") +
-         (best.relative_precision ? "·σ̂0²" : "") +
-         "): the orientation is ambiguous; add control points off the plane or over a wider "
-         "part of the image";
   return s;
+}
+
+/// A warning among the notes when the best alternative's vᵀPv exceeds the answer's by less
+/// than the 95 % quantile of χ²(1) (in units of σ̂0² without an a-priori σ): the data cannot
+/// tell the two apart, whichever search found it (the closed-form hypotheses, the mirror).
+template <typename Scalar>
+void warn_indistinguishable(Report<Scalar>& report) {
+  if (!report.usable() || report.precision.redundancy <= 0 || report.alternatives.empty()) return;
+  const Alternative<Scalar>* closest = &report.alternatives.front();
+  for (const auto& a : report.alternatives) closest = a.vtpv < closest->vtpv ? &a : closest;
+  const double delta = double(closest->vtpv - report.precision.vtpv);
+  const double unit = report.relative_precision ? double(report.precision.sigma0_squared) : 1.0;
+  const double limit = stats::chi2_quantile(0.95, 1);
+  if (!(delta < limit * unit)) return;
+  report.notes.push_back(
+      "WARNING: the data cannot tell the answer from an alternative (X0 = " +
+      format_number(double(closest->eop.position.x()), "%.3f") + " m, Y0 = " +
+      format_number(double(closest->eop.position.y()), "%.3f") + " m): their vᵀPv differ by " +
+      format_number(delta) + ", less than χ²(0.95; 1) = " + format_number(limit, "%.2f") +
+      (report.relative_precision ? "·σ̂0²" : "") +
+      ". The orientation is ambiguous: add control points off the plane, or over a wider part "
+      "of the image");
 }
 
 /// Whether `other`, a minimum worse than `best`, is listed as an alternative: its vᵀPv within
@@ -113,14 +124,21 @@ bool worth_listing(const Options<Scalar>& options, const Report<Scalar>& best,
 /// redundancy, the mirror pose of the answer is adjusted too. A distinct usable minimum with a
 /// smaller vᵀPv becomes the answer (the start's minimum listed as an alternative, the notes and
 /// the approximation source kept); a worse one is listed when worth_listing(). Either way a
-/// note says so. Nothing is done when a parameter is fixed (the mirror moves them all).
+/// note says so. With a parameter fixed the mirror, which moves them all, is not adjusted: a
+/// note says so.
 template <typename Scalar>
 void compare_mirror(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
                     const Options<Scalar>& options, Report<Scalar>& report) {
   if (!report.usable() || report.precision.redundancy <= 0 || !(options.mirror_relief > 0)) return;
-  if (std::find(problem.fixed.begin(), problem.fixed.end(), true) != problem.fixed.end()) return;
   const Vector3<Scalar> n = ambiguous_plane(problem, scan, options, report.estimate);
   if (n.isZero()) return;
+  if (std::find(problem.fixed.begin(), problem.fixed.end(), true) != problem.fixed.end()) {
+    report.notes.push_back(
+        "planar ambiguity not checked: the control points are nearly flat and seen obliquely "
+        "through a narrow bundle, where a second pose may fit as well, but the other pose "
+        "moves every parameter and some are fixed (`fix`): adjust without `fix` to compare");
+    return;
+  }
   Report<Scalar> m;
   adjust_from(problem, scan, mirror_pose(report.estimate, scan.centroid, n), options, m);
   const Scalar scale = scene_scale(problem);
@@ -143,6 +161,15 @@ void compare_mirror(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
       report.alternatives.begin(), report.alternatives.end(),
       [](const Alternative<Scalar>& a, const Alternative<Scalar>& b) { return a.vtpv < b.vtpv; });
   report.notes.push_back(mirror_note(report, m, false));
+}
+
+/// The last step of solve(): the mirror pose compared (compare_mirror()), then the warning of an
+/// alternative that fits as well (warn_indistinguishable()).
+template <typename Scalar>
+void compare_minima(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
+                    const Options<Scalar>& options, Report<Scalar>& report) {
+  compare_mirror(problem, scan, options, report);
+  warn_indistinguishable(report);
 }
 
 }  // namespace resection::detail

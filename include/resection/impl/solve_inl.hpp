@@ -103,7 +103,7 @@ Report<Scalar> solve(const Problem<Scalar>& problem,
   detail::adjust_from(problem, scan, approximation, options, report);
   if (detail::wants_closed_form(problem, options, report))
     detail::fall_back_to_closed_form(problem, scan, approximation, options, report);
-  detail::compare_mirror(problem, scan, options, report);
+  detail::compare_minima(problem, scan, options, report);
   return report;
 }
 
@@ -149,14 +149,14 @@ Report<Scalar> solve(const Problem<Scalar>& problem, const Options<Scalar>& opti
       report.notes.push_back(
           "the closed-form start was not confirmed by a fourth point within the inlier "
           "threshold; the adjustment from the best candidate converged");
-    detail::compare_mirror(problem, scan, options, report);
+    detail::compare_minima(problem, scan, options, report);
     return report;
   }
   detail::adjust_from(problem, scan, cf.best.pose.template cast<Scalar>(), options, report);
   if (int(problem.points.size()) <= options.alternatives_max_points || !report.usable())
     detail::search_alternatives(problem, scan, cf, options, report,
                                 static_cast<const ExteriorOrientation<Scalar>*>(nullptr));
-  detail::compare_mirror(problem, scan, options, report);
+  detail::compare_minima(problem, scan, options, report);
   return report;
 }
 
