@@ -12,7 +12,8 @@
 ///  - a flat point field (relief √(λ3/λ1) < kFlat) with f, x0 and y0 all estimated: one image of
 ///    a plane determines eight parameters (a homography), not nine;
 ///  - a flat point field seen square-on (the optical axis within kSquareOn of the field's
-///    normal) with f estimated: f and the distance to the plane scale the image alike;
+///    normal) with f, x0 or y0 estimated: f and the distance to the plane scale the image
+///    alike, a shift of the principal point and of the camera move it alike;
 ///  - a narrow bundle: the rays to the photo points within kNarrowBundle of their mean direction,
 ///    where a shift of the camera and a rotation move the image alike.
 /// Gimbal lock (φ = ±90°) is named by mark_gimbal_lock() in diagnosis.hpp.
@@ -208,12 +209,14 @@ std::string weak_geometry_cause(const Problem<Scalar>& problem,
   const Scalar axis_normal =
       abs(rotation_matrix(eo.omega, eo.phi, eo.kappa).row(2).dot(g.normal.transpose()));
   const Scalar tilt = acos(axis_normal < Scalar(1) ? axis_normal : Scalar(1));
-  if (flat && problem.estimate[kF] && tilt < Scalar(kSquareOn))
+  if (flat && (problem.estimate[kF] || problem.estimate[kPpx] || problem.estimate[kPpy]) &&
+      tilt < Scalar(kSquareOn))
     add("the control points are flat (relief " + percent(double(g.relief)) +
         " of their extent) and seen square-on (the optical axis " +
         format_number(double(rad_to_deg(tilt)), "%.3g") +
-        "° from their normal), where f and the distance to them scale the image alike: fix f, "
-        "or add control points at other heights or an oblique view");
+        "° from their normal), where f and the distance to them scale the image alike, and a "
+        "shift of the principal point moves it as a shift of the camera does: fix f, x0 and "
+        "y0, or add control points at other heights or an oblique view");
   const Scalar bundle = bundle_half_angle(problem, io);
   if (bundle < Scalar(kNarrowBundle))
     add("the rays to the control points lie within " +

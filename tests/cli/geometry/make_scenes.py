@@ -72,10 +72,12 @@ photo points alike (ill-conditioned).""",
       0.002, 5, "allow narrow_angle   # a half field of view of 0.07 degrees is meant\n")
 
 # phi = 90 degrees: omega and kappa turn about the same axis.
-write("gimbal_lock.txt", """Gimbal lock: a terrestrial photo whose optical axis is horizontal along X (phi = 90 degrees),
+# The optical axis -m3 = -(sin phi, -sin omega cos phi, cos omega cos phi) is -X at phi = 90°: the
+# camera at X = 100 m looks back at the points near X = 0.
+write("gimbal_lock.txt", """Gimbal lock: a terrestrial photo whose optical axis is horizontal along -X (phi = 90 degrees),
 where omega and kappa turn about the same axis and the normal matrix is singular at the
 approximation; the attitude itself is well determined by these eight points.""",
-      50, (-100, 0, 10, 0, 90, 0),
+      50, (100, 0, 10, 0, 90, 0),
       [(0, -20, 0), (5, 25, 3), (-8, 10, 18), (10, -15, 22), (0, 0, 10), (-5, 18, 5), (12, 5, 14),
        (3, -8, 2)],
       0.002, 6)
