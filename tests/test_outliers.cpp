@@ -179,7 +179,9 @@ TEST_CASE("screening stops at a systematic error instead of removing points unti
 }
 
 TEST_CASE("screening removes at most its share of the points", "[outliers][limits]") {
-  // Three 40σ blunders among 10 points: two may go (max(1, ⌊0.2·10⌋)), a third is refused.
+  // Three 40σ blunders among 10 points: two may go (max(1, ⌊0.2·10⌋)), a third is refused
+  // (the first fit being far worse than σ says, by the closed-form consensus, which leaves out
+  // all three, before anything is removed).
   const double sigma = 0.005;
   int found = 0;
   for (unsigned seed : {31u, 32u, 33u}) {
@@ -188,7 +190,7 @@ TEST_CASE("screening removes at most its share of the points", "[outliers][limit
     const auto sc = resection::data_snooping(s.problem, s.approximation);
     INFO("seed " << seed << ": " << sc.message);
     CHECK(sc.report.status == resection::Status::screening_failed);
-    CHECK(sc.rejected.size() == 2);
+    CHECK(sc.rejected.size() <= 2);
     CHECK(sc.message.find("it would remove 3 of 10 points, more than the 2 it may") !=
           std::string::npos);
     // Robust estimation ends unusable too (screening_failed, or a diagnosis of the weighted
@@ -242,9 +244,9 @@ resection::Problem<double> blunder_in_point_3(double d) {
 TEST_CASE("snooping finds one gross blunder of any size, from the consensus when it must",
           "[outliers][limits]") {
   // The exercise with x of point 3 off by 5 cm to 10 m. From 20 cm on, the adjustment of all
-  // seven points fails (it diverges or N turns singular); snooping then removes the point that
-  // disagrees with the closed-form consensus and starts from there. The answer must be the
-  // adjustment of the six good points.
+  // seven points fails (it diverges or N turns singular), at 5 cm it fits far worse than σ says
+  // (a blunder of 125σ); snooping then removes the point that disagrees with the closed-form
+  // consensus and starts from there. The answer must be the adjustment of the six good points.
   const auto clean = six_good_points();
   REQUIRE(clean.usable());
   for (const double d : {50.0, 200.0, 400.0, 1000.0, 10000.0}) {
@@ -255,11 +257,9 @@ TEST_CASE("snooping finds one gross blunder of any size, from the consensus when
     REQUIRE(sc.rejected.size() == 1);
     CHECK(sc.rejected[0].index == 2);
     CHECK(sc.rejected[0].coordinate == 0);
-    // Against the consensus v/σ is the blunder in σ = 0.40 mm; a w-test's w = √r·∇/σ with the
-    // point's redundancy number r ≥ 0.25.
-    CHECK(std::abs(sc.rejected[0].statistic) >
-          (sc.rejected[0].by_consensus ? 0.9 : 0.5) * d / 0.40);
-    CHECK(sc.rejected[0].by_consensus == (d >= 200));
+    // Against the consensus v/σ is the blunder in σ = 0.40 mm.
+    CHECK(std::abs(sc.rejected[0].statistic) > 0.9 * d / 0.40);
+    CHECK(sc.rejected[0].by_consensus);
     CHECK((sc.report.estimate.position - clean.estimate.position).norm() < 1e-6);
   }
 }

@@ -13,6 +13,8 @@
 /// exhaustive_below) every triple is tried.
 
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -51,6 +53,9 @@ struct Hypothesis {
   Eigen::Matrix3d M = Eigen::Matrix3d::Identity();  ///< its rotation (object → image)
   double cost = 0;                                  ///< Σ min(e²/σ², T²)
   int inliers = 0;  ///< among the scored points (for `best`: among all points)
+  /// The indices of the three points it was computed from (which it fits exactly: their
+  /// residuals say nothing of the data's scale).
+  std::array<std::size_t, 3> triple = {};
 };
 
 /// What closed_form_start() found.

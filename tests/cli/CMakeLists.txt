@@ -85,6 +85,21 @@ resection_cli_test(no_sigma_json EXIT 0 ARGS --json "${_cli}/exercise_no_sigma.t
   STDOUT "\"relative_precision\": true.*\"global_test\": {\n +\"statistic\": null,.*\"passed\": null,\n +\"defined\": false,\n +\"relative\": true\n.*\"test\": {\n +\"statistic\": \"tau\"")
 resection_cli_test(no_sigma_snooping EXIT 0 ARGS --snooping --max-removed-share 0.3
   "${_cli}/blunder_no_sigma.txt" STDOUT "global test: not made.*removed point 3")
+# Gross ground blunders (tests/cli/screening): from the consensus, found or refused.
+set(_scr "${CMAKE_CURRENT_SOURCE_DIR}/screening")
+foreach(mode "--snooping" "--robust|danish" "--robust|huber")
+  string(REGEX REPLACE "[-|]+" "_" _m "${mode}")
+  string(REPLACE "|" ";" _args "${mode}")
+  resection_cli_test(ground_blunder_no_sigma${_m} EXIT 1
+    ARGS ${_args} "${_scr}/ground_blunder_no_sigma.txt"
+    STDOUT "Status: screening_failed: .* stopped: it would remove [0-9]+ of 9 points")
+endforeach()
+resection_cli_test(ground_blunder_huber EXIT 1 ARGS --robust huber "${_scr}/ground_blunder_huber.txt"
+  STDOUT "Status: screening_failed: robust estimation stopped: it would remove [0-9] of 7 points, more than the 1")
+resection_cli_test(ground_blunder_danish EXIT 0 ARGS --robust danish "${_scr}/ground_blunder_huber.txt"
+  STDOUT "X0 = +-338\\.02[0-9]+ m.*from the consensus of the closed-form start .*rejected 1 point.*rejected point P2: ")
+resection_cli_test(ground_blunder_snooping EXIT 0 ARGS --snooping "${_scr}/ground_blunder_huber.txt"
+  STDOUT "X0 = +-338\\.02[0-9]+ m.*removed point P2")
 # screening_failed in every output format (the JSON, CSV and plot writers once crashed on it).
 resection_cli_test(snooping_limit_json EXIT 1 ARGS --json --snooping "${_cli}/blunder_no_sigma.txt"
   STDOUT "\"status\": \"screening_failed\".*\"usable\": false")

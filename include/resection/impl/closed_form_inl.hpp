@@ -119,6 +119,7 @@ class ClosedFormSearch {
     for (int s = 0; s < m; ++s) {
       Hypothesis h;
       score(sols[std::size_t(s)], h);
+      h.triple = {i, j, k};
       consider(h);
     }
     ++out_.iterations;

@@ -95,8 +95,37 @@ Screening<Scalar>& screening_failed(Screening<Scalar>& s, const std::string& why
   return s;
 }
 
+/// Without an a-priori σ (unit weights: σ = 1 mm is implied, not given) the closed-form start's
+/// inliers are the points within inlier_threshold·1 mm of its best pose, a threshold that says
+/// nothing about the data: the consensus then takes the data's own scale instead, the inliers of
+/// the best pose being the points within inlier_threshold·σ̂ of it, σ̂ = 1.4826·median |v| over
+/// the coordinates of the points outside its triple (the MAD, which the blunders do not move;
+/// the triple fits exactly), at least min_threshold_mm·f/150, and in front of the camera.
+inline void rescale_consensus(const Problem<double>& problem, ClosedFormResult& cf) {
+  bool unit_weights = !problem.sigma_given;
+  for (const auto& p : problem.points) unit_weights = unit_weights && std::isnan(p.sigma(0));
+  if (!unit_weights) return;
+  const ClosedFormOptions defaults;
+  const Collinearity<double> cam(cf.best.pose, problem.interior);
+  std::vector<double> v, a;
+  for (std::size_t i = 0; i < problem.points.size(); ++i) {
+    const auto& p = problem.points[i];
+    const Vector2<double> r = cam(p.ground) - p.image;
+    const bool in_front = cam.image_frame(p.ground)(2) < 0;
+    v.push_back(in_front ? r.norm() : std::numeric_limits<double>::infinity());
+    if (std::find(cf.best.triple.begin(), cf.best.triple.end(), i) == cf.best.triple.end())
+      a.push_back(std::abs(r(0))), a.push_back(std::abs(r(1)));
+  }
+  if (a.empty()) return;
+  std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(a.size() / 2), a.end());
+  const double threshold = std::max(defaults.inlier_threshold * 1.4826 * a[a.size() / 2],
+                                    defaults.min_threshold_mm * problem.interior.f / 150.0);
+  for (std::size_t i = 0; i < v.size(); ++i) cf.inlier[i] = v[i] <= threshold;
+}
+
 /// The closed-form start whose consensus judges the data (closed_form.hpp, RANSAC: the inliers of
-/// its best three-point pose), or nothing when there is none to judge by: no pose found, another
+/// its best three-point pose; without an a-priori σ on the data's own scale,
+/// rescale_consensus()), or nothing when there is none to judge by: no pose found, another
 /// scalar type than double (the start is computed in double), or self-calibration (the start
 /// sees only the approximate interior orientation, so its consensus would measure that).
 template <typename Scalar>
@@ -108,6 +137,7 @@ std::optional<ClosedFormResult> consensus_start(const Problem<Scalar>& problem) 
       return std::nullopt;
     ClosedFormResult cf = closed_form_start(problem);
     if (!cf.ok) return std::nullopt;
+    rescale_consensus(problem, cf);
     return cf;
   }
 }
@@ -160,6 +190,56 @@ Vector2<Scalar> point_sigma(const Problem<Scalar>& problem, std::size_t i) {
   return image_covariance(problem, problem.points[i]).diagonal().cwiseSqrt();
 }
 
+/// The median of |v| over both coordinates of the points flagged in `inlier`, at `pose` [mm].
+template <typename Scalar>
+Scalar median_abs_residual(const Problem<Scalar>& problem, const std::vector<bool>& inlier,
+                           const ExteriorOrientation<Scalar>& pose) {
+  using std::abs;
+  const Collinearity<Scalar> cam(pose, problem.interior);
+  std::vector<Scalar> a;
+  for (std::size_t i = 0; i < problem.points.size(); ++i) {
+    if (!inlier[i]) continue;
+    const Vector2<Scalar> v = cam(problem.points[i].ground) - problem.points[i].image;
+    a.push_back(abs(v(0))), a.push_back(abs(v(1)));
+  }
+  if (a.empty()) return Scalar(0);
+  std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(a.size() / 2), a.end());
+  return a[a.size() / 2];
+}
+
+/// Without an a-priori σ (with one, poor_fit() judges the fit): whether the first adjustment of
+/// all points was dragged away by points the closed-form consensus rejects: the consensus leaves
+/// some points out, and the points it keeps fit the
+/// adjusted pose with a median |v| more than kDraggedFactor times the one they have at the
+/// consensus pose (over the inliers outside its triple, which it fits exactly; with or without
+/// an a-priori σ: a gross blunder pulls a least-squares fit
+/// away from every point, so that no test of its residuals may find it).
+inline constexpr double kDraggedFactor = 3;
+template <typename Scalar>
+bool dragged_by_outliers(const Problem<Scalar>& problem, const Report<Scalar>& report) {
+  if (!report.usable() || !report.relative_precision) return false;
+  const auto cf = consensus_start(problem);
+  if (!cf || std::find(cf->inlier.begin(), cf->inlier.end(), false) == cf->inlier.end())
+    return false;
+  std::vector<bool> judged = cf->inlier;  // the inliers outside the triple, fitted exactly
+  for (const std::size_t i : cf->best.triple) judged[i] = false;
+  const Scalar at_consensus = median_abs_residual(
+      problem, judged, ExteriorOrientation<Scalar>(cf->best.pose.template cast<Scalar>()));
+  const Scalar at_estimate = median_abs_residual(problem, judged, report.estimate);
+  return at_estimate > Scalar(kDraggedFactor) * at_consensus &&
+         at_estimate > Scalar(1e-9) * problem.interior.f;
+}
+
+/// A usable first adjustment of all points whose fit the blunders spoilt: far worse than σ says
+/// (poor_fit(), with an a-priori σ), or without one dragged away by the points the consensus
+/// rejects (dragged_by_outliers()).
+template <typename Scalar>
+bool fit_spoilt(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                const Report<Scalar>& report) {
+  return (!report.relative_precision && poor_fit(options, report)) ||
+         dragged_by_outliers(problem, report);
+}
+
 /// After a failed first adjustment: the points that disagree with the closed-form consensus
 /// (at most max_removed of them) removed into s.rejected, and *start set to the consensus
 /// pose; false when there is no consensus to go by (consensus_start()), no point outside it, or
@@ -208,7 +288,16 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
   const std::size_t n = problem.points.size();
   std::size_t agree = n;
   for (bool restarted = false;; restarted = true) {
+    bool restart = false;
     while (adjust(s, start, options, qoptions)) {
+      // The first adjustment of all points fits far worse than σ says or was dragged away:
+      // start again from the consensus (below), before removing anything, when it leaves out
+      // few enough points; more than the limits allow, and snooping stops.
+      if (!restarted && s.rounds == 1 && fit_spoilt(problem, options, s.report)) {
+        if ((restart = remove_consensus_outliers(problem, qoptions, s, &previous))) break;
+        agree = consensus(problem);
+        if (!within_screening_limits(s, qoptions, n, agree, n - agree, "data snooping")) return s;
+      }
       const auto& q = s.quality;
       const std::size_t worst = std::size_t(q.worst_point);
       // the worst point is flagged when its statistic is beyond the critical value
@@ -242,9 +331,9 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
       start = &previous;
     }
     // The first adjustment of all points failed: once, start again from the consensus.
-    if (restarted || s.rounds != 1 || s.report.usable() ||
-        !remove_consensus_outliers(problem, qoptions, s, &previous))
-      break;
+    restart = restart || (!restarted && s.rounds == 1 && !s.report.usable() &&
+                          remove_consensus_outliers(problem, qoptions, s, &previous));
+    if (!restart) break;
     start = &previous;
   }
   s.message = snooping_message(s);
@@ -339,6 +428,9 @@ bool reweight(RobustRun<Scalar>& run, const RobustOptions<Scalar>& robust, bool*
     if (first && !s.report.relative_precision && poor_fit(run.options, s.report) &&
         start_from_consensus(robust, run, "fit far worse than its sigma says"))
       continue;
+    if (first && dragged_by_outliers(s.problem, s.report) &&
+        start_from_consensus(robust, run, "was dragged away by the points the consensus rejects"))
+      continue;
     if (!usable) return false;
     if (first) robust_scale(s, s.report.residuals);
     Scalar change(0);
@@ -429,6 +521,13 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   }
   const Scalar critical = Scalar(stats::normal_quantile(1 - double(qoptions.alpha0) / 2));
   std::vector<std::size_t> keep = reject(problem, s, critical);
+  const std::size_t n = problem.points.size();
+  // The limits once before the final adjustment (far too many rejected is no blunder, and may
+  // leave too few points to adjust), once after the re-admissions.
+  if (s.rejected.size() > max_removed(qoptions, n) &&
+      !within_screening_limits(s, qoptions, n, consensus(problem), s.rejected.size(),
+                               "robust estimation"))
+    return s;
   const int irls_rounds = s.rounds;
   s.kept = keep;
   s.problem = subproblem(problem, s.kept);
@@ -449,7 +548,6 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   }
   // The rejections after the re-admissions against the limits (QualityOptions); and the plain
   // adjustment of the points kept must not flag any: then the weights isolated no blunder.
-  const std::size_t n = problem.points.size();
   const bool clean = s.quality.num_flagged == 0;
   if (!within_screening_limits(s, qoptions, n, s.rejected.empty() && clean ? n : consensus(problem),
                                s.rejected.size(), "robust estimation"))
