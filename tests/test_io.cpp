@@ -1,12 +1,15 @@
 // io.hpp: the observation-file reader, every accepted variant and every error with its line.
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 #include <resection/io.hpp>
+#include <resection/outliers.hpp>
 #include <resection/solve.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "support/exercise.hpp"
 #include "support/scenes.hpp"
@@ -496,4 +499,115 @@ TEST_CASE("a file of several images: photo blocks, shared lines, overrides", "[i
     CHECK(m.images[1].read.error.message.find("`3` is used twice: first on line 10") !=
           std::string::npos);
   }
+}
+
+namespace {
+
+// A seeded scene for the wrong-unit property test, as a user would write it: kind 0 a
+// near-vertical aerial photo, 1 an oblique one (relief up to 10 % of the flying height), 2 a
+// terrestrial photo of a facade whose points stand up to 15 % of their distance in front of or
+// behind the wall (a flat facade fits a mirrored scene exactly: no data can tell); 6–25 points,
+// σ = 5 µm. Returns the points as (x, y [mm], X, Y, Z [m]) with f [mm].
+struct UserScene {
+  double f = 0;
+  std::vector<std::array<double, 5>> rows;
+};
+
+UserScene user_scene(int kind, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1, 1), P(0, 1);
+  std::normal_distribution<double> G;
+  UserScene s;
+  s.f = kind == 2 ? 35 : 153;
+  resection::ExteriorOrientation<double> eo;
+  const double deg = resection::deg_to_rad(1.0);
+  if (kind == 2) {
+    eo.omega = (90 + 15 * U(rng)) * deg, eo.phi = 15 * U(rng) * deg, eo.kappa = 5 * U(rng) * deg;
+    eo.position << 300 * U(rng), -20 - 60 * P(rng), 1.6;
+  } else {
+    const double tilt = kind == 0 ? 3 : 50;
+    eo.omega = tilt * U(rng) * deg, eo.phi = (kind == 0 ? 3 : 20) * U(rng) * deg;
+    eo.kappa = 180 * U(rng) * deg;
+    eo.position << 5e5 + 1e3 * U(rng), 7e6 + 1e3 * U(rng), 500 + 2500 * P(rng);
+  }
+  const Eigen::Matrix3d M = resection::rotation_matrix(eo.omega, eo.phi, eo.kappa);
+  const double relief = (kind == 2 ? 0.05 + 0.1 * P(rng) : 0.1 * P(rng));
+  const double format = kind == 2 ? 18 : 110;  // half the photo's width [mm]
+  const int n = 6 + int(rng() % 20);
+  while (int(s.rows.size()) < n) {
+    const Eigen::Vector3d ray =
+        M.transpose() * Eigen::Vector3d(format * U(rng), 0.8 * format * U(rng), -s.f).normalized();
+    Eigen::Vector3d X;
+    if (kind == 2) {  // the wall Y = 0, points in front of and behind it
+      if (ray.y() < 1e-3) continue;
+      const double depth = -eo.position.y();
+      X = eo.position + ((relief * depth * U(rng) - eo.position.y()) / ray.y()) * ray;
+      if (X.z() < 0) continue;
+    } else {  // terrain around Z = 0
+      if (ray.z() > -1e-3) continue;
+      const double h = eo.position.z();
+      X = eo.position + ((relief * h * U(rng) - h) / ray.z()) * ray;
+    }
+    const Eigen::Vector2d x =
+        resection::project(eo, resection::InteriorOrientation<double>{s.f, 0, 0}, X) +
+        0.005 * Eigen::Vector2d(G(rng), G(rng));
+    s.rows.push_back({x.x(), x.y(), X.x(), X.y(), X.z()});
+  }
+  return s;
+}
+
+// The scene as a file, with a user's mistake: "EN" (E and N swapped), "xy" (x and y swapped),
+// "f_um" (f in µm), "f_px" (f in pixels of 5 µm), "pixel_um" (a pixel file with its pixel size
+// in µm), or "" (none).
+std::string user_file(const UserScene& s, const std::string& mistake) {
+  const bool pixels = mistake == "pixel_um";
+  std::ostringstream out;
+  out.precision(10);
+  const double f = mistake == "f_um" ? s.f * 1000 : mistake == "f_px" ? s.f / 0.005 : s.f;
+  out << "f " << f << "\nsigma " << (pixels ? 1 : 0.005) << "\n";
+  if (pixels) out << "image 8000 6000 5\n";  // 8000 × 6000 px of 5 µm, written as 5 (mm)
+  for (std::size_t i = 0; i < s.rows.size(); ++i) {
+    auto r = s.rows[i];
+    if (mistake == "EN") std::swap(r[2], r[3]);
+    if (mistake == "xy") std::swap(r[0], r[1]);
+    if (pixels) r[0] = r[0] / 0.005 + 4000, r[1] = 3000 - r[1] / 0.005;
+    out << "P" << i + 1 << ' ' << r[0] << ' ' << r[1] << ' ' << r[2] << ' ' << r[3] << ' ' << r[4]
+        << '\n';
+  }
+  return out.str();
+}
+
+// What `resect FILE` ends with: 2 (refused), 0 (usable) or 1; the CLI's plain run (jobs.hpp).
+int plain_exit(const std::string& text) {
+  const auto read = parse_observations(text, "scene.txt");
+  if (!read.ok()) return 2;
+  resection::Options<double> options;
+  options.allow_upward_view = read.data.allow_upward_view;
+  auto report = read.data.approximation
+                    ? resection::solve(read.data.problem, *read.data.approximation, options)
+                    : resection::solve(read.data.problem, options);
+  resection::reject_spoilt_fit(read.data.problem, options, resection::QualityOptions<double>(),
+                               report);
+  return report.usable() ? 0 : 1;
+}
+
+}  // namespace
+
+TEST_CASE("a user's mistake of units or columns never ends in a usable answer",
+          "[io][plausibility][monte_carlo]") {
+  std::mt19937 rng(1717);
+  const char* mistakes[] = {"EN", "xy", "f_um", "f_px", "pixel_um"};
+  int clean_ok = 0, scenes = 0;
+  for (int t = 0; t < 300; ++t) {
+    const int kind = t % 3;
+    const UserScene s = user_scene(kind, rng);
+    ++scenes;
+    clean_ok += plain_exit(user_file(s, "")) == 0;
+    for (const char* m : mistakes) {
+      const int code = plain_exit(user_file(s, m));
+      INFO("scene " << t << " (kind " << kind << ", n " << s.rows.size() << "), mistake " << m);
+      CHECK(code != 0);
+    }
+  }
+  // the same scenes without the mistake are answered
+  CHECK(clean_ok >= scenes * 98 / 100);
 }

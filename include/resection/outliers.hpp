@@ -25,10 +25,10 @@
 /// adjustment fails or fits far worse than σ says (vᵀPv beyond Options::fallback_vtpv_factor
 /// times χ²(r; 0.999)), the IRLS starts from the closed-form consensus instead: its pose, and
 /// the weights ψ(u) of the residuals there (one gross blunder drags a least-squares start away
-/// from every point, and the weights of that start would down-weight the good points). A point is rejected when its u in the
-/// final weighted adjustment exceeds the w-test's critical value z(1 − α0/2); the others get a
-/// last plain adjustment, against which each rejected point is tested once more as a check
-/// point, v/√(σ² + (A·Q·Aᵀ)_kk): those within the critical value are re-admitted.
+/// from every point, and the weights of that start would down-weight the good points). A point is
+/// rejected when its u in the final weighted adjustment exceeds the w-test's critical value z(1 −
+/// α0/2); the others get a last plain adjustment, against which each rejected point is tested once
+/// more as a check point, v/√(σ² + (A·Q·Aᵀ)_kk): those within the critical value are re-admitted.
 
 #include <cmath>
 #include <cstddef>
@@ -134,7 +134,22 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
                                     const QualityOptions<Scalar>& qoptions = {},
                                     const RobustOptions<Scalar>& robust = {});
 
+/// After a plain adjustment (solve()): a converged report whose fit the data spoilt becomes
+/// Status::poor_fit (not usable; its numbers are still shown): with an a-priori σ, vᵀPv above
+/// Options::fallback_vtpv_factor times χ²(r; 0.999) (far beyond a failed global test); without
+/// one, the points the closed-form consensus keeps fitting the adjusted pose with a median |v|
+/// over 3 times the one they have at the consensus pose. Either is no answer: gross blunders
+/// drag a least-squares fit away from every point, and a systematic error (units, swapped
+/// columns) fits no pose. The message tells the two apart by the consensus (how many points
+/// agree with the best three-point pose, QualityOptions::systematic_share), names the points
+/// outside it, and says what to do. True when the report was marked. Never throws.
+template <typename Scalar>
+bool reject_spoilt_fit(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                       const QualityOptions<Scalar>& qoptions, Report<Scalar>& report);
+
 #ifdef RESECTION_PRECOMPILED
+extern template bool reject_spoilt_fit<double>(const Problem<double>&, const Options<double>&,
+                                               const QualityOptions<double>&, Report<double>&);
 extern template Screening<double> data_snooping<double>(const Problem<double>&,
                                                         const ExteriorOrientation<double>&,
                                                         const Options<double>&,

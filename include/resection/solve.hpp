@@ -59,10 +59,15 @@ enum class Status {
   /// points, or robust estimation left a flagged point — a systematic error or the wrong
   /// minimum, not blunders
   screening_failed,
+  /// converged, but the plain adjustment fits far worse than σ says (vᵀPv above
+  /// Options::fallback_vtpv_factor times χ²(r; 0.999)) or, without an a-priori σ, was dragged
+  /// away by points the closed-form consensus rejects: gross blunders or a systematic error
+  /// (reject_spoilt_fit(), outliers.hpp)
+  poor_fit,
 };
 
 /// The number of Status values (for tables indexed by a status).
-inline constexpr std::size_t kNumStatus = std::size_t(Status::screening_failed) + 1;
+inline constexpr std::size_t kNumStatus = std::size_t(Status::poor_fit) + 1;
 
 /// A stable lower-case name for a status ("converged", "max_iterations", ...).
 inline const char* to_string(Status s) {
@@ -99,6 +104,8 @@ inline const char* to_string(Status s) {
       return "camera_below_control";
     case Status::screening_failed:
       return "screening_failed";
+    case Status::poor_fit:
+      return "poor_fit";
   }
   return "unknown";
 }
@@ -270,11 +277,13 @@ struct Solution {
 
   /// True when the adjustment converged and its estimate and precision are computed, usable or
   /// not: converged, and the statuses a converged adjustment is given when something is wrong
-  /// with its answer (point_behind_camera, ill_conditioned, camera_below_control). Reports show
+  /// with its answer (point_behind_camera, ill_conditioned, camera_below_control, poor_fit).
+  /// Reports show
   /// the numbers of such an answer beside the status that says why not to trust them.
   bool has_estimate() const {
     return status == Status::converged || status == Status::point_behind_camera ||
-           status == Status::ill_conditioned || status == Status::camera_below_control;
+           status == Status::ill_conditioned || status == Status::camera_below_control ||
+           status == Status::poor_fit;
   }
 };
 

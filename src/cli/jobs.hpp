@@ -121,6 +121,9 @@ inline void solve_job(Job& job, const Settings& s) {
     // every point is kept (sc.kept left empty: final_index()).
     sc.report = data.approximation ? resection::solve(data.problem, *data.approximation, options)
                                    : resection::solve(data.problem, options);
+    // A fit that gross blunders or a systematic error spoilt is no answer (poor_fit): like every
+    // unusable report, it is not tested further.
+    resection::reject_spoilt_fit(data.problem, options, qoptions, sc.report);
     sc.quality = resection::assess(data.problem, sc.report, qoptions);
   }
   const auto& report = out.screening.report;

@@ -206,6 +206,7 @@ inline const char* const kPortuguese[][2] = {
     {"    (against the closed-form consensus: the adjustment of all points failed)\n",
      "    (contra o consenso da solução direta: o ajustamento de todos os pontos falhou)\n"},
     {"screening_failed", "detecção de erros interrompida"},
+    {"poor_fit", "ajuste inaceitável"},
     {"  %zu point(s) beyond the critical value: one gross blunder spreads over every point of a "
      "least-squares fit, and a systematic error (units, swapped columns, f, the principal point) "
      "flags them all too; --snooping or --robust tell the two apart\n",

@@ -7,6 +7,8 @@ namespace resection {
 template class PointAssessor<double>;
 template Quality<double> assess<double>(const Problem<double>&, const Report<double>&,
                                         const QualityOptions<double>&);
+template bool reject_spoilt_fit<double>(const Problem<double>&, const Options<double>&,
+                                        const QualityOptions<double>&, Report<double>&);
 template Screening<double> data_snooping<double>(const Problem<double>&,
                                                  const ExteriorOrientation<double>&,
                                                  const Options<double>&,

@@ -570,7 +570,56 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   return s;
 }
 
+/// The message of reject_spoilt_fit(): what is wrong with the fit, what the consensus says.
+template <typename Scalar>
+std::string spoilt_fit_message(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                               const QualityOptions<Scalar>& qoptions,
+                               const Report<Scalar>& report) {
+  const int r = report.precision.redundancy;
+  std::string why =
+      report.relative_precision
+          ? std::string(
+                "converged, but the points that agree with the closed-form consensus fit "
+                "this adjustment more than 3 times worse (median |v|) than the "
+                "consensus pose: other points dragged it away")
+          : "converged, but vᵀPv = " + format_number(double(report.precision.vtpv)) +
+                " is more than " + format_number(double(options.fallback_vtpv_factor), "%g") +
+                " times the 99.9 % bound χ²(" + std::to_string(r) +
+                ") = " + format_number(stats::chi2_quantile(0.999, r), "%.4g") +
+                ": the data do not fit the model at their σ (σ̂0 = " +
+                format_number(std::sqrt(double(report.precision.sigma0_squared)), "%.3g") +
+                ": when every point's residuals are alike, σ is too small by that factor)";
+  const auto cf = consensus_start(problem);
+  if (!cf)
+    return why +
+           ": gross blunders (--snooping, --robust) or a systematic error (check the units, "
+           "swapped columns, f and the principal point)";
+  const std::size_t n = problem.points.size();
+  std::string outside;
+  std::size_t agree = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    agree += cf->inlier[i] ? 1 : 0;
+    if (!cf->inlier[i] && outside.size() < 200)
+      outside += (outside.empty() ? "" : ", ") + problem.points[i].id;
+  }
+  why += "; the best pose from three points agrees with " + std::to_string(agree) + " of " +
+         std::to_string(n) + " points";
+  if (systematic(qoptions, n - agree, n)) return why + ": " + std::string(kSystematicAdvice);
+  return why + " (outside it: " + outside +
+         "): gross blunders — check those points, or remove them with --snooping or --robust "
+         "(library: data_snooping(), robust_adjustment())";
+}
+
 }  // namespace detail
+
+template <typename Scalar>
+bool reject_spoilt_fit(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                       const QualityOptions<Scalar>& qoptions, Report<Scalar>& report) {
+  if (!report.usable() || !detail::fit_spoilt(problem, options, report)) return false;
+  report.message = detail::spoilt_fit_message(problem, options, qoptions, report);
+  report.status = Status::poor_fit;
+  return true;
+}
 
 template <typename Scalar>
 Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
