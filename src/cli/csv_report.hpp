@@ -1,6 +1,6 @@
 #pragma once
 // The --csv point table of resect: one row per point of every input, photo coordinates,
-// residuals and minimal detectable biases in millimetres.
+// residuals and minimal detectable biases in millimetres, and in pixels for an input in pixels.
 
 #include <cmath>
 #include <ostream>
@@ -28,8 +28,10 @@ inline std::string csv_field(const std::string& text) {
   return q + "\"";
 }
 
-/// The header of the --csv point table (photo coordinates, residuals and ∇ in mm).
-inline const char* const kCsvHeader = "image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use\n";
+/// The header of the --csv point table (photo coordinates, residuals and ∇ in mm; for an input
+/// in pixels, its observed column and row, v and ∇ in pixels too).
+inline const char* const kCsvHeader =
+    "image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use,col,row,vx_px,vy_px,mdb_x_px,mdb_y_px\n";
 
 /// The rows of one image's point table for --csv, in the order control, check, off points:
 /// x y observed [mm]; vx vy = F(Xa) − Lb [mm] (of a removed point: its misclosure against the
@@ -50,6 +52,16 @@ inline void write_csv_rows(std::ostream& os, const std::string& image,
     return std::isfinite(v) ? detail::format_all("%.9g", v) : std::string();
   };
   const std::string name = csv_field(image);
+  // col, row, vx_px, vy_px, mdb_x_px, mdb_y_px: empty for an input in mm
+  auto pixel_fields = [&](const Eigen::Vector2d& x, const Eigen::Vector2d& v,
+                          const Eigen::Vector2d& mdb) {
+    if (!data.pixels) return std::string(",,,,,");
+    const Eigen::Vector2d c = data.pixels->pixel(x), dv = data.pixels->pixel_difference(v);
+    const double ps = data.pixels->pixel_size;
+    return num(c(0)) + ',' + num(c(1)) + ',' + num(dv(0)) + ',' + num(dv(1)) + ',' +
+           num(mdb(0) / ps) + ',' + num(mdb(1) / ps);
+  };
+  const Eigen::Vector2d none = Eigen::Vector2d::Constant(std::nan(""));
   for (std::size_t i = 0; i < pb.points.size(); ++i) {
     const auto& pt = pb.points[i];
     const std::size_t k = std::size_t(idx[i]);
@@ -61,15 +73,17 @@ inline void write_csv_rows(std::ostream& os, const std::string& image,
       v = cam(pt.ground) - pt.image;
     os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
        << ',' << num(v(0)) << ',' << num(v(1));
+    Eigen::Vector2d mdb = none;
     if (q.computed && kept) {
       const auto pq = records[k];
+      mdb = pq.mdb;
       for (const double x :
            {pq.redundancy(0), pq.redundancy(1), pq.w(0), pq.w(1), pq.mdb(0), pq.mdb(1)})
         os << ',' << num(x);
     } else {
       os << ",,,,,,";
     }
-    os << ',' << (kept ? "control" : "removed") << '\n';
+    os << ',' << (kept ? "control" : "removed") << ',' << pixel_fields(pt.image, v, mdb) << '\n';
   }
   std::vector<Eigen::Vector2d> d(pb.check_points.size(), Eigen::Vector2d::Constant(std::nan("")));
   for (const auto& c : r.check_points)
@@ -77,11 +91,12 @@ inline void write_csv_rows(std::ostream& os, const std::string& image,
   for (std::size_t i = 0; i < pb.check_points.size(); ++i) {
     const auto& pt = pb.check_points[i];
     os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
-       << ',' << num(d[i](0)) << ',' << num(d[i](1)) << ",,,,,,,check\n";
+       << ',' << num(d[i](0)) << ',' << num(d[i](1)) << ",,,,,,,check,"
+       << pixel_fields(pt.image, d[i], none) << '\n';
   }
   for (const auto& pt : data.off_points)
     os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
-       << ",,,,,,,,,off\n";
+       << ",,,,,,,,,off," << pixel_fields(pt.image, none, none) << '\n';
 }
 
 }  // namespace resect

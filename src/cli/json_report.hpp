@@ -445,9 +445,15 @@ class PointsJson {
     sink.boolean("used", kept);
     sink.text("use", "control");
     const std::size_t k = std::size_t(idx_[i]);
-    if (data_.pixels) {
-      if (ok_ && kept && k < r_.residuals.size()) {
-        const Eigen::Vector2d px = data_.pixels->pixel_difference(r_.residuals[k]);
+    if (data_.pixels) {  // the observed column and row, v (a removed point's misclosure) in px
+      const auto& pt = data_.problem.points[i];
+      const Eigen::Vector2d c = data_.pixels->pixel(pt.image);
+      sink.number("col", c(0));
+      sink.number("row", c(1));
+      const bool has_v = ok_ && (!kept || k < r_.residuals.size());
+      if (has_v) {
+        const Eigen::Vector2d px = data_.pixels->pixel_difference(
+            kept ? r_.residuals[k] : Eigen::Vector2d(cam_(pt.ground) - pt.image));
         sink.number("vx_px", px(0));
         sink.number("vy_px", px(1));
       } else {
@@ -501,6 +507,7 @@ class PointsJson {
       for (const char* key : {"r_x", "r_y", "w_x", "w_y", "tau_x", "tau_y", "mdb_x", "mdb_y",
                               "external_x", "external_y", "external_max", "flagged"})
         sink.null(key);
+      if (data_.pixels) sink.null("mdb_x_px"), sink.null("mdb_y_px");
       return;
     }
     const auto pq = records_[k];
@@ -512,6 +519,10 @@ class PointsJson {
     sink.number("tau_y", pq.tau(1));
     sink.number("mdb_x", pq.mdb(0));
     sink.number("mdb_y", pq.mdb(1));
+    if (data_.pixels) {
+      sink.number("mdb_x_px", pq.mdb(0) / data_.pixels->pixel_size);
+      sink.number("mdb_y_px", pq.mdb(1) / data_.pixels->pixel_size);
+    }
     for (int c = 0; c < 2; ++c)
       sink.object(c == 0 ? "external_x" : "external_y", [&](auto& inner) {
         for (int i = 0; i < 6; ++i)

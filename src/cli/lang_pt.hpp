@@ -67,8 +67,11 @@ inline const char* const kPortuguese[][2] = {
     {"Baarda's w", "w de Baarda"},
     {"  weight", "  peso"},
     {"  <- beyond critical", "  <- além do crítico"},
-    {"  %-12s  removed: v = (%.4f, %.4f) mm from the final orientation%s\n",
-     "  %-12s  removido: v = (%.4f, %.4f) mm pela orientação final%s\n"},
+    {"  %-12s  removed: v = (%.4f, %.4f) mm%s from the final orientation%s\n",
+     "  %-12s  removido: v = (%.4f, %.4f) mm%s pela orientação final%s\n"},
+    {" = (%.2f, %.2f) px", " = (%.2f, %.2f) px"},
+    {"  a-priori std dev of (x, y)    σx = %.3f px, σy = %.3f px (%.5f mm, %.5f mm; σ0 = 1)\n",
+     "  desvio-padrão a priori (x, y) σx = %.3f px, σy = %.3f px (%.5f mm, %.5f mm; σ0 = 1)\n"},
     {"  (r: redundancy number; ∇: minimal detectable bias; ext: the largest effect of an "
      "undetected ∇ on a parameter, in units of its a-priori σ)\n",
      "  (r: número de redundância; ∇: mínimo erro detectável; ext: o maior efeito de um ∇ não "
@@ -257,6 +260,8 @@ inline const char* const kPortuguese[][2] = {
      "extensão dos pontos %g × %g mm (sem linha image)"},
     {"residual of %g mm (vectors drawn %.0f× the image scale)",
      "resíduo de %g mm (vetores desenhados %.0f× a escala da imagem)"},
+    {"residual of %g mm = %g px (vectors drawn %.0f× the image scale)",
+     "resíduo de %g mm = %g px (vetores desenhados %.0f× a escala da imagem)"},
     {"|%s| > %.2f (beyond critical)", "|%s| > %.2f (além do crítico)"},
     {"removed / off", "removido / desativado"},
     {"check point: d = projected − measured", "ponto de verificação: d = projetada − medida"},

@@ -260,8 +260,12 @@ class Page {
       os_ << "<line class=\"bar\" x1=\"" << kMargin << "\" y1=\"" << svg_num(y) << "\" x2=\""
           << svg_num(kMargin + len) << "\" y2=\"" << svg_num(y) << "\"/>";
       os_ << "<text x=\"" << svg_num(kMargin + len + 8) << "\" y=\"" << svg_num(y + 4) << "\">"
-          << xml_escape(fmt(tr("residual of %g mm (vectors drawn %.0f× the image scale)"), vec_.bar,
-                            vec_.k))
+          << xml_escape(
+                 data_.pixels
+                     ? fmt(tr("residual of %g mm = %g px (vectors drawn %.0f× the image scale)"),
+                           vec_.bar, vec_.bar / data_.pixels->pixel_size, vec_.k)
+                     : fmt(tr("residual of %g mm (vectors drawn %.0f× the image scale)"), vec_.bar,
+                           vec_.k))
           << "</text>\n";
     }
     y += 26;

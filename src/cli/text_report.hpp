@@ -156,8 +156,10 @@ inline void print_point_tests(std::ostream& os, const resection::ObservationFile
   const auto& r = sc.report;
   const auto& pb = data.problem;
   const char* stat = q.tau_test ? "τ" : "w";
-  os << fmt("  id             r_x    r_y     %s_x     %s_y    ∇x [mm]  ∇y [mm]  ext [σ]%s\n", stat,
-            stat, out.mode == Outcome::Mode::robust ? tr("  weight") : "");
+  const bool px = data.pixels.has_value();  // ∇ and misclosures in pixels too
+  os << fmt("  id             r_x    r_y     %s_x     %s_y    ∇x [mm]  ∇y [mm]  ext [σ]%s%s\n",
+            stat, stat, px ? "  ∇x [px]  ∇y [px]" : "",
+            out.mode == Outcome::Mode::robust ? tr("  weight") : "");
   const auto idx = final_index(out, pb.points.size());
   const resection::Collinearity<double> cam(r.estimate, r.interior);
   const char* beyond = tr("  <- beyond critical");
@@ -169,8 +171,12 @@ inline void print_point_tests(std::ostream& os, const resection::ObservationFile
         out.mode == Outcome::Mode::robust ? fmt("  %6.3f", sc.weights[i]) : std::string();
     if (idx[i] < 0) {
       const Eigen::Vector2d v = cam(pt.ground) - pt.image;
-      row.raw(fmt(tr("  %-12s  removed: v = (%.4f, %.4f) mm from the final orientation%s\n"),
-                  pt.id.c_str(), v(0), v(1), weight.c_str()));
+      const std::string in_px =
+          px ? fmt(tr(" = (%.2f, %.2f) px"), data.pixels->pixel_difference(v)(0),
+                   data.pixels->pixel_difference(v)(1))
+             : std::string();
+      row.raw(fmt(tr("  %-12s  removed: v = (%.4f, %.4f) mm%s from the final orientation%s\n"),
+                  pt.id.c_str(), v(0), v(1), in_px.c_str(), weight.c_str()));
       continue;
     }
     const auto pq = records[std::size_t(idx[i])];
@@ -182,10 +188,11 @@ inline void print_point_tests(std::ostream& os, const resection::ObservationFile
         .num<8, 3>(t(1))
         .num<9, 4>(pq.mdb(0))
         .num<8, 4>(pq.mdb(1))
-        .num<8, 2>(pq.external_max)
-        .raw(weight)
-        .raw(pq.flagged ? beyond : "")
-        .end();
+        .num<8, 2>(pq.external_max);
+    if (px)
+      row.num<9, 2>(pq.mdb(0) / data.pixels->pixel_size)
+          .num<8, 2>(pq.mdb(1) / data.pixels->pixel_size);
+    row.raw(weight).raw(pq.flagged ? beyond : "").end();
   }
   row.flush();
   if (out.screening.report.relative_precision)  // ∇ and ext measured with σ̂0 (quality.hpp)
@@ -391,7 +398,12 @@ inline void print_input(std::ostream& os, const std::string& name,
   os << fmt(tr("  principal distance f          %.3f mm\n"), pb.interior.f);
   os << fmt(tr("  principal point x0, y0        %.3f mm, %.3f mm\n"), pb.interior.x0,
             pb.interior.y0);
-  if (pb.sigma_given)
+  if (pb.sigma_given && data.pixels)  // given in px: shown in px first
+    os << fmt(tr("  a-priori std dev of (x, y)    σx = %.3f px, σy = %.3f px (%.5f mm, %.5f mm; "
+                 "σ0 = 1)\n"),
+              pb.image_sigma(0) / data.pixels->pixel_size,
+              pb.image_sigma(1) / data.pixels->pixel_size, pb.image_sigma(0), pb.image_sigma(1));
+  else if (pb.sigma_given)
     os << fmt(tr("  a-priori std dev of (x, y)    σx = %.3f mm, σy = %.3f mm (σ0 = 1)\n"),
               pb.image_sigma(0), pb.image_sigma(1));
   else if (r.relative_precision)

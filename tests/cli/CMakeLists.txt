@@ -252,6 +252,14 @@ resection_cli_test(prior_json EXIT 0 ARGS --json "${_data}/exercise_prior.txt"
   STDOUT "\"prior_residuals\": {[^}]*\"X0\": -[0-9.]+,.*\"prior_test\": {[^}]*\"statistic\": [0-9.e-]+,[^}]*\"dof\": 6,")
 resection_cli_test(selfcal_pixels EXIT 0 ARGS "${_data}/selfcal_pixels.txt"
   STDOUT "self-calibration of +f x0 y0 K1.*Adjusted interior orientation.*\n  f += +35\\.[12][0-9]+ +± .*Correlations of all adjusted parameters.*vx \\[px\\].*Check points.*RMS: x [0-9.]+ mm, y [0-9.]+ mm over 6 check point\\(s\\) \\([0-9.]+ px")
+# Pixel users see pixels: the file's σ = 0.3 px (0.3 × 0.006 = 0.0018 mm), ∇ in px beside mm,
+# a removed point's misclosure in px, the plot's scale bar in px (0.002 mm / 0.006 = 0.333 px).
+resection_cli_test(pixels_everywhere EXIT 0 ARGS --snooping --plot
+  "${CMAKE_CURRENT_BINARY_DIR}/pixels.svg" "${_data}/selfcal_pixels.txt"
+  STDOUT "σx = 0\\.300 px, σy = 0\\.300 px \\(0\\.00180 mm, 0\\.00180 mm; σ0 = 1\\).*∇x \\[mm\\]  ∇y \\[mm\\]  ext \\[σ\\]  ∇x \\[px\\]  ∇y \\[px\\]\n  C1 +[0-9.]+ +[0-9.]+ +[-0-9.]+ +[-0-9.]+ +0\\.00[0-9]+ +0\\.00[0-9]+ +[0-9.]+ +1\\.[0-9][0-9] +1\\.[0-9][0-9]\n.*removed: v = \\([-0-9.]+, [-0-9.]+\\) mm = \\([-0-9.]+, [-0-9.]+\\) px from the final orientation"
+  OUTFILE "${CMAKE_CURRENT_BINARY_DIR}/pixels.svg" OUTFILE_MATCH "residual of 0\\.002 mm = 0\\.333333 px")
+resection_cli_test(pixels_everywhere_json EXIT 0 ARGS --json --snooping "${_data}/selfcal_pixels.txt"
+  STDOUT "\"id\": \"C1\",[^}]*\"col\": 3828\\.49[0-9]*,[^}]*\"mdb_x_px\": 1\\.29[0-9]*,.*\"id\": \"C22\",[^}]*\"used\": false,[^}]*\"vx_px\": 1\\.25[0-9]*,")
 resection_cli_test(selfcal_pixels_json EXIT 0 ARGS --json "${_data}/selfcal_pixels.txt"
   STDOUT "\"iop\": {[^}]*\"f\": 35\\.[12][0-9]*,[^}]*\"K1\": [0-9.e-]+,.*\"std_iop\": {[^}]*\"f\": [0-9.e-]+,[^}]*\"K1\": [0-9.e-]+[^}]*}.*\"vx_px\": [-0-9.e]+,[^}]*\"vy_px\"")
 resection_cli_test(selfcal_refused EXIT 1 ARGS "${_data}/flat_selfcal.txt"
@@ -307,10 +315,15 @@ resection_cli_test(images_check EXIT 2 ARGS --check "${_data}/flight_broken.txt"
 # check against a dense computation; snooping marks the removed point.
 set(_csv "${CMAKE_CURRENT_BINARY_DIR}/points.csv")
 resection_cli_test(csv EXIT 0 ARGS --csv "${_csv}" "${_data}/exercise.txt"
-  OUTFILE "${_csv}" OUTFILE_MATCH "^image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use\n[^,\n]*exercise\\.txt,1,57\\.88,3\\.726,[-0-9.e]+,[-0-9.e]+,0\\.7466[0-9]*,0\\.6268[0-9]*,0\\.2807[0-9]*,-0\\.1578[0-9]*,1\\.912[0-9]*,2\\.087[0-9]*,control\n.*\n[^,\n]*,7,17\\.817,-77\\.461,[^\n]*,control\n$")
+  OUTFILE "${_csv}" OUTFILE_MATCH "^image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use,col,row,vx_px,vy_px,mdb_x_px,mdb_y_px\n[^,\n]*exercise\\.txt,1,57\\.88,3\\.726,[-0-9.e]+,[-0-9.e]+,0\\.7466[0-9]*,0\\.6268[0-9]*,0\\.2807[0-9]*,-0\\.1578[0-9]*,1\\.912[0-9]*,2\\.087[0-9]*,control,,,,,,\n.*\n[^,\n]*,7,17\\.817,-77\\.461,[^\n]*,control,,,,,,\n$")
 set(_csv2 "${CMAKE_CURRENT_BINARY_DIR}/points_snooping.csv")
 resection_cli_test(csv_images EXIT 0 ARGS --snooping --csv "${_csv2}" "${_data}/exercise_check.txt" "${_data}/flight.txt"
-  OUTFILE "${_csv2}" OUTFILE_MATCH ",7,17\\.817,-77\\.461,[-0-9.e]+,[-0-9.e]+,,,,,,,check\n.*\nblunder,3,-11\\.803,58\\.601,-3\\.[0-9]+,[-0-9.e]+,,,,,,,removed\n.*\neast,7,17\\.817,[^\n]*,control\n$")
+  OUTFILE "${_csv2}" OUTFILE_MATCH ",7,17\\.817,-77\\.461,[-0-9.e]+,[-0-9.e]+,,,,,,,check,,,,,,\n.*\nblunder,3,-11\\.803,58\\.601,-3\\.[0-9]+,[-0-9.e]+,,,,,,,removed,,,,,,\n.*\neast,7,17\\.817,[^\n]*,control,,,,,,\n$")
+# An input in pixels: its column and row, v and ∇ in pixels too (C1 of selfcal_pixels.txt: x =
+# 4.970952 mm is column 4.970952/0.006 + 3000 = 3828.492; ∇ 0.00778 mm is 1.297 px).
+set(_csv4 "${CMAKE_CURRENT_BINARY_DIR}/points_pixels.csv")
+resection_cli_test(csv_pixels EXIT 0 ARGS --csv "${_csv4}" "${_data}/selfcal_pixels.txt"
+  OUTFILE "${_csv4}" OUTFILE_MATCH "\n[^,\n]*selfcal_pixels\\.txt,C1,4\\.970952,[^\n]*,0\\.0077828[0-9]*,[-0-9.e]+,control,3828\\.49[0-9]*,[-0-9.e]+,[-0-9.e]+,[-0-9.e]+,1\\.297[0-9]*,[-0-9.e]+\n")
 
 # The man page names every option that --help lists (so that the two cannot drift apart).
 add_test(NAME "cli: man page covers --help and the file format"
