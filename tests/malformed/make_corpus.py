@@ -90,13 +90,18 @@ case("fov_pixels_without_image.txt",
                   for r in ROWS]), 10,
      "point 6 is 10427.8 mm from the principal point with f = 153.01 mm: a half field of "
      "view of 89.2.+over 85.*pixel coordinates without an `image")
-# f in µm (153010) with photo coordinates in mm: point 6, 104.278 mm from the principal point
-# (√(104.090² + 6.251²)), is seen atan(104.278/153010) = 0.039° off the axis; and an image of
+# f in µm (153010) with photo coordinates in mm: the exercise's points are 58.0, 60.5, 60.7, 79.5,
+# 87.9, 90.0 and 104.3 mm from the principal point; three quarters of them (the sixth, point 2:
+# √(76.097² + 48.110²) = 90.0296 mm) are seen within atan(90.0296/153010) = 0.0337° of the axis; and
+# with point 6 typed 100 times too far (x = -10409), the same; and an image of
 # 6000 × 4000 px of 0.006 mm with f in pixels (f = 35 mm / 0.006 = 5833): its half diagonal,
 # √(6000² + 4000²)·0.006/2 = 21.633 mm, at atan(21.633/5833) = 0.2125°.
 case("f_in_micrometres.txt", text(replace(1, b"f 153010")), 1,
-     "f = 153010 mm and photo coordinates at most 104.278 mm \\(point 6\\) from the principal "
-     "point give a half field of view of 0.039.+under 0.5.*f in .+m or in pixels")
+     "f = 153010 mm and photo coordinates three quarters of which lie within 90.0296 mm of the "
+     "principal point give a half field of view of 0.0337.+under 0.5.*f in .+m or in pixels")
+case("f_in_micrometres_one_far.txt",
+     text(replace(10, b"6 -10409.0 6.251 1298.400 3665.744 935.397", replace(1, b"f 153010"))), 1,
+     "f = 153010 mm and photo coordinates three quarters of which lie within 90.0296 mm")
 case("f_in_pixels.txt", text(replace(1, b"f 5833", PX_GOOD)), 1,
      "f = 5833 mm and an image whose half diagonal is 21.6333 mm give a half field of view of "
      "0.212.+`allow narrow_angle`")

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "../detail/format.hpp"
 #include "keywords.hpp"
@@ -107,21 +108,28 @@ inline std::string check_wide_angle(const ReadState& s, int* line) {
 }
 
 /// After the rows are in mm: a half field of view below kMinHalfFieldOfView, that of the image
-/// (its half diagonal) with `image`, else that of the point farthest from the principal point
-/// (none when all points are at the principal point: the solver names that).
+/// (its half diagonal) with `image`, else that of three quarters of the control points (the
+/// distance r from the principal point that 75 % of them do not exceed: one far point, a typo,
+/// does not hide f in µm). None when the points are all at the principal point: the solver
+/// names that.
 inline std::string check_narrow_angle(const ReadState& s, int* line) {
   const auto& pb = s.out.problem;
-  double r = 0;
-  const ControlPoint<double>* far = farthest_point(pb, &r);
+  std::vector<double> radii;
+  for (const auto& p : pb.points)
+    radii.push_back(std::hypot(p.image(0) - pb.interior.x0, p.image(1) - pb.interior.y0));
+  if (radii.empty()) return {};
+  const std::size_t q = radii.size() * 3 / 4;
+  std::nth_element(radii.begin(), radii.begin() + std::ptrdiff_t(q), radii.end());
+  double r = radii[q];
   const auto& grid = s.out.pixels;
-  if (grid) r = std::max(r, std::hypot(grid->width, grid->height) * grid->pixel_size / 2);
+  if (grid) r = std::hypot(grid->width, grid->height) * grid->pixel_size / 2;
   const double half_angle = rad_to_deg(std::atan2(r, pb.interior.f));
-  if (far == nullptr || !(r > 0) || half_angle >= kMinHalfFieldOfView) return {};
+  if (!(r > 0) || half_angle >= kMinHalfFieldOfView) return {};
   *line = keyword_line(s, "f");
   return std::string("f = ") + format_number(pb.interior.f) + " mm and " +
          (grid ? "an image whose half diagonal is " + format_number(r) + " mm"
-               : "photo coordinates at most " + format_number(r) + " mm (point " + far->id +
-                     ") from the principal point") +
+               : "photo coordinates three quarters of which lie within " + format_number(r) +
+                     " mm of the principal point") +
          " give a half field of view of " + format_number(half_angle, "%.3g") + "° (under " +
          format_number(kMinHalfFieldOfView) +
          "°). f or the photo coordinates are in the wrong unit: f in µm or in pixels (`f` "
