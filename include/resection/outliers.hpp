@@ -140,9 +140,11 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
 /// one, the points the closed-form consensus keeps fitting the adjusted pose with a median |v|
 /// over 3 times the one they have at the consensus pose. Either is no answer: gross blunders
 /// drag a least-squares fit away from every point, and a systematic error (units, swapped
-/// columns) fits no pose. The message tells the two apart by the consensus (how many points
-/// agree with the best three-point pose, QualityOptions::systematic_share), names the points
-/// outside it, and says what to do. True when the report was marked. Never throws.
+/// columns) fits no pose. The message says what the consensus sees: most points outside the
+/// best three-point pose (QualityOptions::systematic_share: a systematic error); a few, whose
+/// removal lets the others fit more than 3 times better (gross blunders, named); or none of
+/// that (an error common to every point: σ too small, a prior, a systematic error). True when
+/// the report was marked. Never throws.
 template <typename Scalar>
 bool reject_spoilt_fit(const Problem<Scalar>& problem, const Options<Scalar>& options,
                        const QualityOptions<Scalar>& qoptions, Report<Scalar>& report);

@@ -105,7 +105,13 @@ resection_cli_test(ground_blunder_snooping EXIT 0 ARGS --snooping "${_scr}/groun
 resection_cli_test(poor_fit_systematic EXIT 1 ARGS "${_scr}/facade_swapped_en.txt"
   STDOUT "Status: poor_fit: converged, but vᵀPv = [0-9.]+ is more than 4 times the 99\\.9 % bound χ²\\(26\\).*agrees with [0-9] of 16 points: a systematic error, not blunders.*NOT USABLE.*X0 =")
 resection_cli_test(poor_fit_blunder EXIT 1 ARGS "${_scr}/ground_blunder_huber.txt"
-  STDOUT "Status: poor_fit: .*agrees with 6 of 7 points \\(outside it: P2\\): gross blunders")
+  STDOUT "Status: poor_fit: .*agrees with 6 of 7 points \\(outside it: P2\\), and those fit their own adjustment more than 3 times better \\(RMS\\) than this one: gross blunders")
+resection_cli_test(poor_fit_sigma_optimistic EXIT 1 ARGS "${_scr}/sigma_optimistic.txt"
+  STDOUT "Status: poor_fit: .*\\(σ̂0 = 2\\.[0-9]+\\); the best pose .*those fit their own adjustment about as badly: an error common to every point — σ too small")
+resection_cli_test(poor_fit_no_sigma EXIT 1 ARGS "${_scr}/blunder_20mm_no_sigma.txt"
+  STDOUT "Status: poor_fit: converged, but dragged away: .*agrees with 11 of 12 points \\(outside it: P1\\)")
+resection_cli_test(poor_fit_no_sigma_snooping EXIT 0 ARGS --snooping "${_scr}/blunder_20mm_no_sigma.txt"
+  STDOUT "X0 = +138[0-9]\\.[0-9]+ m.*removed point P1")
 resection_cli_test(poor_fit_json EXIT 1 ARGS --json --csv "${CMAKE_CURRENT_BINARY_DIR}/poor_fit.csv"
   --plot "${CMAKE_CURRENT_BINARY_DIR}/poor_fit.svg" "${_scr}/facade_swapped_en.txt"
   STDOUT "\"status\": \"poor_fit\",.*\"usable\": false,.*\"eop\": {.*\"points\": \\[.*\\]\n}\n")
@@ -138,9 +144,10 @@ resection_cli_test(three_points_json EXIT 0 ARGS --json "${_data}/three_points.t
   STDOUT "\"sigma0_squared\": null.*\"covariance\": null.*\"alternatives\": \\[\n +{\n +\"eop\": {\n +\"X0\": [0-9.]+,.*\"vtpv\": [0-9.e-]+\n +}.*\"notes\": \\[\n +\"1 other exact solution")
 # σ = 1e-9 mm (the smallest the reader takes): the same orientation; σ̂0² = 0.557436·(0.4/1e-9)²
 # = 8.91898e16, written with significant digits (as %.6f it had 24 digits). Such a fit is no
-# answer (poor_fit, exit 1), and the message gives σ̂0.
+# answer (poor_fit, exit 1), and the message gives σ̂0. (At that σ points 3 and 4 are blunders:
+# without point 4 the exercise's vᵀPv falls from 4.46 to 0.037.)
 resection_cli_test(sigma_tiny EXIT 1 ARGS "${_cli}/sigma_tiny.txt"
-  STDOUT "Status: poor_fit: .*σ̂0 = 2\\.99e\\+08: when every point's residuals are alike.*X0 = +2429\\.3484 m.*σ̂0² = vᵀPv / r = 8\\.91898e\\+16 \\(σ̂0 = 2\\.98647e\\+08\\)")
+  STDOUT "Status: poor_fit: .*\\(σ̂0 = 2\\.99e\\+08\\).*X0 = +2429\\.3484 m.*σ̂0² = vᵀPv / r = 8\\.91898e\\+16 \\(σ̂0 = 2\\.98647e\\+08\\)")
 # `allow wide_angle` switches the field-of-view check off (the file is then adjusted, badly).
 resection_cli_test(wide_angle_allowed EXIT "0|1" ARGS "${_cli}/wide_angle_allowed.txt"
   STDERR_NOT "field of view")

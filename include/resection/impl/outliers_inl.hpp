@@ -100,7 +100,8 @@ Screening<Scalar>& screening_failed(Screening<Scalar>& s, const std::string& why
 /// nothing about the data: the consensus then takes the data's own scale instead, the inliers of
 /// the best pose being the points within inlier_threshold·σ̂ of it, σ̂ = 1.4826·median |v| over
 /// the coordinates of the points outside its triple (the MAD, which the blunders do not move;
-/// the triple fits exactly), at least min_threshold_mm·f/150, and in front of the camera.
+/// the triple fits exactly), at least min_threshold_mm·f/150, and in front of the camera; with
+/// fewer than 8 points outside the triple the scale is not judged.
 inline void rescale_consensus(const Problem<double>& problem, ClosedFormResult& cf) {
   bool unit_weights = !problem.sigma_given;
   for (const auto& p : problem.points) unit_weights = unit_weights && std::isnan(p.sigma(0));
@@ -116,7 +117,7 @@ inline void rescale_consensus(const Problem<double>& problem, ClosedFormResult& 
     if (std::find(cf.best.triple.begin(), cf.best.triple.end(), i) == cf.best.triple.end())
       a.push_back(std::abs(r(0))), a.push_back(std::abs(r(1)));
   }
-  if (a.empty()) return;
+  if (a.size() < 16) return;  // fewer than 8 points to judge the scale by: keep the 5 mm
   std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(a.size() / 2), a.end());
   const double threshold = std::max(defaults.inlier_threshold * 1.4826 * a[a.size() / 2],
                                     defaults.min_threshold_mm * problem.interior.f / 150.0);
@@ -190,44 +191,68 @@ Vector2<Scalar> point_sigma(const Problem<Scalar>& problem, std::size_t i) {
   return image_covariance(problem, problem.points[i]).diagonal().cwiseSqrt();
 }
 
-/// The median of |v| over both coordinates of the points flagged in `inlier`, at `pose` [mm].
+/// Σ|v|² over the points flagged in `inlier`, at `pose` [mm²].
 template <typename Scalar>
-Scalar median_abs_residual(const Problem<Scalar>& problem, const std::vector<bool>& inlier,
-                           const ExteriorOrientation<Scalar>& pose) {
-  using std::abs;
+Scalar sum_squared_residual(const Problem<Scalar>& problem, const std::vector<bool>& inlier,
+                            const ExteriorOrientation<Scalar>& pose) {
   const Collinearity<Scalar> cam(pose, problem.interior);
-  std::vector<Scalar> a;
-  for (std::size_t i = 0; i < problem.points.size(); ++i) {
-    if (!inlier[i]) continue;
-    const Vector2<Scalar> v = cam(problem.points[i].ground) - problem.points[i].image;
-    a.push_back(abs(v(0))), a.push_back(abs(v(1)));
-  }
-  if (a.empty()) return Scalar(0);
-  std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(a.size() / 2), a.end());
-  return a[a.size() / 2];
+  Scalar sum(0);
+  for (std::size_t i = 0; i < problem.points.size(); ++i)
+    if (inlier[i]) sum += (cam(problem.points[i].ground) - problem.points[i].image).squaredNorm();
+  return sum;
+}
+
+/// What the closed-form consensus says of an adjustment `report` of all points: how many points
+/// it keeps (`known` false when there is no consensus), and whether the adjustment was dragged
+/// away by the others: the points it keeps fit the adjustment with an RMS residual more than
+/// kDraggedFactor times the one of their own adjustment (from the consensus pose; each taken
+/// with its redundancy: Σv²/2k at the adjustment, Σv²/(2k − 6) in their own fit). A
+/// gross blunder pulls a least-squares fit away from every point, so that no test of its
+/// residuals may find it; an error common to all points (σ too small, a systematic error)
+/// spoils both fits alike.
+inline constexpr double kDraggedFactor = 3;
+struct ConsensusView {
+  bool known = false;
+  std::size_t agree = 0;
+  std::vector<bool> inlier;
+  bool dragged = false;
+};
+
+template <typename Scalar>
+ConsensusView consensus_view(const Problem<Scalar>& problem, const Report<Scalar>& report) {
+  ConsensusView view;
+  const auto cf = consensus_start(problem);
+  if (!cf) return view;
+  view.known = true;
+  view.inlier = cf->inlier;
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < view.inlier.size(); ++i)
+    if (view.inlier[i]) keep.push_back(i);
+  view.agree = keep.size();
+  if (keep.size() == problem.points.size() || keep.size() < 4 || !report.has_estimate())
+    return view;
+  Options<Scalar> o;
+  o.store_residuals = false;
+  o.store_history = false;
+  const Report<Scalar> own =
+      solve(subproblem(problem, keep), cf->best.pose.template cast<Scalar>(), o);
+  if (!own.usable()) return view;
+  // The scale of the inliers' residuals: in their own fit Σv²/(2k − u), u = 6 unknowns; at the
+  // adjustment of all points, which was not fitted to them alone, Σv²/(2k).
+  const Scalar k2 = Scalar(2 * keep.size());
+  const Scalar own_scale = sum_squared_residual(problem, view.inlier, own.estimate) / (k2 - 6);
+  const Scalar all_scale = sum_squared_residual(problem, view.inlier, report.estimate) / k2;
+  using std::sqrt;
+  view.dragged = sqrt(all_scale) > Scalar(kDraggedFactor) * sqrt(own_scale) &&
+                 sqrt(all_scale) > Scalar(1e-9) * problem.interior.f;
+  return view;
 }
 
 /// Without an a-priori σ (with one, poor_fit() judges the fit): whether the first adjustment of
-/// all points was dragged away by points the closed-form consensus rejects: the consensus leaves
-/// some points out, and the points it keeps fit the
-/// adjusted pose with a median |v| more than kDraggedFactor times the one they have at the
-/// consensus pose (over the inliers outside its triple, which it fits exactly; with or without
-/// an a-priori σ: a gross blunder pulls a least-squares fit
-/// away from every point, so that no test of its residuals may find it).
-inline constexpr double kDraggedFactor = 3;
+/// all points was dragged away by points the closed-form consensus rejects (consensus_view()).
 template <typename Scalar>
 bool dragged_by_outliers(const Problem<Scalar>& problem, const Report<Scalar>& report) {
-  if (!report.usable() || !report.relative_precision) return false;
-  const auto cf = consensus_start(problem);
-  if (!cf || std::find(cf->inlier.begin(), cf->inlier.end(), false) == cf->inlier.end())
-    return false;
-  std::vector<bool> judged = cf->inlier;  // the inliers outside the triple, fitted exactly
-  for (const std::size_t i : cf->best.triple) judged[i] = false;
-  const Scalar at_consensus = median_abs_residual(
-      problem, judged, ExteriorOrientation<Scalar>(cf->best.pose.template cast<Scalar>()));
-  const Scalar at_estimate = median_abs_residual(problem, judged, report.estimate);
-  return at_estimate > Scalar(kDraggedFactor) * at_consensus &&
-         at_estimate > Scalar(1e-9) * problem.interior.f;
+  return report.usable() && report.relative_precision && consensus_view(problem, report).dragged;
 }
 
 /// A usable first adjustment of all points whose fit the blunders spoilt: far worse than σ says
@@ -382,7 +407,7 @@ void robust_scale(Screening<Scalar>& s, const std::vector<Vector2<Scalar>>& resi
   std::vector<Scalar> a;
   a.reserve(2 * residuals.size());
   for (const auto& v : residuals) a.push_back(abs(v(0))), a.push_back(abs(v(1)));
-  if (a.empty()) return;
+  if (a.size() < 16) return;  // fewer than 8 points to judge the scale by: keep the 5 mm
   std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(a.size() / 2), a.end());
   const Scalar mad = Scalar(1.4826) * a[a.size() / 2];
   if (mad > Scalar(0)) s.problem.image_sigma.setConstant(mad);
@@ -573,40 +598,40 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
 /// The message of reject_spoilt_fit(): what is wrong with the fit, what the consensus says.
 template <typename Scalar>
 std::string spoilt_fit_message(const Problem<Scalar>& problem, const Options<Scalar>& options,
-                               const QualityOptions<Scalar>& qoptions,
-                               const Report<Scalar>& report) {
+                               const QualityOptions<Scalar>& qoptions, const Report<Scalar>& report,
+                               const ConsensusView& view) {
   const int r = report.precision.redundancy;
   std::string why =
       report.relative_precision
-          ? std::string(
-                "converged, but the points that agree with the closed-form consensus fit "
-                "this adjustment more than 3 times worse (median |v|) than the "
-                "consensus pose: other points dragged it away")
+          ? std::string("converged, but dragged away: ")
           : "converged, but vᵀPv = " + format_number(double(report.precision.vtpv)) +
                 " is more than " + format_number(double(options.fallback_vtpv_factor), "%g") +
                 " times the 99.9 % bound χ²(" + std::to_string(r) +
-                ") = " + format_number(stats::chi2_quantile(0.999, r), "%.4g") +
-                ": the data do not fit the model at their σ (σ̂0 = " +
-                format_number(std::sqrt(double(report.precision.sigma0_squared)), "%.3g") +
-                ": when every point's residuals are alike, σ is too small by that factor)";
-  const auto cf = consensus_start(problem);
-  if (!cf)
+                ") = " + format_number(stats::chi2_quantile(0.999, r), "%.4g") + " (σ̂0 = " +
+                format_number(std::sqrt(double(report.precision.sigma0_squared)), "%.3g") + ")";
+  if (!view.known)
     return why +
            ": gross blunders (--snooping, --robust) or a systematic error (check the units, "
            "swapped columns, f and the principal point)";
   const std::size_t n = problem.points.size();
+  why += (report.relative_precision ? "" : "; ") + std::string("the best pose from three points ") +
+         "agrees with " + std::to_string(view.agree) + " of " + std::to_string(n) + " points";
+  if (systematic(qoptions, n - view.agree, n)) return why + ": " + std::string(kSystematicAdvice);
+  if (!view.dragged)
+    return why +
+           ", and those fit their own adjustment about as badly: an error common to every "
+           "point — σ too small by about σ̂0 (give the measurements' real σ), a prior or "
+           "weighted ground control that is off, or a systematic error (the units, swapped "
+           "columns, f, the principal point)";
   std::string outside;
-  std::size_t agree = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    agree += cf->inlier[i] ? 1 : 0;
-    if (!cf->inlier[i] && outside.size() < 200)
-      outside += (outside.empty() ? "" : ", ") + problem.points[i].id;
-  }
-  why += "; the best pose from three points agrees with " + std::to_string(agree) + " of " +
-         std::to_string(n) + " points";
-  if (systematic(qoptions, n - agree, n)) return why + ": " + std::string(kSystematicAdvice);
+  std::size_t listed = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!view.inlier[i] && listed < 20)
+      outside += (outside.empty() ? "" : ", ") + problem.points[i].id, ++listed;
+  if (n - view.agree > listed) outside += ", … (" + std::to_string(n - view.agree) + " in all)";
   return why + " (outside it: " + outside +
-         "): gross blunders — check those points, or remove them with --snooping or --robust "
+         "), and those fit their own adjustment more than 3 times better (RMS) than this one: "
+         "gross blunders — check those points, or remove them with --snooping or --robust "
          "(library: data_snooping(), robust_adjustment())";
 }
 
@@ -615,8 +640,12 @@ std::string spoilt_fit_message(const Problem<Scalar>& problem, const Options<Sca
 template <typename Scalar>
 bool reject_spoilt_fit(const Problem<Scalar>& problem, const Options<Scalar>& options,
                        const QualityOptions<Scalar>& qoptions, Report<Scalar>& report) {
-  if (!report.usable() || !detail::fit_spoilt(problem, options, report)) return false;
-  report.message = detail::spoilt_fit_message(problem, options, qoptions, report);
+  if (!report.usable()) return false;
+  // With σ a fit far worse than σ says; without one only a dragged fit can be seen.
+  if (!report.relative_precision && !detail::poor_fit(options, report)) return false;
+  const detail::ConsensusView view = detail::consensus_view(problem, report);
+  if (report.relative_precision && !view.dragged) return false;
+  report.message = detail::spoilt_fit_message(problem, options, qoptions, report, view);
   report.status = Status::poor_fit;
   return true;
 }
