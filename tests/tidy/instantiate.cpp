@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
   const auto q = resection::assess(pb, r);
   const auto snoop = resection::data_snooping(pb, approx);
   const auto robust = resection::robust_adjustment(pb, approx);
+  auto spoilt = r;
+  const bool poor = resection::reject_spoilt_fit(pb, resection::Options<double>(),
+                                                 resection::QualityOptions<double>(), spoilt);
   const auto compact = resection::solve_compact(pb, approx);
   const auto batch = resection::solve_batch(
       std::vector<resection::Problem<double>>{pb, pb},
@@ -68,7 +71,7 @@ int main(int argc, char** argv) {
                            resection::quaternion_of(r.estimate).w() > 0;
   const auto cv =
       resection::from_opencv(resection::OpenCvCamera{4000, 4000, 2000, 1500}, 4000, 3000, 0.006);
-  const bool ok = r.usable() && r0.usable() && q.computed && snoop.report.usable() &&
+  const bool ok = r.usable() && !poor && r0.usable() && q.computed && snoop.report.usable() &&
                   robust.report.usable() && compact.usable() && batch[1].usable() && sim.ok() &&
                   cf.ok && cv.interior.f > 0 && conventions;
   std::printf("%s: X0 = %.4f m\n", ok ? "ok" : "FAILED", r.estimate.position.x());

@@ -62,7 +62,7 @@ Vector3<Scalar> ambiguous_plane(const Problem<Scalar>& problem, const PointScan<
                     l(2) < options.mirror_relief * options.mirror_relief * l(0) &&
                     l(1) >= Scalar(kNearLine * kNearLine) * l(0);
   if (!flat) return Vector3<Scalar>::Zero();
-  const Vector3<Scalar> n = eigenvector(scan.scatter, l(2));
+  Vector3<Scalar> n = eigenvector(scan.scatter, l(2));  // returned: not const
   const Vector3<Scalar> v = (scan.centroid - eo.position).normalized();
   if (!(abs(v.dot(n)) <= cos(options.mirror_min_tilt))) return Vector3<Scalar>::Zero();
   if (!(bundle_half_angle(problem, problem.interior) < options.mirror_max_bundle))
