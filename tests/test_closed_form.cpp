@@ -12,6 +12,7 @@
 #include <resection/statistics.hpp>
 
 #include "support/exercise.hpp"
+#include "support/sanitizer.hpp"
 #include "support/scenes.hpp"
 
 using resection::deg_to_rad;
@@ -325,7 +326,9 @@ testdata::Scene planar_oblique(std::mt19937& rng, int n, double sigma) {
   return s;
 }
 
-// An independent least-squares solver for the test: Levenberg–Marquardt with central
+// An independent least-squares solver for the test (damped: started at the mirror pose, which
+// is right only to first order, the undamped Gauss–Newton of support/reference_solver.hpp may
+// diverge): Levenberg–Marquardt with central
 // differences on the collinearity equations written here from the elementary rotations
 // (M = R(κ)·R(φ)·R(ω) multiplied out by Eigen, not the library's expanded matrix), the position
 // reduced to the centroid. Returns vᵀPv at its minimum and the pose in *out.
@@ -399,7 +402,7 @@ TEST_CASE("planar oblique scenes: the least-squares optimum every time, the mirr
   std::mt19937 rng(2026);
   const double sigmas[] = {0.005, 0.05, 0.15};
   int missed = 0, unlisted = 0, total = 0, other_minima = 0;
-  for (int t = 0; t < 3000; ++t) {
+  for (int t = 0; t < 3000 / testdata::kSceneShare; ++t) {
     const int n = 4 + int(rng() % 47);
     const auto s = planar_oblique(rng, n, sigmas[t % 3]);
     const auto r = resection::solve(s.problem);
@@ -467,5 +470,6 @@ TEST_CASE("planar oblique scenes: the least-squares optimum every time, the mirr
               << other_minima << " other minima worth listing were not listed");
   CHECK(missed == 0);
   CHECK(unlisted == 0);
-  CHECK(other_minima >= 50);  // the ambiguity is what these scenes test (75 with seed 2026)
+  // the ambiguity is what these scenes test (75 with seed 2026 in 3000)
+  CHECK(other_minima >= 50 / testdata::kSceneShare);
 }

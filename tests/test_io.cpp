@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/exercise.hpp"
+#include "support/sanitizer.hpp"
 #include "support/scenes.hpp"
 
 using resection::parse_observations;
@@ -597,7 +598,7 @@ TEST_CASE("a user's mistake of units or columns never ends in a usable answer",
   std::mt19937 rng(1717);
   const char* mistakes[] = {"EN", "xy", "f_um", "f_px", "pixel_um"};
   int clean_ok = 0, scenes = 0;
-  for (int t = 0; t < 300; ++t) {
+  for (int t = 0; t < 300 / testdata::kSceneShare; ++t) {
     const int kind = t % 3;
     const UserScene s = user_scene(kind, rng);
     ++scenes;

@@ -17,14 +17,7 @@
 
 // AddressSanitizer brings its own operator new; the counting one is for the plain builds (the
 // release preset), where it replaces the global one for the whole executable.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define RESECTION_TEST_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define RESECTION_TEST_ASAN 1
-#endif
+#include "support/sanitizer.hpp"
 
 #ifndef RESECTION_TEST_ASAN
 namespace {

@@ -1,0 +1,22 @@
+#pragma once
+// RESECTION_TEST_ASAN is defined when the tests are built with AddressSanitizer (the asan
+// preset): the counting operator new of test_no_malloc.cpp stays out of those builds, and the
+// seeded property tests run a twentieth of their scenes there (kSceneShare), the whole set running in
+// the release build of the same CI.
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RESECTION_TEST_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define RESECTION_TEST_ASAN 1
+#endif
+
+namespace testdata {
+#ifdef RESECTION_TEST_ASAN
+inline constexpr int kSceneShare = 20;
+#else
+inline constexpr int kSceneShare = 1;
+#endif
+}  // namespace testdata
