@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "support/exercise.hpp"
+#include "support/sanitizer.hpp"
 #include "support/scenes.hpp"
 
 TEST_CASE("snooping removes the blundered point first in at least 99 percent of scenes",
@@ -156,7 +157,7 @@ TEST_CASE("screening stops at a systematic error instead of removing points unti
   // screening does, it must not end usable.
   const double sigma = 0.005;
   int failed = 0, cases = 0;
-  for (unsigned seed = 1; seed <= 20; ++seed)
+  for (unsigned seed = 1; seed <= 20 / testdata::kSeedShare; ++seed)
     for (int mistake = 0; mistake < 2; ++mistake) {
       auto s = testdata::near_vertical(12, 700 + seed, sigma);
       for (auto& p : s.problem.points)

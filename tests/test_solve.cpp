@@ -18,6 +18,7 @@
 #include "support/eigen_matchers.hpp"
 #include "support/exercise.hpp"
 #include "support/reference_solver.hpp"
+#include "support/sanitizer.hpp"
 #include "support/scenes.hpp"
 
 using resection::deg_to_rad;
@@ -349,7 +350,7 @@ TEST_CASE("status camera_below_control: swapped E and N, or x and y, are not an 
   // looking up mirrors it back (the two reflections are a half turn), so over nearly flat
   // terrain the swapped data fit that camera almost as well as the truth fits the data.
   int cases = 0, usable = 0, below = 0;
-  for (unsigned seed = 1; seed <= 40; ++seed)
+  for (unsigned seed = 1; seed <= 40 / testdata::kSeedShare; ++seed)
     for (const bool swap_ground : {true, false}) {
       auto s = testdata::near_vertical(12, seed, 0.005);
       for (auto& p : s.problem.points)

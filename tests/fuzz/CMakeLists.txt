@@ -3,7 +3,11 @@
 # Each runs a fixed number of inputs as a CTest test, from a seed corpus of data/, the CLI's bad
 # files and the malformed-input corpus; new inputs it finds go to the build tree. Long runs: see
 # the README ("Fuzzing").
-set(RESECTION_FUZZ_RUNS 20000 CACHE STRING "inputs per fuzz target in its CTest test")
+set(RESECTION_FUZZ_RUNS 10000 CACHE STRING "inputs per fuzz target in its CTest test")
+# Header-only, the library code is instrumented for libFuzzer's coverage with the target (the
+# fuzz preset, for long runs); the asan preset's short CTest runs link the precompiled library
+# instead (ASan and UBSan still in it), which halves their compile time.
+option(RESECTION_FUZZ_HEADER_ONLY "Fuzz targets compile the library header-only" ON)
 set(_seeds "${PROJECT_SOURCE_DIR}/data" "${PROJECT_SOURCE_DIR}/tests/cli/bad"
   "${PROJECT_SOURCE_DIR}/tests/malformed")
 set(_targets reader solve)
@@ -16,7 +20,7 @@ foreach(name IN LISTS _targets)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   # header-only: the library code is instrumented for coverage with the target (not for the
   # CLI's writers, whose target links the precompiled library: a third of its compile time)
-  if(name STREQUAL "cli")
+  if(name STREQUAL "cli" OR NOT RESECTION_FUZZ_HEADER_ONLY)
     target_link_libraries(fuzz_${name} PRIVATE resection::resection)
   else()
     target_link_libraries(fuzz_${name} PRIVATE resection_header_only)

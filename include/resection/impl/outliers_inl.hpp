@@ -212,10 +212,10 @@ Scalar sum_squared_residual(const Problem<Scalar>& problem, const std::vector<bo
 /// spoils both fits alike.
 inline constexpr double kDraggedFactor = 3;
 struct ConsensusView {
-  bool known = false;
-  std::size_t agree = 0;
-  std::vector<bool> inlier;
-  bool dragged = false;
+  bool known = false;        ///< there is a consensus (consensus_start())
+  std::size_t agree = 0;     ///< the points it keeps
+  std::vector<bool> inlier;  ///< per point, kept
+  bool dragged = false;      ///< the adjustment was dragged away by the others
 };
 
 template <typename Scalar>
@@ -265,10 +265,10 @@ bool fit_spoilt(const Problem<Scalar>& problem, const Options<Scalar>& options,
          dragged_by_outliers(problem, report);
 }
 
-/// After a failed first adjustment: the points that disagree with the closed-form consensus
-/// (at most max_removed of them) removed into s.rejected, and *start set to the consensus
-/// pose; false when there is no consensus to go by (consensus_start()), no point outside it, or
-/// too many.
+/// After a failed or spoilt first adjustment: the points that disagree with the closed-form
+/// consensus (at most max_removed of them) removed into s.rejected, and *start set to the
+/// consensus pose; false when there is no consensus to go by (consensus_start()), no point
+/// outside it, or too many.
 template <typename Scalar>
 bool remove_consensus_outliers(const Problem<Scalar>& problem, const QualityOptions<Scalar>& q,
                                Screening<Scalar>& s, ExteriorOrientation<Scalar>* start) {
