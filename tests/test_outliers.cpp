@@ -57,6 +57,35 @@ TEST_CASE("snooping reports what it removed and leaves a clean adjustment", "[ou
   CHECK(clean.message.find("nothing removed") != std::string::npos);
 }
 
+TEST_CASE("a screening reports where its first adjustment started", "[outliers]") {
+  // The rounds after the first start from the previous round's estimate; the final report must
+  // still say where the screening started: the caller's approximation, or the closed-form start
+  // (the same start a plain solve() of all points takes).
+  auto problem = testdata::exercise_problem();
+  problem.points[2].image(0) = -11.803;
+  const auto given = testdata::exercise_approximation();
+  const resection::Screening<double> from_given[] = {
+      resection::data_snooping(problem, given),
+      resection::robust_adjustment(problem, given, resection::Options<double>(), {}, {})};
+  for (const auto& sc : from_given) {
+    REQUIRE(sc.report.usable());
+    REQUIRE(sc.rounds > 1);
+    CHECK(sc.report.approximation_source == resection::ApproximationSource::given);
+    CHECK(sc.report.approximation.to_vector() == given.to_vector());
+  }
+  const auto plain = resection::solve(problem);
+  REQUIRE(plain.approximation_source == resection::ApproximationSource::closed_form);
+  const resection::Screening<double> from_closed_form[] = {
+      resection::data_snooping(problem),
+      resection::robust_adjustment(problem, resection::Options<double>(), {}, {})};
+  for (const auto& sc : from_closed_form) {
+    REQUIRE(sc.report.usable());
+    REQUIRE(sc.rounds > 1);
+    CHECK(sc.report.approximation_source == resection::ApproximationSource::closed_form);
+    CHECK(sc.report.approximation.to_vector() == plain.approximation.to_vector());
+  }
+}
+
 TEST_CASE("snooping removes the same points when the quality records are not stored",
           "[outliers]") {
   // Two blunders among 20 points: two rounds remove them, a third finds nothing; the rounds'

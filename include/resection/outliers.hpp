@@ -62,8 +62,10 @@ template <typename Scalar = double>
 struct Screening {
   Problem<Scalar> problem;        ///< the points of the final adjustment (weights back to 1)
   std::vector<std::size_t> kept;  ///< for each point of `problem`, its index in the input
-  Report<Scalar> report;          ///< the final plain adjustment of `problem`
-  Quality<Scalar> quality;        ///< its quality control
+  /// The final plain adjustment of `problem`; its approximation and approximation_source are
+  /// those of the first adjustment (of all points): where the screening started.
+  Report<Scalar> report;
+  Quality<Scalar> quality;                  ///< its quality control
   std::vector<Rejection<Scalar>> rejected;  ///< in the order removed
   /// Robust estimation: the final IRLS weight factor of every input point (input order);
   /// data snooping: 1 for kept points, 0 for removed ones.

@@ -112,6 +112,12 @@ resection_cli_test(poor_fit_no_sigma EXIT 1 ARGS "${_scr}/blunder_20mm_no_sigma.
   STDOUT "Status: poor_fit: converged, but dragged away: .*agrees with 11 of 12 points \\(outside it: P1\\)")
 resection_cli_test(poor_fit_no_sigma_snooping EXIT 0 ARGS --snooping "${_scr}/blunder_20mm_no_sigma.txt"
   STDOUT "X0 = +138[0-9]\\.[0-9]+ m.*removed point P1")
+# A screening reports where it started (its later rounds start from the previous round).
+resection_cli_test(snooping_true_start EXIT 0 ARGS --snooping "${_scr}/blunder_20mm_no_sigma.txt"
+  STDOUT "approximation                 closed-form start \\(P3P \\+ RANSAC\\), none given")
+resection_cli_test(snooping_true_start_json EXIT 0 ARGS --json --snooping
+  "${_scr}/blunder_20mm_no_sigma.txt"
+  STDOUT "\"approximation\": null,\n *\"approximation_source\": \"closed_form\"")
 resection_cli_test(poor_fit_json EXIT 1 ARGS --json --csv "${CMAKE_CURRENT_BINARY_DIR}/poor_fit.csv"
   --plot "${CMAKE_CURRENT_BINARY_DIR}/poor_fit.svg" "${_scr}/facade_swapped_en.txt"
   STDOUT "\"status\": \"poor_fit\",.*\"usable\": false,.*\"eop\": {.*\"points\": \\[.*\\]\n}\n")

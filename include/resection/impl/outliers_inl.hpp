@@ -55,6 +55,23 @@ Report<Scalar> solve_from(const Problem<Scalar>& problem,
   }
 }
 
+/// s.report becomes the adjustment of `s.problem` from *approximation (or the closed-form start
+/// when null), and s.rounds counts it. After the first round the report keeps the first round's
+/// approximation and approximation_source: a screening reports where it started, not the
+/// previous round's estimate it went on from.
+template <typename Scalar>
+void next_round(Screening<Scalar>& s, const ExteriorOrientation<Scalar>* approximation,
+                const Options<Scalar>& options) {
+  const bool first = s.rounds == 0;
+  const ExteriorOrientation<Scalar> start = s.report.approximation;
+  const ApproximationSource source = s.report.approximation_source;
+  s.report = solve_from(s.problem, approximation, options);
+  ++s.rounds;
+  if (first) return;
+  s.report.approximation = start;
+  s.report.approximation_source = source;
+}
+
 /// Adjusts and assesses `s.problem`, from *approximation (or the closed-form start when null);
 /// false when unusable.
 template <typename Scalar>
@@ -62,8 +79,7 @@ bool adjust(Screening<Scalar>& s, const ExteriorOrientation<Scalar>* approximati
             const Options<Scalar>& options, const QualityOptions<Scalar>& qoptions) {
   Options<Scalar> o = options;
   o.store_residuals = true;
-  s.report = solve_from(s.problem, approximation, o);
-  ++s.rounds;
+  next_round(s, approximation, o);
   s.quality = assess(s.problem, s.report, qoptions);
   return s.report.usable();
 }
@@ -386,8 +402,7 @@ struct RobustRun {
 
   /// One weighted adjustment of s.problem; the next one starts from its estimate.
   bool weighted() {
-    s.report = solve_from(s.problem, start, options);
-    ++s.rounds;
+    next_round(s, start, options);
     if (s.report.usable()) {
       previous = s.report.estimate;
       start = &previous;
