@@ -45,7 +45,8 @@ inline void write_csv_rows(std::ostream& os, const std::string& image,
   const auto& r = sc.report;
   const auto& q = sc.quality;
   const PointRecords records(data, out);
-  const bool ok = r.usable();
+  // v of a converged estimate, usable or not (the status says whether to use it)
+  const bool has_v = r.has_estimate();
   const auto idx = final_index(out, pb.points.size());
   const resection::Collinearity<double> cam(r.estimate, r.interior);
   auto num = [](double v) {  // CSV: always a decimal point
@@ -67,9 +68,9 @@ inline void write_csv_rows(std::ostream& os, const std::string& image,
     const std::size_t k = std::size_t(idx[i]);
     const bool kept = idx[i] >= 0;
     Eigen::Vector2d v = Eigen::Vector2d::Constant(std::nan(""));
-    if (ok && kept && k < r.residuals.size())
+    if (has_v && kept && k < r.residuals.size())
       v = r.residuals[k];
-    else if (ok)
+    else if (has_v)
       v = cam(pt.ground) - pt.image;
     os << name << ',' << csv_field(pt.id) << ',' << num(pt.image(0)) << ',' << num(pt.image(1))
        << ',' << num(v(0)) << ',' << num(v(1));

@@ -396,6 +396,7 @@ class PointsJson {
         out_(out),
         r_(out.screening.report),
         ok_(r_.usable()),
+        has_v_(r_.has_estimate()),
         idx_(final_index(out, data.problem.points.size())),
         records_(data, out),
         cam_(r_.estimate, r_.interior),
@@ -450,7 +451,7 @@ class PointsJson {
       const Eigen::Vector2d c = data_.pixels->pixel(pt.image);
       sink.number("col", c(0));
       sink.number("row", c(1));
-      const bool has_v = ok_ && (!kept || k < r_.residuals.size());
+      const bool has_v = has_v_ && (!kept || k < r_.residuals.size());
       if (has_v) {
         const Eigen::Vector2d px = data_.pixels->pixel_difference(
             kept ? r_.residuals[k] : Eigen::Vector2d(cam_(pt.ground) - pt.image));
@@ -479,16 +480,17 @@ class PointsJson {
   }
 
   /// v = F(Xa) − Lb and the adjusted photo coordinates; for a removed point its misclosure
-  /// against the final orientation.
+  /// against the final orientation. Also of a converged estimate that is not usable: its
+  /// residuals show why (the status says not to use them).
   template <class Sink>
   void add_residuals(Sink& sink, std::size_t i, bool kept, std::size_t k) const {
-    if (ok_ && kept && k < r_.residuals.size()) {
+    if (has_v_ && kept && k < r_.residuals.size()) {
       const auto adjusted = r_.adjusted_observation(final_problem_of(data_, out_), k);
       sink.number("vx", r_.residuals[k](0));
       sink.number("vy", r_.residuals[k](1));
       sink.number("x_adjusted", adjusted(0));
       sink.number("y_adjusted", adjusted(1));
-    } else if (ok_) {
+    } else if (has_v_) {
       const auto& pt = data_.problem.points[i];
       const Eigen::Vector2d v = cam_(pt.ground) - pt.image;
       sink.number("vx", v(0));
@@ -536,6 +538,7 @@ class PointsJson {
   const Outcome& out_;
   const resection::Report<double>& r_;
   bool ok_;
+  bool has_v_;  ///< a converged estimate (usable or not): its residuals are reported
   FinalIndex idx_;
   PointRecords records_;
   resection::Collinearity<double> cam_;

@@ -594,6 +594,8 @@ inline void print_text_report(std::ostream& os, const std::string& name,
         "status, not to be used\n");
     print_orientation(os, data, r);
     print_precision(os, r);
+    if (r.residuals.size() == final_problem_of(data, out).points.size())
+      print_residuals(os, data, out);
     return;
   }
   print_orientation(os, data, r);

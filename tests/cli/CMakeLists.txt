@@ -120,7 +120,10 @@ resection_cli_test(snooping_true_start_json EXIT 0 ARGS --json --snooping
   STDOUT "\"approximation\": null,\n *\"approximation_source\": \"closed_form\"")
 resection_cli_test(poor_fit_json EXIT 1 ARGS --json --csv "${CMAKE_CURRENT_BINARY_DIR}/poor_fit.csv"
   --plot "${CMAKE_CURRENT_BINARY_DIR}/poor_fit.svg" "${_scr}/facade_swapped_en.txt"
-  STDOUT "\"status\": \"poor_fit\",.*\"usable\": false,.*\"eop\": {.*\"points\": \\[.*\\]\n}\n")
+  STDOUT "\"status\": \"poor_fit\",.*\"usable\": false,.*\"eop\": {.*\"points\": \\[.*\"vx\": -?[0-9].*\"w_x\": null.*\\]\n}\n")
+# Its residuals show why: in the text report too, under the warning not to use the numbers.
+resection_cli_test(poor_fit_residuals EXIT 1 ARGS "${_scr}/ground_blunder_huber.txt"
+  STDOUT "NOT USABLE.*Residuals v = F\\(Xa\\) − Lb.*\n  P2 +-2\\.540 +-15\\.871 +-?[0-9]+\\.[0-9][0-9][0-9][0-9] ")
 # screening_failed in every output format (the JSON, CSV and plot writers once crashed on it).
 resection_cli_test(snooping_limit_json EXIT 1 ARGS --json --snooping "${_cli}/blunder_no_sigma.txt"
   STDOUT "\"status\": \"screening_failed\".*\"usable\": false")
