@@ -557,14 +557,18 @@ UserScene user_scene(int kind, std::mt19937& rng) {
 }
 
 // The scene as a file, with a user's mistake: "EN" (E and N swapped), "xy" (x and y swapped),
-// "f_um" (f in µm), "f_px" (f in pixels of 5 µm), "pixel_um" (a pixel file with its pixel size
-// in µm), or "" (none).
-std::string user_file(const UserScene& s, const std::string& mistake) {
+// "f_um" (f in µm), "f_cm" (f in cm), "f_px" (f in pixels of 5 µm), "pixel_um" (a pixel file
+// with its pixel size in µm), or "" (none); with `sigma` (the measurements' 5 µm) or without.
+std::string user_file(const UserScene& s, const std::string& mistake, bool sigma) {
   const bool pixels = mistake == "pixel_um";
   std::ostringstream out;
   out.precision(10);
-  const double f = mistake == "f_um" ? s.f * 1000 : mistake == "f_px" ? s.f / 0.005 : s.f;
-  out << "f " << f << "\nsigma " << (pixels ? 1 : 0.005) << "\n";
+  const double f = mistake == "f_um"   ? s.f * 1000
+                   : mistake == "f_cm" ? s.f / 10
+                   : mistake == "f_px" ? s.f / 0.005
+                                       : s.f;
+  out << "f " << f << "\n";
+  if (sigma) out << "sigma " << (pixels ? 1 : 0.005) << "\n";
   if (pixels) out << "image 8000 6000 5\n";  // 8000 × 6000 px of 5 µm, written as 5 (mm)
   for (std::size_t i = 0; i < s.rows.size(); ++i) {
     auto r = s.rows[i];
@@ -595,20 +599,25 @@ int plain_exit(const std::string& text) {
 
 TEST_CASE("a user's mistake of units or columns never ends in a usable answer",
           "[io][plausibility][monte_carlo]") {
+  // With `sigma` a mistake fits far worse than σ says; without it no test can say so, and the
+  // plausibility of the field of view, of the camera's place and of the fit's scale must.
   std::mt19937 rng(1717);
-  const char* mistakes[] = {"EN", "xy", "f_um", "f_px", "pixel_um"};
+  const char* mistakes[] = {"EN", "xy", "f_um", "f_cm", "f_px", "pixel_um"};
   int clean_ok = 0, scenes = 0;
   // 300 scenes; under ASan 5 (each swapped file runs the closed-form start's every triple)
   const int count = testdata::kSceneShare > 1 ? 5 : 300;
   for (int t = 0; t < count; ++t) {
     const int kind = t % 3;
     const UserScene s = user_scene(kind, rng);
-    ++scenes;
-    clean_ok += plain_exit(user_file(s, "")) == 0;
-    for (const char* m : mistakes) {
-      const int code = plain_exit(user_file(s, m));
-      INFO("scene " << t << " (kind " << kind << ", n " << s.rows.size() << "), mistake " << m);
-      CHECK(code != 0);
+    for (const bool sigma : {true, false}) {
+      ++scenes;
+      clean_ok += plain_exit(user_file(s, "", sigma)) == 0;
+      for (const char* m : mistakes) {
+        const int code = plain_exit(user_file(s, m, sigma));
+        INFO("scene " << t << " (kind " << kind << ", n " << s.rows.size() << "), mistake " << m
+                      << (sigma ? "" : ", no sigma"));
+        CHECK(code != 0);
+      }
     }
   }
   // the same scenes without the mistake are answered

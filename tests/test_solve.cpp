@@ -417,6 +417,63 @@ TEST_CASE("an upward-looking camera is allowed when the options say so", "[solve
              Catch::Matchers::WithinAbs(resection::wrap_angle(truth.omega), 1e-9));
 }
 
+namespace {
+// 12 exact photo points of `eo` (f = 153 mm, rays within ±40 mm × ±30 mm of the principal
+// point), each on the plane through P with normal n (metres, ground frame).
+resection::Problem<double> field_on_plane(const resection::ExteriorOrientation<double>& eo,
+                                          const Eigen::Vector3d& P, const Eigen::Vector3d& n) {
+  resection::Problem<double> pb;
+  pb.interior.f = 153;
+  const Eigen::Matrix3d M = resection::rotation_matrix(eo.omega, eo.phi, eo.kappa);
+  for (int i = 0; i < 12; ++i) {
+    resection::ControlPoint<double> c;
+    c.id = std::to_string(i + 1);
+    const Eigen::Vector3d ray =
+        M.transpose() * Eigen::Vector3d(40.0 * (i % 4 - 1.5) / 1.5, 30.0 * (i / 4 - 1), -153);
+    c.ground = eo.position + ((P - eo.position).dot(n) / ray.dot(n)) * ray;
+    c.image = resection::project(eo, pb.interior, c.ground);
+    pb.points.push_back(c);
+  }
+  return pb;
+}
+}  // namespace
+
+TEST_CASE("a camera below a flat field, looking up at its underside, is camera_below_control",
+          "[solve][status]") {
+  // The mirror pose of swapped columns over terrain can look up less than 45°: a camera 50 m
+  // below a horizontal field, looking up 30° (ω = 120°), is refused all the same.
+  resection::ExteriorOrientation<double> under;
+  under.position << 100, 200, -50;
+  under.omega = resection::deg_to_rad(120.0);
+  const auto ceiling = field_on_plane(under, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d::UnitZ());
+  const auto refused = resection::solve(ceiling, under);
+  INFO(refused.message);
+  CHECK(refused.status == Status::camera_below_control);
+  CHECK(refused.message.find("looking up at the underside of their nearly horizontal field") !=
+        std::string::npos);
+  // A hillside sloping up 30° away from a camera in the valley, below all its points and
+  // looking up 15°: the camera is on the side the slope faces, a terrestrial photo: accepted.
+  resection::ExteriorOrientation<double> valley;
+  valley.position << 0, 0, 1.6;
+  valley.omega = resection::deg_to_rad(105.0);
+  const Eigen::Vector3d axis =
+      -resection::rotation_matrix(valley.omega, valley.phi, valley.kappa).row(2).transpose();
+  const Eigen::Vector3d ahead = Eigen::Vector3d(axis.x(), axis.y(), 0).normalized();
+  const double slope = resection::deg_to_rad(30.0);
+  const Eigen::Vector3d normal =
+      -std::sin(slope) * ahead + std::cos(slope) * Eigen::Vector3d::UnitZ();
+  const auto hill =
+      field_on_plane(valley, valley.position + 200 * ahead + Eigen::Vector3d(0, 0, 10), normal);
+  double lowest = 1e9;
+  for (const auto& c : hill.points) lowest = std::min(lowest, c.ground.z());
+  REQUIRE(lowest > valley.position.z());  // the camera is below every point
+  const auto accepted = resection::solve(hill, valley);
+  INFO(accepted.message);
+  CHECK(accepted.status == Status::converged);
+  CHECK_THAT(testdata::dense(accepted.estimate.position),
+             testdata::IsApprox(valley.position, 1e-6));
+}
+
 TEST_CASE("point_behind_camera names the first point behind, wherever it lies in the pass",
           "[solve][status]") {
   // The last pass over the points takes them two at a time: the first point behind may be the

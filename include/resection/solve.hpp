@@ -50,8 +50,9 @@ enum class Status {
   /// angles are singular there (the attitude is not, but these angles cannot express it)
   gimbal_lock,
   /// converged with the projection centre below every control point (Z0 < min Z) and the
-  /// optical axis more than 45° above the horizon (cos ω·cos φ < −sin 45°): with Z the height,
-  /// as in an aerial or terrestrial survey, that is the mirror image of the true pose, which
+  /// optical axis more than 45° above the horizon (cos ω·cos φ < −sin 45°), or above it at
+  /// all towards the underside of a nearly horizontal field of points: with Z the height, as
+  /// in an aerial or terrestrial survey, that is the mirror image of the true pose, which
   /// swapped E and N (or x and y) columns produce; see Options::allow_upward_view
   camera_below_control,
   /// data snooping or robust estimation stopped: most points disagree with the closed-form
@@ -61,8 +62,9 @@ enum class Status {
   screening_failed,
   /// converged, but the plain adjustment fits far worse than σ says (vᵀPv above
   /// Options::fallback_vtpv_factor times χ²(r; 0.999)) or, without an a-priori σ, was dragged
-  /// away by points the closed-form consensus rejects: gross blunders or a systematic error
-  /// (reject_spoilt_fit(), outliers.hpp)
+  /// away by points the closed-form consensus rejects or fits worse than any photo is measured
+  /// (Options::max_relative_sigma0): gross blunders or a systematic error (reject_spoilt_fit(),
+  /// outliers.hpp)
   poor_fit,
 };
 
@@ -144,7 +146,8 @@ struct Options {
   /// names the cause instead of blaming the control points.
   Scalar gimbal_lock_tolerance = Scalar(0.01);
   /// false: a converged camera below every control point looking up more than 45° above the
-  /// horizon is camera_below_control (not usable). true for upward-looking work (a ceiling, the
+  /// horizon, or up at the underside of a nearly horizontal field of points, is
+  /// camera_below_control (not usable). true for upward-looking work (a ceiling, the
   /// underside of a bridge) or a ground frame whose Z axis is not the height (e.g. a
   /// computer-vision reconstruction).
   bool allow_upward_view = false;
@@ -165,6 +168,13 @@ struct Options {
   /// approximation fails, or ends with vᵀPv > fallback_vtpv_factor·χ²(r; 0.999).
   bool closed_form_fallback = true;
   Scalar fallback_vtpv_factor = Scalar(4);
+  /// Without an a-priori σ (unit weights: relative precision) no test can call a fit poor, but
+  /// no photo is measured so badly that σ̂0 (then the scale of the photo residuals, in mm) is
+  /// more than this share of the photo's extent (the largest distance of a control point from
+  /// the principal point): careful measurements are 0.01–0.1 % of it, coarse textbook data
+  /// 0.3 %. Such a fit is a systematic error (f or the coordinates in the wrong unit, swapped
+  /// columns), and reject_spoilt_fit() makes it poor_fit; a file that means it gives its σ.
+  Scalar max_relative_sigma0 = Scalar(0.005);
   /// RANSAC and P3P settings of the closed-form start.
   ClosedFormOptions closed_form;
   /// Without an approximation and with at most this many points, adjust from every distinct

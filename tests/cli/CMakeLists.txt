@@ -112,6 +112,13 @@ resection_cli_test(poor_fit_no_sigma EXIT 1 ARGS "${_scr}/blunder_20mm_no_sigma.
   STDOUT "Status: poor_fit: converged, but dragged away: .*agrees with 11 of 12 points \\(outside it: P1\\)")
 resection_cli_test(poor_fit_no_sigma_snooping EXIT 0 ARGS --snooping "${_scr}/blunder_20mm_no_sigma.txt"
   STDOUT "X0 = +138[0-9]\\.[0-9]+ m.*removed point P1")
+# Without sigma no test can call a fit poor, but no photo is measured so badly that the photo
+# residuals are a quarter of its size: f in cm is poor_fit, and no screening makes it an answer.
+resection_cli_test(poor_fit_f_in_cm_no_sigma EXIT 1 ARGS "${_scr}/f_in_cm_no_sigma.txt"
+  STDOUT "Status: poor_fit: converged, but σ̂0 = [0-9.]+ mm \\(no σ given: the scale of the photo residuals\\) is [0-9]+ % of the photo's extent .*: no photo is measured that poorly.*a systematic error .*NOT USABLE")
+resection_cli_test(poor_fit_f_in_cm_no_sigma_snooping EXIT 1 ARGS --snooping
+  "${_scr}/f_in_cm_no_sigma.txt"
+  STDERR "screening_failed: the final adjustment of 12 points converged, but σ̂0 = .*a systematic error, not blunders")
 # A screening reports where it started (its later rounds start from the previous round).
 resection_cli_test(snooping_true_start EXIT 0 ARGS --snooping "${_scr}/blunder_20mm_no_sigma.txt"
   STDOUT "approximation                 closed-form start \\(P3P \\+ RANSAC\\), none given")

@@ -89,7 +89,7 @@ case("fov_pixels_without_image.txt",
                                         float(r.split()[2]) * 100, b" ".join(r.split()[3:]))
                   for r in ROWS]), 10,
      "point 6 is 10427.8 mm from the principal point with f = 153.01 mm: a half field of "
-     "view of 89.2.+over 85.*pixel coordinates without an `image")
+     "view of 89.2.+over 75.*pixel coordinates without an `image")
 # f in µm (153010) with photo coordinates in mm: the exercise's points are 58.0, 60.5, 60.7, 79.5,
 # 87.9, 90.0 and 104.3 mm from the principal point; three quarters of them (the sixth, point 2:
 # √(76.097² + 48.110²) = 90.0296 mm) are seen within atan(90.0296/153010) = 0.0337° of the axis; and

@@ -166,28 +166,61 @@ void mark_gimbal_lock(const Options<Scalar>& options, Report<Scalar>& report) {
       "far from ±90°";
 }
 
-/// A converged adjustment whose projection centre is below every control point (Z0 < min Z)
-/// and whose optical axis points up steeply, more than 45° above the horizon, becomes
-/// camera_below_control, unless Options::allow_upward_view. The optical axis, the ground
-/// direction that images at the principal point in front of the camera, is −m₃ (the third
-/// row of M = R(κ)R(φ)R(ω)); its Z component is −m₃₃ = −cos ω·cos φ, the sine of its
-/// elevation. (A terrestrial photo of a facade from the street, below its points and tilted up
-/// a little, is not refused; the mirror pose of swapped columns looks nearly straight up.)
+/// Whether the ground points are a nearly horizontal field seen from beneath by a camera at C:
+/// their relief √(λ3/λ1) under kUndersideRelief, the normal of their plane (the eigenvector of
+/// λ3, weak_geometry.hpp) within 45° of the vertical, and C on its lower side. (A hillside
+/// photographed from the valley below is seen from the side its normal points to.)
+inline constexpr double kUndersideRelief = 0.2;
+template <typename Scalar>
+bool seen_from_beneath(const Problem<Scalar>& problem, const Vector3<Scalar>& C) {
+  GeometryFigures<Scalar> g;
+  measure_spread(problem, g);
+  const Vector3<Scalar> up = g.normal.z() < Scalar(0) ? Vector3<Scalar>(-g.normal) : g.normal;
+  if (!(g.relief < Scalar(kUndersideRelief)) || !(up.z() > Scalar(0.70710678118654752)))
+    return false;
+  const Vector3<Scalar> origin = problem.points.front().ground;
+  Vector3<Scalar> mean = Vector3<Scalar>::Zero();
+  for (const auto& p : problem.points) mean += p.ground - origin;
+  mean /= Scalar(problem.points.size());
+  return (C - origin - mean).dot(up) < Scalar(0);
+}
+
+/// Whether a converged adjustment at `e` is the mirror pose of swapped columns: its
+/// projection centre below every control point (Z0 < min Z), looking up steeply (more than 45°
+/// above the horizon) or looking up at all at the underside of a nearly horizontal field of
+/// points (seen_from_beneath()); never with Options::allow_upward_view. The optical axis, the
+/// ground direction that images at the principal point in front of the camera, is −m₃ (the
+/// third row of M = R(κ)R(φ)R(ω)); its Z component is −m₃₃ = −cos ω·cos φ, the sine of its
+/// elevation. A terrestrial photo of a facade or a hillside from below, tilted up a little, is
+/// not refused. *steep: whether it looks up more than 45°.
+template <typename Scalar>
+bool below_control(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                   const ExteriorOrientation<Scalar>& e, bool* steep) {
+  using std::cos;
+  const Scalar elevation_sine = -cos(e.omega) * cos(e.phi);
+  if (options.allow_upward_view || !(elevation_sine > Scalar(0))) return false;
+  for (const auto& p : problem.points)
+    if (!(e.position.z() < p.ground.z())) return false;
+  *steep = elevation_sine > Scalar(0.70710678118654752);  // sin 45°
+  return *steep || seen_from_beneath(problem, e.position);
+}
+
+/// A converged report at the mirror pose of swapped columns (below_control()) becomes
+/// camera_below_control, with a message saying why and what to do.
 template <typename Scalar>
 void mark_camera_below_control(const Problem<Scalar>& problem, const Options<Scalar>& options,
                                Report<Scalar>& report) {
-  using std::cos;
-  if (options.allow_upward_view || report.status != Status::converged) return;
   const ExteriorOrientation<Scalar>& e = report.estimate;
-  if (!(cos(e.omega) * cos(e.phi) < -Scalar(0.70710678118654752))) return;  // −sin 45°
+  bool steep = false;
+  if (report.status != Status::converged || !below_control(problem, options, e, &steep)) return;
   Scalar lowest = std::numeric_limits<Scalar>::infinity();
   for (const auto& p : problem.points) lowest = p.ground.z() < lowest ? p.ground.z() : lowest;
-  if (!(e.position.z() < lowest)) return;
   report.status = Status::camera_below_control;
   report.message =
       "the adjustment converged to a camera " + format_number(double(lowest - e.position.z())) +
-      " m below the lowest control point, looking up more than 45° (omega = " +
-      format_number(double(rad_to_deg(e.omega)), "%.3f") +
+      " m below the lowest control point, looking up " +
+      (steep ? "more than 45°" : "at the underside of their nearly horizontal field") +
+      " (omega = " + format_number(double(rad_to_deg(e.omega)), "%.3f") +
       "°, phi = " + format_number(double(rad_to_deg(e.phi)), "%.3f") +
       "°): with Z the height that is the mirror image of the true pose, which swapped columns "
       "give — check the order of X Y Z (E and N swapped?) and of x y (column and row "

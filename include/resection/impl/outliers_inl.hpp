@@ -271,6 +271,39 @@ bool dragged_by_outliers(const Problem<Scalar>& problem, const Report<Scalar>& r
   return report.usable() && report.relative_precision && consensus_view(problem, report).dragged;
 }
 
+/// Without an a-priori σ: σ̂0 [mm] of a usable adjustment as a share of the photo's extent (the
+/// largest distance of a control point from the principal point); 0 with σ, without
+/// redundancy or extent.
+template <typename Scalar>
+Scalar relative_sigma0(const Problem<Scalar>& problem, const Report<Scalar>& report) {
+  using std::sqrt;
+  if (!report.usable() || !report.relative_precision || report.precision.redundancy <= 0)
+    return Scalar(0);
+  const Vector2<Scalar> pp(problem.interior.x0, problem.interior.y0);
+  Scalar extent(0);
+  for (const auto& p : problem.points) extent = std::max<Scalar>(extent, (p.image - pp).norm());
+  return extent > Scalar(0) ? sqrt(report.precision.sigma0_squared) / extent : Scalar(0);
+}
+
+/// Without an a-priori σ: a fit worse than any photo is measured (Options::max_relative_sigma0).
+template <typename Scalar>
+bool implausibly_coarse(const Problem<Scalar>& problem, const Options<Scalar>& options,
+                        const Report<Scalar>& report) {
+  return relative_sigma0(problem, report) > options.max_relative_sigma0;
+}
+
+/// What implausibly_coarse() found, in a phrase.
+template <typename Scalar>
+std::string coarse_fit_text(const Problem<Scalar>& problem, const Report<Scalar>& report) {
+  const double share = double(relative_sigma0(problem, report));
+  const double sigma0 = std::sqrt(double(report.precision.sigma0_squared));
+  return "σ̂0 = " + format_number(sigma0, "%.3g") + " mm (no σ given: the scale of the photo " +
+         "residuals) is " + format_number(100 * share, "%.2g") + " % of the photo's extent (" +
+         format_number(sigma0 / share, "%.4g") +
+         " mm from the principal point to the farthest point): no photo is measured that "
+         "poorly";
+}
+
 /// A usable first adjustment of all points whose fit the blunders spoilt: far worse than σ says
 /// (poor_fit(), with an a-priori σ), or without one dragged away by the points the consensus
 /// rejects (dragged_by_outliers()).
@@ -278,7 +311,7 @@ template <typename Scalar>
 bool fit_spoilt(const Problem<Scalar>& problem, const Options<Scalar>& options,
                 const Report<Scalar>& report) {
   return (!report.relative_precision && poor_fit(options, report)) ||
-         dragged_by_outliers(problem, report);
+         implausibly_coarse(problem, options, report) || dragged_by_outliers(problem, report);
 }
 
 /// After a failed or spoilt first adjustment: the points that disagree with the closed-form
@@ -618,7 +651,8 @@ std::string spoilt_fit_message(const Problem<Scalar>& problem, const Options<Sca
   const int r = report.precision.redundancy;
   std::string why =
       report.relative_precision
-          ? std::string("converged, but dragged away: ")
+          ? (view.dragged ? std::string("converged, but dragged away: ")
+                          : "converged, but " + coarse_fit_text(problem, report) + "; ")
           : "converged, but vᵀPv = " + format_number(double(report.precision.vtpv)) +
                 " is more than " + format_number(double(options.fallback_vtpv_factor), "%g") +
                 " times the 99.9 % bound χ²(" + std::to_string(r) +
@@ -632,6 +666,11 @@ std::string spoilt_fit_message(const Problem<Scalar>& problem, const Options<Sca
   why += (report.relative_precision ? "" : "; ") + std::string("the best pose from three points ") +
          "agrees with " + std::to_string(view.agree) + " of " + std::to_string(n) + " points";
   if (systematic(qoptions, n - view.agree, n)) return why + ": " + std::string(kSystematicAdvice);
+  if (!view.dragged && report.relative_precision)
+    return why +
+           ", and those fit their own adjustment about as badly: an error common to every "
+           "point, a systematic error — check the units, swapped columns (E and N, x and y), f "
+           "and the principal point (give `sigma` if the measurements really are that coarse)";
   if (!view.dragged)
     return why +
            ", and those fit their own adjustment about as badly: an error common to every "
@@ -650,6 +689,18 @@ std::string spoilt_fit_message(const Problem<Scalar>& problem, const Options<Sca
          "(library: data_snooping(), robust_adjustment())";
 }
 
+/// The end of every screening: without an a-priori σ, a final adjustment that fits worse than
+/// any photo is measured (implausibly_coarse()) is no answer, whatever was removed.
+template <typename Scalar>
+Screening<Scalar> check_final_fit(Screening<Scalar> s, const Options<Scalar>& options) {
+  if (implausibly_coarse(s.problem, options, s.report))
+    screening_failed(s,
+                     "the final adjustment of " + std::to_string(s.problem.points.size()) +
+                         " points converged, but " + coarse_fit_text(s.problem, s.report),
+                     kSystematicAdvice);
+  return s;
+}
+
 }  // namespace detail
 
 template <typename Scalar>
@@ -658,8 +709,9 @@ bool reject_spoilt_fit(const Problem<Scalar>& problem, const Options<Scalar>& op
   if (!report.usable()) return false;
   // With σ a fit far worse than σ says; without one only a dragged fit can be seen.
   if (!report.relative_precision && !detail::poor_fit(options, report)) return false;
+  const bool coarse = detail::implausibly_coarse(problem, options, report);
   const detail::ConsensusView view = detail::consensus_view(problem, report);
-  if (report.relative_precision && !view.dragged) return false;
+  if (report.relative_precision && !view.dragged && !coarse) return false;
   report.message = detail::spoilt_fit_message(problem, options, qoptions, report, view);
   report.status = Status::poor_fit;
   return true;
@@ -670,13 +722,15 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
                                 const ExteriorOrientation<Scalar>& approximation,
                                 const Options<Scalar>& options,
                                 const QualityOptions<Scalar>& qoptions) {
-  return detail::data_snooping(problem, &approximation, options, qoptions);
+  return detail::check_final_fit(detail::data_snooping(problem, &approximation, options, qoptions),
+                                 options);
 }
 
 template <typename Scalar>
 Screening<Scalar> data_snooping(const Problem<Scalar>& problem, const Options<Scalar>& options,
                                 const QualityOptions<Scalar>& qoptions) {
-  return detail::data_snooping<Scalar>(problem, nullptr, options, qoptions);
+  return detail::check_final_fit(detail::data_snooping<Scalar>(problem, nullptr, options, qoptions),
+                                 options);
 }
 
 template <typename Scalar>
@@ -685,14 +739,16 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
                                     const Options<Scalar>& options,
                                     const QualityOptions<Scalar>& qoptions,
                                     const RobustOptions<Scalar>& robust) {
-  return detail::robust_adjustment(problem, &approximation, options, qoptions, robust);
+  return detail::check_final_fit(
+      detail::robust_adjustment(problem, &approximation, options, qoptions, robust), options);
 }
 
 template <typename Scalar>
 Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem, const Options<Scalar>& options,
                                     const QualityOptions<Scalar>& qoptions,
                                     const RobustOptions<Scalar>& robust) {
-  return detail::robust_adjustment<Scalar>(problem, nullptr, options, qoptions, robust);
+  return detail::check_final_fit(
+      detail::robust_adjustment<Scalar>(problem, nullptr, options, qoptions, robust), options);
 }
 
 }  // namespace resection

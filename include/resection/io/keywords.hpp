@@ -176,7 +176,7 @@ inline std::string handle_estimate(ReadState& s, const KeywordLine& k) {
 
 /// The plausibility checks that `allow` switches off: upward_view (Options::allow_upward_view,
 /// after the adjustment), and the reader's (io/plausibility.hpp): wide_angle (a half field of
-/// view over 85°), narrow_angle (under 0.5°), any_pixel_size (outside 0.5–100 µm), outside_image
+/// view over 75°), narrow_angle (under 0.5°), any_pixel_size (outside 0.5–100 µm), outside_image
 /// (the principal point or a point outside the image of `image`).
 inline constexpr std::array<const char*, kAllowCount> kAllowNames = {
     "upward_view", "wide_angle", "narrow_angle", "any_pixel_size",

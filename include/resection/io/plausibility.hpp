@@ -20,9 +20,11 @@ namespace resection::detail {
 /// cameras are 12–25 µm, scanned film 5–25 µm).
 inline constexpr double kMinPixelSize = 0.0005;
 inline constexpr double kMaxPixelSize = 0.1;
-/// The widest plausible half field of view [degrees]: the collinearity model cannot see a
-/// point 90° off the axis, and beyond 85° f or the photo coordinates are in the wrong unit.
-inline constexpr double kMaxHalfFieldOfView = 85;
+/// The widest plausible half field of view [degrees]: the widest rectilinear lenses made see
+/// 67° from the axis at the corner (9 mm on a 36 × 24 mm sensor, 135° across the diagonal), and
+/// a 180° fisheye's observed coordinates (r = f·θ) stay within atan(π/2) = 58°; beyond 75° f or the
+/// photo coordinates are in the wrong unit (f in cm is a tenth of it: 15.3 for 153 mm).
+inline constexpr double kMaxHalfFieldOfView = 75;
 /// The narrowest plausible half field of view [degrees]: below it f is in µm or pixels, or the
 /// photo coordinates in metres (a 1200 mm lens on a 36 mm sensor sees 0.9°, a satellite
 /// camera about 1°; narrower is written `allow narrow_angle`).

@@ -22,7 +22,8 @@ def project(M, c, f, X):
     return -f * q[0] / q[2], -f * q[1] / q[2]
 
 
-def write(name, header, f, pose, points, sigma, seed, extra=""):
+def write(name, header, f, pose, points, sigma, seed, extra="", written_f=None, user=False):
+    """user: the file as a user wrote it, with f as written_f, no sigma and no approx."""
     rnd = random.Random(seed)
     M = rotation(*[math.radians(a) for a in pose[3:]])
     with open(name, "w") as out:
@@ -31,8 +32,11 @@ def write(name, header, f, pose, points, sigma, seed, extra=""):
                   % tuple(pose))
         out.write("# Written by make_scenes.py (the photo coordinates projected from the truth"
                   " with noise of sigma).\n")
-        out.write("f %g\nsigma %g\n%sapprox %s\n" % (f, sigma, extra,
-                                                 " ".join("%g" % v for v in pose)))
+        if user:
+            out.write("f %g\n%s" % (written_f, extra))
+        else:
+            out.write("f %g\nsigma %g\n%sapprox %s\n" % (f, sigma, extra,
+                                                     " ".join("%g" % v for v in pose)))
         out.write("# id       x [mm]      y [mm]        X [m]        Y [m]       Z [m]\n")
         for i, X in enumerate(points):
             x, y = project(M, pose[:3], f, X)
@@ -81,3 +85,15 @@ approximation; the attitude itself is well determined by these eight points.""",
       [(0, -20, 0), (5, 25, 3), (-8, 10, 18), (10, -15, 22), (0, 0, 10), (-5, 18, 5), (12, 5, 14),
        (3, -8, 2)],
       0.002, 6)
+
+# f = 100 mm written in cm, without sigma: no test can call the fit poor, but its scale can.
+write("../screening/f_in_cm_no_sigma.txt", """f in cm, without sigma: a terrestrial photo (f = 100 mm, 36 x 24 mm) of a quarry face 100-160 m
+away, its f written as 10 (cm) and no sigma. A half field of view of 65 degrees is plausible,
+but the photo residuals of the best fit are over 20 % of the photo's size, which no measurement
+is: poor_fit (exit 1), a systematic error.""",
+      100, (0, 0, 1.6, 95, 1, 2),
+      [(-20.828, 142.503, 24.504), (-12.733, 125.891, 12.117), (3.351, 104.355, 17.629),
+       (-22.362, 122.468, 20.81), (9.344, 156.365, 6.353), (12.262, 100.778, 0.528),
+       (-0.826, 120.795, 24.081), (-11.456, 100.87, 8.343), (-14.405, 128.628, 10.655),
+       (-11.929, 112.461, 4.401), (-2.991, 101.162, 5.708), (13.322, 137.155, 15.868)],
+      0.003, 1, written_f=10, user=True)
