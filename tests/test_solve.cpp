@@ -382,6 +382,8 @@ TEST_CASE("an upward-looking camera is allowed when the options say so", "[solve
   const auto refused = resection::solve(s.problem);
   CHECK(refused.status == Status::camera_below_control);
   CHECK(refused.message.find("m below the lowest control point, looking up") != std::string::npos);
+  // the batch's fast path (solve_compact(), solve_batch()) refuses it too
+  CHECK(resection::solve_compact(s.problem, truth).status == Status::camera_below_control);
   CHECK(refused.has_estimate());  // the numbers of the converged adjustment stay in the report
   // A facade photographed from the street, below all its points and tilted up 20°, is a
   // terrestrial photo, not a mirror pose: accepted.

@@ -22,12 +22,12 @@ namespace resection {
 
 namespace detail {
 
-/// The fast path of solve_compact() into s: the plain model from a finite
-/// approximation, converged with a plausible fit and redundancy > 0, the field not a nearly flat
-/// one seen obliquely (solve() compares the planar ambiguity's mirror pose there). True when it
-/// settled the
-/// problem (then every field of s is written, whatever s held before); false when solve() must
-/// (s then partly written). No heap allocation.
+/// The fast path of solve_compact() into s: the plain model from a finite approximation,
+/// converged with a plausible fit and redundancy > 0, not at the mirror pose of swapped columns
+/// (below_control()), the field not a nearly flat one seen obliquely (solve() compares the
+/// planar ambiguity's mirror pose there). True when it settled the problem (then every field of
+/// s is written, whatever s held before); false when solve() must (s then partly written). No
+/// heap allocation.
 template <typename Scalar>
 bool solve_compact_plain(const Problem<Scalar>& problem,
                          const ExteriorOrientation<Scalar>& approximation,
@@ -46,7 +46,9 @@ bool solve_compact_plain(const Problem<Scalar>& problem,
   const auto gn = adjust_plain(problem, scan, approximation, options, s, model, no_history);
   if (gn.status != GaussNewtonStatus::converged) return false;
   s.status = converged_status(options, model, gn, &s.point);
+  bool steep = false;  // the mirror pose of swapped columns: solve() names it
   return s.usable() && !poor_fit(options, s) &&
+         !below_control(problem, options, s.estimate, &steep) &&
          ambiguous_plane(problem, scan, options, s.estimate).isZero();
 }
 
