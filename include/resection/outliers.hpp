@@ -48,8 +48,9 @@ struct Rejection {
   std::size_t index = 0;  ///< index of the point in the input problem
   std::string id;         ///< its id
   int coordinate = 0;     ///< 0 = x, 1 = y: the observation whose statistic removed it
-  /// That w (or τ); for robust estimation the signed v/σ of the final weighted adjustment; for
-  /// a point removed by the consensus, its signed v/σ against the consensus pose.
+  /// That w (or τ); for robust estimation the signed w = v/(σ·√r) of the final weighted
+  /// adjustment (r the observation's redundancy number there); for a point removed by the
+  /// consensus, its signed v/σ against the consensus pose.
   Scalar statistic = detail::not_computed<Scalar>();
   /// Removed before any test: the first adjustment of all points failed (a gross blunder can
   /// drag it away), and the point disagrees with the best three-point pose of the closed-form

@@ -254,7 +254,7 @@ inline void print_screening(std::ostream& os, const Outcome& out) {
               rej.id.c_str(),
               rej.by_consensus ? "v/σ"
               : snooping       ? (sc.quality.tau_test ? "τ" : "w")
-                               : "v/σ",
+                               : "w",
               rej.coordinate == 0 ? "x" : "y", rej.statistic)
        << (rej.by_consensus ? tr("    (against the closed-form consensus: the adjustment of all "
                                  "points failed)\n")

@@ -70,7 +70,7 @@ resection_cli_test(snooping EXIT 0 ARGS --snooping "${_data}/exercise_blunder.tx
 resection_cli_test(snooping_json EXIT 0 ARGS --json --snooping "${_data}/exercise_blunder.txt"
   STDOUT "\"rejected\": \\[\n +{\n +\"id\": \"3\",\n +\"coordinate\": \"x\",\n +\"w\": -7\\.42[0-9]*.*\"id\": \"3\".*\"used\": false")
 resection_cli_test(robust_danish EXIT 0 ARGS --robust danish "${_data}/exercise_blunder.txt"
-  STDOUT "weight.*  3 +removed: .* 0\\.000\n.*danish weights, [0-9]+ weighted adjustments: rejected 1 point.*rejected point 3: v/σ_x = -8\\.")
+  STDOUT "weight.*  3 +removed: .* 0\\.000\n.*danish weights, [0-9]+ weighted adjustments: rejected 1 point.*rejected point 3: w_x = -8\\.")
 resection_cli_test(robust_huber_json EXIT 0 ARGS --json --robust huber "${_data}/exercise_blunder.txt"
   STDOUT "\"method\": \"robust_huber\".*\"rejected\": \\[\n +{\n +\"id\": \"3\".*\"id\": \"1\".*\"weight\": 1\\.0.*\"id\": \"3\".*\"weight\": 0\\.[0-9]+")
 resection_cli_test(tau EXIT 0 ARGS --tau "${_data}/exercise.txt" STDOUT "Pope's τ-test of every observation: critical value 2\\.541")
@@ -139,10 +139,17 @@ resection_cli_test(snooping_limit_csv EXIT 1 ARGS --csv ${CMAKE_CURRENT_BINARY_D
 # The same screening within the default limit (one point of seven) stops at the second removal.
 resection_cli_test(snooping_limit EXIT 1 ARGS --snooping "${_cli}/blunder_no_sigma.txt"
   STDERR "screening_failed: data snooping stopped: it would remove 2 of 7 points, more than the 1 it may")
-# Robust estimation rejects point 3, but (σ̂0 of the others being small) the plain adjustment
-# of the rest still flags a point: not a clean answer.
+# Without sigma robust estimation takes the residuals' scale from their median, which seven
+# points cannot give: refused, with the advice to give sigma or use snooping.
 resection_cli_test(no_sigma_robust EXIT 1 ARGS --robust danish "${_cli}/blunder_no_sigma.txt"
-  STDERR "screening_failed: robust estimation ended with 1 point\\(s\\) still beyond the critical value")
+  STDERR "screening_failed: robust estimation without an a-priori σ takes the scale of the residuals from their median .*needs at least 8 points; there are 7: give `sigma`.*--snooping")
+# C22 of the self-calibration, which data snooping removes, is rejected by robust estimation
+# too and stays rejected: its re-admission test counts the interior parameters' correlations
+# (with the pose's 6×6 covariance alone it passed, and the plain adjustment flagged it).
+resection_cli_test(robust_selfcal EXIT 0 ARGS --robust danish "${_data}/selfcal_pixels.txt"
+  STDOUT "rejected 1 point.*rejected point C22: w_x = ")
+resection_cli_test(snooping_selfcal EXIT 0 ARGS --snooping "${_data}/selfcal_pixels.txt"
+  STDOUT "removed point C22: w_x = ")
 resection_cli_test(robust_bad_function EXIT 2 ARGS --robust tukey "${_data}/exercise.txt")
 resection_cli_test(snooping_and_robust EXIT 2 ARGS --snooping --robust huber "${_data}/exercise.txt")
 resection_cli_test(bad_alpha EXIT 2 ARGS --alpha 2 "${_data}/exercise.txt")

@@ -444,6 +444,19 @@ struct RobustRun {
   }
 };
 
+/// Without an a-priori σ the fewest points whose median residual is taken as their scale.
+inline constexpr std::size_t kMinRobustScalePoints = 8;
+
+/// Whether the photo coordinates of `problem` have unit weights: no `sigma`, and not every point
+/// with its own σ (Report::relative_precision).
+template <typename Scalar>
+bool unit_weights(const Problem<Scalar>& problem) {
+  if (problem.sigma_given) return false;
+  for (const auto& p : problem.points)
+    if (std::isnan(p.sigma(0))) return true;
+  return false;
+}
+
 /// Without an a-priori σ (unit weights) the residuals have no scale to be standardised by:
 /// after the first, unweighted adjustment the photo σ of the robust run becomes the robust
 /// estimate σ̂ = 1.4826·median |v| over all coordinates (the median absolute deviation, which
@@ -455,7 +468,7 @@ void robust_scale(Screening<Scalar>& s, const std::vector<Vector2<Scalar>>& resi
   std::vector<Scalar> a;
   a.reserve(2 * residuals.size());
   for (const auto& v : residuals) a.push_back(abs(v(0))), a.push_back(abs(v(1)));
-  if (a.size() < 16) return;  // fewer than 8 points to judge the scale by: keep the 5 mm
+  if (a.size() < 2 * kMinRobustScalePoints) return;  // refused by robust_adjustment()
   std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(a.size() / 2), a.end());
   const Scalar mad = Scalar(1.4826) * a[a.size() / 2];
   if (mad > Scalar(0)) s.problem.image_sigma.setConstant(mad);
@@ -520,24 +533,46 @@ bool reweight(RobustRun<Scalar>& run, const RobustOptions<Scalar>& robust, bool*
   return true;
 }
 
-/// The points of the last weighted adjustment whose u exceeds `critical`: into s.rejected (the
-/// others' indices are returned), with the final weights into s.weights.
+/// The statistic that rejects a point after the IRLS: of each coordinate k of point i in the
+/// last weighted adjustment, w_k = v_k / (σ_k·√r_k) with the unweighted σ_k and r_k its
+/// redundancy number there (PointAssessor: r = p·qvv with the final weight), the larger one
+/// (its coordinate into *coordinate). For a point of weight 1 this is Baarda's w of the plain
+/// adjustment the result is tested by; a downweighted point's r tends to 1 and w to v/σ. An
+/// observation controlled by nothing (r ≈ 0) is not tested.
+template <typename Scalar>
+Scalar rejection_statistic(const Screening<Scalar>& s, const PointAssessor<Scalar>& assessor,
+                           std::size_t i, int* coordinate) {
+  using std::abs;
+  using std::sqrt;
+  const Vector2<Scalar> r = assessor.tests(i).redundancy;
+  const Vector2<Scalar> sigma = point_sigma(s.problem, i);
+  Vector2<Scalar> w = Vector2<Scalar>::Zero();
+  for (int k = 0; k < 2; ++k)
+    if (r(k) > Scalar(1.5e-8)) w(k) = s.report.residuals[i](k) / (sigma(k) * sqrt(r(k)));
+  *coordinate = abs(w(1)) > abs(w(0)) ? 1 : 0;
+  return w(*coordinate);
+}
+
+/// The points of the last weighted adjustment whose rejection_statistic() exceeds `critical`:
+/// into s.rejected (the others' indices are returned), with the final weights into s.weights.
 template <typename Scalar>
 std::vector<std::size_t> reject(const Problem<Scalar>& problem, Screening<Scalar>& s,
                                 Scalar critical) {
+  using std::abs;
   const std::size_t n = problem.points.size();
   s.weights.resize(n);
+  const PointAssessor<Scalar> assessor(s.problem, s.report);
   std::vector<std::size_t> keep;
   for (std::size_t i = 0; i < n; ++i) {
     s.weights[i] = s.problem.points[i].weight;
     int k = 0;
-    const Scalar u = standardised(s.problem, s.report, i, &k);
-    if (u > critical) {
+    const Scalar w = assessor.valid() ? rejection_statistic(s, assessor, i, &k) : Scalar(0);
+    if (abs(w) > critical) {
       Rejection<Scalar> rej;
       rej.index = i;
       rej.id = problem.points[i].id;
       rej.coordinate = k;
-      rej.statistic = s.report.residuals[i](k) / point_sigma(s.problem, i)(k);
+      rej.statistic = w;
       s.rejected.push_back(rej);
     } else {
       keep.push_back(i);
@@ -546,23 +581,44 @@ std::vector<std::size_t> reject(const Problem<Scalar>& problem, Screening<Scalar
   return keep;
 }
 
+/// The misclosure v = F(θ̂, X) − x [mm] of point i of `problem`, not in the adjustment
+/// `report`, and its variance diag(Σ + B·Q·Bᵀ) [mm²] (·σ̂0² without an a-priori σ: the
+/// adjustment's own scale): B = ∂F/∂θ of the adjusted parameters, from the general model's
+/// Jacobian, and Q = N⁻¹ of all of them, so that a self-calibration's interior parameters and
+/// their correlations with the pose count (the pose's 6×6 block alone overstates the variance
+/// many times over).
+template <typename Scalar>
+Vector2<Scalar> misclosure(const Problem<Scalar>& problem, const Report<Scalar>& report,
+                           std::size_t i, Vector2<Scalar>* variance) {
+  using Model = GeneralModel<Scalar>;
+  const auto& pt = problem.points[i];
+  VectorTheta<Scalar> theta;
+  theta << report.estimate.to_vector(), report.interior.to_vector();
+  theta.template head<3>() -= pt.ground;  // reduced to the point itself: no digits lost
+  typename Model::Jacobian J;
+  Vector2<Scalar> F;
+  Model::project(theta, Vector3<Scalar>::Zero(), F, &J);
+  const auto& idx = report.parameter_index;
+  const auto& Q = report.parameters.covariance_apriori;
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kNumTheta> B(2, Eigen::Index(idx.size()));
+  for (std::size_t a = 0; a < idx.size(); ++a) B.col(Eigen::Index(a)) = J.col(idx[a]);
+  const Scalar scale2 = report.relative_precision ? report.precision.sigma0_squared : Scalar(1);
+  *variance =
+      (image_covariance(problem, pt).diagonal() + (B * Q * B.transpose()).diagonal()) * scale2;
+  return F - pt.image;
+}
+
 /// Re-admission: a rejected point whose misclosure against the plain adjustment s.report is
-/// within `critical`, tested as a check point (v/√(σ² + (A·Q·Aᵀ)_kk)), was only pulled out by
-/// the blunders' influence on the weighted solution: it goes back into `keep`. True when any did.
+/// within `critical`, tested as a check point (v/√(σ² + (B·Q·Bᵀ)_kk), misclosure()), was only
+/// pulled out by the blunders' influence on the weighted solution: it goes back into `keep`.
+/// True when any did.
 template <typename Scalar>
 bool readmit(const Problem<Scalar>& problem, Screening<Scalar>& s, Scalar critical,
              std::vector<std::size_t>& keep) {
-  const Collinearity<Scalar> cam(s.report.estimate, s.report.interior);
-  const Matrix6<Scalar>& Q = s.report.precision.covariance_apriori;
   std::vector<Rejection<Scalar>> still;
   for (const auto& rej : s.rejected) {
-    const auto& pt = problem.points[rej.index];
-    Matrix26<Scalar> A;
-    const Vector2<Scalar> v = cam.project(pt.ground, A) - pt.image;
-    // (σ² + A·Q·Aᵀ)·σ̂0² without an a-priori σ: the plain adjustment's own scale
-    const Scalar scale2 = s.report.relative_precision ? s.report.precision.sigma0_squared : 1;
-    const Vector2<Scalar> var =
-        (point_sigma(problem, rej.index).cwiseAbs2() + (A * Q * A.transpose()).diagonal()) * scale2;
+    Vector2<Scalar> var;
+    const Vector2<Scalar> v = misclosure(problem, s.report, rej.index, &var);
     const Scalar u = v.cwiseAbs().cwiseQuotient(var.cwiseSqrt()).maxCoeff();
     if (u <= critical)
       keep.push_back(rej.index);
@@ -586,6 +642,17 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   s.problem = subproblem(problem, s.kept);  // weights 1
   RobustRun<Scalar> run{s, options, ExteriorOrientation<Scalar>(), approximation};
   run.options.store_residuals = true;
+  const std::size_t n = problem.points.size();
+  if (unit_weights(problem) && n < kMinRobustScalePoints) {
+    adjust(s, approximation, options, qoptions);  // the plain adjustment, to be shown
+    return screening_failed(
+        s,
+        "robust estimation without an a-priori σ takes the scale of the residuals from their "
+        "median (robust_scale()), which needs at least " +
+            std::to_string(kMinRobustScalePoints) + " points; there are " + std::to_string(n),
+        "give `sigma` (the measurements' standard deviation), or use data snooping "
+        "(--snooping), which tests by Pope's τ with the data's own σ̂0");
+  }
   bool converged = false;
   // The last weighted adjustment (with the final weights) decides the rejections.
   if (!reweight(run, robust, &converged) || !run.weighted()) {
@@ -594,7 +661,6 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   }
   const Scalar critical = Scalar(stats::normal_quantile(1 - double(qoptions.alpha0) / 2));
   std::vector<std::size_t> keep = reject(problem, s, critical);
-  const std::size_t n = problem.points.size();
   // The limits once before the final adjustment (far too many rejected is no blunder, and may
   // leave too few points to adjust), once after the re-admissions.
   if (s.rejected.size() > max_removed(qoptions, n) &&
