@@ -85,12 +85,39 @@ inline nlohmann::ordered_json rotation_json(const resection::Report<double>& r) 
               {"heading_pitch_roll", hpr}};
 }
 
+/// The version of the JSON report's layout (docs/cli.md): raised whenever a key changes its
+/// meaning or is removed (adding a key keeps it).
+inline constexpr int kJsonSchemaVersion = 2;
+
+/// What every JSON object of an image begins with: "schema_version", "file" (as given on the
+/// command line) and "image" (the image's name in a file of several, else null).
+inline nlohmann::ordered_json json_head(const std::string& file, const std::string& image) {
+  nlohmann::ordered_json j;
+  j["schema_version"] = kJsonSchemaVersion;
+  j["file"] = file;
+  j["image"] = image.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(image);
+  return j;
+}
+
+/// The units of the report's numbers.
+inline nlohmann::ordered_json units_json() {
+  return {{"ground", "m"},
+          {"photo", "mm (x right, y up; with `image`, from the image centre)"},
+          {"pixels",
+           "px (column right, row down; (0, 0) the outer corner of the first pixel, "
+           "whose centre is (0.5, 0.5)): the *_px keys, col and row, with `image`"},
+          {"angles", "degrees"},
+          {"covariance", "m, rad (in the order of its parameters)"},
+          {"distortion", "K1 mm^-2, K2 mm^-4, K3 mm^-6, P1 P2 mm^-1, B1 B2 1"}};
+}
+
 /// The input, the start and the iterations: "status" to "history".
 inline void add_run_json(nlohmann::ordered_json& j, const std::string& name,
                          const resection::ObservationFile& data,
                          const resection::Report<double>& r) {
   using json = nlohmann::ordered_json;
   const auto& pb = data.problem;
+  j["units"] = units_json();
   j["status"] = resection::to_string(r.status);
   j["message"] = r.message;
   j["usable"] = r.usable();
@@ -100,6 +127,15 @@ inline void add_run_json(nlohmann::ordered_json& j, const std::string& name,
                 {"y0", pb.interior.y0},
                 {"sigma", pb.sigma_given ? json::array({pb.image_sigma(0), pb.image_sigma(1)})
                                          : json(nullptr)}};
+  const auto& grid = data.pixels;
+  j["input"]["image"] =
+      grid
+          ? json{{"width", grid->width}, {"height", grid->height}, {"pixel_size", grid->pixel_size}}
+          : json(nullptr);
+  j["input"]["sigma_px"] = pb.sigma_given && grid
+                               ? json::array({pb.image_sigma(0) / grid->pixel_size,
+                                              pb.image_sigma(1) / grid->pixel_size})
+                               : json(nullptr);
   j["relative_precision"] = r.relative_precision;
   j["approximation"] =
       data.approximation ? eop_json(data.approximation->to_vector()) : json(nullptr);

@@ -102,20 +102,11 @@ int run_check(const std::vector<Job>& all) {
   return worst;
 }
 
-/// "file" and "image" of one image's line of JSON (several images: one line each).
-nlohmann::ordered_json json_line_head(const Job& job) {
-  nlohmann::ordered_json j;
-  j["file"] = job.file;
-  j["image"] =
-      job.image.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(job.image);
-  return j;
-}
-
-/// The JSON of one solved image: one indented object for a single image, else one line.
+/// The JSON of one solved image, of the same shape for one image and many: one indented object
+/// for a single image, else one line (JSON Lines).
 void write_json(const Job& job, bool single) {
-  const auto j = resect::json_report(
-      job.label(), single ? nlohmann::ordered_json::object() : json_line_head(job), *job.data,
-      job.out());
+  const auto j = resect::json_report(job.label(), resect::json_head(job.file, job.image), *job.data,
+                                     job.out());
   resect::write_json_report(std::cout, j, *job.data, job.out(), single ? 2 : -1);
   std::cout << "\n";
 }
@@ -142,7 +133,7 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
     if (job.data == nullptr) {  // unreadable: the file or the image's block
       std::cerr << "resect: " << job.error.what() << "\n";
       if (s.json && !single) {
-        nlohmann::ordered_json j = json_line_head(job);
+        nlohmann::ordered_json j = resect::json_head(job.file, job.image);
         j["status"] = "invalid_input";
         j["usable"] = false;
         j["error"] = job.error.what();

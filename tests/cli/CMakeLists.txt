@@ -330,7 +330,10 @@ resection_cli_test(no_file EXIT 2 ARGS --json STDERR "FILE is required")
 resection_cli_test(flight EXIT 0 ARGS "${_data}/flight.txt"
   STDOUT "^==== Image 1 of 3: [^\n]*flight\\.txt, photo exercise \\(line 10\\) ====\n\n.*X0 = +2429\\.3484 m +± +10\\.6189 m.*==== Image 3 of 3: [^\n]*photo east \\(line 31\\).*==== Summary: 3 images, 3 usable ====.*\n  exercise +converged +0\\.7466 +2429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +2\\.103 +-\n  blunder +converged +[0-9.]+ .* 7\\.42[0-9] +-\n  east +converged +0\\.7466 +3429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +2\\.103 +-\n$")
 resection_cli_test(flight_json_lines EXIT 0 ARGS --json -j 2 "${_data}/flight.txt"
-  STDOUT "^{\"file\":\"[^\n]*flight\\.txt\",\"image\":\"exercise\",\"status\":\"converged\"[^\n]*\"eop\":{\"X0\":2429\\.3484[^\n]*}\n{[^\n]*\"image\":\"blunder\"[^\n]*}\n{[^\n]*\"image\":\"east\"[^\n]*\"eop\":{\"X0\":3429\\.3484[^\n]*}\n$")
+  STDOUT "^{\"schema_version\":2,\"file\":\"[^\n]*flight\\.txt\",\"image\":\"exercise\",\"units\":{[^}]*},\"status\":\"converged\"[^\n]*\"eop\":{\"X0\":2429\\.3484[^\n]*}\n{[^\n]*\"image\":\"blunder\"[^\n]*}\n{[^\n]*\"image\":\"east\"[^\n]*\"eop\":{\"X0\":3429\\.3484[^\n]*}\n$")
+# One image has the same keys as each image of many: schema_version, file, image, units first.
+resection_cli_test(json_one_shape EXIT 0 ARGS --json "${_data}/selfcal_pixels.txt"
+  STDOUT "^{\n  \"schema_version\": 2,\n  \"file\": \"[^\n]*selfcal_pixels\\.txt\",\n  \"image\": null,\n  \"units\": {\n    \"ground\": \"m\",.*\"angles\": \"degrees\".*\"status\": \"converged\".*\"input\": {.*\"image\": {\n +\"width\": 6000\\.0,\n +\"height\": 4000\\.0,\n +\"pixel_size\": 0\\.006\n +},\n +\"sigma_px\": \\[\n +0\\.3")
 resection_cli_test(images_broken EXIT 2 ARGS -j 2 "${_data}/flight_broken.txt" "${_data}/exercise.txt"
   STDOUT "==== Summary: 4 images, 3 usable ====.*\n  good +converged +0\\.7466 +2429\\.3484 [^\n]*\n  broken +unreadable +[^\n]*flight_broken\\.txt:19: a point row has 6 fields[^\n]*\n  wide +converged +0\\.3733 +2429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +1\\.051 [^\n]*\n  [^\n]*exercise\\.txt +converged +0\\.7466 +2429\\.3484"
   STDERR "flight_broken\\.txt:19: a point row has 6 fields")
