@@ -536,6 +536,50 @@ TEST_CASE("self-calibration of f, x0, y0 and K1 on a non-planar close-range scen
   CHECK(within >= runs / 2);
 }
 
+TEST_CASE("the test of each estimated interior parameter against the value given",
+          "[self_calibration][quality]") {
+  // Given f = 35.0, x0 = y0 = K1 = 0 for a lens of 35.2, 0.11, −0.07, 8e-5: every one of them
+  // differs by many σ, so every test must call it significant. Given the true values, |t| exceeds
+  // t(r; 0.975) with probability α = 0.05: over 4 parameters × 60 scenes the share must be near
+  // it (binomial, 240 trials: 2.0 % – 9.2 % holds with 99 % probability).
+  InteriorOrientation<double> truth;
+  truth.f = 35.2, truth.x0 = 0.11, truth.y0 = -0.07, truth.K1 = 8e-5;
+  const int ks[] = {resection::kF, resection::kPpx, resection::kPpy, resection::kK1};
+  int tests = 0, alarms = 0;
+  for (unsigned seed = 1; seed <= 60; ++seed) {
+    auto s = close_range(truth, 40, 100 + seed, 0.002);
+    for (int k : ks) s.problem.estimate[std::size_t(k)] = true;
+    const auto at_truth = resection::solve(s.problem, s.approximation);
+    REQUIRE(at_truth.usable());
+    const auto q = resection::assess(s.problem, at_truth);
+    REQUIRE(q.interior.size() == 4);
+    for (const auto& t : q.interior) {
+      CHECK(t.given == truth.to_vector()(t.parameter));
+      CHECK_THAT(t.statistic, WithinRel((t.estimate - t.given) / t.std_dev, 1e-12));
+      CHECK_THAT(t.critical, WithinAbs(2.0, 0.01));  // t(72; 0.975) = 1.993
+      ++tests;
+      alarms += t.significant;
+    }
+    if (seed > 5) continue;
+    auto off = s;
+    off.problem.interior.f = 35.0, off.problem.interior.x0 = 0, off.problem.interior.y0 = 0;
+    off.problem.interior.K1 = 0;
+    const auto r = resection::solve(off.problem, off.approximation);
+    REQUIRE(r.usable());
+    const auto qo = resection::assess(off.problem, r);
+    REQUIRE(qo.interior.size() == 4);
+    for (const auto& t : qo.interior) CHECK(t.significant);
+  }
+  INFO(alarms << " of " << tests << " tests significant at the true values");
+  CHECK(alarms >= tests * 2 / 100);
+  CHECK(alarms <= tests * 92 / 1000);
+  // No self-calibration: no interior tests.
+  CHECK(resection::assess(
+            testdata::exercise_problem(),
+            resection::solve(testdata::exercise_problem(), testdata::exercise_approximation()))
+            .interior.empty());
+}
+
 TEST_CASE("self-calibration of f over flat ground seen vertically is refused",
           "[self_calibration]") {
   auto s = testdata::near_vertical(20, 5, 0.005, Eigen::Vector3d(3000, 5000, 400), 1500, 0.0);

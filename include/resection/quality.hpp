@@ -135,6 +135,23 @@ struct PriorTest {
   Vector6<Scalar> w = Vector6<Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
 };
 
+/// The test of an estimated interior parameter (self-calibration) against the value the problem
+/// gave it, p₀ (the camera's nominal f, x0, y0; the distortion term as given, 0 when absent):
+/// t = (p̂ − p₀)/σ̂_p, σ̂_p its a-posteriori std dev, against Student's t(r; 1 − α/2) with
+/// QualityOptions::alpha. Not significant: the data do not show that the parameter differs
+/// from p₀, and it could be held there (not estimated).
+template <typename Scalar = double>
+struct InteriorTest {
+  int parameter = 0;                                  ///< IopIndex (iop_names)
+  Scalar given = detail::not_computed<Scalar>();      ///< p₀ [mm, mm⁻², ...]
+  Scalar estimate = detail::not_computed<Scalar>();   ///< p̂
+  Scalar std_dev = detail::not_computed<Scalar>();    ///< σ̂_p
+  Scalar statistic = detail::not_computed<Scalar>();  ///< t
+  Scalar critical = detail::not_computed<Scalar>();   ///< t(r; 1 − α/2)
+  Scalar alpha = detail::not_computed<Scalar>();      ///< α (two-sided)
+  bool significant = false;                           ///< |t| > critical
+};
+
 /// A pair of parameters whose correlation is beyond QualityOptions::correlation_limit.
 template <typename Scalar = double>
 struct CorrelationFlag {
@@ -162,7 +179,10 @@ struct Quality {
   Scalar worst_statistic = detail::not_computed<Scalar>();
   std::vector<CorrelationFlag<Scalar>> high_correlations;
   PriorTest<Scalar> prior;  ///< the test of the priors (defined only when there are some)
-  std::string message;      ///< why it was not computed, when it was not
+  /// The test of every estimated interior parameter, in IopIndex order (empty without a
+  /// self-calibration, or at zero redundancy).
+  std::vector<InteriorTest<Scalar>> interior;
+  std::string message;  ///< why it was not computed, when it was not
 };
 
 namespace detail {

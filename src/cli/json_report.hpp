@@ -588,6 +588,33 @@ inline std::string json_text(const nlohmann::ordered_json& j, int indent = -1) {
   return j.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
+/// Self-calibration: "interior_tests" (each estimated interior parameter against the value
+/// given: q.interior) and "distortion_at_corner" (corner_distortion()); [] and null otherwise.
+inline void add_interior_json(nlohmann::ordered_json& j, const resection::ObservationFile& data,
+                              const resection::Report<double>& r,
+                              const resection::Quality<double>& q) {
+  using json = nlohmann::ordered_json;
+  json tests = json::array();
+  for (const auto& t : q.interior)
+    tests.push_back({{"parameter", resection::iop_names[std::size_t(t.parameter)]},
+                     {"given", t.given},
+                     {"estimate", t.estimate},
+                     {"std", t.std_dev},
+                     {"t", t.statistic},
+                     {"critical", t.critical},
+                     {"alpha", t.alpha},
+                     {"significant", t.significant}});
+  j["interior_tests"] = tests;
+  const auto c = r.has_estimate() ? corner_distortion(data, r.interior) : std::nullopt;
+  j["distortion_at_corner"] =
+      c ? json{{"at", c->at_corner ? "image_corner" : "farthest_point"},
+               {"r", c->radius},
+               {"magnitude", c->magnitude},
+               {"magnitude_px",
+                data.pixels ? json(c->magnitude / data.pixels->pixel_size) : json(nullptr)}}
+        : json(nullptr);
+}
+
 /// The JSON report of the input `name` without its "points" (docs/cli.md lists its keys),
 /// after the keys `head` already holds (write_json_report() adds the points).
 inline nlohmann::ordered_json json_report(const std::string& name, nlohmann::ordered_json head,
@@ -597,6 +624,7 @@ inline nlohmann::ordered_json json_report(const std::string& name, nlohmann::ord
   const auto& r = out.screening.report;
   add_run_json(j, name, data, r);
   add_estimate_json(j, data.problem, r);
+  add_interior_json(j, data, r, out.screening.quality);
   j["check_points"] = check_points_json(data, r);
   add_priors_json(j, data.problem, r, out.screening.quality);
   add_tests_json(j, out.screening.quality);

@@ -266,6 +266,23 @@ inline const char* const kPortuguese[][2] = {
     {"removed / off", "removido / desativado"},
     {"check point: d = projected − measured", "ponto de verificação: d = projetada − medida"},
     {"no test (redundancy number 0)", "sem teste (número de redundância 0)"},
+    {"  distortion at the image corner (r = %.3f mm): |Δ| = %.1f µm",
+     "  distorção no canto da imagem (r = %.3f mm): |Δ| = %.1f µm"},
+    {"  distortion at the farthest point (r = %.3f mm): |Δ| = %.1f µm",
+     "  distorção no ponto mais afastado (r = %.3f mm): |Δ| = %.1f µm"},
+    {" = %.2f px", " = %.2f px"},
+    {"  each tested against the value given, p₀: t = (p − p₀)/σ̂, critical value "
+     "t(%d; 1 − α/2) = %.3f (α = %g)\n",
+     "  cada um testado contra o valor dado, p₀: t = (p − p₀)/σ̂, valor crítico "
+     "t(%d; 1 − α/2) = %.3f (α = %g)\n"},
+    {"  given %-10.6g t = %8.2f  %s", "  dado  %-10.6g t = %8.2f  %s"},
+    {"significant", "significativo"},
+    {"not significant (could be held at p₀)", "não significativo (poderia ser fixado em p₀)"},
+    {"  WARNING: the redundancy r = %d is less than the u = %d unknowns: the self-calibration "
+     "rests on few observations; add control points, at more depths and over the whole image\n",
+     "  ATENÇÃO: a redundância r = %d é menor que as u = %d incógnitas: a autocalibração se apoia "
+     "em poucas observações; acrescente pontos de apoio, em mais profundidades e sobre toda a "
+     "imagem\n"},
 };
 
 inline const char* tr(const char* english) {

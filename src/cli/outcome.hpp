@@ -76,4 +76,37 @@ inline FinalIndex final_index(const Outcome& out, std::size_t n) {
   return FinalIndex(out, n);
 }
 
+/// The distortion an interior orientation applies where it is largest in the image: |Δ| [mm]
+/// at the corner of the image (with `image`: the largest of its four corners), else at the
+/// control point farthest from the principal point, r [mm] from the principal point.
+struct CornerDistortion {
+  bool at_corner = false;  ///< the image's corner (else the farthest control point)
+  double radius = 0;       ///< r [mm]
+  double magnitude = 0;    ///< |Δ| [mm]
+};
+
+/// CornerDistortion of `io` over the image of `data`; nothing when `io` has no distortion.
+inline std::optional<CornerDistortion> corner_distortion(
+    const resection::ObservationFile& data, const resection::InteriorOrientation<double>& io) {
+  if (!io.distorted()) return std::nullopt;
+  const Eigen::Vector2d pp(io.x0, io.y0);
+  std::vector<Eigen::Vector2d> where;
+  if (data.pixels) {
+    const double w = data.pixels->width / 2 * data.pixels->pixel_size,
+                 h = data.pixels->height / 2 * data.pixels->pixel_size;
+    where = {{w, h}, {-w, h}, {w, -h}, {-w, -h}};
+  } else {
+    for (const auto& p : data.problem.points) where.push_back(p.image);
+  }
+  CornerDistortion c;
+  c.at_corner = bool(data.pixels);
+  for (const auto& x : where) {
+    const Eigen::Vector2d u = x - pp;
+    const double m = resection::distortion(io, u).norm();
+    // the corner where |Δ| is largest; without `image` the farthest point
+    if (data.pixels ? m > c.magnitude : u.norm() > c.radius) c.radius = u.norm(), c.magnitude = m;
+  }
+  return c;
+}
+
 }  // namespace resect

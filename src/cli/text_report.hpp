@@ -61,19 +61,52 @@ inline void print_model_input(std::ostream& os, const resection::ObservationFile
               pb.check_points.size(), data.off_points.size());
 }
 
-/// The adjusted interior orientation and the correlations of all parameters (self-calibration).
+/// The distortion where it is largest in the image (corner_distortion()), in µm and pixels.
+inline void print_corner_distortion(std::ostream& os, const resection::ObservationFile& data,
+                                    const resection::Report<double>& r) {
+  const auto c = corner_distortion(data, r.interior);
+  if (!c) return;
+  os << fmt(c->at_corner ? tr("  distortion at the image corner (r = %.3f mm): |Δ| = %.1f µm")
+                         : tr("  distortion at the farthest point (r = %.3f mm): |Δ| = %.1f µm"),
+            c->radius, 1000 * c->magnitude);
+  if (data.pixels) os << fmt(tr(" = %.2f px"), c->magnitude / data.pixels->pixel_size);
+  os << "\n";
+}
+
+/// The adjusted interior orientation (self-calibration): each parameter with its test against
+/// the value given (q.interior, when the quality was assessed), the distortion at the image's
+/// corner, a warning when the unknowns approach the observations, and the correlations of all
+/// parameters (the only correlation matrix then printed).
 inline void print_interior(std::ostream& os, const resection::ObservationFile& data,
-                           const resection::Report<double>& r) {
+                           const resection::Report<double>& r,
+                           const resection::Quality<double>& q) {
   const auto& pb = data.problem;
   bool any = false;
   for (bool e : pb.estimate) any = any || e;
   if (!any) return;
   os << tr("\nAdjusted interior orientation (± a-posteriori standard deviation; mm, mm⁻², ...)\n");
+  if (!q.interior.empty())
+    os << fmt(tr("  each tested against the value given, p₀: t = (p − p₀)/σ̂, critical value "
+                 "t(%d; 1 − α/2) = %.3f (α = %g)\n"),
+              r.precision.redundancy, q.interior.front().critical, q.interior.front().alpha);
   const auto v = r.interior.to_vector();
-  for (int k = 0; k < resection::kNumIop; ++k)
-    if (pb.estimate[std::size_t(k)])
-      os << fmt("  %-3s = %16.9g  ± %.4g\n", resection::iop_names[std::size_t(k)], v(k),
-                r.iop_std_dev(k));
+  for (int k = 0; k < resection::kNumIop; ++k) {
+    if (!pb.estimate[std::size_t(k)]) continue;
+    os << fmt("  %-3s = %16.9g  ± %-10.4g", resection::iop_names[std::size_t(k)], v(k),
+              r.iop_std_dev(k));
+    for (const auto& t : q.interior)
+      if (t.parameter == k)
+        os << fmt(tr("  given %-10.6g t = %8.2f  %s"), t.given, t.statistic,
+                  t.significant ? tr("significant") : tr("not significant (could be held at p₀)"));
+    os << "\n";
+  }
+  print_corner_distortion(os, data, r);
+  const int u = r.precision.redundancy > 0 ? int(r.parameter_index.size()) : 0;
+  if (u > 0 && r.precision.redundancy < u)
+    os << fmt(tr("  WARNING: the redundancy r = %d is less than the u = %d unknowns: the "
+                 "self-calibration rests on few observations; add control points, at more depths "
+                 "and over the whole image\n"),
+              r.precision.redundancy, u);
   os << tr("\nCorrelations of all adjusted parameters\n") << "      ";
   for (int a : r.parameter_index) os << fmt(" %7s", resection::theta_name(a));
   os << "\n";
@@ -466,7 +499,8 @@ inline void print_adjusted_angle(std::ostream& os, int i, double value, double s
 /// The adjusted exterior orientation with its a-posteriori standard deviations, the interior
 /// parameters, the other minima found, and heading, pitch and roll.
 inline void print_orientation(std::ostream& os, const resection::ObservationFile& data,
-                              const resection::Report<double>& r) {
+                              const resection::Report<double>& r,
+                              const resection::Quality<double>& q) {
   const auto& pb = data.problem;
   const auto& p = r.precision;
   const auto& e = r.estimate;
@@ -486,7 +520,7 @@ inline void print_orientation(std::ostream& os, const resection::ObservationFile
                ? fmt("  %s = %14.4f m          ± %9.4f m\n", kSymbols[i], v[i], sd(i))
                : fmt("  %s = %14.4f m          ± -\n", kSymbols[i], v[i]));
   for (int i = 3; i < 6; ++i) print_adjusted_angle(os, i, v[i], sd(i), pb.fixed[std::size_t(i)]);
-  print_interior(os, data, r);
+  print_interior(os, data, r, q);
   for (std::size_t k = 0; k < r.alternatives.size(); ++k) {
     const auto& alt = r.alternatives[k];
     os << fmt(tr("  alternative %zu: X0 = %.4f m, Y0 = %.4f m, Z0 = %.4f m, ω = %s, φ = %s, "
@@ -533,6 +567,9 @@ inline void print_precision(std::ostream& os, const resection::Report<double>& r
   if (r.relative_precision)
     os << tr("  (no sigma given: the a-priori column assumes σ = 1 mm and is not meaningful)\n");
 
+  // with a self-calibration the correlations of all parameters are printed instead
+  for (const int a : r.parameter_index)
+    if (a >= resection::kNumEop) return;
   os << tr("\nCorrelation matrix\n") << "        X0       Y0       Z0       ω        φ        κ\n";
   for (int i = 0; i < 6; ++i) {
     os << "  " << kSymbols[i];
@@ -592,13 +629,13 @@ inline void print_text_report(std::ostream& os, const std::string& name,
     os << tr(
         "\nNOT USABLE (see the status): the converged estimate, shown to explain the "
         "status, not to be used\n");
-    print_orientation(os, data, r);
+    print_orientation(os, data, r, out.screening.quality);
     print_precision(os, r);
     if (r.residuals.size() == final_problem_of(data, out).points.size())
       print_residuals(os, data, out);
     return;
   }
-  print_orientation(os, data, r);
+  print_orientation(os, data, r, out.screening.quality);
   print_precision(os, r);
   print_residuals(os, data, out);
   print_ground_points(os, data, out);

@@ -334,6 +334,16 @@ resection_cli_test(flight_json_lines EXIT 0 ARGS --json -j 2 "${_data}/flight.tx
 # One image has the same keys as each image of many: schema_version, file, image, units first.
 resection_cli_test(json_one_shape EXIT 0 ARGS --json "${_data}/selfcal_pixels.txt"
   STDOUT "^{\n  \"schema_version\": 2,\n  \"file\": \"[^\n]*selfcal_pixels\\.txt\",\n  \"image\": null,\n  \"units\": {\n    \"ground\": \"m\",.*\"angles\": \"degrees\".*\"status\": \"converged\".*\"input\": {.*\"image\": {\n +\"width\": 6000\\.0,\n +\"height\": 4000\\.0,\n +\"pixel_size\": 0\\.006\n +},\n +\"sigma_px\": \\[\n +0\\.3")
+# Self-calibration: each interior parameter tested against the value given (t against Student's
+# t: t(58; 0.975) = 2.002, t(5; 0.975) = 2.571 from the tables), the distortion at the image corner
+# (K1 = 8e-5 mm^-2 of the truth at the 21.6 mm half diagonal: 0.81 mm = 135 px of 6 µm), one
+# correlation matrix, and a warning when the redundancy is below the number of unknowns.
+resection_cli_test(selfcal_tests EXIT 0 ARGS "${_data}/selfcal_pixels.txt"
+  STDOUT "critical value t\\(58; 1 − α/2\\) = 2\\.002 \\(α = 0\\.05\\)\n  f += +35\\.[0-9]+ +± [0-9.]+ +given 35 +t = +[0-9.]+  significant\n.*  K1 .* significant\n  distortion at the image corner \\(r = 21\\.[0-9]+ mm\\): \\|Δ\\| = 8[0-4][0-9]\\.[0-9] µm = 1[34][0-9]\\.[0-9]+ px\n")
+resection_cli_test(selfcal_one_correlation_matrix EXIT 0 ARGS "${_data}/selfcal_pixels.txt"
+  STDOUT_NOT "Correlation matrix")
+resection_cli_test(selfcal_few_observations EXIT 0 ARGS "${_geo}/selfcal_six_points.txt"
+  STDOUT "t\\(5; 1 − α/2\\) = 2\\.571.*given 100 +t = +-?[0-9.]+  not significant \\(could be held at p₀\\)\n  WARNING: the redundancy r = 5 is less than the u = 7 unknowns")
 resection_cli_test(images_broken EXIT 2 ARGS -j 2 "${_data}/flight_broken.txt" "${_data}/exercise.txt"
   STDOUT "==== Summary: 4 images, 3 usable ====.*\n  good +converged +0\\.7466 +2429\\.3484 [^\n]*\n  broken +unreadable +[^\n]*flight_broken\\.txt:19: a point row has 6 fields[^\n]*\n  wide +converged +0\\.3733 +2429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +1\\.051 [^\n]*\n  [^\n]*exercise\\.txt +converged +0\\.7466 +2429\\.3484"
   STDERR "flight_broken\\.txt:19: a point row has 6 fields")

@@ -337,6 +337,36 @@ PriorTest<Scalar> prior_test(const Problem<Scalar>& problem, const Report<Scalar
 
 }  // namespace detail
 
+namespace detail {
+
+/// The InteriorTest of every estimated interior parameter of a usable `report`.
+template <typename Scalar>
+std::vector<InteriorTest<Scalar>> interior_tests(const Problem<Scalar>& problem,
+                                                 const Report<Scalar>& report, Scalar alpha) {
+  std::vector<InteriorTest<Scalar>> tests;
+  const int r = report.precision.redundancy;
+  if (r <= 0) return tests;
+  const auto given = problem.interior.to_vector(), estimate = report.interior.to_vector();
+  const Scalar critical = Scalar(stats::student_t_quantile(1 - double(alpha) / 2, r));
+  using std::abs;
+  for (int k = 0; k < kNumIop; ++k) {
+    if (!problem.estimate[std::size_t(k)]) continue;
+    InteriorTest<Scalar> t;
+    t.parameter = k;
+    t.given = given(k);
+    t.estimate = estimate(k);
+    t.std_dev = report.iop_std_dev(k);
+    t.statistic = (t.estimate - t.given) / t.std_dev;
+    t.critical = critical;
+    t.alpha = alpha;
+    t.significant = abs(t.statistic) > critical;
+    tests.push_back(t);
+  }
+  return tests;
+}
+
+}  // namespace detail
+
 template <typename Scalar>
 Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& report,
                        const QualityOptions<Scalar>& options) {
@@ -354,6 +384,7 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
   detail::assess_points(problem, report, options, q);
   q.high_correlations = detail::high_correlations(report, options.correlation_limit);
   q.prior = detail::prior_test(problem, report, options.alpha);
+  q.interior = detail::interior_tests(problem, report, options.alpha);
   q.computed = true;
   return q;
 }

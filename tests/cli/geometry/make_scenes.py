@@ -97,3 +97,12 @@ is: poor_fit (exit 1), a systematic error.""",
        (-0.826, 120.795, 24.081), (-11.456, 100.87, 8.343), (-14.405, 128.628, 10.655),
        (-11.929, 112.461, 4.401), (-2.991, 101.162, 5.708), (13.322, 137.155, 15.868)],
       0.003, 1, written_f=10, user=True)
+
+# Self-calibration of f from six points: redundancy 5 for 7 unknowns (allowed: r >= 2k = 2).
+write("selfcal_six_points.txt", """Self-calibration of f from six points at 100-160 m depth of a quarry face (f = 100 mm, given
+as its true value): 12 observations, 7 unknowns, redundancy 5 < 7. Allowed, with a warning that
+the self-calibration rests on few observations; f given as the truth tests not significant.""",
+      100, (0, 0, 1.6, 95, 1, 2),
+      [(-20.828, 142.503, 24.504), (-12.733, 125.891, 12.117), (3.351, 104.355, 17.629),
+       (-22.362, 122.468, 20.81), (9.344, 156.365, 6.353), (12.262, 100.778, 0.528)],
+      0.002, 8, "estimate f\n")
