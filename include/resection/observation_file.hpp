@@ -49,6 +49,10 @@ struct ObservationFile {
   std::vector<PointUse> uses;
   /// `allow upward_view`: set Options::allow_upward_view for this image.
   bool allow_upward_view = false;
+  /// A plan: `columns` without `x y`, the point rows give only where the points are; their
+  /// photo coordinates are the exact projection at the planned pose `approx` (required), for
+  /// `resect simulate` to predict the precision of the image before it is taken.
+  bool planned = false;
 };
 
 /// A parse result: `error.kind == none` and the data, or the first error found.

@@ -89,6 +89,20 @@ inline void read_inputs(const std::vector<std::string>& files, Inputs& in) {
   }
 }
 
+/// A plan (ObservationFile::planned) has no measurements to adjust: outside `resect simulate`
+/// each of its images becomes an error that says what to run instead.
+inline void refuse_plans(std::vector<Job>& jobs) {
+  for (Job& job : jobs) {
+    if (job.data == nullptr || !job.data->planned) continue;
+    job.error = resection::ReadError{
+        resection::ReadError::Kind::parse, job.file, job.data->problem.points.front().line,
+        "a plan: its point rows have no photo coordinates (`columns` without `x y`), so there "
+        "is nothing to adjust; `resect simulate` predicts the precision of its image"};
+    job.data = nullptr;
+    job.exit = kExitBadInput;
+  }
+}
+
 /// Solves one image the way the settings say (plain, snooping or robust); sets job.exit.
 inline void solve_job(Job& job, const Settings& s) {
   const auto& data = *job.data;

@@ -83,7 +83,14 @@ int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
               << sim.message << "\n";
     return kExitUnusable;
   }
-  resect::print_simulation(std::cout, job.file, data, s.sim_options, sim);
+  const auto reliability =
+      resect::predicted_reliability(truth, report.estimate, s.options, s.quality);
+  if (s.json)
+    std::cout << resect::json_text(
+                     resect::simulation_json(job.file, data, s.sim_options, sim, reliability), 2)
+              << "\n";
+  else
+    resect::print_simulation(std::cout, job.file, data, s.sim_options, sim, reliability);
   return kExitOk;
 }
 
@@ -96,7 +103,8 @@ int run_check(const std::vector<Job>& all) {
       std::cerr << "resect: " << job.error.what() << "\n";
     else
       std::cout << job.label() << ": " << job.data->problem.points.size() << " control points, "
-                << job.data->problem.check_points.size() << " check points: ok\n";
+                << job.data->problem.check_points.size() << " check points: ok"
+                << (job.data->planned ? " (a plan, for resect simulate)\n" : "\n");
     worst = std::max(worst, job.exit);
   }
   return worst;
@@ -192,6 +200,7 @@ int run(resect::Settings& s) {
   resect::read_inputs(s.files, in);
   if (s.simulate->parsed()) return run_simulation(in.jobs, s);
   if (s.check_only) return run_check(in.jobs);
+  resect::refuse_plans(in.jobs);
   resect::solve_all(in.jobs, s);
   bool stop = false;
   int worst = write_reports(in.jobs, s, in.single(), &stop);

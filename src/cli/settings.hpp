@@ -81,8 +81,21 @@ inline void add_simulate_command(CLI::App& app, Settings& s) {
       "simulate",
       "Monte-Carlo simulation of FILE's configuration: adjusts FILE, takes the result as the "
       "truth, draws the noise its sigma (and sigma_ground, prior_sigma) say, adjusts every "
-      "realisation and prints the predicted against the empirical precision");
+      "realisation and prints the predicted against the empirical precision and the predicted "
+      "reliability of every point (its minimal detectable bias). A plan — a file whose point "
+      "rows give only `id X Y Z` (`columns id X Y Z`) and whose `approx` is the planned pose — "
+      "predicts an image before it is taken");
   CLI::App* sim = s.simulate;
+  sim->fallthrough();  // --json, --alpha0, --beta ... of resect apply here too
+  sim->footer(
+      "Examples:\n"
+      "  resect simulate data/exercise.txt             the exercise's precision, 1000 runs\n"
+      "  resect simulate --runs 10000 -j 0 FILE        more runs, on every core\n"
+      "  resect simulate --json FILE                   the same as one JSON object\n"
+      "  resect simulate data/plan.txt                 a plan: f, sigma, the planned pose\n"
+      "                                                (approx) and `columns id X Y Z`\n"
+      "Exit codes: 0 simulated, 1 the adjustment of FILE is not usable, 2 bad input or usage,\n"
+      "3 a file cannot be read, or the report cannot be written.");
   sim->add_option("FILE", s.sim_file, "observation file ('-' reads standard input)")->required();
   sim->add_option("--runs", s.sim_options.runs, "noisy realisations")
       ->capture_default_str()

@@ -344,6 +344,22 @@ resection_cli_test(selfcal_one_correlation_matrix EXIT 0 ARGS "${_data}/selfcal_
   STDOUT_NOT "Correlation matrix")
 resection_cli_test(selfcal_few_observations EXIT 0 ARGS "${_geo}/selfcal_six_points.txt"
   STDOUT "t\\(5; 1 − α/2\\) = 2\\.571.*given 100 +t = +-?[0-9.]+  not significant \\(could be held at p₀\\)\n  WARNING: the redundancy r = 5 is less than the u = 7 unknowns")
+# resect simulate as a planning tool: a plan (columns id X Y Z, approx the planned pose) of the
+# exercise's points with sigma 4 µm. Its predicted sigma are a hundredth of the exercise's a-priori
+# ones (14.2228 m at 0.4 mm), its redundancy numbers those of the exercise's geometry (point 1:
+# r_x = 0.747) and ∇x = δ0·σ/√r = 4.1321·0.004/√0.747 = 0.0191 mm. `resect PLAN` refuses it.
+resection_cli_test(simulate_plan EXIT 0 ARGS simulate --runs 50 "${_data}/plan.txt"
+  STDOUT "truth: the planned pose \\(`approx`\\).*X0     m +0\\.14222[0-9] .*Predicted reliability at the truth.*\n  1 +0\\.747 +0\\.627 +0\\.0191 ")
+resection_cli_test(simulate_plan_json EXIT 0 ARGS simulate --json --runs 50 "${_data}/plan.txt"
+  STDOUT "\"schema_version\": 2,.*\"mode\": \"simulate\",\n  \"planned\": true,.*\"predicted_std\": {\n    \"X0\": 0\\.14222.*\"points\": \\[\n    {\n      \"id\": \"1\",.*\"mdb_x\": 0\\.0191")
+resection_cli_test(simulate_json_before EXIT 0 ARGS --json simulate --runs 20 "${_data}/exercise.txt"
+  STDOUT "^{\n  \"schema_version\": 2,")
+resection_cli_test(simulate_help EXIT 0 ARGS simulate --help
+  STDOUT "Examples:\n  resect simulate data/exercise.txt.*a plan")
+resection_cli_test(simulate_help_own EXIT 0 ARGS simulate --help STDOUT_NOT "resect --snooping FILE")
+resection_cli_test(plan_refused EXIT 2 ARGS "${_data}/plan.txt"
+  STDERR "plan\\.txt:[0-9]+: a plan: its point rows have no photo coordinates .*`resect simulate`")
+resection_cli_test(plan_check EXIT 0 ARGS --check "${_data}/plan.txt" STDOUT "ok \\(a plan, for resect simulate\\)")
 resection_cli_test(images_broken EXIT 2 ARGS -j 2 "${_data}/flight_broken.txt" "${_data}/exercise.txt"
   STDOUT "==== Summary: 4 images, 3 usable ====.*\n  good +converged +0\\.7466 +2429\\.3484 [^\n]*\n  broken +unreadable +[^\n]*flight_broken\\.txt:19: a point row has 6 fields[^\n]*\n  wide +converged +0\\.3733 +2429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +1\\.051 [^\n]*\n  [^\n]*exercise\\.txt +converged +0\\.7466 +2429\\.3484"
   STDERR "flight_broken\\.txt:19: a point row has 6 fields")

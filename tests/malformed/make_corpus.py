@@ -232,6 +232,23 @@ case("two_control_points.txt",
                                                  for i, r in enumerate(ROWS)]), 12,
      "only 2 points used as control")
 
+# Plans (`columns` without x y): the ground points only, projected at the planned pose.
+PLAN_ROWS = [b" ".join(r.split()[:1] + r.split()[3:]) for r in ROWS]  # id X Y Z
+case("plan_without_approx.txt",
+     text(HEAD[:3] + [b"columns id X Y Z"] + PLAN_ROWS), 5,
+     "a plan \\(`columns` without `x y`\\) needs the planned pose: add an `approx` line")
+case("plan_x_without_y.txt", text(HEAD + [b"columns id x X Y Z"] + PLAN_ROWS), 5,
+     "give both `x` and `y`, or neither")
+case("plan_with_sx.txt", text(HEAD + [b"columns id X Y Z sx"] + [r + b" 0.1" for r in PLAN_ROWS]),
+     5, "a plan \\(no `x y`\\) has no measured photo coordinates")
+case("plan_point_behind.txt",
+     text(HEAD + [b"columns id X Y Z"] + PLAN_ROWS[:6] + [b"7 3102.065 3517.488 2900"]), 12,
+     "point 7 is behind the camera at the planned pose")
+case("plan_point_off_image.txt",
+     # 2000 px of 0.05 mm: ±50 mm, and point 1 lies near x = 58 mm (the exercise's photo)
+     text(HEAD[:3] + [b"image 2000 2000 0.05", HEAD[3], b"columns id X Y Z"] + PLAN_ROWS), 7,
+     "point 1 projects at \\(column 2[0-9.]+, row [0-9.]+\\), off the image of `image`")
+
 
 def main():
     with open("MANIFEST", "w", encoding="ascii") as manifest:

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "../collinearity.hpp"
 #include "../io.hpp"
 #include "../io/blocks.hpp"
 #include "../io/keywords.hpp"
@@ -80,6 +81,31 @@ inline std::string mixed_weights(const Problem<double>& problem, int line_prior,
   return {};
 }
 
+/// A plan (ObservationFile::planned): every control and check point's photo coordinates [mm]
+/// become its projection at the planned pose `approx`, which must exist; a point behind the
+/// camera, or with `image` off the photo, is an error naming it.
+inline std::string project_plan(ReadState& s, int* line) {
+  auto& out = s.out;
+  *line = s.first_row_line;
+  if (!out.approximation)
+    return "a plan (`columns` without `x y`) needs the planned pose: add an `approx` line "
+           "(X0 Y0 Z0 [m], omega phi kappa [degrees])";
+  const Collinearity<double> cam(*out.approximation, out.problem.interior);
+  for (auto* list : {&out.problem.points, &out.problem.check_points, &out.off_points})
+    for (auto& p : *list) {
+      *line = p.line;
+      if (!(cam.image_frame(p.ground)(2) < 0))
+        return "point " + p.id + " is behind the camera at the planned pose (`approx`)";
+      p.image = cam(p.ground);
+      if (!out.pixels) continue;
+      const Eigen::Vector2d px = out.pixels->pixel(p.image);
+      if (px(0) < 0 || px(0) > out.pixels->width || px(1) < 0 || px(1) > out.pixels->height)
+        return "point " + p.id + " projects at (column " + format_number(px(0)) + ", row " +
+               format_number(px(1)) + "), off the image of `image` at the planned pose";
+    }
+  return {};
+}
+
 /// The checks of an image once its lines are read (`last`: its last line, `end`: how the
 /// messages call its end); on an error, *line receives the line it concerns. Also converts
 /// pixel rows into photo coordinates.
@@ -118,6 +144,8 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
       }
     out.problem.image_sigma *= g.pixel_size;
   }
+  odd = out.planned ? project_plan(s, line) : std::string();
+  if (!odd.empty()) return odd;
   odd = implausible(s, false, line);  // the field of view, in mm
   if (!odd.empty()) return odd;
   std::string weights = mixed_weights(out.problem, line_prior, line);

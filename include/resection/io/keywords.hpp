@@ -206,9 +206,14 @@ inline std::string handle_columns(ReadState& s, const KeywordLine& k) {
   auto has = [&](const char* c) {
     return std::find(columns.begin(), columns.end(), c) != columns.end();
   };
-  for (const char* required : {"id", "x", "y", "X", "Y", "Z"})
+  for (const char* required : {"id", "X", "Y", "Z"})
     if (!has(required))
       return std::string("`columns` must name `") + required + "` (required: id x y X Y Z)";
+  if (has("x") != has("y")) return "`columns`: give both `x` and `y`, or neither (a plan)";
+  // Without photo coordinates the file plans an image (ObservationFile::planned).
+  s.out.planned = !has("x");
+  if (s.out.planned && (has("sx") || has("rxy")))
+    return "`columns`: a plan (no `x y`) has no measured photo coordinates, so no `sx sy rxy`";
   if (has("sy") && !has("sx")) return "`columns`: `sy` needs `sx`";
   if (has("rxy") && !has("sx")) return "`columns`: `rxy` needs `sx`";
   if ((has("sY") || has("sZ")) && !has("sX")) return "`columns`: `sY` and `sZ` need `sX`";

@@ -146,7 +146,9 @@ inline std::string implausible(const ReadState& s, bool pixel_rows, int* line) {
   if (pixel_rows) {
     if (!allows(s, Allow::any_pixel_size)) why = check_pixel_size(s, line);
     if (why.empty() && !allows(s, Allow::outside_image)) why = check_principal_point(s, line);
-    if (why.empty() && !allows(s, Allow::outside_image)) why = check_points_in_image(s, line);
+    // a plan's points have no rows yet: they are projected (and placed on the image) later
+    if (why.empty() && !allows(s, Allow::outside_image) && !s.out.planned)
+      why = check_points_in_image(s, line);
   } else {
     if (!allows(s, Allow::wide_angle)) why = check_wide_angle(s, line);
     if (why.empty() && !allows(s, Allow::narrow_angle)) why = check_narrow_angle(s, line);
