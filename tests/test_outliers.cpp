@@ -50,6 +50,7 @@ TEST_CASE("snooping reports what it removed and leaves a clean adjustment", "[ou
   CHECK(sc.report.precision.redundancy == 6);
   CHECK(sc.quality.computed);
   CHECK(sc.message.find("removed 1 point") != std::string::npos);
+  CHECK_FALSE(sc.from_consensus);  // the first adjustment was fit to go on from
   // On the clean exercise nothing is removed.
   const auto clean =
       resection::data_snooping(testdata::exercise_problem(), testdata::exercise_approximation());
@@ -290,6 +291,7 @@ TEST_CASE("snooping finds one gross blunder of any size, from the consensus when
     // Against the consensus v/σ is the blunder in σ = 0.40 mm.
     CHECK(std::abs(sc.rejected[0].statistic) > 0.9 * d / 0.40);
     CHECK(sc.rejected[0].by_consensus);
+    CHECK(sc.from_consensus);
     CHECK((sc.report.estimate.position - clean.estimate.position).norm() < 1e-6);
   }
 }
@@ -314,6 +316,7 @@ TEST_CASE("robust estimation finds one gross blunder of any size, from the conse
       CHECK(sc.rejected[0].index == 2);
       CHECK(sc.rejected[0].coordinate == 0);
       CHECK(sc.message.find("from the consensus") != std::string::npos);
+      CHECK(sc.from_consensus);
       CHECK((sc.report.estimate.position - clean.estimate.position).norm() < 1e-6);
     }
 }

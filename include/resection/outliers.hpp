@@ -73,7 +73,11 @@ struct Screening {
   std::vector<Scalar> weights;
   int rounds = 0;        ///< adjustments made (snooping rounds, or IRLS iterations)
   bool refused = false;  ///< snooping found a flagged point but the redundancy was too small
-  std::string message;   ///< what was done, in a sentence
+  /// Started again from the consensus of the closed-form start: the first adjustment of all
+  /// points failed, or blunders spoilt it.
+  bool from_consensus = false;
+  bool settled = true;  ///< robust estimation: the weights settled within max_iterations
+  std::string message;  ///< what was done, in a sentence
 };
 
 /// The weight function of robust estimation.

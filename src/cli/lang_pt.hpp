@@ -46,13 +46,13 @@ inline const char* const kPortuguese[][2] = {
      "\nInjunções a priori: v = ajustado − a priori, w = v/σ_v\n"},
     {"  test of the priors against the image data: T = %.4f, χ²(%d) bound %.3f: %s\n",
      "  teste das injunções contra as fotocoordenadas: T = %.4f, limite χ²(%d) %.3f: %s\n"},
-    {"passed", "aprovado"},
+    {"passed", "não rejeitado"},
     {"FAILED (the prior disagrees with the image data)",
-     "REPROVADO (a injunção discorda das fotocoordenadas)"},
+     "REJEITADO (a injunção discorda das fotocoordenadas)"},
     {"\nQuality control\n", "\nControle de qualidade\n"},
     {"  global test: vᵀPv/σ0² = %.4f, χ²(%d) bounds at α = %g: [%.3f, %.3f]: %s\n",
      "  teste global: vᵀPv/σ0² = %.4f, limites χ²(%d) com α = %g: [%.3f, %.3f]: %s\n"},
-    {"FAILED", "REPROVADO"},
+    {"FAILED", "REJEITADO"},
     {"  global test: no redundancy, nothing to test\n",
      "  teste global: sem redundância, nada a testar\n"},
     {"  global test: not made: no a-priori σ was given (`sigma`), so vᵀPv has no expected "
@@ -91,14 +91,14 @@ inline const char* const kPortuguese[][2] = {
      "  %zu ponto(s) além do valor crítico: provável erro grosseiro; tente --snooping ou "
      "--robust\n"},
     {"  high correlation ρ(%s, %s) = %.4f: ", "  correlação alta ρ(%s, %s) = %.4f: "},
-    {"Data snooping", "Data snooping (Baarda)"},
+    {"Data snooping", "Detecção de erros grosseiros (data snooping)"},
     {"Robust estimation", "Estimação robusta"},
-    {"  %s point %s: %s_%s = %.3f\n", "  %s ponto %s: %s_%s = %.3f\n"},
-    {"removed", "removido"},
-    {"rejected", "rejeitado"},
+    {"  removed point %s: %s_%s = %.3f\n", "  ponto %s removido: %s_%s = %.3f\n"},
+    {"  rejected point %s: %s_%s = %.3f\n", "  ponto %s rejeitado: %s_%s = %.3f\n"},
     {"  weight function %s, c = %g (in units of σ)\n",
      "  função de peso %s, c = %g (em unidades de σ)\n"},
-    {" after %d iteration(s)", " após %d iteração(ões)"},
+    {" after %d iteration", " após %d iteração"},
+    {" after %d iterations", " após %d iterações"},
     {"\nHeading, pitch, roll (yaw-pitch-roll z-y-x of the camera as a vehicle: forward = image "
      "+y,\n  right = image +x, down = the viewing direction; ground frame taken as "
      "east-north-up)\n",
@@ -129,7 +129,8 @@ inline const char* const kPortuguese[][2] = {
     {"  a-priori std dev of (x, y)    each point's own (sx sy columns)\n",
      "  desvio-padrão a priori (x, y) o de cada ponto (colunas sx sy)\n"},
     {"  control points                %zu", "  pontos de apoio               %zu"},
-    {", %zu after screening", ", %zu após a depuração"},
+    {", %zu after data snooping", ", %zu após a detecção de erros grosseiros (data snooping)"},
+    {", %zu after robust estimation", ", %zu após a estimação robusta"},
     {" (n = %d observations, u = %d unknowns, redundancy r = %d)\n",
      " (n = %d observações, u = %d incógnitas, redundância r = %d)\n"},
     {"given", "dada"},
@@ -266,6 +267,32 @@ inline const char* const kPortuguese[][2] = {
     {"removed / off", "removido / desativado"},
     {"check point: d = projected − measured", "ponto de verificação: d = projetada − medida"},
     {"no test (redundancy number 0)", "sem teste (número de redundância 0)"},
+    {"stopped without an answer: see the status above",
+     "interrompida sem resposta: ver o estado acima"},
+    {", from the consensus of the closed-form start", ", a partir do consenso da solução direta"},
+    {"%s weights, %d adjustments%s%s: %zu point(s) rejected; the precision is that of a plain "
+     "adjustment of the others",
+     "pesos %s, %d ajustamentos%s%s: %zu ponto(s) rejeitado(s); a precisão é a de um "
+     "ajustamento simples dos demais"},
+    {" (the weights did not settle)", " (os pesos não se estabilizaram)"},
+    {"%s_%s = %.2f of point %s is beyond the critical value %.2f, but with redundancy %d a "
+     "blunder cannot be located: nothing was removed; add control points",
+     "%s_%s = %.2f do ponto %s está além do valor crítico %.2f, mas com redundância %d um erro "
+     "grosseiro não pode ser localizado: nada foi removido; acrescente pontos de apoio"},
+    {"nothing can be tested (no redundancy): nothing removed",
+     "nada pode ser testado (sem redundância): nada removido"},
+    {"no observation beyond the critical value %.2f: nothing removed",
+     "nenhuma observação além do valor crítico %.2f: nada removido"},
+    {"%zu point(s) removed%s; no observation of the final adjustment is beyond the critical "
+     "value %.2f",
+     "%zu ponto(s) removido(s)%s; nenhuma observação do ajustamento final está além do valor "
+     "crítico %.2f"},
+    {"  id             r_x    r_y     %s_x     %s_y    ∇x [mm]  ∇y [mm]  ext [σ]%s%s\n",
+     "  ponto          r_x    r_y     %s_x     %s_y    ∇x [mm]  ∇y [mm]  ext [σ]%s%s\n"},
+    {"  id                   X              Y            Z       vX      vY      vZ      σX      "
+     "σY      σZ\n",
+     "  ponto                X              Y            Z       vX      vY      vZ      σX      "
+     "σY      σZ\n"},
     {"  distortion at the image corner (r = %.3f mm): |Δ| = %.1f µm",
      "  distorção no canto da imagem (r = %.3f mm): |Δ| = %.1f µm"},
     {"  distortion at the farthest point (r = %.3f mm): |Δ| = %.1f µm",

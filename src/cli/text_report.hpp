@@ -125,8 +125,9 @@ inline void print_ground_points(std::ostream& os, const resection::ObservationFi
   if (r.ground.empty()) return;
   os << tr(
       "\nWeighted ground points: adjusted [m], v = adjusted − observed [m], σ a posteriori [m]\n");
-  os << "  id                   X              Y            Z       vX      vY      vZ      σX"
-        "      σY      σZ\n";
+  os << tr(
+      "  id                   X              Y            Z       vX      vY      vZ      σX"
+      "      σY      σZ\n");
   for (const auto& g : r.ground) {
     const auto& pt = final_problem_of(data, out).points[g.index];
     os << fmt("  %-12s %14.4f %14.4f %12.4f %7.4f %7.4f %7.4f %7.4f %7.4f %7.4f\n", pt.id.c_str(),
@@ -190,7 +191,7 @@ inline void print_point_tests(std::ostream& os, const resection::ObservationFile
   const auto& pb = data.problem;
   const char* stat = q.tau_test ? "τ" : "w";
   const bool px = data.pixels.has_value();  // ∇ and misclosures in pixels too
-  os << fmt("  id             r_x    r_y     %s_x     %s_y    ∇x [mm]  ∇y [mm]  ext [σ]%s%s\n",
+  os << fmt(tr("  id             r_x    r_y     %s_x     %s_y    ∇x [mm]  ∇y [mm]  ext [σ]%s%s\n"),
             stat, stat, px ? "  ∇x [px]  ∇y [px]" : "",
             out.mode == Outcome::Mode::robust ? tr("  weight") : "");
   const auto idx = final_index(out, pb.points.size());
@@ -274,16 +275,48 @@ inline void print_findings(std::ostream& os, const resection::ObservationFile& d
        << comma_text(tr(f.why.c_str())) << "\n";
 }
 
+/// What data snooping or robust estimation did, in a sentence: the library's (Screening::
+/// message), or in Portuguese one made from the Screening's fields; an unusable end in
+/// Portuguese refers to the status line, which gives its reason.
+inline std::string screening_summary(const Outcome& out) {
+  const auto& sc = out.screening;
+  if (!style().portuguese) return comma_text(sc.message);
+  const auto& q = sc.quality;
+  if (!sc.report.usable()) return tr("stopped without an answer: see the status above");
+  const std::string consensus =
+      sc.from_consensus ? tr(", from the consensus of the closed-form start") : "";
+  if (out.mode == Outcome::Mode::robust)
+    return fmt(tr("%s weights, %d adjustments%s%s: %zu point(s) rejected; the precision is that "
+                  "of a plain adjustment of the others"),
+               resection::to_string(out.robust.function), sc.rounds, consensus.c_str(),
+               sc.settled ? "" : tr(" (the weights did not settle)"), sc.rejected.size());
+  if (sc.refused)
+    return fmt(tr("%s_%s = %.2f of point %s is beyond the critical value %.2f, but with "
+                  "redundancy %d a blunder cannot be located: nothing was removed; add control "
+                  "points"),
+               q.tau_test ? "τ" : "w", q.worst_coordinate == 0 ? "x" : "y", q.worst_statistic,
+               sc.problem.points[std::size_t(q.worst_point)].id.c_str(), q.critical,
+               sc.report.precision.redundancy);
+  if (sc.rejected.empty() && !(q.critical > 0))
+    return tr("nothing can be tested (no redundancy): nothing removed");
+  if (sc.rejected.empty())
+    return fmt(tr("no observation beyond the critical value %.2f: nothing removed"), q.critical);
+  return fmt(tr("%zu point(s) removed%s; no observation of the final adjustment is beyond the "
+                "critical value %.2f"),
+             sc.rejected.size(), consensus.c_str(), q.critical);
+}
+
 /// Data snooping or robust estimation: what it did and the points it removed.
 inline void print_screening(std::ostream& os, const Outcome& out) {
   const auto& sc = out.screening;
   if (out.mode == Outcome::Mode::plain) return;
   const bool snooping = out.mode == Outcome::Mode::snooping;
   os << "\n"
-     << (snooping ? tr("Data snooping") : tr("Robust estimation")) << ": " << comma_text(sc.message)
+     << (snooping ? tr("Data snooping") : tr("Robust estimation")) << ": " << screening_summary(out)
      << "\n";
   for (const auto& rej : sc.rejected)
-    os << fmt(tr("  %s point %s: %s_%s = %.3f\n"), snooping ? tr("removed") : tr("rejected"),
+    os << fmt(snooping ? tr("  removed point %s: %s_%s = %.3f\n")
+                       : tr("  rejected point %s: %s_%s = %.3f\n"),
               rej.id.c_str(),
               rej.by_consensus ? "v/σ"
               : snooping       ? (sc.quality.tau_test ? "τ" : "w")
@@ -339,7 +372,9 @@ inline std::string status_text(const resection::Report<double>& r) {
     return r.usable() ? comma_text(r.message)
                       : std::string(resection::to_string(r.status)) + ": " + comma_text(r.message);
   std::string s = tr(resection::to_string(r.status));
-  if (r.usable()) return s + fmt(tr(" after %d iteration(s)"), r.iterations);
+  if (r.usable())
+    return s + fmt(tr(r.iterations == 1 ? " after %d iteration" : " after %d iterations"),
+                   r.iterations);
   return s + " (" + resection::to_string(r.status) + "): " + comma_text(r.message);
 }
 
@@ -447,7 +482,10 @@ inline void print_input(std::ostream& os, const std::string& name,
   print_model_input(os, data);
   os << fmt(tr("  control points                %zu"), pb.points.size());
   const std::size_t kept = final_problem_of(data, out).points.size();
-  if (kept != pb.points.size()) os << fmt(tr(", %zu after screening"), kept);
+  if (kept != pb.points.size())
+    os << fmt(out.mode == Outcome::Mode::robust ? tr(", %zu after robust estimation")
+                                                : tr(", %zu after data snooping"),
+              kept);
   os << fmt(tr(" (n = %d observations, u = %d unknowns, redundancy r = %d)\n"), r.num_observations,
             r.num_parameters, r.precision.redundancy);
   print_approximation(os, r);

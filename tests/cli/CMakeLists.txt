@@ -66,7 +66,7 @@ resection_cli_test(quality_json_fields EXIT 0 ARGS --json "${_data}/exercise.txt
 resection_cli_test(global_test_fails EXIT 0 ARGS "${_data}/exercise_blunder.txt"
   STDOUT "^[^\n]*\n\nWARNING: the global test fails: vᵀPv/σ0² = 58\\.[0-9]+ is outside.*\n  3 .*<- beyond critical.*try --snooping or --robust")
 resection_cli_test(snooping EXIT 0 ARGS --snooping "${_data}/exercise_blunder.txt"
-  STDOUT "6 after screening.*  3 +removed: v = .*Data snooping: removed 1 point.*removed point 3: w_x = -7\\.42")
+  STDOUT "6 after data snooping.*  3 +removed: v = .*Data snooping: removed 1 point.*removed point 3: w_x = -7\\.42")
 resection_cli_test(snooping_json EXIT 0 ARGS --json --snooping "${_data}/exercise_blunder.txt"
   STDOUT "\"rejected\": \\[\n +{\n +\"id\": \"3\",\n +\"coordinate\": \"x\",\n +\"w\": -7\\.42[0-9]*.*\"id\": \"3\".*\"used\": false")
 resection_cli_test(robust_danish EXIT 0 ARGS --robust danish "${_data}/exercise_blunder.txt"
@@ -423,7 +423,15 @@ resection_cli_test(angles_json_degrees EXIT 0 ARGS --json --angles gon "${_data}
 set(_strict "RESECT_STRICT_LANG=1")
 resection_cli_test(portuguese EXIT 0 ENV "${_strict}" STDERR "^$"
   ARGS --lang pt --decimal-comma "${_data}/exercise.txt"
-  STDOUT "ressecção espacial pelo método paramétrico.*distância focal f +153,010 mm.*POE ajustados: parâmetros de orientação exterior.*X0 = +2429,3484 m +± +10,6189 m.*κ  = +30,0802019° = +30° 04′ 48,73″.*σ̂0² = vᵀPv / r = 0,557436.*fotocoordenadas ajustadas.*\n  4 +-14,876 +86,594 +-0,6765.*teste global: vᵀPv/σ0² = 4,4595, limites χ²\\(8\\) com α = 0,05: \\[2,180, 17,535\\]: aprovado")
+  STDOUT "ressecção espacial pelo método paramétrico.*distância focal f +153,010 mm.*POE ajustados: parâmetros de orientação exterior.*X0 = +2429,3484 m +± +10,6189 m.*κ  = +30,0802019° = +30° 04′ 48,73″.*σ̂0² = vᵀPv / r = 0,557436.*fotocoordenadas ajustadas.*\n  4 +-14,876 +86,594 +-0,6765.*teste global: vᵀPv/σ0² = 4,4595, limites χ²\\(8\\) com α = 0,05: \\[2,180, 17,535\\]: não rejeitado")
+# The Portuguese of a screening: "6 iterações", "não rejeitado", "ponto 3 removido", "após a
+# detecção de erros grosseiros (data snooping)", the summary in Portuguese, "ponto" as the column.
+resection_cli_test(portuguese_snooping EXIT 0 ENV "${_strict}" STDERR_NOT "no Portuguese"
+  ARGS --lang pt --snooping "${_data}/exercise_blunder.txt"
+  STDOUT "7, 6 após a detecção de erros grosseiros \\(data snooping\\).*Estado: convergiu após 6 iterações\n.*\n  ponto +x +y .*: não rejeitado\n.*\n  ponto +r_x +r_y .*Detecção de erros grosseiros \\(data snooping\\): 1 ponto\\(s\\) removido\\(s\\); nenhuma observação do ajustamento final está além do valor crítico 3.29\n  ponto 3 removido: w_x = ")
+resection_cli_test(portuguese_robust_summary EXIT 0 ENV "${_strict}" STDERR_NOT "no Portuguese"
+  ARGS --lang pt --robust danish "${_data}/exercise_blunder.txt"
+  STDOUT "Estimação robusta: pesos danish, [0-9]+ ajustamentos: 1 ponto\\(s\\) rejeitado\\(s\\); a precisão é a de um ajustamento simples dos demais\n  ponto 3 rejeitado: w_x = ")
 foreach(_case "pixels|--snooping|${_data}/selfcal_pixels.txt" "prior|${_data}/exercise_prior.txt"
     "ground|${_data}/exercise_ground.txt" "check|${_data}/exercise_check.txt"
     "robust|--robust|danish|${_data}/exercise_blunder.txt" "blunder|${_data}/exercise_blunder.txt"

@@ -345,6 +345,7 @@ bool remove_consensus_outliers(const Problem<Scalar>& problem, const QualityOpti
   s.kept = keep;
   s.problem = subproblem(problem, s.kept);
   *start = pose;
+  s.from_consensus = true;
   return true;
 }
 
@@ -488,6 +489,7 @@ bool start_from_consensus(const RobustOptions<Scalar>& robust, RobustRun<Scalar>
   run.previous = cf->best.pose.template cast<Scalar>();
   run.start = &run.previous;
   run.restart = why;
+  s.from_consensus = true;
   const Collinearity<Scalar> cam(run.previous, s.problem.interior);
   std::vector<Vector2<Scalar>> v;
   v.reserve(s.problem.points.size());
@@ -655,7 +657,9 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   }
   bool converged = false;
   // The last weighted adjustment (with the final weights) decides the rejections.
-  if (!reweight(run, robust, &converged) || !run.weighted()) {
+  const bool weighted = reweight(run, robust, &converged) && run.weighted();
+  s.settled = converged;
+  if (!weighted) {
     s.message = "robust estimation: the weighted adjustment failed: " + s.report.message;
     return s;
   }
