@@ -159,14 +159,35 @@ std::optional<ClosedFormResult> consensus_start(const Problem<Scalar>& problem) 
   }
 }
 
+/// The consensus of the closed-form start of one problem (consensus_start()), computed when it
+/// is first asked for and then kept: a screening asks for it up to three times (is the first
+/// fit dragged? which points are outside? how many agree?), each a RANSAC over the triples.
+/// It keeps a reference to the problem, which must outlive it.
+template <typename Scalar>
+class Consensus {
+ public:
+  explicit Consensus(const Problem<Scalar>& problem) : problem_(problem) {}
+  const Problem<Scalar>& problem() const { return problem_; }
+  /// The closed-form start, or nothing (consensus_start()).
+  const std::optional<ClosedFormResult>& start() const {
+    if (!done_) cf_ = consensus_start(problem_), done_ = true;
+    return cf_;
+  }
+
+ private:
+  const Problem<Scalar>& problem_;
+  mutable bool done_ = false;
+  mutable std::optional<ClosedFormResult> cf_;
+};
+
 /// How many points agree with the consensus of the closed-form start (consensus_start()), or n
 /// when there is none. Unlike the flags of a least-squares adjustment, which one gross blunder
 /// spreads over every point, the consensus of minimal subsets tells a few blunders (most points
 /// agree) from a systematic error (no pose fits most of them).
 template <typename Scalar>
-std::size_t consensus(const Problem<Scalar>& problem) {
-  const auto cf = consensus_start(problem);
-  if (!cf) return problem.points.size();
+std::size_t consensus(const Consensus<Scalar>& c) {
+  const auto& cf = c.start();
+  if (!cf) return c.problem().points.size();
   return std::size_t(std::count(cf->inlier.begin(), cf->inlier.end(), true));
 }
 
@@ -235,9 +256,10 @@ struct ConsensusView {
 };
 
 template <typename Scalar>
-ConsensusView consensus_view(const Problem<Scalar>& problem, const Report<Scalar>& report) {
+ConsensusView consensus_view(const Consensus<Scalar>& c, const Report<Scalar>& report) {
+  const Problem<Scalar>& problem = c.problem();
   ConsensusView view;
-  const auto cf = consensus_start(problem);
+  const auto& cf = c.start();
   if (!cf) return view;
   view.known = true;
   view.inlier = cf->inlier;
@@ -267,8 +289,8 @@ ConsensusView consensus_view(const Problem<Scalar>& problem, const Report<Scalar
 /// Without an a-priori σ (with one, poor_fit() judges the fit): whether the first adjustment of
 /// all points was dragged away by points the closed-form consensus rejects (consensus_view()).
 template <typename Scalar>
-bool dragged_by_outliers(const Problem<Scalar>& problem, const Report<Scalar>& report) {
-  return report.usable() && report.relative_precision && consensus_view(problem, report).dragged;
+bool dragged_by_outliers(const Consensus<Scalar>& c, const Report<Scalar>& report) {
+  return report.usable() && report.relative_precision && consensus_view(c, report).dragged;
 }
 
 /// Without an a-priori σ: σ̂0 [mm] of a usable adjustment as a share of the photo's extent (the
@@ -308,10 +330,10 @@ std::string coarse_fit_text(const Problem<Scalar>& problem, const Report<Scalar>
 /// (poor_fit(), with an a-priori σ), or without one dragged away by the points the consensus
 /// rejects (dragged_by_outliers()).
 template <typename Scalar>
-bool fit_spoilt(const Problem<Scalar>& problem, const Options<Scalar>& options,
+bool fit_spoilt(const Consensus<Scalar>& c, const Options<Scalar>& options,
                 const Report<Scalar>& report) {
   return (!report.relative_precision && poor_fit(options, report)) ||
-         implausibly_coarse(problem, options, report) || dragged_by_outliers(problem, report);
+         implausibly_coarse(c.problem(), options, report) || dragged_by_outliers(c, report);
 }
 
 /// After a failed or spoilt first adjustment: the points that disagree with the closed-form
@@ -319,10 +341,11 @@ bool fit_spoilt(const Problem<Scalar>& problem, const Options<Scalar>& options,
 /// consensus pose; false when there is no consensus to go by (consensus_start()), no point
 /// outside it, or too many.
 template <typename Scalar>
-bool remove_consensus_outliers(const Problem<Scalar>& problem, const QualityOptions<Scalar>& q,
+bool remove_consensus_outliers(const Consensus<Scalar>& c, const QualityOptions<Scalar>& q,
                                Screening<Scalar>& s, ExteriorOrientation<Scalar>* start) {
   using std::abs;
-  const auto cf = consensus_start(problem);
+  const Problem<Scalar>& problem = c.problem();
+  const auto& cf = c.start();
   if (!cf) return false;
   const std::size_t n = problem.points.size();
   std::vector<std::size_t> keep, out;
@@ -362,15 +385,16 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
   const ExteriorOrientation<Scalar>* start = approximation;
   const std::size_t n = problem.points.size();
   std::size_t agree = n;
+  const Consensus<Scalar> c(problem);
   for (bool restarted = false;; restarted = true) {
     bool restart = false;
     while (adjust(s, start, options, qoptions)) {
       // The first adjustment of all points fits far worse than σ says or was dragged away:
       // start again from the consensus (below), before removing anything, when it leaves out
       // few enough points; more than the limits allow, and snooping stops.
-      if (!restarted && s.rounds == 1 && fit_spoilt(problem, options, s.report)) {
-        if ((restart = remove_consensus_outliers(problem, qoptions, s, &previous))) break;
-        agree = consensus(problem);
+      if (!restarted && s.rounds == 1 && fit_spoilt(c, options, s.report)) {
+        if ((restart = remove_consensus_outliers(c, qoptions, s, &previous))) break;
+        agree = consensus(c);
         if (!within_screening_limits(s, qoptions, n, agree, n - agree, "data snooping")) return s;
       }
       const auto& q = s.quality;
@@ -390,7 +414,7 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
                     std::to_string(r - 2) + "): nothing was removed; add control points";
         return s;
       }
-      if (s.rounds == 1) agree = consensus(problem);  // once, at the first flagged point
+      if (s.rounds == 1) agree = consensus(c);  // once, at the first flagged point
       if (!within_screening_limits(s, qoptions, n, agree, s.rejected.size() + 1, "data snooping"))
         return s;
       Rejection<Scalar> rej;
@@ -407,7 +431,7 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
     }
     // The first adjustment of all points failed: once, start again from the consensus.
     restart = restart || (!restarted && s.rounds == 1 && !s.report.usable() &&
-                          remove_consensus_outliers(problem, qoptions, s, &previous));
+                          remove_consensus_outliers(c, qoptions, s, &previous));
     if (!restart) break;
     start = &previous;
   }
@@ -429,7 +453,8 @@ Scalar standardised(const Problem<Scalar>& problem, const Report<Scalar>& report
 template <typename Scalar>
 struct RobustRun {
   Screening<Scalar>& s;
-  Options<Scalar> options;  // with store_residuals
+  const Consensus<Scalar>& consensus;  ///< of the input problem (s.problem's points, weights 1)
+  Options<Scalar> options;             // with store_residuals
   ExteriorOrientation<Scalar> previous;
   const ExteriorOrientation<Scalar>* start;
   const char* restart = nullptr;  // why the IRLS restarted from the consensus, or null
@@ -484,7 +509,7 @@ template <typename Scalar>
 bool start_from_consensus(const RobustOptions<Scalar>& robust, RobustRun<Scalar>& run,
                           const char* why) {
   auto& s = run.s;
-  const auto cf = consensus_start(s.problem);
+  const auto& cf = run.consensus.start();
   if (!cf) return false;
   run.previous = cf->best.pose.template cast<Scalar>();
   run.start = &run.previous;
@@ -516,7 +541,7 @@ bool reweight(RobustRun<Scalar>& run, const RobustOptions<Scalar>& robust, bool*
     if (first && !s.report.relative_precision && poor_fit(run.options, s.report) &&
         start_from_consensus(robust, run, "fit far worse than its sigma says"))
       continue;
-    if (first && dragged_by_outliers(s.problem, s.report) &&
+    if (first && dragged_by_outliers(run.consensus, s.report) &&
         start_from_consensus(robust, run, "was dragged away by the points the consensus rejects"))
       continue;
     if (!usable) return false;
@@ -642,7 +667,8 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   Screening<Scalar> s;
   for (std::size_t i = 0; i < problem.points.size(); ++i) s.kept.push_back(i);
   s.problem = subproblem(problem, s.kept);  // weights 1
-  RobustRun<Scalar> run{s, options, ExteriorOrientation<Scalar>(), approximation};
+  const Consensus<Scalar> c(problem);
+  RobustRun<Scalar> run{s, c, options, ExteriorOrientation<Scalar>(), approximation};
   run.options.store_residuals = true;
   const std::size_t n = problem.points.size();
   if (unit_weights(problem) && n < kMinRobustScalePoints) {
@@ -668,7 +694,7 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   // The limits once before the final adjustment (far too many rejected is no blunder, and may
   // leave too few points to adjust), once after the re-admissions.
   if (s.rejected.size() > max_removed(qoptions, n) &&
-      !within_screening_limits(s, qoptions, n, consensus(problem), s.rejected.size(),
+      !within_screening_limits(s, qoptions, n, consensus(c), s.rejected.size(),
                                "robust estimation"))
     return s;
   const int irls_rounds = s.rounds;
@@ -692,7 +718,7 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
   // The rejections after the re-admissions against the limits (QualityOptions); and the plain
   // adjustment of the points kept must not flag any: then the weights isolated no blunder.
   const bool clean = s.quality.num_flagged == 0;
-  if (!within_screening_limits(s, qoptions, n, s.rejected.empty() && clean ? n : consensus(problem),
+  if (!within_screening_limits(s, qoptions, n, s.rejected.empty() && clean ? n : consensus(c),
                                s.rejected.size(), "robust estimation"))
     return s;
   if (!clean)
@@ -780,7 +806,8 @@ bool reject_spoilt_fit(const Problem<Scalar>& problem, const Options<Scalar>& op
   // With σ a fit far worse than σ says; without one only a dragged fit can be seen.
   if (!report.relative_precision && !detail::poor_fit(options, report)) return false;
   const bool coarse = detail::implausibly_coarse(problem, options, report);
-  const detail::ConsensusView view = detail::consensus_view(problem, report);
+  const detail::ConsensusView view =
+      detail::consensus_view(detail::Consensus<Scalar>(problem), report);
   if (report.relative_precision && !view.dragged && !coarse) return false;
   report.message = detail::spoilt_fit_message(problem, options, qoptions, report, view);
   report.status = Status::poor_fit;
