@@ -294,14 +294,19 @@ inline void add_screening_json(nlohmann::ordered_json& j, const Outcome& out) {
                        : std::string("robust_") + resection::to_string(out.robust.function)},
         {"message", sc.message},
         {"refused", sc.refused},
-        {"rounds", sc.rounds}};
+        {"rounds", sc.rounds},
+        {"from_consensus", sc.from_consensus},
+        {"settled", sc.settled}};
   }
+  // the statistic each point was removed by: v/σ against the consensus pose, or the test's
+  const char* test = out.mode == Outcome::Mode::snooping && sc.quality.tau_test ? "tau" : "w";
   json rejected = json::array();
   for (const auto& rej : sc.rejected)
     rejected.push_back({{"id", rej.id},
                         {"coordinate", rej.coordinate == 0 ? "x" : "y"},
                         {"w", rej.statistic},
-                        {"by", rej.by_consensus ? "consensus" : "test"}});
+                        {"by", rej.by_consensus ? "consensus" : "test"},
+                        {"statistic", rej.by_consensus ? "v/sigma" : test}});
   j["rejected"] = rejected;
 }
 
