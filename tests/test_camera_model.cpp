@@ -13,6 +13,7 @@
 
 #include "support/exercise.hpp"
 #include "support/reference_solver.hpp"
+#include "support/sanitizer.hpp"
 #include "support/scenes.hpp"
 
 using Catch::Matchers::WithinAbs;
@@ -541,12 +542,13 @@ TEST_CASE("the test of each estimated interior parameter against the value given
   // Given f = 35.0, x0 = y0 = K1 = 0 for a lens of 35.2, 0.11, −0.07, 8e-5: every one of them
   // differs by many σ, so every test must call it significant. Given the true values, |t| exceeds
   // t(r; 0.975) with probability α = 0.05: over 4 parameters × 60 scenes the share must be near
-  // it (binomial, 240 trials: 2.0 % – 9.2 % holds with 99 % probability).
+  // it (binomial, 240 trials: 2.0 % – 9.2 % holds with 99 % probability). Under ASan a
+  // twentieth of the scenes, without the rate.
   InteriorOrientation<double> truth;
   truth.f = 35.2, truth.x0 = 0.11, truth.y0 = -0.07, truth.K1 = 8e-5;
   const int ks[] = {resection::kF, resection::kPpx, resection::kPpy, resection::kK1};
   int tests = 0, alarms = 0;
-  for (unsigned seed = 1; seed <= 60; ++seed) {
+  for (unsigned seed = 1; seed <= 60 / unsigned(testdata::kSceneShare); ++seed) {
     auto s = close_range(truth, 40, 100 + seed, 0.002);
     for (int k : ks) s.problem.estimate[std::size_t(k)] = true;
     const auto at_truth = resection::solve(s.problem, s.approximation);
@@ -571,8 +573,10 @@ TEST_CASE("the test of each estimated interior parameter against the value given
     for (const auto& t : qo.interior) CHECK(t.significant);
   }
   INFO(alarms << " of " << tests << " tests significant at the true values");
-  CHECK(alarms >= tests * 2 / 100);
-  CHECK(alarms <= tests * 92 / 1000);
+  if (testdata::kSceneShare == 1) {
+    CHECK(alarms >= tests * 2 / 100);
+    CHECK(alarms <= tests * 92 / 1000);
+  }
   // No self-calibration: no interior tests.
   CHECK(resection::assess(
             testdata::exercise_problem(),

@@ -604,8 +604,8 @@ TEST_CASE("a user's mistake of units or columns never ends in a usable answer",
   std::mt19937 rng(1717);
   const char* mistakes[] = {"EN", "xy", "f_um", "f_cm", "f_px", "pixel_um"};
   int clean_ok = 0, scenes = 0;
-  // 300 scenes; under ASan 5 (each swapped file runs the closed-form start's every triple)
-  const int count = testdata::kSceneShare > 1 ? 5 : 300;
+  // 300 scenes; under ASan 3 (each swapped file runs the closed-form start's every triple)
+  const int count = testdata::kSceneShare > 1 ? 3 : 300;
   for (int t = 0; t < count; ++t) {
     const int kind = t % 3;
     const UserScene s = user_scene(kind, rng);

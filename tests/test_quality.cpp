@@ -14,6 +14,7 @@
 #include "support/eigen_matchers.hpp"
 #include "support/exercise.hpp"
 #include "support/reference_solver.hpp"
+#include "support/sanitizer.hpp"
 #include "support/scenes.hpp"
 
 using Catch::Matchers::WithinAbs;
@@ -232,9 +233,9 @@ TEST_CASE("not computed for an unusable adjustment", "[quality]") {
 TEST_CASE("false alarms of the w-test on clean scenes: rate alpha0 within 30 percent",
           "[quality][monte_carlo]") {
   // 6000 seeded scenes of 12 points: 144 000 observations, 144 expected alarms at α0 = 0.001
-  // (standard deviation 12; ±30 % is ±43).
+  // (standard deviation 12; ±30 % is ±43). Under ASan a twentieth of them, without the rate.
   long alarms = 0, observations = 0;
-  for (unsigned seed = 1; seed <= 6000; ++seed) {
+  for (unsigned seed = 1; seed <= 6000 / testdata::kSceneShare; ++seed) {
     const auto s = testdata::near_vertical(12, 100000 + seed, 0.005);
     const auto report = resection::solve(s.problem, s.approximation);
     REQUIRE(report.usable());
@@ -247,6 +248,7 @@ TEST_CASE("false alarms of the w-test on clean scenes: rate alpha0 within 30 per
   }
   const double rate = double(alarms) / double(observations);
   INFO("alarms " << alarms << " of " << observations);
+  if (testdata::kSceneShare > 1) return;
   CHECK(rate > 0.7 * 0.001);
   CHECK(rate < 1.3 * 0.001);
 }

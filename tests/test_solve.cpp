@@ -137,7 +137,7 @@ TEST_CASE("noise-free synthetic scenes recover the truth with sigma0 near 0", "[
 TEST_CASE("seeded noisy scenes: truth within the predicted precision, sigma0 near 1", "[solve]") {
   double sum_s02 = 0;
   int count = 0, outside = 0;
-  for (unsigned seed = 100; seed < 140; ++seed) {
+  for (unsigned seed = 100; seed < 100 + 40 / testdata::kSeedShare; ++seed) {
     const auto s = testdata::near_vertical(30, seed, 0.005);
     const auto r = resection::solve(s.problem, s.approximation);
     REQUIRE(r.status == Status::converged);
@@ -150,8 +150,9 @@ TEST_CASE("seeded noisy scenes: truth within the predicted precision, sigma0 nea
     CHECK_THAT(testdata::dense(r.estimate.to_vector()), testdata::IsApprox(ref.x, 1e-6));
   }
   CHECK(outside == 0);  // 4σ over 240 parameters: P(any) ≈ 1.5 %, and the seeds are fixed
-  // Mean of 40 σ̂0² with 54 degrees of freedom each: std dev √(2/54/40) ≈ 0.03.
-  CHECK(sum_s02 / count == Approx(1.0).margin(0.12));
+  // Mean of 40 σ̂0² with 54 degrees of freedom each: std dev √(2/54/40) ≈ 0.03 (all 40 seeds
+  // only outside ASan).
+  if (testdata::kSeedShare == 1) CHECK(sum_s02 / count == Approx(1.0).margin(0.12));
 }
 
 TEST_CASE("permuting the points changes nothing", "[solve]") {
