@@ -119,6 +119,13 @@ resection_cli_test(poor_fit_f_in_cm_no_sigma EXIT 1 ARGS "${_scr}/f_in_cm_no_sig
 resection_cli_test(poor_fit_f_in_cm_no_sigma_snooping EXIT 1 ARGS --snooping
   "${_scr}/f_in_cm_no_sigma.txt"
   STDERR "screening_failed: the final adjustment of 12 points converged, but σ̂0 = .*a systematic error, not blunders")
+# The JSON says how each point was removed: by the w-test, or (a 20 mm blunder without sigma,
+# which drags the first fit) by the closed-form consensus, the screening started again from it.
+resection_cli_test(rejected_by_test_json EXIT 0 ARGS --json --snooping "${_data}/exercise_blunder.txt"
+  STDOUT "\"from_consensus\": false,.*\"id\": \"3\",\n +\"coordinate\": \"x\",\n +\"w\": -[0-9.]+,\n +\"by\": \"test\",\n +\"statistic\": \"w\"")
+resection_cli_test(rejected_by_consensus_json EXIT 0 ARGS --json --snooping
+  "${_scr}/blunder_20mm_no_sigma.txt"
+  STDOUT "\"from_consensus\": true,.*\"id\": \"P1\",.*\"by\": \"consensus\",\n +\"statistic\": \"v/sigma\"")
 # A screening reports where it started (its later rounds start from the previous round).
 resection_cli_test(snooping_true_start EXIT 0 ARGS --snooping "${_scr}/blunder_20mm_no_sigma.txt"
   STDOUT "approximation                 closed-form start \\(P3P \\+ RANSAC\\), none given")
