@@ -169,8 +169,9 @@ struct Options {
   bool closed_form_fallback = true;
   Scalar fallback_vtpv_factor = Scalar(4);
   /// Without an a-priori σ (unit weights: relative precision) no test can call a fit poor, but
-  /// no photo is measured so badly that σ̂0 (then the scale of the photo residuals, in mm) is
-  /// more than this share of the photo's extent (the largest distance of a control point from
+  /// no photo is measured so badly that the scale of its residuals (σ̂0 times the σ of the unit
+  /// weights, Problem::image_sigma: 1 mm, or 1 px of a pixel file) [mm] is more than this share
+  /// of the photo's extent (the largest distance of a control point from
   /// the principal point): careful measurements are 0.01–0.1 % of it, coarse textbook data
   /// 0.3 %. Such a fit is a systematic error (f or the coordinates in the wrong unit, swapped
   /// columns), and reject_spoilt_fit() makes it poor_fit; a file that means it gives its σ.

@@ -115,10 +115,13 @@ resection_cli_test(poor_fit_no_sigma_snooping EXIT 0 ARGS --snooping "${_scr}/bl
 # Without sigma no test can call a fit poor, but no photo is measured so badly that the photo
 # residuals are a quarter of its size: f in cm is poor_fit, and no screening makes it an answer.
 resection_cli_test(poor_fit_f_in_cm_no_sigma EXIT 1 ARGS "${_scr}/f_in_cm_no_sigma.txt"
-  STDOUT "Status: poor_fit: converged, but σ̂0 = [0-9.]+ mm \\(no σ given: the scale of the photo residuals\\) is [0-9]+ % of the photo's extent .*: no photo is measured that poorly.*a systematic error .*NOT USABLE")
+  STDOUT "Status: poor_fit: converged, but the photo residuals' scale \\(no σ given: σ̂0 of the unit weights\\) [0-9.]+ mm is [0-9]+ % of the photo's extent .*: no photo is measured that poorly; the best pose.*a systematic error .*NOT USABLE")
+# A pixel file without sigma has unit weights of 1 px: its residuals' scale is σ̂0 px, not mm.
+resection_cli_test(pixels_no_sigma EXIT 0 ARGS "${_scr}/pixels_no_sigma.txt"
+  STDOUT "Status: converged after [0-9]+ iterations")
 resection_cli_test(poor_fit_f_in_cm_no_sigma_snooping EXIT 1 ARGS --snooping
   "${_scr}/f_in_cm_no_sigma.txt"
-  STDERR "screening_failed: the final adjustment of 12 points converged, but σ̂0 = .*a systematic error, not blunders")
+  STDERR "screening_failed: the final adjustment of 12 points converged, but the photo residuals. scale .*a systematic error, not blunders")
 # The JSON says how each point was removed: by the w-test, or (a 20 mm blunder without sigma,
 # which drags the first fit) by the closed-form consensus, the screening started again from it.
 resection_cli_test(rejected_by_test_json EXIT 0 ARGS --json --snooping "${_data}/exercise_blunder.txt"

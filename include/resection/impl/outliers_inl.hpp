@@ -293,18 +293,25 @@ bool dragged_by_outliers(const Consensus<Scalar>& c, const Report<Scalar>& repor
   return report.usable() && report.relative_precision && consensus_view(c, report).dragged;
 }
 
-/// Without an a-priori σ: σ̂0 [mm] of a usable adjustment as a share of the photo's extent (the
-/// largest distance of a control point from the principal point); 0 with σ, without
-/// redundancy or extent.
+/// Without an a-priori σ: the scale of the photo residuals [mm], σ̂0 times the σ of the unit
+/// weights (1 mm, or 1 px of an `image`: Problem::image_sigma); 0 with σ or without redundancy.
 template <typename Scalar>
-Scalar relative_sigma0(const Problem<Scalar>& problem, const Report<Scalar>& report) {
+Scalar residual_scale(const Problem<Scalar>& problem, const Report<Scalar>& report) {
   using std::sqrt;
   if (!report.usable() || !report.relative_precision || report.precision.redundancy <= 0)
     return Scalar(0);
+  return sqrt(report.precision.sigma0_squared) * problem.image_sigma.maxCoeff();
+}
+
+/// Without an a-priori σ: residual_scale() as a share of the photo's extent (the largest
+/// distance of a control point from the principal point); 0 with σ, without redundancy or
+/// extent.
+template <typename Scalar>
+Scalar relative_sigma0(const Problem<Scalar>& problem, const Report<Scalar>& report) {
   const Vector2<Scalar> pp(problem.interior.x0, problem.interior.y0);
   Scalar extent(0);
   for (const auto& p : problem.points) extent = std::max<Scalar>(extent, (p.image - pp).norm());
-  return extent > Scalar(0) ? sqrt(report.precision.sigma0_squared) / extent : Scalar(0);
+  return extent > Scalar(0) ? residual_scale(problem, report) / extent : Scalar(0);
 }
 
 /// Without an a-priori σ: a fit worse than any photo is measured (Options::max_relative_sigma0).
@@ -318,10 +325,10 @@ bool implausibly_coarse(const Problem<Scalar>& problem, const Options<Scalar>& o
 template <typename Scalar>
 std::string coarse_fit_text(const Problem<Scalar>& problem, const Report<Scalar>& report) {
   const double share = double(relative_sigma0(problem, report));
-  const double sigma0 = std::sqrt(double(report.precision.sigma0_squared));
-  return "σ̂0 = " + format_number(sigma0, "%.3g") + " mm (no σ given: the scale of the photo " +
-         "residuals) is " + format_number(100 * share, "%.2g") + " % of the photo's extent (" +
-         format_number(sigma0 / share, "%.4g") +
+  const double scale = double(residual_scale(problem, report));
+  return "the photo residuals' scale (no σ given: σ̂0 of the unit weights) " +
+         format_number(scale, "%.3g") + " mm is " + format_number(100 * share, "%.2g") +
+         " % of the photo's extent (" + format_number(scale / share, "%.4g") +
          " mm from the principal point to the farthest point): no photo is measured that "
          "poorly";
 }
@@ -747,8 +754,8 @@ std::string spoilt_fit_message(const Problem<Scalar>& problem, const Options<Sca
   const int r = report.precision.redundancy;
   std::string why =
       report.relative_precision
-          ? (view.dragged ? std::string("converged, but dragged away: ")
-                          : "converged, but " + coarse_fit_text(problem, report) + "; ")
+          ? (view.dragged ? std::string("converged, but dragged away")
+                          : "converged, but " + coarse_fit_text(problem, report))
           : "converged, but vᵀPv = " + format_number(double(report.precision.vtpv)) +
                 " is more than " + format_number(double(options.fallback_vtpv_factor), "%g") +
                 " times the 99.9 % bound χ²(" + std::to_string(r) +
@@ -759,8 +766,9 @@ std::string spoilt_fit_message(const Problem<Scalar>& problem, const Options<Sca
            ": gross blunders (--snooping, --robust) or a systematic error (check the units, "
            "swapped columns, f and the principal point)";
   const std::size_t n = problem.points.size();
-  why += (report.relative_precision ? "" : "; ") + std::string("the best pose from three points ") +
-         "agrees with " + std::to_string(view.agree) + " of " + std::to_string(n) + " points";
+  why += (report.relative_precision && view.dragged ? ": " : "; ") +
+         std::string("the best pose from three points ") + "agrees with " +
+         std::to_string(view.agree) + " of " + std::to_string(n) + " points";
   if (systematic(qoptions, n - view.agree, n)) return why + ": " + std::string(kSystematicAdvice);
   if (!view.dragged && report.relative_precision)
     return why +
