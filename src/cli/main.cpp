@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -51,10 +52,28 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
+/// The options of resect that simulate does not use, given with it (empty when none): an
+/// option that would be ignored is refused instead.
+std::string unused_by_simulate(const resect::Settings& s) {
+  if (!s.csv_file.empty()) return "--csv";
+  if (!s.plot_file.empty()) return "--plot";
+  if (s.snooping) return "--snooping";
+  if (!s.robust.empty()) return "--robust";
+  if (s.check_only) return "--check";
+  if (s.angles != "deg") return "--angles";
+  if (s.lang != "en") return "--lang";
+  return {};
+}
+
 /// `resect simulate FILE`: adjusts the file, takes its orientation as the truth and prints the
 /// predicted against the empirical precision of noisy realisations.
 int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
   const Job& job = all.front();
+  if (const std::string unused = unused_by_simulate(s); !unused.empty()) {
+    std::cerr << "resect: simulate does not take " << unused
+              << " (it writes its own report: text, or --json)\n";
+    return kExitBadInput;
+  }
   if (all.size() != 1) {
     std::cerr << "resect: " << job.file << ": simulate takes a file of one image, not "
               << all.size() << "\n";
@@ -65,9 +84,16 @@ int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
     return job.exit;
   }
   const auto& data = *job.data;
-  const auto report = data.approximation
-                          ? resection::solve(data.problem, *data.approximation, s.options)
-                          : resection::solve(data.problem, s.options);
+  if (data.planned && !data.problem.sigma_given) {
+    std::cerr << "resect: " << job.file
+              << ": a plan needs `sigma`, the precision its photo measurements will have: "
+                 "without it nothing can be predicted\n";
+    return kExitBadInput;
+  }
+  auto report = data.approximation ? resection::solve(data.problem, *data.approximation, s.options)
+                                   : resection::solve(data.problem, s.options);
+  // a fit spoilt by blunders or a systematic error is no truth to simulate around
+  resection::reject_spoilt_fit(data.problem, s.options, s.quality, report);
   if (!report.usable()) {
     std::cerr << "resect: " << job.file << ": the adjustment is not usable ("
               << resection::to_string(report.status) << ": " << report.message
@@ -76,6 +102,11 @@ int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
   }
   resection::Problem<double> truth = data.problem;
   truth.interior = report.interior;  // self-calibration: the adjusted interior as the truth
+  if (report.relative_precision) {
+    // Without sigma the noise is the data's own: σ̂0 times the unit weights' σ.
+    truth.image_sigma *= std::sqrt(report.precision.sigma0_squared);
+    truth.sigma_given = true;
+  }
   s.sim_options.alpha = s.quality.alpha;
   const auto sim = resection::simulate(truth, report.estimate, s.sim_options, s.options);
   if (!sim.ok()) {
@@ -90,7 +121,7 @@ int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
                      resect::simulation_json(job.file, data, s.sim_options, sim, reliability), 2)
               << "\n";
   else
-    resect::print_simulation(std::cout, job.file, data, s.sim_options, sim, reliability);
+    resect::print_simulation(std::cout, job.file, data, s.sim_options, sim, reliability, truth);
   return kExitOk;
 }
 

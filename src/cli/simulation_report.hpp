@@ -59,8 +59,10 @@ inline void print_simulation(std::ostream& os, const std::string& name,
                              const resection::ObservationFile& data,
                              const resection::SimulationOptions<double>& so,
                              const resection::SimulationReport<double>& s,
-                             const resection::Quality<double>& reliability) {
+                             const resection::Quality<double>& reliability,
+                             const resection::Problem<double>& truth_problem) {
   const auto& pb = data.problem;
+  const Eigen::Vector2d noise = truth_problem.image_sigma;  // [mm]
   os << "Simulation of " << name << ": " << s.runs << " noisy realisations (seed " << so.seed
      << "), each adjusted from the truth\n";
   os << fmt(
@@ -73,9 +75,10 @@ inline void print_simulation(std::ostream& os, const std::string& name,
       resection::rad_to_deg(s.truth.omega), resection::rad_to_deg(s.truth.phi),
       resection::rad_to_deg(s.truth.kappa));
   os << "  noise: " << pb.points.size() << " control points, photo coordinates with "
-     << (pb.sigma_given ? fmt("σx σy = %g %g mm", pb.image_sigma(0), pb.image_sigma(1))
-                        : std::string("unit weights (no sigma given: σ = 1 mm)"))
-     << " (or each point's own)";
+     << (pb.sigma_given
+             ? fmt("σx σy = %g %g mm (or each point's own)", noise(0), noise(1))
+             : fmt("σx σy = %.3g %.3g mm (no sigma given: the data's own σ̂0 of their unit weights)",
+                   noise(0), noise(1)));
   if ((pb.ground_sigma.array() > 0).any())
     os << fmt(", ground σX σY σZ = %g %g %g m", pb.ground_sigma(0), pb.ground_sigma(1),
               pb.ground_sigma(2));
@@ -91,7 +94,8 @@ inline void print_simulation(std::ostream& os, const std::string& name,
     const int j = s.parameter_index[a];
     const bool angle = j >= 3 && j < resection::kNumEop;
     const double k = angle ? resection::rad_to_deg(1.0) : 1.0;
-    const char* unit = j < 3 ? "m" : angle ? "°" : j == resection::kNumEop ? "mm" : "";
+    // f x0 y0 in mm; the distortion terms in their own units (mm⁻², ..., docs/file-format.md)
+    const char* unit = j < 3 ? "m" : angle ? "°" : j <= resection::kNumEop + 2 ? "mm" : "";
     const int i = int(a);
     os << fmt("  %-6s %-3s %17.6g %17.6g %21.4f %14.3g\n", resection::theta_name(j), unit,
               k * s.predicted_std_dev(i), k * s.empirical_std_dev(i),

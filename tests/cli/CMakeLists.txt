@@ -362,6 +362,17 @@ resection_cli_test(simulate_plan EXIT 0 ARGS simulate --runs 50 "${_data}/plan.t
   STDOUT "truth: the planned pose \\(`approx`\\).*X0     m +0\\.14222[0-9] .*Predicted reliability at the truth.*\n  1 +0\\.747 +0\\.627 +0\\.0191 ")
 resection_cli_test(simulate_plan_json EXIT 0 ARGS simulate --json --runs 50 "${_data}/plan.txt"
   STDOUT "\"schema_version\": 2,.*\"mode\": \"simulate\",\n  \"planned\": true,.*\"predicted_std\": {\n    \"X0\": 0\\.14222.*\"points\": \\[\n    {\n      \"id\": \"1\",.*\"mdb_x\": 0\\.0191")
+# Without sigma the noise is the data's own: the predicted σ of X0 is then the plain run's
+# a-posteriori one (10.6189 m for the exercise). A fit resect refuses is no truth; a plan needs
+# sigma; an option simulate would ignore is refused.
+resection_cli_test(simulate_no_sigma EXIT 0 ARGS simulate --runs 20 "${_cli}/exercise_no_sigma.txt"
+  STDOUT "σx σy = 0\\.299 0\\.299 mm \\(no sigma given.*X0     m +10\\.6189")
+resection_cli_test(simulate_poor_fit EXIT 1 ARGS simulate --runs 20 "${_scr}/facade_swapped_en.txt"
+  STDERR "not usable \\(poor_fit")
+resection_cli_test(simulate_plan_no_sigma EXIT 2 ARGS simulate "${_cli}/plan_no_sigma.txt"
+  STDERR "a plan needs `sigma`")
+resection_cli_test(simulate_unused_option EXIT 2 ARGS simulate --plot x.svg "${_data}/plan.txt"
+  STDERR "simulate does not take --plot")
 resection_cli_test(simulate_json_before EXIT 0 ARGS --json simulate --runs 20 "${_data}/exercise.txt"
   STDOUT "^{\n  \"schema_version\": 2,")
 resection_cli_test(simulate_help EXIT 0 ARGS simulate --help
