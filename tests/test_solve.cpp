@@ -439,6 +439,18 @@ resection::Problem<double> field_on_plane(const resection::ExteriorOrientation<d
   }
   return pb;
 }
+
+// A camera at (0, 0, 1.6) m looking up `elevation` degrees (φ = κ = 0), and the horizontal
+// direction it looks in (unit).
+resection::ExteriorOrientation<double> looking_up(double elevation, Eigen::Vector3d* ahead) {
+  resection::ExteriorOrientation<double> eo;
+  eo.position << 0, 0, 1.6;
+  eo.omega = resection::deg_to_rad(90.0 + elevation);
+  const Eigen::Vector3d axis =
+      -resection::rotation_matrix(eo.omega, eo.phi, eo.kappa).row(2).transpose();
+  *ahead = Eigen::Vector3d(axis.x(), axis.y(), 0).normalized();
+  return eo;
+}
 }  // namespace
 
 TEST_CASE("a camera below a flat field, looking up at its underside, is camera_below_control",
@@ -456,12 +468,8 @@ TEST_CASE("a camera below a flat field, looking up at its underside, is camera_b
         std::string::npos);
   // A hillside sloping up 30° away from a camera in the valley, below all its points and
   // looking up 15°: the camera is on the side the slope faces, a terrestrial photo: accepted.
-  resection::ExteriorOrientation<double> valley;
-  valley.position << 0, 0, 1.6;
-  valley.omega = resection::deg_to_rad(105.0);
-  const Eigen::Vector3d axis =
-      -resection::rotation_matrix(valley.omega, valley.phi, valley.kappa).row(2).transpose();
-  const Eigen::Vector3d ahead = Eigen::Vector3d(axis.x(), axis.y(), 0).normalized();
+  Eigen::Vector3d ahead;
+  const auto valley = looking_up(15, &ahead);
   const double slope = resection::deg_to_rad(30.0);
   const Eigen::Vector3d normal =
       -std::sin(slope) * ahead + std::cos(slope) * Eigen::Vector3d::UnitZ();
@@ -475,6 +483,14 @@ TEST_CASE("a camera below a flat field, looking up at its underside, is camera_b
   CHECK(accepted.status == Status::converged);
   CHECK_THAT(testdata::dense(accepted.estimate.position),
              testdata::IsApprox(valley.position, 1e-6));
+  // A tower's wall 20 m away photographed looking up 55° (ω = 145°): steeper than 45°, but the
+  // mirror image of a wall lies behind it, not below: accepted.
+  Eigen::Vector3d level;
+  const auto street = looking_up(55, &level);
+  const auto tower = field_on_plane(street, street.position + 20 * level, level);
+  const auto up55 = resection::solve(tower, street);
+  INFO(up55.message);
+  CHECK(up55.status == Status::converged);
 }
 
 TEST_CASE("point_behind_camera names the first point behind, wherever it lies in the pass",

@@ -50,8 +50,9 @@ enum class Status {
   /// angles are singular there (the attitude is not, but these angles cannot express it)
   gimbal_lock,
   /// converged with the projection centre below every control point (Z0 < min Z) and the
-  /// optical axis more than 45° above the horizon (cos ω·cos φ < −sin 45°), or above it at
-  /// all towards the underside of a nearly horizontal field of points: with Z the height, as
+  /// optical axis more than 45° above the horizon (cos ω·cos φ < −sin 45°) at anything but a
+  /// wall, or above it towards the underside of a nearly horizontal field of points: with Z the
+  /// height, as
   /// in an aerial or terrestrial survey, that is the mirror image of the true pose, which
   /// swapped E and N (or x and y) columns produce; see Options::allow_upward_view
   camera_below_control,
@@ -146,8 +147,8 @@ struct Options {
   /// names the cause instead of blaming the control points.
   Scalar gimbal_lock_tolerance = Scalar(0.01);
   /// false: a converged camera below every control point looking up more than 45° above the
-  /// horizon, or up at the underside of a nearly horizontal field of points, is
-  /// camera_below_control (not usable). true for upward-looking work (a ceiling, the
+  /// horizon at anything but a wall, or up at the underside of a nearly horizontal field of
+  /// points, is camera_below_control (not usable). true for upward-looking work (a ceiling, the
   /// underside of a bridge) or a ground frame whose Z axis is not the height (e.g. a
   /// computer-vision reconstruction).
   bool allow_upward_view = false;

@@ -218,6 +218,8 @@ resection_cli_test(danger_cylinder EXIT 1 ARGS "${_data}/danger_cylinder.txt"
 # The cause of a weak geometry, named from the numbers of each constructed scene
 # (geometry/make_scenes.py): not the danger cylinder unless three points make one.
 set(_geo "${CMAKE_CURRENT_SOURCE_DIR}/geometry")
+resection_cli_test(hillside_from_foot EXIT 0 ARGS "${_geo}/hillside_from_foot.txt"
+  STDOUT "Status: converged.*X0 = +-?0\\.[0-9]+ m.*Z0 = +1\\.[0-9]+ m")
 resection_cli_test(weak_near_line EXIT 1 ARGS "${_geo}/near_line.txt"
   STDERR "ill_conditioned: .*: the control points lie nearly on a line \\(their width across it is 0\\.[0-9]+ % of their length"
   STDERR_NOT "danger")

@@ -166,33 +166,48 @@ void mark_gimbal_lock(const Options<Scalar>& options, Report<Scalar>& report) {
       "far from ±90°";
 }
 
-/// Whether the ground points are a nearly horizontal field seen from beneath by a camera at C:
-/// their relief √(λ3/λ1) under kUndersideRelief, the normal of their plane (the eigenvector of
-/// λ3, weak_geometry.hpp) within 45° of the vertical, and C on its lower side. (A hillside
-/// photographed from the valley below is seen from the side its normal points to.)
+/// The shape of the control field that decides whether a camera below it may be the mirror
+/// pose of swapped columns: its relief √(λ3/λ1) under kUndersideRelief makes it a plane, whose
+/// normal (the eigenvector of λ3, weak_geometry.hpp) within 45° of the vertical makes it a
+/// nearly horizontal field, else (within 45° of the horizontal) a wall.
 inline constexpr double kUndersideRelief = 0.2;
+/// The least angle between the line of sight to a horizontal field's centroid and its plane for
+/// a camera beneath it to be refused: the mirror pose of an aerial photo looks up at its field
+/// as steeply as the photo looked down (20° for an oblique of 40 km of ground, seen in the
+/// property test of tests/test_io.cpp); a camera at the foot of a hillside, a few metres below
+/// the plane of its raised points (roofs, trees), looks along it (2° at 200 m).
+inline constexpr double kUndersideSight = 0.17364817766693033;  // sin 10°
+
+/// What a camera at C below every control point sees of their field.
+enum class FieldView { other, wall, from_beneath };
+
 template <typename Scalar>
-bool seen_from_beneath(const Problem<Scalar>& problem, const Vector3<Scalar>& C) {
+FieldView view_of_field(const Problem<Scalar>& problem, const Vector3<Scalar>& C) {
+  using std::abs;
   GeometryFigures<Scalar> g;
   measure_spread(problem, g);
+  if (!(g.relief < Scalar(kUndersideRelief))) return FieldView::other;
   const Vector3<Scalar> up = g.normal.z() < Scalar(0) ? Vector3<Scalar>(-g.normal) : g.normal;
-  if (!(g.relief < Scalar(kUndersideRelief)) || !(up.z() > Scalar(0.70710678118654752)))
-    return false;
+  if (!(up.z() > Scalar(0.70710678118654752))) return FieldView::wall;
   const Vector3<Scalar> origin = problem.points.front().ground;
   Vector3<Scalar> mean = Vector3<Scalar>::Zero();
   for (const auto& p : problem.points) mean += p.ground - origin;
   mean /= Scalar(problem.points.size());
-  return (C - origin - mean).dot(up) < Scalar(0);
+  const Vector3<Scalar> d = C - origin - mean;  // from the centroid to the camera
+  // beneath the plane, the line of sight at least asin(kUndersideSight) from it
+  return -d.dot(up) > Scalar(kUndersideSight) * d.norm() ? FieldView::from_beneath
+                                                         : FieldView::other;
 }
 
 /// Whether a converged adjustment at `e` is the mirror pose of swapped columns: its
 /// projection centre below every control point (Z0 < min Z), looking up steeply (more than 45°
-/// above the horizon) or looking up at all at the underside of a nearly horizontal field of
-/// points (seen_from_beneath()); never with Options::allow_upward_view. The optical axis, the
-/// ground direction that images at the principal point in front of the camera, is −m₃ (the
+/// above the horizon) at anything but a wall, or looking up at all at the underside of a nearly
+/// horizontal field (view_of_field()); never with Options::allow_upward_view. The optical axis,
+/// the ground direction that images at the principal point in front of the camera, is −m₃ (the
 /// third row of M = R(κ)R(φ)R(ω)); its Z component is −m₃₃ = −cos ω·cos φ, the sine of its
-/// elevation. A terrestrial photo of a facade or a hillside from below, tilted up a little, is
-/// not refused. *steep: whether it looks up more than 45°.
+/// elevation. A facade photographed from below, however steeply (the mirror of a wall lies
+/// behind it, not below), or a hillside from its foot, is not refused. *steep: whether it looks
+/// up more than 45°.
 template <typename Scalar>
 bool below_control(const Problem<Scalar>& problem, const Options<Scalar>& options,
                    const ExteriorOrientation<Scalar>& e, bool* steep) {
@@ -202,7 +217,8 @@ bool below_control(const Problem<Scalar>& problem, const Options<Scalar>& option
   for (const auto& p : problem.points)
     if (!(e.position.z() < p.ground.z())) return false;
   *steep = elevation_sine > Scalar(0.70710678118654752);  // sin 45°
-  return *steep || seen_from_beneath(problem, e.position);
+  const FieldView view = view_of_field(problem, e.position);
+  return *steep ? view != FieldView::wall : view == FieldView::from_beneath;
 }
 
 /// A converged report at the mirror pose of swapped columns (below_control()) becomes
