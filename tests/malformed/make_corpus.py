@@ -249,6 +249,18 @@ case("plan_point_off_image.txt",
      text(HEAD[:3] + [b"image 2000 2000 0.05", HEAD[3], b"columns id X Y Z"] + PLAN_ROWS), 7,
      "point 1 projects at \\(column 2[0-9.]+, row [0-9.]+\\), off the image of `image`")
 
+# A plan whose pose, 20 m above point 1 looking straight down, sees point 6 (1980 m away, 4.6 m
+# below the camera) nearly 90 degrees off the axis; and one so far away that the points lie
+# within 0.5 degrees of the axis.
+case("plan_wide_angle.txt",
+     text(HEAD[:3] + [b"approx 3027.941 4629.186 940 0 0 30", b"columns id X Y Z"] +
+          PLAN_ROWS), 11,
+     "at the planned pose point 6 is seen [0-9.]+.* off the optical axis \\(over 75")
+case("plan_narrow_angle.txt",
+     text(HEAD[:3] + [b"approx 2400 4200 1e7 0 0 30", b"columns id X Y Z"] + PLAN_ROWS), 4,
+     "at the planned pose the points lie within [0-9.]+.* of the optical axis \\(under 0.5.*: "
+     "check `approx`")
+
 
 def main():
     with open("MANIFEST", "w", encoding="ascii") as manifest:

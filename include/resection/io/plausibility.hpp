@@ -101,12 +101,18 @@ inline std::string check_wide_angle(const ReadState& s, int* line) {
   const double half_angle = rad_to_deg(std::atan2(r_max, pb.interior.f));
   if (far == nullptr || half_angle <= kMaxHalfFieldOfView) return {};
   *line = far->line;
+  if (s.out.planned)
+    return "at the planned pose point " + far->id + " is seen " +
+           format_number(half_angle, "%.1f") + "° off the optical axis (over " +
+           format_number(kMaxHalfFieldOfView) +
+           "°, wider than a lens sees): check `approx` and f (`allow wide_angle` if it is right)";
   return "point " + far->id + " is " + format_number(r_max) +
          " mm from the principal point with f = " + format_number(pb.interior.f) +
          " mm: a half field of view of " + format_number(half_angle, "%.1f") + "° (over " +
          format_number(kMaxHalfFieldOfView) +
          "°). f or the photo coordinates are in the wrong unit: pixel coordinates without an "
-         "`image W H PIXEL_SIZE` line? f in metres? (`allow wide_angle` if it is right)";
+         "`image W H PIXEL_SIZE` line? f in metres, or in cm? (`allow wide_angle` if it is "
+         "right)";
 }
 
 /// After the rows are in mm: a half field of view below kMinHalfFieldOfView, that of the image
@@ -128,6 +134,13 @@ inline std::string check_narrow_angle(const ReadState& s, int* line) {
   const double half_angle = rad_to_deg(std::atan2(r, pb.interior.f));
   if (!(r > 0) || half_angle >= kMinHalfFieldOfView) return {};
   *line = keyword_line(s, "f");
+  if (s.out.planned && !grid)
+    return *line = keyword_line(s, "approx"),
+           "at the planned pose the points lie within " + format_number(half_angle, "%.3g") +
+               "° of the optical axis (under " + format_number(kMinHalfFieldOfView) +
+               "°): check `approx` (is the camera that far away?) and f (`allow narrow_angle` if "
+               "it "
+               "is right)";
   return std::string("f = ") + format_number(pb.interior.f) + " mm and " +
          (grid ? "an image whose half diagonal is " + format_number(r) + " mm"
                : "photo coordinates three quarters of which lie within " + format_number(r) +
