@@ -117,7 +117,9 @@ TEST_CASE("without approximations: 10 000 random scenes end at the optimum",
           "[closed_form][monte_carlo]") {
   std::mt19937 rng(44);
   int total = 0, good = 0;
-  for (int t = 0; t < 10000; ++t) {
+  // under ASan a twentieth of the scenes (the release build of the same CI runs them all)
+  const int count = 10000 / testdata::kSceneShare;
+  for (int t = 0; t < count; ++t) {
     const int kind = t % 3;
     const auto s = testdata::random_scene(kind, 4 + int(rng() % 30), rng);
     resection::Options<double> o = s.options;
@@ -133,7 +135,7 @@ TEST_CASE("without approximations: 10 000 random scenes end at the optimum",
                             << resection::to_string(r.status) << " " << r.message);
   }
   INFO(good << " of " << total);
-  CHECK(total >= 9900);
+  CHECK(total >= count * 99 / 100);
   CHECK(good >= total * 999 / 1000);
 }
 

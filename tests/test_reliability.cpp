@@ -321,7 +321,7 @@ int stress_count() {
 #ifdef NDEBUG
   return 20000;
 #else
-  return 2000;  // sanitizer build
+  return 1000;  // sanitizer build
 #endif
 }
 

@@ -313,9 +313,17 @@ resection_cli_test(bad_use EXIT 2 ARGS "${_bad}/bad_use.txt"
 
 # The malformed-input corpus (tests/malformed, written by its make_corpus.py): every error of the
 # file format, each with exit code 2 and `FILE:LINE: message` naming the line it was put on.
+# The sanitizer build leaves these message tests to the release build
+# (RESECTION_MALFORMED_MESSAGE_TESTS OFF): its reader fuzz target runs every file of the corpus
+# through the reader under ASan + UBSan, and the CLI's printing of a reader error is exercised
+# by the other tests there.
+option(RESECTION_MALFORMED_MESSAGE_TESTS "the message test of every malformed-corpus file" ON)
 set(_malformed "${PROJECT_SOURCE_DIR}/tests/malformed")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_malformed}/MANIFEST")
-file(STRINGS "${_malformed}/MANIFEST" _cases REGEX "^[^#]")
+set(_cases "")
+if(RESECTION_MALFORMED_MESSAGE_TESTS)
+  file(STRINGS "${_malformed}/MANIFEST" _cases REGEX "^[^#]")
+endif()
 foreach(_case IN LISTS _cases)
   string(REGEX MATCH "^([^ ]+) ([0-9]+) (.*)$" _m "${_case}")
   set(_name "${CMAKE_MATCH_1}")
