@@ -183,17 +183,12 @@ enum class FieldView { other, wall, from_beneath };
 
 template <typename Scalar>
 FieldView view_of_field(const Problem<Scalar>& problem, const Vector3<Scalar>& C) {
-  using std::abs;
   GeometryFigures<Scalar> g;
   measure_spread(problem, g);
   if (!(g.relief < Scalar(kUndersideRelief))) return FieldView::other;
   const Vector3<Scalar> up = g.normal.z() < Scalar(0) ? Vector3<Scalar>(-g.normal) : g.normal;
   if (!(up.z() > Scalar(0.70710678118654752))) return FieldView::wall;
-  const Vector3<Scalar> origin = problem.points.front().ground;
-  Vector3<Scalar> mean = Vector3<Scalar>::Zero();
-  for (const auto& p : problem.points) mean += p.ground - origin;
-  mean /= Scalar(problem.points.size());
-  const Vector3<Scalar> d = C - origin - mean;  // from the centroid to the camera
+  const Vector3<Scalar> d = C - g.centroid;  // from the centroid to the camera
   // beneath the plane, the line of sight at least asin(kUndersideSight) from it
   return -d.dot(up) > Scalar(kUndersideSight) * d.norm() ? FieldView::from_beneath
                                                          : FieldView::other;

@@ -66,9 +66,10 @@ template <typename Scalar>
 struct GeometryFigures {
   Scalar width = Scalar(0);   ///< √(λ2/λ1) of the ground points' scatter matrix
   Scalar relief = Scalar(0);  ///< √(λ3/λ1)
-  Vector3<Scalar> normal = Vector3<Scalar>::UnitZ();  ///< the eigenvector of λ3 (unit)
-  Scalar cylinder_radius = Scalar(0);                 ///< R [m] (three points only)
-  Scalar cylinder_offset = Scalar(0);                 ///< d − R [m] (three points only)
+  Vector3<Scalar> normal = Vector3<Scalar>::UnitZ();   ///< the eigenvector of λ3 (unit)
+  Vector3<Scalar> centroid = Vector3<Scalar>::Zero();  ///< of the ground points [m]
+  Scalar cylinder_radius = Scalar(0);                  ///< R [m] (three points only)
+  Scalar cylinder_offset = Scalar(0);                  ///< d − R [m] (three points only)
 };
 
 /// A unit vector n with (S − λ·I)·n = 0 for a simple eigenvalue λ of the symmetric S: the
@@ -114,6 +115,7 @@ void measure_spread(const Problem<Scalar>& problem, GeometryFigures<Scalar>& out
     S += d * d.transpose();
   }
   spread_of(S, out);
+  out.centroid = origin + mean;
 }
 
 /// The danger cylinder of three points a, b, c: its radius R (of the circle through them) and

@@ -111,6 +111,16 @@ Screening<Scalar>& screening_failed(Screening<Scalar>& s, const std::string& why
   return s;
 }
 
+/// Whether the photo coordinates of `problem` have unit weights: no `sigma`, and not every point
+/// with its own σ (Report::relative_precision).
+template <typename Scalar>
+bool unit_weights(const Problem<Scalar>& problem) {
+  if (problem.sigma_given) return false;
+  for (const auto& p : problem.points)
+    if (std::isnan(p.sigma(0))) return true;
+  return false;
+}
+
 /// Without an a-priori σ (unit weights: σ = 1 mm is implied, not given) the closed-form start's
 /// inliers are the points within inlier_threshold·1 mm of its best pose, a threshold that says
 /// nothing about the data: the consensus then takes the data's own scale instead, the inliers of
@@ -119,9 +129,7 @@ Screening<Scalar>& screening_failed(Screening<Scalar>& s, const std::string& why
 /// the triple fits exactly), at least min_threshold_mm·f/150, and in front of the camera; with
 /// fewer than 8 points outside the triple the scale is not judged.
 inline void rescale_consensus(const Problem<double>& problem, ClosedFormResult& cf) {
-  bool unit_weights = !problem.sigma_given;
-  for (const auto& p : problem.points) unit_weights = unit_weights && std::isnan(p.sigma(0));
-  if (!unit_weights) return;
+  if (!unit_weights(problem)) return;
   const ClosedFormOptions defaults;
   const Collinearity<double> cam(cf.best.pose, problem.interior);
   std::vector<double> v, a;
@@ -308,10 +316,12 @@ Scalar residual_scale(const Problem<Scalar>& problem, const Report<Scalar>& repo
 /// extent.
 template <typename Scalar>
 Scalar relative_sigma0(const Problem<Scalar>& problem, const Report<Scalar>& report) {
+  const Scalar scale = residual_scale(problem, report);
+  if (!(scale > Scalar(0))) return Scalar(0);  // with σ: no pass over the points
   const Vector2<Scalar> pp(problem.interior.x0, problem.interior.y0);
   Scalar extent(0);
   for (const auto& p : problem.points) extent = std::max<Scalar>(extent, (p.image - pp).norm());
-  return extent > Scalar(0) ? residual_scale(problem, report) / extent : Scalar(0);
+  return extent > Scalar(0) ? scale / extent : Scalar(0);
 }
 
 /// Without an a-priori σ: a fit worse than any photo is measured (Options::max_relative_sigma0).
@@ -479,16 +489,6 @@ struct RobustRun {
 
 /// Without an a-priori σ the fewest points whose median residual is taken as their scale.
 inline constexpr std::size_t kMinRobustScalePoints = 8;
-
-/// Whether the photo coordinates of `problem` have unit weights: no `sigma`, and not every point
-/// with its own σ (Report::relative_precision).
-template <typename Scalar>
-bool unit_weights(const Problem<Scalar>& problem) {
-  if (problem.sigma_given) return false;
-  for (const auto& p : problem.points)
-    if (std::isnan(p.sigma(0))) return true;
-  return false;
-}
 
 /// Without an a-priori σ (unit weights) the residuals have no scale to be standardised by:
 /// after the first, unweighted adjustment the photo σ of the robust run becomes the robust

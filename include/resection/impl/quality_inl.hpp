@@ -335,10 +335,6 @@ PriorTest<Scalar> prior_test(const Problem<Scalar>& problem, const Report<Scalar
   return t;
 }
 
-}  // namespace detail
-
-namespace detail {
-
 /// The InteriorTest of every estimated interior parameter of a usable `report`.
 template <typename Scalar>
 std::vector<InteriorTest<Scalar>> interior_tests(const Problem<Scalar>& problem,

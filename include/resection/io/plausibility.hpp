@@ -22,8 +22,8 @@ inline constexpr double kMinPixelSize = 0.0005;
 inline constexpr double kMaxPixelSize = 0.1;
 /// The widest plausible half field of view [degrees]: the widest rectilinear lenses made see
 /// 67° from the axis at the corner (9 mm on a 36 × 24 mm sensor, 135° across the diagonal), and
-/// a 180° fisheye's observed coordinates (r = f·θ) stay within atan(π/2) = 58°; beyond 75° f or the
-/// photo coordinates are in the wrong unit (f in cm is a tenth of it: 15.3 for 153 mm).
+/// a 180° fisheye's observed coordinates (r = f·θ) stay within atan(π/2) = 58°; beyond 75° f
+/// or the photo coordinates are in the wrong unit (f in cm is a tenth of it: 15.3 for 153 mm).
 inline constexpr double kMaxHalfFieldOfView = 75;
 /// The narrowest plausible half field of view [degrees]: below it f is in µm or pixels, or the
 /// photo coordinates in metres (a 1200 mm lens on a 36 mm sensor sees 0.9°, a satellite
@@ -133,14 +133,14 @@ inline std::string check_narrow_angle(const ReadState& s, int* line) {
   if (grid) r = std::hypot(grid->width, grid->height) * grid->pixel_size / 2;
   const double half_angle = rad_to_deg(std::atan2(r, pb.interior.f));
   if (!(r > 0) || half_angle >= kMinHalfFieldOfView) return {};
+  if (s.out.planned && !grid) {
+    *line = keyword_line(s, "approx");
+    return "at the planned pose the points lie within " + format_number(half_angle, "%.3g") +
+           "° of the optical axis (under " + format_number(kMinHalfFieldOfView) +
+           "°): check `approx` (is the camera that far away?) and f (`allow narrow_angle` if it "
+           "is right)";
+  }
   *line = keyword_line(s, "f");
-  if (s.out.planned && !grid)
-    return *line = keyword_line(s, "approx"),
-           "at the planned pose the points lie within " + format_number(half_angle, "%.3g") +
-               "° of the optical axis (under " + format_number(kMinHalfFieldOfView) +
-               "°): check `approx` (is the camera that far away?) and f (`allow narrow_angle` if "
-               "it "
-               "is right)";
   return std::string("f = ") + format_number(pb.interior.f) + " mm and " +
          (grid ? "an image whose half diagonal is " + format_number(r) + " mm"
                : "photo coordinates three quarters of which lie within " + format_number(r) +
