@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "support/sanitizer.hpp"
 #include "support/scenes.hpp"
 
 using resection::deg_to_rad;
@@ -99,14 +100,17 @@ TEST_CASE("simulate(): predicted against empirical precision of a user's configu
   std::mt19937 rng(7);
   testdata::Scene s = testdata::random_scene(0, 9, rng, 0.0);
   resection::SimulationOptions<double> so;
-  so.runs = 3000;
+  // Under ASan a twentieth of the runs, and the statistics are checked in release only.
+  const int runs = 3000 / testdata::kSceneShare;
+  const bool statistics = testdata::kSceneShare == 1;
+  so.runs = runs;
   so.seed = 11;
 
   SECTION("photo coordinates only; the same numbers on 1 and 2 threads") {
     const auto a = resection::simulate(s.problem, s.truth, so);
     REQUIRE(a.ok());
-    CHECK(a.runs == 3000);
-    CHECK(a.usable_runs == 3000);
+    CHECK(a.runs == runs);
+    CHECK(a.usable_runs == runs);
     CHECK(a.redundancy == 12);
     REQUIRE(a.parameter_index.size() == 6);
     // The prediction is the a-priori covariance of the noise-free adjustment.
@@ -114,10 +118,13 @@ TEST_CASE("simulate(): predicted against empirical precision of a user's configu
     const auto exact = resection::solve(s.problem, s.truth, o);
     for (int j = 0; j < 6; ++j) {
       CHECK(a.predicted_std_dev(j) == Approx(exact.precision.std_dev_apriori(j)).epsilon(1e-6));
-      CHECK(a.empirical_std_dev(j) / a.predicted_std_dev(j) == Approx(1).margin(0.08));
+      if (statistics)
+        CHECK(a.empirical_std_dev(j) / a.predicted_std_dev(j) == Approx(1).margin(0.08));
     }
-    CHECK(a.mean_sigma0_squared == Approx(1).margin(0.05));
-    CHECK(a.rejection_rate == Approx(0.05).margin(0.015));
+    if (statistics) {
+      CHECK(a.mean_sigma0_squared == Approx(1).margin(0.05));
+      CHECK(a.rejection_rate == Approx(0.05).margin(0.015));
+    }
     so.threads = 2;
     const auto b = resection::simulate(s.problem, s.truth, so);
     CHECK(b.empirical_std_dev == a.empirical_std_dev);
@@ -138,11 +145,13 @@ TEST_CASE("simulate(): predicted against empirical precision of a user's configu
     s.problem.prior_sigma << 0.3, 0.3, 0.3, 1e-4, 1e-4, 1e-4;
     const auto a = resection::simulate(s.problem, s.truth, so);
     REQUIRE(a.ok());
-    CHECK(a.usable_runs == 3000);
+    CHECK(a.usable_runs == runs);
     CHECK(a.redundancy == 2 * 9 + 3 * 9 + 6 - 6 - 3 * 9);
-    for (int j = 0; j < 6; ++j)
-      CHECK(a.empirical_std_dev(j) / a.predicted_std_dev(j) == Approx(1).margin(0.08));
-    CHECK(a.mean_sigma0_squared == Approx(1).margin(0.05));
+    if (statistics) {
+      for (int j = 0; j < 6; ++j)
+        CHECK(a.empirical_std_dev(j) / a.predicted_std_dev(j) == Approx(1).margin(0.08));
+      CHECK(a.mean_sigma0_squared == Approx(1).margin(0.05));
+    }
     // Without the noise on the ground points the scatter would be too small: it is drawn.
     s.problem.ground_sigma.setZero();
     const auto without = resection::simulate(s.problem, s.truth, so);
