@@ -10,8 +10,12 @@ set(RESECTION_FUZZ_RUNS 10000 CACHE STRING "inputs per fuzz target in its CTest 
 option(RESECTION_FUZZ_HEADER_ONLY "Fuzz targets compile the library header-only" ON)
 set(_seeds "${PROJECT_SOURCE_DIR}/data" "${PROJECT_SOURCE_DIR}/tests/cli/bad"
   "${PROJECT_SOURCE_DIR}/tests/malformed")
+# The CLI's target compiles every CLI header a second time (its biggest translation unit under
+# ASan): the asan preset of CI leaves it to the fuzz preset (RESECTION_FUZZ_CLI OFF), whose long
+# runs it is for; the CLI's tests still run under the sanitizers there.
+option(RESECTION_FUZZ_CLI "Build the CLI's fuzz target (with RESECTION_BUILD_CLI)" ON)
 set(_targets reader solve)
-if(RESECTION_BUILD_CLI)
+if(RESECTION_BUILD_CLI AND RESECTION_FUZZ_CLI)
   list(APPEND _targets cli)
   find_package(CLI11 2 REQUIRED CONFIG)
   find_package(nlohmann_json 3 REQUIRED CONFIG)
