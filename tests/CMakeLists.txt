@@ -7,6 +7,11 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(support/catch_main.cpp PROPERTIES COMPILE_OPTIONS "-O0")
 endif()
 target_link_libraries(resection_catch_main PUBLIC Catch2::Catch2)
+# The independent resection the tests check against, compiled once rather than in every test.
+add_library(resection_test_reference STATIC support/reference_solver.cpp)
+target_link_libraries(resection_test_reference PUBLIC Eigen3::Eigen)
+resection_warnings(resection_test_reference)
+resection_test_options(resection_test_reference)
 
 set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve kernels io
   statistics quality outliers closed_form camera_model reliability)
@@ -24,6 +29,7 @@ foreach(name IN LISTS RESECTION_UNIT_TESTS)
   else()
     target_link_libraries(test_${name} PRIVATE resection::resection resection_catch_main)
   endif()
+  target_link_libraries(test_${name} PRIVATE resection_test_reference)
   target_include_directories(test_${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_${name} PRIVATE
     RESECTION_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
