@@ -95,9 +95,11 @@ int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
   // a fit spoilt by blunders or a systematic error is no truth to simulate around
   resection::reject_spoilt_fit(data.problem, s.options, s.quality, report);
   if (!report.usable()) {
-    std::cerr << "resect: " << job.file << ": the adjustment is not usable ("
-              << resection::to_string(report.status) << ": " << report.message
-              << "); simulate takes its orientation as the truth\n";
+    std::cerr << "resect: " << job.file << ": "
+              << resect::fmt(resect::tr("the adjustment is not usable (%s: %s); simulate takes "
+                                        "its orientation as the truth\n"),
+                             resection::to_string(report.status),
+                             resect::tr_message(report.message).c_str());
     return report.status == resection::Status::invalid_input ? kExitBadInput : kExitUnusable;
   }
   resection::Problem<double> truth = data.problem;
@@ -111,7 +113,7 @@ int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
   const auto sim = resection::simulate(truth, report.estimate, s.sim_options, s.options);
   if (!sim.ok()) {
     std::cerr << "resect: " << job.file << ": " << resection::to_string(sim.status) << ": "
-              << sim.message << "\n";
+              << resect::tr_message(sim.message) << "\n";
     return kExitUnusable;
   }
   const auto reliability =
@@ -182,7 +184,7 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
     }
     const auto& report = job.out().screening.report;
     if (job.exit == kExitBadInput) {
-      std::cerr << "resect: " << job.label() << ": " << report.message << "\n";
+      std::cerr << "resect: " << job.label() << ": " << resect::tr_message(report.message) << "\n";
       if (single) {
         *stop = true;
         return kExitBadInput;
@@ -194,7 +196,7 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
       write_text(job, k, all.size(), single, s.options);
     if (job.exit == kExitUnusable)
       std::cerr << "resect: " << job.label() << ": " << resection::to_string(report.status) << ": "
-                << report.message << "\n";
+                << resect::tr_message(report.message) << "\n";
   }
   if (!single && !s.json) resect::print_summary(std::cout, all);
   return worst;

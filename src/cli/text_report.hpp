@@ -11,6 +11,7 @@
 #include <string>
 
 #include "lang_pt.hpp"
+#include "lang_pt_messages.hpp"
 #include "outcome.hpp"
 
 namespace resect {
@@ -366,7 +367,7 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
 }
 
 /// The status line: the library's message in English; in Portuguese the status's own words
-/// (and the library's message after them when the adjustment is not usable).
+/// (and the library's message, translated, after them when the adjustment is not usable).
 inline std::string status_text(const resection::Report<double>& r) {
   if (!style().portuguese)
     return r.usable() ? comma_text(r.message)
@@ -375,7 +376,7 @@ inline std::string status_text(const resection::Report<double>& r) {
   if (r.usable())
     return s + fmt(tr(r.iterations == 1 ? " after %d iteration" : " after %d iterations"),
                    r.iterations);
-  return s + " (" + resection::to_string(r.status) + "): " + comma_text(r.message);
+  return s + " (" + resection::to_string(r.status) + "): " + comma_text(tr_message(r.message));
 }
 
 /// The covariance of the estimate the report shows beside it [m, rad]: σ̂0²·N⁻¹; without
@@ -658,9 +659,10 @@ inline void print_text_report(std::ostream& os, const std::string& name,
   print_input(os, name, data, options, out);
   print_iterations(os, r);
   os << tr("\nStatus: ") << status_text(r) << "\n";
-  for (const auto& note : r.notes) os << tr("Note: ") << comma_text(note) << "\n";
+  for (const auto& note : r.notes) os << tr("Note: ") << comma_text(tr_message(note)) << "\n";
   if (!r.usable()) {
-    if (out.mode != Outcome::Mode::plain) os << comma_text(out.screening.message) << "\n";
+    if (out.mode != Outcome::Mode::plain)
+      os << comma_text(tr_message(out.screening.message)) << "\n";
     if (!r.has_estimate()) return;
     // Converged, but not to an answer: its numbers show why (the ± of a weak geometry, the
     // camera's place), under a heading that says not to use them.

@@ -474,6 +474,12 @@ foreach(_case "pixels|--snooping|${_data}/selfcal_pixels.txt" "prior|${_data}/ex
   resection_cli_test(portuguese_${_name} EXIT "[0-9]" ENV "${_strict}" STDERR_NOT "no Portuguese"
     ARGS --lang pt ${_words} STDOUT "ressecção espacial")
 endforeach()
+# Every library message the test inputs produce, in Portuguese (in the release build only: 150
+# runs; the asan preset leaves out "lang:").
+add_test(NAME "lang: every message of the test inputs in Portuguese" COMMAND ${CMAKE_COMMAND}
+  "-DRESECT=$<TARGET_FILE:resect>" "-DDATA=${_data}"
+  "-DDIRS=${_data}|${_cli}|${_scr}|${_geo}|${CMAKE_CURRENT_SOURCE_DIR}/bad"
+  -P "${CMAKE_CURRENT_SOURCE_DIR}/lang_sweep.cmake")
 resection_cli_test(decimal_comma_english EXIT 0 ARGS --decimal-comma "${_data}/exercise.txt"
   STDOUT "Input: [^\n]*exercise\\.txt\n.*X0 = +2429,3484 m.*Residuals v = F\\(Xa\\) − Lb")
 resection_cli_test(decimal_comma_json EXIT 0 ARGS --json --lang pt --decimal-comma "${_data}/exercise.txt"

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "lang_pt.hpp"
+#include "lang_pt_messages.hpp"
 #include "svg.hpp"
 
 namespace {
@@ -67,6 +68,93 @@ TEST_CASE("tr: English by default, Portuguese with --lang pt", "[cli]") {
   CHECK(std::string(resect::tr("\nQuality control\n")) == "\nControle de qualidade\n");
   CHECK(std::string(resect::tr("converged")) == "convergiu");
   CHECK(std::string(resect::tr("not in the catalogue")) == "not in the catalogue");
+}
+
+namespace {
+
+/// The number of "{}" in a pattern of the message catalogue.
+int holes(const std::string& s) {
+  int k = 0;
+  for (std::size_t at = s.find("{}"); at != std::string::npos; at = s.find("{}", at + 2)) ++k;
+  return k;
+}
+
+/// A pattern with every "{}" replaced by `part`.
+std::string filled(std::string s, const std::string& part) {
+  for (std::size_t at = s.find("{}"); at != std::string::npos; at = s.find("{}", at + part.size()))
+    s.replace(at, 2, part);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the catalogue of library messages: same parts, each pattern reachable", "[cli]") {
+  resect::Style pt;
+  pt.portuguese = true;
+  StyleScope scope(pt);
+  std::set<std::string> english;
+  for (const auto& entry : resect::kPortugueseMessages) {
+    INFO(entry[0]);
+    CHECK(english.insert(entry[0]).second);
+    CHECK(holes(entry[0]) == holes(entry[1]));
+    // Filled with a number, the pattern is translated by itself, not by an earlier one.
+    std::string out;
+    CHECK(resect::detail::translate(filled(entry[0], "17"), &out));
+    CHECK(out == filled(entry[1], "17"));
+  }
+}
+
+TEST_CASE("tr_message: nested messages, clauses, and what has no translation", "[cli]") {
+  const std::string message =
+      "did not converge in 50 iterations; the last correction was 0.12 m and 0.0003 rad; the "
+      "geometry is weak: the rays to the control points lie within 2.5° of their mean direction "
+      "(a narrow bundle), where a shift of the camera and a rotation of the image move the photo "
+      "points alike: add priors of the position or the attitude, or control points at other "
+      "depths; too few points for the self-calibration: 6 points leave a redundancy of 3 for 3 "
+      "interior parameters (fewer than twice as many): add control points over the whole image, "
+      "or estimate fewer parameters";
+  CHECK(resect::tr_message(message) == message);  // English: as it is
+  resect::Style pt;
+  pt.portuguese = true;
+  StyleScope scope(pt);
+  CHECK(resect::tr_message(message) ==
+        "não convergiu em 50 iterações; a última correção foi de 0.12 m e 0.0003 rad; a "
+        "geometria é fraca: os raios até os pontos de apoio estão a menos de 2.5° da sua direção "
+        "média (um feixe estreito), onde um deslocamento da câmara e uma rotação da imagem movem "
+        "os pontos da foto do mesmo modo: acrescente injunções a priori da posição ou da "
+        "atitude, ou pontos de apoio em outras profundidades; pontos de menos para a "
+        "autocalibração: 6 pontos deixam uma redundância de 3 para 3 parâmetros de orientação "
+        "interior (menos que o dobro): acrescente pontos de apoio sobre toda a imagem, ou estime "
+        "menos parâmetros");
+  // A message inside a message, and a point named by id and line.
+  CHECK(resect::tr_message(
+            "the adjustment from the given approximation failed (point A7 (line 12) is behind "
+            "the camera at the solution (Qz ≥ 0): check the approximation, the sign of f and the "
+            "point's identification); the closed-form start was used instead") ==
+        "o ajustamento a partir da aproximação dada falhou (ponto A7 (linha 12) está atrás da "
+        "câmara na solução (Qz ≥ 0): verifique a aproximação, o sinal de f e a identificação do "
+        "ponto); usou-se a solução direta em seu lugar");
+  // A tail after the first part: the shortest part that lets the rest match.
+  CHECK(resect::tr_message("converged, but dragged away: the best pose from three points agrees "
+                           "with 4 of 12 points (outside it: 1, 2, 3, … (8 in all)), and those "
+                           "fit their own adjustment more than 3 times better (RMS) than this "
+                           "one: gross blunders — check those points, or remove them with "
+                           "--snooping or --robust (library: data_snooping(), "
+                           "robust_adjustment())") ==
+        "convergiu, mas foi arrastado para longe: a melhor orientação a partir de três pontos "
+        "concorda com 4 de 12 pontos (fora dele: 1, 2, 3, … (8 ao todo)), e esses se ajustam no "
+        "seu próprio ajustamento mais de 3 vezes melhor (RMS) que neste: erros grosseiros — "
+        "verifique esses pontos, ou remova-os com --snooping ou --robust (biblioteca: "
+        "data_snooping(), robust_adjustment())");
+  // A sentence the catalogue does not have: left in English, and said so.
+  std::string out;
+  CHECK_FALSE(resect::detail::translate("the geometry is weak: a cause nobody wrote down", &out));
+  CHECK(out == "a geometria é fraca: a cause nobody wrote down");
+  CHECK_FALSE(resect::detail::translate("something else entirely", &out));
+  CHECK(out == "something else entirely");
+  // A part that is a number or an id needs no translation.
+  CHECK(resect::detail::translate("point P-12", &out));
+  CHECK(out == "ponto P-12");
 }
 
 TEST_CASE("decimal comma: only the numbers of the conversions", "[cli]") {

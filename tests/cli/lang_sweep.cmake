@@ -1,0 +1,32 @@
+# Every message of the library that the test inputs produce has its Portuguese: resect --lang pt
+# (-DRESECT=…) with RESECT_STRICT_LANG set, which names on stderr any text or library message
+# left in English, on every input of -DDIRS (a ;-list of directories, their *.txt) in each mode
+# (plain, data snooping, robust estimation), and resect simulate on the exercise and the plan.
+set(ENV{RESECT_STRICT_LANG} 1)
+string(REPLACE "|" ";" DIRS "${DIRS}")
+set(runs "")
+foreach(dir IN LISTS DIRS)
+  file(GLOB inputs "${dir}/*.txt")
+  foreach(input IN LISTS inputs)
+    list(APPEND runs "${input}" "--snooping|${input}" "--robust|danish|${input}")
+  endforeach()
+endforeach()
+list(APPEND runs "simulate|--runs|20|${DATA}/exercise.txt" "simulate|--runs|20|${DATA}/plan.txt")
+set(untranslated "")
+list(LENGTH runs count)
+foreach(run IN LISTS runs)
+  string(REPLACE "|" ";" args "${run}")
+  execute_process(COMMAND "${RESECT}" --lang pt ${args} OUTPUT_QUIET ERROR_VARIABLE err
+    RESULT_VARIABLE rc)
+  if(NOT rc MATCHES "^[0-3]$")
+    message(FATAL_ERROR "resect --lang pt ${run} ended with ${rc}:\n${err}")
+  endif()
+  string(REGEX MATCHALL "resect: no Portuguese text[^\n]*" found "${err}")
+  foreach(line IN LISTS found)
+    string(APPEND untranslated "  ${run}: ${line}\n")
+  endforeach()
+endforeach()
+if(untranslated)
+  message(FATAL_ERROR "texts without their Portuguese:\n${untranslated}")
+endif()
+message(STATUS "${count} runs, every text in Portuguese")
