@@ -164,8 +164,8 @@ void write_text(const Job& job, std::size_t k, std::size_t n, bool single,
 }
 
 /// The report of every image on stdout, its errors on stderr, then the summary table of
-/// several; the worst exit code. A single image whose input the solver refused: its error
-/// only, and *stop (nothing else is written).
+/// several; the worst exit code. A single image whose input the solver refused: its error (and
+/// with --json its report, whose status says so), and *stop (no CSV and no plot are written).
 int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool single, bool* stop) {
   int worst = kExitOk;
   for (std::size_t k = 0; k < all.size(); ++k) {
@@ -173,12 +173,12 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
     worst = std::max(worst, job.exit);
     if (job.data == nullptr) {  // unreadable: the file or the image's block
       std::cerr << "resect: " << job.error.what() << "\n";
-      if (s.json && !single) {
+      if (s.json) {  // the error in the output too: a JSON reader sees why there is no report
         nlohmann::ordered_json j = resect::json_head(job.file, job.image);
         j["status"] = "invalid_input";
         j["usable"] = false;
         j["error"] = job.error.what();
-        std::cout << resect::json_text(j) << "\n";
+        std::cout << resect::json_text(j, single ? 2 : -1) << "\n";
       }
       continue;
     }
@@ -186,6 +186,7 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
     if (job.exit == kExitBadInput) {
       std::cerr << "resect: " << job.label() << ": " << resect::tr_message(report.message) << "\n";
       if (single) {
+        if (s.json) write_json(job, true);
         *stop = true;
         return kExitBadInput;
       }
@@ -237,7 +238,10 @@ int run(resect::Settings& s) {
   resect::solve_all(in.jobs, s);
   bool stop = false;
   int worst = write_reports(in.jobs, s, in.single(), &stop);
-  if (stop) return worst;
+  // Nothing read, nothing to tabulate or draw: no header-only CSV over a good one.
+  const bool none_read = std::none_of(in.jobs.begin(), in.jobs.end(),
+                                      [](const Job& job) { return job.data != nullptr; });
+  if (stop || none_read) return worst;
   if (!s.plot_file.empty()) worst = std::max(worst, write_plot(in.jobs, s.plot_file));
   if (!s.csv_file.empty()) worst = std::max(worst, write_csv(in.jobs, s.csv_file));
   return worst;

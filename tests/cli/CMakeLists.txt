@@ -4,9 +4,10 @@ set(_data "${PROJECT_SOURCE_DIR}/data")
 set(_bad "${CMAKE_CURRENT_SOURCE_DIR}/bad")
 
 # resection_cli_test(NAME EXIT code [STDOUT regex] [STDOUT_NOT regex] [STDERR regex]
-#                    [STDERR_NOT regex] [INPUT file] ARGS args...)
+#                    [STDERR_NOT regex] [INPUT file] [OUTFILE file OUTFILE_MATCH regex]
+#                    [KEPT file] [ENV var=value] ARGS args...)  (expect.cmake says what each does)
 function(resection_cli_test name)
-  cmake_parse_arguments(T "" "EXIT;STDOUT;STDOUT_NOT;STDERR;STDERR_NOT;INPUT;OUTFILE;OUTFILE_MATCH;ENV"
+  cmake_parse_arguments(T "" "EXIT;STDOUT;STDOUT_NOT;STDERR;STDERR_NOT;INPUT;OUTFILE;OUTFILE_MATCH;KEPT;ENV"
     "ARGS" ${ARGN})
   # The command travels as one argument with '|' between its words (a ';' would split it).
   string(REPLACE ";" "|" args "${T_ARGS}")
@@ -28,6 +29,9 @@ function(resection_cli_test name)
   endif()
   if(DEFINED T_OUTFILE)
     list(APPEND defs "-DOUTFILE=${T_OUTFILE}" "-DOUTFILE_MATCH=${T_OUTFILE_MATCH}")
+  endif()
+  if(DEFINED T_KEPT)
+    list(APPEND defs "-DKEPT=${T_KEPT}")
   endif()
   add_test(NAME "cli: ${name}" COMMAND ${CMAKE_COMMAND} ${defs} -P "${_expect}")
   if(DEFINED T_ENV)
@@ -477,7 +481,7 @@ endforeach()
 # Every library message the test inputs produce, in Portuguese (in the release build only: 150
 # runs; the asan preset leaves out "lang:").
 add_test(NAME "lang: every message of the test inputs in Portuguese" COMMAND ${CMAKE_COMMAND}
-  "-DRESECT=$<TARGET_FILE:resect>" "-DDATA=${_data}"
+  "-DRESECT=$<TARGET_FILE:resect>"
   "-DDIRS=${_data}|${_cli}|${_scr}|${_geo}|${CMAKE_CURRENT_SOURCE_DIR}/bad"
   -P "${CMAKE_CURRENT_SOURCE_DIR}/lang_sweep.cmake")
 resection_cli_test(decimal_comma_english EXIT 0 ARGS --decimal-comma "${_data}/exercise.txt"
@@ -485,6 +489,19 @@ resection_cli_test(decimal_comma_english EXIT 0 ARGS --decimal-comma "${_data}/e
 resection_cli_test(decimal_comma_json EXIT 0 ARGS --json --lang pt --decimal-comma "${_data}/exercise.txt"
   STDOUT "\"status\": \"converged\".*\"X0\": 2429\\.3484")
 set(_csv3 "${CMAKE_CURRENT_BINARY_DIR}/points_comma.csv")
+# A single input that cannot be read: its error in the JSON too, and no CSV or plot written
+# over a file of that name (a header-only CSV would read as an image of no points).
+resection_cli_test(json_unreadable EXIT 2 ARGS --json "${_bad}/missing_f.txt"
+  STDOUT "^{\n  \"schema_version\": 2,\n  \"file\": \"[^\"]*missing_f\\.txt\",\n  \"image\": null,\n  \"status\": \"invalid_input\",\n  \"usable\": false,\n  \"error\": \"[^\"]*missing_f\\.txt:5: end of file without the principal distance"
+  STDERR "missing_f\\.txt:5: end of file without the principal distance")
+resection_cli_test(json_plan_refused EXIT 2 ARGS --json "${_data}/plan.txt"
+  STDOUT "\"status\": \"invalid_input\",.*\"error\": \"[^\"]*plan\\.txt:8: a plan: ")
+set(_kept_csv "${CMAKE_CURRENT_BINARY_DIR}/kept.csv")
+resection_cli_test(csv_unreadable_kept EXIT 2 KEPT "${_kept_csv}"
+  ARGS --csv "${_kept_csv}" "${_data}/plan.txt")
+set(_kept_svg "${CMAKE_CURRENT_BINARY_DIR}/kept.svg")
+resection_cli_test(plot_unreadable_kept EXIT 2 KEPT "${_kept_svg}"
+  ARGS --plot "${_kept_svg}" "${_bad}/missing_f.txt" "${_bad}/two_points.txt")
 resection_cli_test(decimal_comma_csv EXIT 0 ARGS --decimal-comma --csv "${_csv3}" "${_data}/exercise.txt"
   OUTFILE "${_csv3}" OUTFILE_MATCH ",1,57\\.88,3\\.726,[-0-9.e]+,")
 resection_cli_test(lang_bad EXIT 2 ARGS --lang de "${_data}/exercise.txt" STDERR "--lang")

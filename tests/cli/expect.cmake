@@ -8,9 +8,13 @@
 #   -DINPUT=file          optional, fed to standard input
 #   -DOUTFILE=file        optional, a file the command writes (removed first) ...
 #   -DOUTFILE_MATCH=regex ... whose contents must match
+#   -DKEPT=file           optional, a file written "kept" first that the command must not touch
 string(REPLACE "|" ";" CMD "${CMD}")
 if(DEFINED OUTFILE)
   file(REMOVE "${OUTFILE}")
+endif()
+if(DEFINED KEPT)
+  file(WRITE "${KEPT}" "kept\n")
 endif()
 if(DEFINED INPUT)
   execute_process(COMMAND ${CMD} INPUT_FILE "${INPUT}" RESULT_VARIABLE rc
@@ -40,6 +44,12 @@ if(DEFINED OUTFILE)
   file(READ "${OUTFILE}" written)
   if(NOT written MATCHES "${OUTFILE_MATCH}")
     message(FATAL_ERROR "${OUTFILE} does not match '${OUTFILE_MATCH}':\n${written}")
+  endif()
+endif()
+if(DEFINED KEPT)
+  file(READ "${KEPT}" kept)
+  if(NOT kept STREQUAL "kept\n")
+    message(FATAL_ERROR "${KEPT} was overwritten:\n${kept}")
   endif()
 endif()
 message(STATUS "ok: exit ${rc}")
