@@ -65,43 +65,35 @@ std::string unused_by_simulate(const resect::Settings& s) {
   return {};
 }
 
-/// `resect simulate FILE`: adjusts the file, takes its orientation as the truth and prints the
-/// predicted against the empirical precision of noisy realisations.
-int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
-  const Job& job = all.front();
-  if (const std::string unused = unused_by_simulate(s); !unused.empty()) {
-    std::cerr << "resect: simulate does not take " << unused
-              << " (it writes its own report: text, or --json)\n";
-    return kExitBadInput;
-  }
-  if (all.size() != 1) {
-    std::cerr << "resect: " << job.file << ": simulate takes a file of one image, not "
-              << all.size() << "\n";
-    return kExitBadInput;
-  }
-  if (job.data == nullptr) {
-    std::cerr << "resect: " << job.error.what() << "\n";
-    return job.exit;
-  }
+/// Why an image of `resect simulate` was not simulated: its status and message, and the exit
+/// code.
+struct SimulationFailure {
+  int exit = kExitOk;
+  std::string status;
+  std::string message;  ///< "FILE[, photo NAME][:LINE]: what is wrong"
+};
+
+/// One image of `resect simulate`: adjusts it (or takes a plan's pose), takes that orientation
+/// as the truth and writes the predicted against the empirical precision of noisy realisations
+/// (text, or JSON: indented for a single image, else one line). What kept it from being
+/// simulated, if anything.
+SimulationFailure simulate_image(const Job& job, resect::Settings& s, bool single) {
+  if (job.data == nullptr) return {job.exit, "invalid_input", job.error.what()};
   const auto& data = *job.data;
-  if (data.planned && !data.problem.sigma_given) {
-    std::cerr << "resect: " << job.file
-              << ": a plan needs `sigma`, the precision its photo measurements will have: "
-                 "without it nothing can be predicted\n";
-    return kExitBadInput;
-  }
+  if (data.planned && !data.problem.sigma_given)
+    return {kExitBadInput, "invalid_input",
+            job.label() +
+                ": a plan needs `sigma`, the precision its photo measurements will have: "
+                "without it nothing can be predicted"};
   auto report = data.approximation ? resection::solve(data.problem, *data.approximation, s.options)
                                    : resection::solve(data.problem, s.options);
   // a fit spoilt by blunders or a systematic error is no truth to simulate around
   resection::reject_spoilt_fit(data.problem, s.options, s.quality, report);
-  if (!report.usable()) {
-    std::cerr << "resect: " << job.file << ": "
-              << resect::fmt(resect::tr("the adjustment is not usable (%s: %s); simulate takes "
-                                        "its orientation as the truth\n"),
-                             resection::to_string(report.status),
-                             resect::tr_message(report.message).c_str());
-    return report.status == resection::Status::invalid_input ? kExitBadInput : kExitUnusable;
-  }
+  if (!report.usable())
+    return {report.status == resection::Status::invalid_input ? kExitBadInput : kExitUnusable,
+            resection::to_string(report.status),
+            job.label() + ": the adjustment is not usable (" + resection::to_string(report.status) +
+                ": " + report.message + "); simulate takes its orientation as the truth"};
   resection::Problem<double> truth = data.problem;
   truth.interior = report.interior;  // self-calibration: the adjusted interior as the truth
   if (report.relative_precision) {
@@ -111,20 +103,51 @@ int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
   }
   s.sim_options.alpha = s.quality.alpha;
   const auto sim = resection::simulate(truth, report.estimate, s.sim_options, s.options);
-  if (!sim.ok()) {
-    std::cerr << "resect: " << job.file << ": " << resection::to_string(sim.status) << ": "
-              << resect::tr_message(sim.message) << "\n";
-    return kExitUnusable;
-  }
+  if (!sim.ok())
+    return {kExitUnusable, resection::to_string(sim.status),
+            job.label() + ": " + resection::to_string(sim.status) + ": " + sim.message};
   const auto reliability =
       resect::predicted_reliability(truth, report.estimate, s.options, s.quality);
   if (s.json)
-    std::cout << resect::json_text(
-                     resect::simulation_json(job.file, data, s.sim_options, sim, reliability), 2)
+    std::cout << resect::json_text(resect::simulation_json(job.file, job.image, data, s.sim_options,
+                                                           sim, reliability),
+                                   single ? 2 : -1)
               << "\n";
   else
-    resect::print_simulation(std::cout, job.file, data, s.sim_options, sim, reliability, truth);
-  return kExitOk;
+    resect::print_simulation(std::cout, job.label(), data, s.sim_options, sim, reliability, truth);
+  return {};
+}
+
+/// `resect simulate FILE`: simulate_image() for every image of FILE, under a heading each when
+/// there are several (JSON: one line each, JSON Lines, an image not simulated a line with its
+/// error); the errors on stderr; the worst exit code.
+int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
+  if (const std::string unused = unused_by_simulate(s); !unused.empty()) {
+    std::cerr << "resect: simulate does not take " << unused
+              << " (it writes its own report: text, or --json)\n";
+    return kExitBadInput;
+  }
+  const bool single = all.size() == 1;
+  int worst = kExitOk;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const Job& job = all[k];
+    if (!single && !s.json)
+      std::cout << (k > 0 ? "\n" : "") << "==== Image " << k + 1 << " of " << all.size() << ": "
+                << job.label() << " ====\n\n";
+    const SimulationFailure failure = simulate_image(job, s, single);
+    if (failure.exit == kExitOk) continue;
+    worst = std::max(worst, failure.exit);
+    std::cerr << "resect: " << failure.message << "\n";
+    if (s.json && !single) {
+      nlohmann::ordered_json j = resect::json_head(job.file, job.image);
+      j["mode"] = "simulate";
+      j["status"] = failure.status;
+      j["usable"] = false;
+      j["error"] = failure.message;
+      std::cout << resect::json_text(j) << "\n";
+    }
+  }
+  return worst;
 }
 
 /// --check: reads every image without adjusting it (the reader validates what the solver

@@ -79,8 +79,9 @@ inline void describe(CLI::App& app) {
 inline void add_simulate_command(CLI::App& app, Settings& s) {
   s.simulate = app.add_subcommand(
       "simulate",
-      "Monte-Carlo simulation of FILE's configuration: adjusts FILE, takes the result as the "
-      "truth, draws the noise its sigma (and sigma_ground, prior_sigma) say, adjusts every "
+      "Monte-Carlo simulation of the configuration of each image of FILE: adjusts it, takes the "
+      "result as the truth, draws the noise its sigma (and sigma_ground, prior_sigma) say, adjusts "
+      "every "
       "realisation and prints the predicted against the empirical precision and the predicted "
       "reliability of every point (its minimal detectable bias). A plan — a file whose point "
       "rows give only `id X Y Z` (`columns id X Y Z`) and whose `approx` is the planned pose — "
@@ -94,8 +95,10 @@ inline void add_simulate_command(CLI::App& app, Settings& s) {
       "  resect simulate --json FILE                   the same as one JSON object\n"
       "  resect simulate data/plan.txt                 a plan: f, sigma, the planned pose\n"
       "                                                (approx) and `columns id X Y Z`\n"
-      "Exit codes: 0 simulated, 1 the adjustment of FILE is not usable, 2 bad input or usage,\n"
-      "3 a file cannot be read, or the report cannot be written.");
+      "  resect simulate --json data/flight.txt        each image of a file of photo blocks, a\n"
+      "                                                JSON line each\n"
+      "Exit codes, the worst of the images: 0 simulated, 1 an adjustment is not usable, 2 bad\n"
+      "input or usage, 3 a file cannot be read, or the report cannot be written.");
   sim->add_option("FILE", s.sim_file, "observation file ('-' reads standard input)")->required();
   sim->add_option("--runs", s.sim_options.runs, "noisy realisations")
       ->capture_default_str()

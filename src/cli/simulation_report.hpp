@@ -140,13 +140,13 @@ inline nlohmann::ordered_json parameter_values_json(const resection::SimulationR
 }
 
 /// `resect simulate --json`: the simulation and the predicted reliability as one object.
-inline nlohmann::ordered_json simulation_json(const std::string& file,
+inline nlohmann::ordered_json simulation_json(const std::string& file, const std::string& image,
                                               const resection::ObservationFile& data,
                                               const resection::SimulationOptions<double>& so,
                                               const resection::SimulationReport<double>& s,
                                               const resection::Quality<double>& q) {
   using json = nlohmann::ordered_json;
-  json j = json_head(file, "");
+  json j = json_head(file, image);
   j["units"] = units_json();
   j["mode"] = "simulate";
   j["planned"] = data.planned;

@@ -395,6 +395,16 @@ resection_cli_test(simulate_help_own EXIT 0 ARGS simulate --help STDOUT_NOT "res
 resection_cli_test(plan_refused EXIT 2 ARGS "${_data}/plan.txt"
   STDERR "plan\\.txt:[0-9]+: a plan: its point rows have no photo coordinates .*`resect simulate`")
 resection_cli_test(plan_check EXIT 0 ARGS --check "${_data}/plan.txt" STDOUT "ok \\(a plan, for resect simulate\\)")
+# A file of several images is simulated image by image: a flight plan of two photos (the first
+# that of data/plan.txt: the same prediction), a heading each; JSON Lines, an image that
+# cannot be simulated a line with its error, the others simulated, the worst exit code.
+resection_cli_test(plan_check_images EXIT 0 ARGS --check "${_cli}/flight_plan.txt"
+  STDOUT "photo first: 7 control points, 0 check points: ok \\(a plan, for resect simulate\\)\n[^\n]*photo second: 7 control points, 0 check points: ok \\(a plan")
+resection_cli_test(simulate_images EXIT 0 ARGS simulate --runs 50 "${_cli}/flight_plan.txt"
+  STDOUT "^==== Image 1 of 2: [^\n]*flight_plan\\.txt, photo first ====\n\nSimulation of [^\n]*photo first: 50 noisy.*\n  X0     m            0\\.142227 .*\n==== Image 2 of 2: [^\n]*photo second ====\n\nSimulation of [^\n]*photo second: 50 noisy.*  truth: the planned pose \\(`approx`\\), X0 Y0 Z0 = 2729\\.3500 ")
+resection_cli_test(simulate_images_json EXIT 2 ARGS simulate --json --runs 20 "${_data}/flight_broken.txt"
+  STDOUT "^{\"schema_version\":2,\"file\":\"[^\"]*flight_broken\\.txt\",\"image\":\"good\",[^\n]*\"mode\":\"simulate\"[^\n]*\n{\"schema_version\":2,\"file\":\"[^\"]*flight_broken\\.txt\",\"image\":\"broken\",\"mode\":\"simulate\",\"status\":\"invalid_input\",\"usable\":false,\"error\":\"[^\"]*flight_broken\\.txt:19: [^\n]*\n{[^\n]*\"image\":\"wide\",[^\n]*\"mode\":\"simulate\"[^\n]*\n$"
+  STDERR "flight_broken\\.txt:19: a point row has 6 fields")
 resection_cli_test(images_broken EXIT 2 ARGS -j 2 "${_data}/flight_broken.txt" "${_data}/exercise.txt"
   STDOUT "==== Summary: 4 images, 3 usable ====.*\n  good +converged +0\\.7466 +2429\\.3484 [^\n]*\n  broken +unreadable +[^\n]*flight_broken\\.txt:19: a point row has 6 fields[^\n]*\n  wide +converged +0\\.3733 +2429\\.3484 +4225\\.8649 +2800\\.5322 +0\\.200185 +-0\\.117975 +30\\.080202 +1\\.051 [^\n]*\n  [^\n]*exercise\\.txt +converged +0\\.7466 +2429\\.3484"
   STDERR "flight_broken\\.txt:19: a point row has 6 fields")

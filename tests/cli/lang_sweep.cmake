@@ -1,7 +1,7 @@
 # Every message of the library that the test inputs produce has its Portuguese: resect --lang pt
 # (-DRESECT=…) with RESECT_STRICT_LANG set, which names on stderr any text or library message
 # left in English, on every input of -DDIRS (a ;-list of directories, their *.txt) in each mode
-# (plain, data snooping, robust estimation), and resect simulate on the exercise and the plan.
+# (plain, data snooping, robust estimation). (resect simulate has no --lang.)
 set(ENV{RESECT_STRICT_LANG} 1)
 string(REPLACE "|" ";" DIRS "${DIRS}")
 set(runs "")
@@ -11,7 +11,6 @@ foreach(dir IN LISTS DIRS)
     list(APPEND runs "${input}" "--snooping|${input}" "--robust|danish|${input}")
   endforeach()
 endforeach()
-list(APPEND runs "simulate|--runs|20|${DATA}/exercise.txt" "simulate|--runs|20|${DATA}/plan.txt")
 set(untranslated "")
 list(LENGTH runs count)
 foreach(run IN LISTS runs)
