@@ -434,10 +434,10 @@ inline bool translate(std::string_view english, std::string* out) {
   const std::size_t k = english.find("; ");
   if (k == std::string_view::npos) return false;
   std::string head, tail;
-  const bool complete =
-      translate(english.substr(0, k), &head) & translate(english.substr(k + 2), &tail);
+  const bool head_complete = translate(english.substr(0, k), &head);
+  const bool tail_complete = translate(english.substr(k + 2), &tail);  // both, complete or not
   *out = head + "; " + tail;
-  return complete;
+  return head_complete && tail_complete;
 }
 
 }  // namespace detail
