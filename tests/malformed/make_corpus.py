@@ -48,6 +48,10 @@ def case(name, data, line, fragment):
 # Characters and line structure.
 case("empty.txt", b"", 1, "the file is empty")
 case("only_bom.txt", b"\xef\xbb\xbf", 1, "the file is empty")
+# A byte-order mark after the start (two files joined with cat): invisible, so named.
+case("bom_mid_file.txt", text(replace(6, b"\xef\xbb\xbf" + GOOD[5])), 6, "byte-order mark")
+case("bom_twice.txt", b"\xef\xbb\xbf" + text(replace(1, b"\xef\xbb\xbf" + GOOD[0])), 1,
+     "byte-order mark")
 case("only_comments.txt", b"# a comment\n\n   # another\n", 3, "without the principal distance")
 case("lone_cr.txt", text(replace(3, b"sigma 0.40\rpp 1 1")), 3, "carriage return")
 case("cr_line_ends.txt", text(GOOD, b"\r"), 1, "carriage return")

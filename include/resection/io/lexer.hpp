@@ -49,7 +49,8 @@ inline std::size_t utf8_sequence_length(std::string_view s, std::size_t i) {
 }
 
 /// Checks the bytes of one line (without its LF, and without the CR of a CRLF): tab and printable
-/// ASCII, or valid UTF-8. Returns the error message, or an empty string.
+/// ASCII, or valid UTF-8 other than a byte-order mark (which only the first line may start with,
+/// and without_bom() removes). Returns the error message, or an empty string.
 inline std::string check_line_bytes(std::string_view line) {
   for (std::size_t i = 0; i < line.size();) {
     const auto c = static_cast<unsigned char>(line[i]);
@@ -63,6 +64,9 @@ inline std::string check_line_bytes(std::string_view line) {
     }
     const std::size_t n = utf8_sequence_length(line, i);
     if (n == 0) return "the text is not valid UTF-8";
+    if (line.substr(i, n) == "\xEF\xBB\xBF")  // U+FEFF; the one that may open the file is gone
+      return "a byte-order mark (U+FEFF, invisible) after the start of the file, as `cat` of "
+             "two files leaves it: remove it";
     i += n;
   }
   return {};
