@@ -65,27 +65,17 @@ if(RESECTION_INSTALL)
   add_subdirectory(package)
 endif()
 
-# The README's example program, run as a test: with the library as configured (precompiled in
-# the presets) and header-only.
-set(_modes library)
-if(RESECTION_HEADER_ONLY_TESTS)
-  list(APPEND _modes header_only)
-endif()
-foreach(mode IN LISTS _modes)
-  set(_target example_readme)
-  set(_lib resection::resection)
-  if(mode STREQUAL "header_only")
-    set(_target example_readme_header_only)
-    set(_lib resection_header_only)
-  endif()
-  add_executable(${_target} example_readme.cpp)
-  target_link_libraries(${_target} PRIVATE ${_lib})
-  resection_warnings(${_target})
-  resection_test_options(${_target})
-  add_test(NAME "example: README library program (${mode})" COMMAND ${_target})
-  set_tests_properties("example: README library program (${mode})" PROPERTIES
-    PASS_REGULAR_EXPRESSION "X0 = 2429\\.348 m ± 10\\.619 m, kappa = 30\\.080202 deg")
-endforeach()
+# The README's example program, run as a test, with the library as configured (precompiled in
+# the presets). Header-only, a user's file that reads and solves is built by the package test
+# through add_subdirectory (tests/package), and the library by test_no_malloc and
+# test_solve_float: a header-only build of this file as well cost 35 s of the build's CPU.
+add_executable(example_readme example_readme.cpp)
+target_link_libraries(example_readme PRIVATE resection::resection)
+resection_warnings(example_readme)
+resection_test_options(example_readme)
+add_test(NAME "example: README library program" COMMAND example_readme)
+set_tests_properties("example: README library program" PROPERTIES
+  PASS_REGULAR_EXPRESSION "X0 = 2429\\.348 m ± 10\\.619 m, kappa = 30\\.080202 deg")
 add_test(NAME "example: README shows example_readme.cpp"
   COMMAND ${CMAKE_COMMAND} "-DREADME=${PROJECT_SOURCE_DIR}/README.md"
     "-DEXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/example_readme.cpp"
