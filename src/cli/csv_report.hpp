@@ -14,8 +14,8 @@
 
 namespace resect {
 
-/// A text field of the CSV (an image name, a point id; RFC 4180): quoted when it holds a comma,
-/// a quote or a line break; one that begins with `=`, `+`, `-`, `@`, a tab or a CR gets a
+/// A text field of the CSV (a file or image name, a point id; RFC 4180): quoted when it holds a
+/// comma, a quote or a line break; one that begins with `=`, `+`, `-`, `@`, a tab or a CR gets a
 /// leading `'`, so that a spreadsheet shows it as text instead of running it as a formula
 /// (OWASP's advice against CSV injection).
 inline std::string csv_field(const std::string& text) {
@@ -28,17 +28,19 @@ inline std::string csv_field(const std::string& text) {
   return q + "\"";
 }
 
-/// The header of the --csv point table (photo coordinates, residuals and ∇ in mm; for an input
-/// in pixels, its observed column and row, v and ∇ in pixels too).
+/// The header of the --csv point table: the file and the image (its `photo` name; empty for a
+/// file of one image), the photo coordinates, residuals and ∇ in mm; for an input in pixels,
+/// its observed column and row, v and ∇ in pixels too.
 inline const char* const kCsvHeader =
-    "image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use,col,row,vx_px,vy_px,mdb_x_px,mdb_y_px\n";
+    "file,image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use,col,row,vx_px,vy_px,mdb_x_px,"
+    "mdb_y_px\n";
 
 /// The rows of one image's point table for --csv, in the order control, check, off points:
 /// x y observed [mm]; vx vy = F(Xa) − Lb [mm] (of a removed point: its misclosure against the
 /// final orientation; of a check point: d = projected − measured); r, w (or τ with --tau: the
 /// statistic the flags use is w_x/w_y's place), ∇ [mm] for the points of the final adjustment;
 /// use = control, removed, check or off. Empty fields: not defined for that point.
-inline void write_csv_rows(std::ostream& os, const std::string& image,
+inline void write_csv_rows(std::ostream& os, const std::string& file, const std::string& image,
                            const resection::ObservationFile& data, const Outcome& out) {
   const auto& pb = data.problem;
   const auto& sc = out.screening;
@@ -52,7 +54,7 @@ inline void write_csv_rows(std::ostream& os, const std::string& image,
   auto num = [](double v) {  // CSV: always a decimal point
     return std::isfinite(v) ? detail::format_all("%.9g", v) : std::string();
   };
-  const std::string name = csv_field(image);
+  const std::string name = csv_field(file) + ',' + csv_field(image);
   // col, row, vx_px, vy_px, mdb_x_px, mdb_y_px: empty for an input in mm
   auto pixel_fields = [&](const Eigen::Vector2d& x, const Eigen::Vector2d& v,
                           const Eigen::Vector2d& mdb) {

@@ -245,7 +245,7 @@ int write_csv(const std::vector<Job>& all, const std::string& file) {
   if (csv) csv << resect::kCsvHeader;
   for (const Job& job : all)
     if (csv && job.data != nullptr)
-      resect::write_csv_rows(csv, job.image.empty() ? job.file : job.image, *job.data, job.out());
+      resect::write_csv_rows(csv, job.file, job.image, *job.data, job.out());
   if (csv.flush()) return kExitOk;
   std::cerr << "resect: " << file << ": cannot write the CSV file\n";
   return kExitIo;

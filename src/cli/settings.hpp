@@ -114,8 +114,8 @@ inline void add_simulate_command(CLI::App& app, Settings& s) {
 inline void add_output_options(CLI::App& app, Settings& s) {
   app.add_flag("--json", s.json, "print one JSON object instead of the text report");
   app.add_option("--csv", s.csv_file,
-                 "also write the point table of every image to this CSV file: image, id, x, y, "
-                 "vx, vy, r_x, r_y, w_x, w_y, mdb_x, mdb_y, use (mm)");
+                 "also write the point table of every image to this CSV file: file, image, id, "
+                 "x, y, vx, vy, r_x, r_y, w_x, w_y, mdb_x, mdb_y, use (mm), and in px");
   app.add_option("--angles", s.angles,
                  "unit of the angles in the text report: deg (degrees, with ° ′ ″ beside the "
                  "EOP), gon, rad or dms (° ′ ″); JSON always gives degrees")

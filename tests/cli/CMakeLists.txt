@@ -419,15 +419,15 @@ resection_cli_test(images_check EXIT 2 ARGS --check "${_data}/flight_broken.txt"
 # check against a dense computation; snooping marks the removed point.
 set(_csv "${CMAKE_CURRENT_BINARY_DIR}/points.csv")
 resection_cli_test(csv EXIT 0 ARGS --csv "${_csv}" "${_data}/exercise.txt"
-  OUTFILE "${_csv}" OUTFILE_MATCH "^image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use,col,row,vx_px,vy_px,mdb_x_px,mdb_y_px\n[^,\n]*exercise\\.txt,1,57\\.88,3\\.726,[-0-9.e]+,[-0-9.e]+,0\\.7466[0-9]*,0\\.6268[0-9]*,0\\.2807[0-9]*,-0\\.1578[0-9]*,1\\.912[0-9]*,2\\.087[0-9]*,control,,,,,,\n.*\n[^,\n]*,7,17\\.817,-77\\.461,[^\n]*,control,,,,,,\n$")
+  OUTFILE "${_csv}" OUTFILE_MATCH "^file,image,id,x,y,vx,vy,r_x,r_y,w_x,w_y,mdb_x,mdb_y,use,col,row,vx_px,vy_px,mdb_x_px,mdb_y_px\n[^,\n]*exercise\\.txt,,1,57\\.88,3\\.726,[-0-9.e]+,[-0-9.e]+,0\\.7466[0-9]*,0\\.6268[0-9]*,0\\.2807[0-9]*,-0\\.1578[0-9]*,1\\.912[0-9]*,2\\.087[0-9]*,control,,,,,,\n.*\n[^,\n]*exercise\\.txt,,7,17\\.817,-77\\.461,[^\n]*,control,,,,,,\n$")
 set(_csv2 "${CMAKE_CURRENT_BINARY_DIR}/points_snooping.csv")
 resection_cli_test(csv_images EXIT 0 ARGS --snooping --csv "${_csv2}" "${_data}/exercise_check.txt" "${_data}/flight.txt"
-  OUTFILE "${_csv2}" OUTFILE_MATCH ",7,17\\.817,-77\\.461,[-0-9.e]+,[-0-9.e]+,,,,,,,check,,,,,,\n.*\nblunder,3,-11\\.803,58\\.601,-3\\.[0-9]+,[-0-9.e]+,,,,,,,removed,,,,,,\n.*\neast,7,17\\.817,[^\n]*,control,,,,,,\n$")
+  OUTFILE "${_csv2}" OUTFILE_MATCH ",7,17\\.817,-77\\.461,[-0-9.e]+,[-0-9.e]+,,,,,,,check,,,,,,\n.*\n[^,\n]*flight\\.txt,blunder,3,-11\\.803,58\\.601,-3\\.[0-9]+,[-0-9.e]+,,,,,,,removed,,,,,,\n.*\n[^,\n]*flight\\.txt,east,7,17\\.817,[^\n]*,control,,,,,,\n$")
 # An input in pixels: its column and row, v and ∇ in pixels too (C1 of selfcal_pixels.txt: x =
 # 4.970952 mm is column 4.970952/0.006 + 3000 = 3828.492; ∇ 0.00778 mm is 1.297 px).
 set(_csv4 "${CMAKE_CURRENT_BINARY_DIR}/points_pixels.csv")
 resection_cli_test(csv_pixels EXIT 0 ARGS --csv "${_csv4}" "${_data}/selfcal_pixels.txt"
-  OUTFILE "${_csv4}" OUTFILE_MATCH "\n[^,\n]*selfcal_pixels\\.txt,C1,4\\.970952,[^\n]*,0\\.0077828[0-9]*,[-0-9.e]+,control,3828\\.49[0-9]*,[-0-9.e]+,[-0-9.e]+,[-0-9.e]+,1\\.297[0-9]*,[-0-9.e]+\n")
+  OUTFILE "${_csv4}" OUTFILE_MATCH "\n[^,\n]*selfcal_pixels\\.txt,,C1,4\\.970952,[^\n]*,0\\.0077828[0-9]*,[-0-9.e]+,control,3828\\.49[0-9]*,[-0-9.e]+,[-0-9.e]+,[-0-9.e]+,1\\.297[0-9]*,[-0-9.e]+\n")
 
 # The man page names every option that --help lists (so that the two cannot drift apart).
 add_test(NAME "cli: man page covers --help and the file format"

@@ -161,8 +161,9 @@ sed 's/^1 /=1+2 /; s/^2 /@SUM(A1) /' "$ex" > "$tmp/formula.txt"
 "$resect" --csv "$tmp/formula.csv" "$tmp/formula.txt" > /dev/null 2> "$tmp/err"
 rc=$?
 expect "ids =1+2 and @SUM(A1)" 0 ""
-grep -q "^[^,]*,'=1+2," "$tmp/formula.csv" || fail "the CSV does not neutralise =1+2"
-grep -q "^[^,]*,'@SUM(A1)," "$tmp/formula.csv" || fail "the CSV does not neutralise @SUM(A1)"
+grep -q "^[^,]*,[^,]*,'=1+2," "$tmp/formula.csv" || fail "the CSV does not neutralise =1+2"
+grep -q "^[^,]*,[^,]*,'@SUM(A1)," "$tmp/formula.csv" ||
+  fail "the CSV does not neutralise @SUM(A1)"
 
 # More threads than the hardware: capped, with a note.
 "$resect" -j 100000 "$ex" > /dev/null 2> "$tmp/err"

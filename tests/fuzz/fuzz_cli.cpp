@@ -98,7 +98,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
     resect::write_json_report(json, head, *job.data, job.out(), 2);
     require(nlohmann::json::accept(json.str()));
     std::ostringstream csv;
-    resect::write_csv_rows(csv, job.image.empty() ? job.file : job.image, *job.data, job.out());
+    resect::write_csv_rows(csv, job.file, job.image, *job.data, job.out());
     require(clean_text(csv.str()));
   }
   std::vector<resect::PlotPage> pages;
