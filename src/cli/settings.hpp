@@ -46,6 +46,16 @@ inline CLI::Validator finite_number() {
       "", "FINITE");
 }
 
+/// Refuses an empty file name (`--csv ''`, a script's unset variable), which would write
+/// nothing and still succeed.
+inline CLI::Validator output_file() {
+  return CLI::Validator(
+      [](std::string& name) -> std::string {
+        return name.empty() ? "an empty file name: name the file to write" : std::string();
+      },
+      "", "FILE");
+}
+
 /// The help text's description and examples.
 inline void describe(CLI::App& app) {
   app.description(
@@ -115,7 +125,8 @@ inline void add_output_options(CLI::App& app, Settings& s) {
   app.add_flag("--json", s.json, "print one JSON object instead of the text report");
   app.add_option("--csv", s.csv_file,
                  "also write the point table of every image to this CSV file: file, image, id, "
-                 "x, y, vx, vy, r_x, r_y, w_x, w_y, mdb_x, mdb_y, use (mm), and in px");
+                 "x, y, vx, vy, r_x, r_y, w_x, w_y, mdb_x, mdb_y, use (mm), and in px")
+      ->check(output_file());
   app.add_option("--angles", s.angles,
                  "unit of the angles in the text report: deg (degrees, with ° ′ ″ beside the "
                  "EOP), gon, rad or dms (° ′ ″); JSON always gives degrees")
@@ -132,7 +143,8 @@ inline void add_output_options(CLI::App& app, Settings& s) {
   app.add_option("--plot", s.plot_file,
                  "also draw the residuals of every image into this SVG file: the image frame, "
                  "each point with its id and residual vector (scaled, with a scale bar), "
-                 "coloured by |w|; one page per image");
+                 "coloured by |w|; one page per image")
+      ->check(output_file());
   app.add_flag("--check", s.check_only,
                "read and validate the file only (no adjustment): report the first error, or "
                "the number of points");
@@ -146,14 +158,16 @@ inline void add_solver_options(CLI::App& app, Settings& s) {
                  "stop after this many iterations (at most 10000)")
       ->capture_default_str()
       ->check(CLI::Range(0, 10000));
+  // At most 1 m and 0.01°: a larger tolerance ends the adjustment after its first correction,
+  // wherever that left it, and calls it converged.
   app.add_option("--tol-position", s.options.position_tolerance,
-                 "converged when every position correction is <= this [m]")
+                 "converged when every position correction is <= this [m] (at most 1)")
       ->capture_default_str()
-      ->check(finite_number() & CLI::PositiveNumber);
+      ->check(finite_number() & CLI::PositiveNumber & CLI::Range(0.0, 1.0));
   app.add_option("--tol-angle", s.tol_angle_deg,
-                 "... and every angle correction is <= this [degrees]")
+                 "... and every angle correction is <= this [degrees] (at most 0.01)")
       ->capture_default_str()
-      ->check(finite_number() & CLI::PositiveNumber);
+      ->check(finite_number() & CLI::PositiveNumber & CLI::Range(0.0, 0.01));
 }
 
 /// Quality control and screening: --snooping, --robust, --alpha, --alpha0, --beta, the screening

@@ -57,6 +57,12 @@ resection_cli_test(max_iterations EXIT 1 ARGS --max-iterations 1 "${_data}/exerc
   STDERR "max_iterations: did not converge in 1 iterations")
 resection_cli_test(tolerances EXIT 0 ARGS --tol-position 0.01 --tol-angle 1e-6 "${_data}/exercise.txt"
   STDOUT "<= 0\\.01 m and .*<= 1e-06°")
+# A tolerance so large that the first correction "converges", wherever it left the estimate:
+# refused (at most 1 m, 0.01°).
+resection_cli_test(tolerance_position_too_large EXIT 2 ARGS --tol-position 5 "${_data}/exercise.txt"
+  STDERR "--tol-position: Value 5 not in range")
+resection_cli_test(tolerance_angle_too_large EXIT 2 ARGS --tol-angle 1e300 "${_data}/exercise.txt"
+  STDERR "--tol-angle: Value 1e300 not in range")
 resection_cli_test(help EXIT 0 ARGS --help STDOUT "Usage:.*--json.*Examples:")
 resection_cli_test(version EXIT 0 ARGS --version STDOUT "resect ${PROJECT_VERSION}")
 

@@ -170,4 +170,11 @@ grep -q "^[^,]*,[^,]*,'@SUM(A1)," "$tmp/formula.csv" ||
 rc=$?
 expect "-j 100000" 0 "note: -j 100000 is more than the [0-9]+ hardware threads"
 
+# An empty output file name (a script's unset variable): a usage error, not a silent success.
+for option in --csv --plot; do
+  "$resect" "$option" "" "$ex" > /dev/null 2> "$tmp/err"
+  rc=$?
+  expect "$option ''" 2 "$option: an empty file name"
+done
+
 [ "$failures" = 0 ] || exit 1
