@@ -303,6 +303,8 @@ inline const char* const kPortuguese[][2] = {
      "  cada um testado contra o valor dado, p₀: t = (p − p₀)/σ̂, valor crítico "
      "t(%d; 1 − α/2) = %.3f (α = %g)\n"},
     {"  given %-10.6g t = %8.2f  %s", "  dado  %-10.6g t = %8.2f  %s"},
+    {"the photo coordinates are too large to draw",
+     "as fotocoordenadas são grandes demais para desenhar"},
     {"significant", "significativo"},
     {"not significant (could be held at p₀)", "não significativo (poderia ser fixado em p₀)"},
     {"  WARNING: the redundancy r = %d is less than the u = %d unknowns: the self-calibration "

@@ -77,6 +77,13 @@ struct Frame {
     s = kPlotWidth / std::max(w, h);
     left = kMargin + (kPlotWidth - w * s) / 2, top = kHeader;
   }
+  /// Whether the page can be drawn: photo coordinates near the largest double (a file with
+  /// `allow wide_angle`) overflow the extent, and NaN would reach the SVG.
+  bool drawable() const {
+    return std::isfinite(x_min) && std::isfinite(x_max) && std::isfinite(y_min) &&
+           std::isfinite(y_max) && std::isfinite(w) && std::isfinite(h) && s > 0 &&
+           std::isfinite(w * s) && std::isfinite(h * s);
+  }
   double px(double x) const { return left + (x - x_min) * s; }
   double py(double y) const { return top + (y_max - y) * s; }
 
@@ -335,10 +342,12 @@ inline double draw_page(std::ostream& os, const PlotPage& page, std::size_t numb
   os << "<title>" << xml_escape(page.label) << "</title>\n";
   const std::string heading =
       fmt("%zu/%zu: ", number, total) + page.label;  // numbers here are counts: no comma
-  if (page.data == nullptr) {
+  if (page.data == nullptr || !Frame(*page.data).drawable()) {
+    const std::string why =
+        page.data == nullptr ? page.error : tr("the photo coordinates are too large to draw");
     os << "<text x=\"" << kMargin << "\" y=\"24\" class=\"title\">" << xml_escape(heading)
-       << "</text>\n<text x=\"" << kMargin << "\" y=\"48\" class=\"error\">"
-       << xml_escape(page.error) << "</text>\n</g>\n";
+       << "</text>\n<text x=\"" << kMargin << "\" y=\"48\" class=\"error\">" << xml_escape(why)
+       << "</text>\n</g>\n";
     return 80;
   }
   Page p(os, *page.data, *page.out);

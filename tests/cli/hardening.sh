@@ -177,4 +177,14 @@ for option in --csv --plot; do
   expect "$option ''" 2 "$option: an empty file name"
 done
 
+# Photo coordinates near the largest double (allowed by `allow wide_angle`): the plot's page
+# says it cannot draw them, and the SVG holds no NaN.
+sed 's/^1  *57\.880/1 1.7e308/; s/^2  *76\.097/2 -1.7e308/' "$ex" > "$tmp/huge.txt"
+echo "allow wide_angle" >> "$tmp/huge.txt"
+"$resect" --plot "$tmp/huge.svg" "$tmp/huge.txt" > /dev/null 2> "$tmp/err"
+rc=$?
+expect "photo coordinates of 1.7e308 in the plot" 1 ""
+grep -q "too large to draw" "$tmp/huge.svg" || fail "the plot of 1.7e308 does not say it"
+if grep -qi "nan" "$tmp/huge.svg"; then fail "the plot of 1.7e308 holds NaN"; fi
+
 [ "$failures" = 0 ] || exit 1
