@@ -506,6 +506,36 @@ TEST_CASE("fixed parameters are held at the approximation", "[fix]") {
   CHECK_THAT(none.message, Catch::Matchers::Contains("fixed"));
 }
 
+TEST_CASE("as many parameters fixed as estimated: each flag counts, not their number", "[fix]") {
+  // `fix kappa` with `estimate f` has six unknowns, as the plain model has: it was taken for
+  // it, kappa adjusted, f held, the interior's precision missing (and resect crashed).
+  InteriorOrientation<double> truth;
+  truth.f = 35.2;
+  auto s = close_range(truth, 60, 1, 0.002);
+  s.problem.interior.f = 35.0;
+  auto p = s.problem;
+  p.fixed[resection::kKappa] = true;
+  p.estimate[resection::kF] = true;
+  CHECK(resection::model_kind(p) == resection::ModelKind::general);
+  const auto r = resection::solve(p, s.approximation);
+  REQUIRE(r.status == Status::converged);
+  CHECK(r.estimate.kappa == s.approximation.kappa);
+  CHECK(std::isfinite(r.iop_std_dev(resection::kF)));
+  CHECK(r.interior.f != 35.0);  // adjusted, not held at the value given
+  CHECK(std::abs(r.interior.f - truth.f) < 3 * r.iop_std_dev(resection::kF));
+  REQUIRE(r.parameter_index.size() == 6);
+  // The same as a prior with σ → 0 on kappa, a path that never counted the unknowns.
+  auto q = s.problem;
+  q.estimate[resection::kF] = true;
+  q.prior(resection::kKappa) = s.approximation.kappa;
+  q.prior_sigma(resection::kKappa) = resection::deg_to_rad(1e-9);
+  const auto rq = resection::solve(q, s.approximation);
+  REQUIRE(rq.status == Status::converged);
+  CHECK(std::abs(r.interior.f - rq.interior.f) < 1e-6);
+  CHECK((r.estimate.position - rq.estimate.position).norm() < 1e-6);
+  CHECK(resection::assess(p, r).computed);
+}
+
 TEST_CASE("self-calibration of f, x0, y0 and K1 on a non-planar close-range scene",
           "[self_calibration]") {
   InteriorOrientation<double> truth;

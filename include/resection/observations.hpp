@@ -172,8 +172,12 @@ inline const char* to_string(ModelKind k) {
 /// six exterior parameters adjusted and nothing else, no priors.
 template <typename Scalar>
 bool plain_settings(const Problem<Scalar>& problem) {
-  return !problem.interior.distorted() && num_unknowns(problem) == kNumEop &&
-         num_priors(problem) == 0;
+  // Each flag, not their count: `fix kappa` with `estimate f` also has six unknowns.
+  for (bool f : problem.fixed)
+    if (f) return false;
+  for (bool e : problem.estimate)
+    if (e) return false;
+  return !problem.interior.distorted() && num_priors(problem) == 0;
 }
 
 /// Whether point p allows the plain model: no σ or ρ of its own, fixed ground coordinates.
