@@ -259,7 +259,7 @@ TEST_CASE("status diverged", "[solve][status]") {
   INFO(r.message);
   CHECK(r.status == Status::diverged);
   CHECK_FALSE(r.usable());
-  CHECK(r.message.find("vᵀPv grew in 1 consecutive iterations") == 0);  // not "diverged: " twice
+  CHECK(r.message.find("vᵀPv grew in 1 consecutive iteration (to ") == 0);  // not "diverged: " twice
   // With the fallback (the default) the closed-form start rescues it.
   o.closed_form_fallback = true;
   const auto rescued = resection::solve(testdata::exercise_problem(), approx, o);

@@ -25,7 +25,7 @@ inline const char* const kPortugueseMessages[][2] = {
     {": {}", ": {}"},
     {"; {}", "; {}"},
     // diagnosis of an adjustment
-    {"converged after {} iterations", "convergiu após {} iterações"},
+    {"converged after {}", "convergiu após {}"},
     {"converged, but {}", "convergiu, mas {}"},
     {"the normal matrix is ill-conditioned (condition number {}): {}",
      "a matriz normal é mal condicionada (número de condição {}): {}"},
@@ -40,19 +40,17 @@ inline const char* const kPortugueseMessages[][2] = {
      "and the point's identification",
      "{} está atrás da câmara na solução (Qz ≥ 0): verifique a aproximação, o sinal de f e a "
      "identificação do ponto"},
-    {"{} gives a non-finite photo coordinate after {} iterations: it lies in the plane of the "
-     "projection centre parallel to the image (Qz = 0), or the values overflow",
-     "{} dá uma fotocoordenada não finita após {} iterações: está no plano do centro de projeção "
-     "paralelo à imagem (Qz = 0), ou os valores transbordam"},
-    {"a non-finite value appeared after {} iterations (overflow)",
-     "um valor não finito apareceu após {} iterações (transbordamento)"},
-    {"did not converge in {} iterations", "não convergiu em {} iterações"},
+    {"{} gives a non-finite photo coordinate after {}: it lies in the plane of the projection "
+     "centre parallel to the image (Qz = 0), or the values overflow",
+     "{} dá uma fotocoordenada não finita após {}: está no plano do centro de projeção paralelo à "
+     "imagem (Qz = 0), ou os valores transbordam"},
+    {"a non-finite value appeared after {} (overflow)",
+     "um valor não finito apareceu após {} (transbordamento)"},
+    {"did not converge in {}", "não convergiu em {}"},
     {"the last correction was {} m and {} rad", "a última correção foi de {} m e {} rad"},
     {"the geometry is weak: {}", "a geometria é fraca: {}"},
-    {"vᵀPv grew in {} consecutive iterations (to {}); the approximation is probably too far "
-     "from the solution",
-     "vᵀPv cresceu em {} iterações consecutivas (até {}); a aproximação provavelmente está longe "
-     "demais da solução"},
+    {"vᵀPv grew in {} (to {}); the approximation is probably too far from the solution",
+     "vᵀPv cresceu em {} (até {}); a aproximação provavelmente está longe demais da solução"},
     {"the normal matrix is singular (reciprocal condition number {}, limit {}): {}",
      "a matriz normal é singular (recíproco do número de condição {}, limite {}): {}"},
     {"the control points do not determine all six parameters, though none of the usual causes "
@@ -340,6 +338,11 @@ inline const char* const kPortugueseMessages[][2] = {
     {"not simulated", "não simulado"},
     {"not solved", "não resolvido"},
     {"the adjustment is not usable: {}", "o ajustamento não é utilizável: {}"},
+    // a count of iterations (count_of())
+    {"{} consecutive iterations", "{} iterações consecutivas"},
+    {"{} consecutive iteration", "{} iteração consecutiva"},
+    {"{} iterations", "{} iterações"},
+    {"{} iteration", "{} iteração"},
     // how a message names a point (describe_point())
     {"point {} (line {})", "ponto {} (linha {})"},
     {"point {}", "ponto {}"},
@@ -389,14 +392,19 @@ inline bool matches(std::string_view pattern, std::string_view text,
   return match_from(segs, 1, text, segs[0].size(), parts);
 }
 
-/// Whether a part is a sentence (three words of three letters or more), which must have its
-/// translation, rather than a number, a unit or a point id.
+/// Whether a part is a sentence (three words, apart by spaces, with three letters in a row),
+/// which must have its translation, rather than a number, a unit or a point id (`abc-def-ghi`).
 inline bool is_sentence(std::string_view s) {
   int words = 0;
   std::size_t run = 0;
+  bool counted = false;  // the current word has been counted
   for (char c : s) {
+    if (c == ' ') {
+      run = 0, counted = false;
+      continue;
+    }
     run = (c >= 'a' && c <= 'z') ? run + 1 : 0;
-    if (run == 3) ++words;
+    if (run >= 3 && !counted) ++words, counted = true;
   }
   return words >= 3;
 }
@@ -422,22 +430,32 @@ inline bool fill(std::string_view translation, const std::vector<std::string_vie
   return complete;
 }
 
-/// *out: the Portuguese of a message, whole (the first pattern it fits) or clause by clause
-/// ("; "), or the message itself where it fits none; false when a sentence in it is left in
-/// English.
+/// *out: the Portuguese of a message: whole, by the first pattern whose parts all translate;
+/// else clause by clause ("; "), when every clause does (two causes of a weak geometry that
+/// begin alike fit one cause's pattern whole, its first part reaching into the second cause);
+/// else the first translation found, or the message itself where it fits no pattern. False
+/// when a sentence in it is left in English.
 inline bool translate(std::string_view english, std::string* out) {
   out->assign(english);
   if (english.empty()) return true;
   std::vector<std::string_view> parts;
-  for (const auto& entry : kPortugueseMessages)
-    if (matches(entry[0], english, &parts)) return fill(entry[1], parts, out);
+  std::string s, partial;
+  bool found = false;
+  for (const auto& entry : kPortugueseMessages) {
+    if (!matches(entry[0], english, &parts)) continue;
+    if (fill(entry[1], parts, &s)) return *out = std::move(s), true;
+    if (!found) partial = std::move(s), found = true;
+  }
   const std::size_t k = english.find("; ");
-  if (k == std::string_view::npos) return false;
-  std::string head, tail;
-  const bool head_complete = translate(english.substr(0, k), &head);
-  const bool tail_complete = translate(english.substr(k + 2), &tail);  // both, complete or not
-  *out = head + "; " + tail;
-  return head_complete && tail_complete;
+  if (k != std::string_view::npos) {
+    std::string head, tail;
+    const bool head_complete = translate(english.substr(0, k), &head);
+    const bool tail_complete = translate(english.substr(k + 2), &tail);  // both, either way
+    if (head_complete && tail_complete) return *out = head + "; " + tail, true;
+    if (!found) partial = head + "; " + tail, found = true;
+  }
+  if (found) *out = std::move(partial);
+  return false;
 }
 
 }  // namespace detail

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,6 +38,14 @@ using resect::kExitUnusable;
 
 /// Parses the command line; an exit code when resect is to stop (help, version, a usage error).
 std::optional<int> parse(CLI::App& app, int argc, char** argv) {
+  // `--csv=` (a script's `--csv=$OUT` with OUT unset): CLI11 would take the next argument, an
+  // input file, as the file to write.
+  for (int i = 1; i < argc; ++i)
+    for (const char* option : {"--csv=", "--plot="})
+      if (std::strcmp(argv[i], option) == 0) {
+        std::cerr << "resect: " << option << ": an empty file name: name the file to write\n";
+        return kExitBadInput;
+      }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -119,8 +128,8 @@ SimulationFailure simulate_image(const Job& job, resect::Settings& s, bool singl
 }
 
 /// `resect simulate FILE`: simulate_image() for every image of FILE, under a heading each when
-/// there are several (JSON: one line each, JSON Lines, an image not simulated a line with its
-/// error); the errors on stderr; the worst exit code.
+/// there are several (JSON: one line each, JSON Lines); an image not simulated has its error on
+/// stderr, under its heading, and in the JSON an object with it; the worst exit code.
 int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
   if (const std::string unused = unused_by_simulate(s); !unused.empty()) {
     std::cerr << "resect: simulate does not take " << unused
@@ -138,13 +147,14 @@ int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
     if (failure.exit == kExitOk) continue;
     worst = std::max(worst, failure.exit);
     std::cerr << "resect: " << failure.message << "\n";
-    if (s.json && !single) {
+    if (!s.json && !single) std::cout << "not simulated: " << failure.message << "\n";
+    if (s.json) {  // a JSON reader sees why there is no simulation
       nlohmann::ordered_json j = resect::json_head(job.file, job.image);
       j["mode"] = "simulate";
       j["status"] = failure.status;
       j["usable"] = false;
       j["error"] = failure.message;
-      std::cout << resect::json_text(j) << "\n";
+      std::cout << resect::json_text(j, single ? 2 : -1) << "\n";
     }
   }
   return worst;
@@ -206,8 +216,10 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
       continue;
     }
     const auto& report = job.out().screening.report;
+    // translated before the line starts (RESECT_STRICT_LANG names what has no translation)
+    const std::string message = resect::tr_message(report.message);
     if (job.exit == kExitBadInput) {
-      std::cerr << "resect: " << job.label() << ": " << resect::tr_message(report.message) << "\n";
+      std::cerr << "resect: " << job.label() << ": " << message << "\n";
       if (single) {
         if (s.json) write_json(job, true);
         *stop = true;
@@ -220,7 +232,7 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
       write_text(job, k, all.size(), single, s.options);
     if (job.exit == kExitUnusable)
       std::cerr << "resect: " << job.label() << ": " << resection::to_string(report.status) << ": "
-                << resect::tr_message(report.message) << "\n";
+                << message << "\n";
   }
   if (!single && !s.json) resect::print_summary(std::cout, all);
   return worst;
@@ -335,6 +347,11 @@ int main(int argc, char** argv) {
   if (const auto exit = parse(app, argc, argv)) return checked_output(*exit);
   resect::apply(s);
   if (s.simulate->parsed()) {
+    if (!s.files.empty()) {  // the files after simulate's FILE land among resect's
+      std::cerr << "resect: simulate takes one FILE (its photo blocks are its images), not also "
+                << s.files.front() << "\n";
+      return checked_output(kExitBadInput);
+    }
     s.files = {s.sim_file};
   } else if (s.files.empty()) {
     std::cerr << "resect: FILE is required\nRun with --help for more information.\n";

@@ -111,6 +111,15 @@ struct Frame {
 /// The largest of the adjusted and check points is drawn at 8 % of the frame's larger side; the
 /// misclosure of a removed point (a blunder, often ten times as large) is cut at twice that.
 struct Vectors {
+  /// Whether vector a can be drawn: a length beyond the largest double (a check point near
+  /// ±1e154 and beyond, with `allow wide_angle`) would put NaN into the SVG; such a vector
+  /// becomes NaN, as one that is not there.
+  static bool drawable(Eigen::Vector2d& a) {
+    if (a.allFinite() && std::isfinite(a.norm())) return true;
+    a = Eigen::Vector2d::Constant(std::nan(""));
+    return false;
+  }
+
   std::vector<Eigen::Vector2d> v, d;
   double bar = 0;  ///< the scale bar [mm of residual]; 0: nothing to draw
   double k = 0;    ///< drawn mm per residual mm
@@ -128,13 +137,14 @@ struct Vectors {
       v[i] = idx[i] >= 0 && j < r.residuals.size()
                  ? r.residuals[j]
                  : Eigen::Vector2d(cam(pb.points[i].ground) - pb.points[i].image);
+      drawable(v[i]);
       if (v[i].allFinite() && idx[i] >= 0) v_max = std::max(v_max, v[i].norm());
     }
     d.assign(pb.check_points.size(), Eigen::Vector2d::Constant(std::nan("")));
     for (const auto& c : r.check_points)
       if (c.index < d.size() && ok) d[c.index] = c.difference;
-    for (const auto& di : d)
-      if (di.allFinite()) v_max = std::max(v_max, di.norm());
+    for (auto& di : d)
+      if (drawable(di)) v_max = std::max(v_max, di.norm());
     // Residuals of zero (no redundancy: they are rounding noise) are not drawn at all.
     if (v_max < 1e-9) v_max = 0;
     bar = v_max > 0 ? nice_below(v_max) : 0;

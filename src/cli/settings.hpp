@@ -2,10 +2,13 @@
 // The command line of resect: every setting, the options that set it, and the help text.
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <resection/resection.hpp>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "text.hpp"
@@ -44,6 +47,35 @@ inline CLI::Validator finite_number() {
         return "a finite number is required, not " + text;
       },
       "", "FINITE");
+}
+
+/// A whole number from 0 to 2⁶⁴ − 1, which CLI11 would saturate or wrap (`--seed -1` and
+/// `--seed 1e30` both became 18446744073709551615).
+inline CLI::Validator unsigned_64() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const auto r = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (r.ec == std::errc() && r.ptr == text.data() + text.size()) return {};
+        return "a whole number from 0 to 18446744073709551615 is required, not " + text;
+      },
+      "", "UINT64");
+}
+
+/// A positive number of at most `most` [unit], for the stopping rule's tolerances: a larger one
+/// ends the adjustment after its first correction, wherever that left it, and calls it
+/// converged.
+inline CLI::Validator tolerance(double most, const char* unit) {
+  return CLI::Validator(
+      [most, unit](std::string& text) -> std::string {
+        double value = 0;
+        if (CLI::detail::lexical_cast(text, value) && std::isfinite(value) && value > 0 &&
+            value <= most)
+          return {};
+        return "a number > 0 and at most " + fmt("%g", most) + " " + unit + " is required, not " +
+               text;
+      },
+      "", "TOLERANCE");
 }
 
 /// Refuses an empty file name (`--csv ''`, a script's unset variable), which would write
@@ -113,7 +145,9 @@ inline void add_simulate_command(CLI::App& app, Settings& s) {
   sim->add_option("--runs", s.sim_options.runs, "noisy realisations")
       ->capture_default_str()
       ->check(CLI::Range(2, 100000000));
-  sim->add_option("--seed", s.sim_options.seed, "seed of the generator")->capture_default_str();
+  sim->add_option("--seed", s.sim_options.seed, "seed of the generator (0 to 2^64 − 1)")
+      ->capture_default_str()
+      ->check(unsigned_64());
   sim->add_option("-j,--threads", s.sim_options.threads, "threads (0: all)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
@@ -147,7 +181,10 @@ inline void add_output_options(CLI::App& app, Settings& s) {
       ->check(output_file());
   app.add_flag("--check", s.check_only,
                "read and validate the file only (no adjustment): report the first error, or "
-               "the number of points");
+               "the number of points")
+      ->excludes("--json")
+      ->excludes("--csv")
+      ->excludes("--plot");
 }
 
 /// The stopping rule: --max-iterations, --tol-position, --tol-angle.
@@ -163,11 +200,11 @@ inline void add_solver_options(CLI::App& app, Settings& s) {
   app.add_option("--tol-position", s.options.position_tolerance,
                  "converged when every position correction is <= this [m] (at most 1)")
       ->capture_default_str()
-      ->check(finite_number() & CLI::PositiveNumber & CLI::Range(0.0, 1.0));
+      ->check(tolerance(1.0, "m"));
   app.add_option("--tol-angle", s.tol_angle_deg,
                  "... and every angle correction is <= this [degrees] (at most 0.01)")
       ->capture_default_str()
-      ->check(finite_number() & CLI::PositiveNumber & CLI::Range(0.0, 0.01));
+      ->check(tolerance(0.01, "degrees"));
 }
 
 /// Quality control and screening: --snooping, --robust, --alpha, --alpha0, --beta, the screening

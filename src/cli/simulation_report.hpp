@@ -149,6 +149,8 @@ inline nlohmann::ordered_json simulation_json(const std::string& file, const std
   json j = json_head(file, image);
   j["units"] = units_json();
   j["mode"] = "simulate";
+  j["status"] = resection::to_string(s.status);  // of the adjustment at the truth
+  j["usable"] = true;
   j["planned"] = data.planned;
   j["truth"] = eop_json(s.truth.to_vector());
   j["runs"] = s.runs;

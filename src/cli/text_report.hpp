@@ -276,12 +276,41 @@ inline void print_findings(std::ostream& os, const resection::ObservationFile& d
        << comma_text(tr(f.why.c_str())) << "\n";
 }
 
+/// Whether `word` (a word of a library message, with the punctuation around it) is the id of
+/// one of the image's points: "point 1.5 (line 18)" keeps its id's dot under --decimal-comma.
+inline bool is_point_id(std::string_view word, const resection::ObservationFile& data) {
+  while (!word.empty() && word.front() == '(') word.remove_prefix(1);
+  while (!word.empty() && std::string_view(",;:)").find(word.back()) != std::string_view::npos)
+    word.remove_suffix(1);
+  for (const auto* list : {&data.problem.points, &data.problem.check_points, &data.off_points})
+    for (const auto& p : *list)
+      if (p.id == word) return true;
+  return false;
+}
+
+/// A library message in the text report: in its language (tr_message()), with decimal commas
+/// (comma_text()) in every word but the points' ids.
+inline std::string report_message(const std::string& english,
+                                  const resection::ObservationFile& data) {
+  std::string s = tr_message(english);
+  if (!style().decimal_comma) return s;
+  std::string out;
+  for (std::size_t at = 0; at < s.size();) {
+    const std::size_t space = std::min(s.find(' ', at), s.size());
+    const std::string word = s.substr(at, space - at);
+    out += is_point_id(word, data) ? word : comma_text(word);
+    if (space < s.size()) out += ' ';
+    at = space + 1;
+  }
+  return out;
+}
+
 /// What data snooping or robust estimation did, in a sentence: the library's (Screening::
 /// message), or in Portuguese one made from the Screening's fields; an unusable end in
 /// Portuguese refers to the status line, which gives its reason.
-inline std::string screening_summary(const Outcome& out) {
+inline std::string screening_summary(const resection::ObservationFile& data, const Outcome& out) {
   const auto& sc = out.screening;
-  if (!style().portuguese) return comma_text(sc.message);
+  if (!style().portuguese) return report_message(sc.message, data);
   const auto& q = sc.quality;
   if (!sc.report.usable()) return tr("stopped without an answer: see the status above");
   const std::string consensus =
@@ -308,13 +337,14 @@ inline std::string screening_summary(const Outcome& out) {
 }
 
 /// Data snooping or robust estimation: what it did and the points it removed.
-inline void print_screening(std::ostream& os, const Outcome& out) {
+inline void print_screening(std::ostream& os, const resection::ObservationFile& data,
+                            const Outcome& out) {
   const auto& sc = out.screening;
   if (out.mode == Outcome::Mode::plain) return;
   const bool snooping = out.mode == Outcome::Mode::snooping;
   os << "\n"
-     << (snooping ? tr("Data snooping") : tr("Robust estimation")) << ": " << screening_summary(out)
-     << "\n";
+     << (snooping ? tr("Data snooping") : tr("Robust estimation")) << ": "
+     << screening_summary(data, out) << "\n";
   for (const auto& rej : sc.rejected)
     os << fmt(snooping ? tr("  removed point %s: %s_%s = %.3f\n")
                        : tr("  rejected point %s: %s_%s = %.3f\n"),
@@ -344,7 +374,7 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
     os << tr(
         "  no redundancy (r = 0): the data cannot show their own precision, nor a blunder; "
         "nothing is tested\n");
-    print_screening(os, out);
+    print_screening(os, data, out);
     return;
   }
   const auto& g = q.global;
@@ -363,20 +393,22 @@ inline void print_quality(std::ostream& os, const resection::ObservationFile& da
             q.tau_test ? tr("Pope's τ") : tr("Baarda's w"), q.critical, q.alpha0, q.delta0, q.beta);
   print_point_tests(os, data, out);
   print_findings(os, data, out);
-  print_screening(os, out);
+  print_screening(os, data, out);
 }
 
 /// The status line: the library's message in English; in Portuguese the status's own words
 /// (and the library's message, translated, after them when the adjustment is not usable).
-inline std::string status_text(const resection::Report<double>& r) {
+inline std::string status_text(const resection::Report<double>& r,
+                               const resection::ObservationFile& data) {
   if (!style().portuguese)
-    return r.usable() ? comma_text(r.message)
-                      : std::string(resection::to_string(r.status)) + ": " + comma_text(r.message);
+    return r.usable() ? report_message(r.message, data)
+                      : std::string(resection::to_string(r.status)) + ": " +
+                            report_message(r.message, data);
   std::string s = tr(resection::to_string(r.status));
   if (r.usable())
     return s + fmt(tr(r.iterations == 1 ? " after %d iteration" : " after %d iterations"),
                    r.iterations);
-  return s + " (" + resection::to_string(r.status) + "): " + comma_text(tr_message(r.message));
+  return s + " (" + resection::to_string(r.status) + "): " + report_message(r.message, data);
 }
 
 /// The covariance of the estimate the report shows beside it [m, rad]: σ̂0²·N⁻¹; without
@@ -658,11 +690,10 @@ inline void print_text_report(std::ostream& os, const std::string& name,
   print_global_warning(os, out);
   print_input(os, name, data, options, out);
   print_iterations(os, r);
-  os << tr("\nStatus: ") << status_text(r) << "\n";
-  for (const auto& note : r.notes) os << tr("Note: ") << comma_text(tr_message(note)) << "\n";
+  os << tr("\nStatus: ") << status_text(r, data) << "\n";
+  for (const auto& note : r.notes) os << tr("Note: ") << report_message(note, data) << "\n";
   if (!r.usable()) {
-    if (out.mode != Outcome::Mode::plain)
-      os << comma_text(tr_message(out.screening.message)) << "\n";
+    if (out.mode != Outcome::Mode::plain) os << report_message(out.screening.message, data) << "\n";
     if (!r.has_estimate()) return;
     // Converged, but not to an answer: its numbers show why (the ± of a weak geometry, the
     // camera's place), under a heading that says not to use them.

@@ -54,15 +54,17 @@ resection_cli_test(collinear EXIT 1 ARGS "${_data}/collinear.txt"
 resection_cli_test(collinear_json EXIT 1 ARGS --json "${_data}/collinear.txt"
   STDOUT "\"status\": \"collinear_points\".*\"usable\": false.*\"eop\": null")
 resection_cli_test(max_iterations EXIT 1 ARGS --max-iterations 1 "${_data}/exercise.txt"
-  STDERR "max_iterations: did not converge in 1 iterations")
+  STDERR "max_iterations: did not converge in 1 iteration; the last correction")
 resection_cli_test(tolerances EXIT 0 ARGS --tol-position 0.01 --tol-angle 1e-6 "${_data}/exercise.txt"
   STDOUT "<= 0\\.01 m and .*<= 1e-06°")
 # A tolerance so large that the first correction "converges", wherever it left the estimate:
 # refused (at most 1 m, 0.01°).
 resection_cli_test(tolerance_position_too_large EXIT 2 ARGS --tol-position 5 "${_data}/exercise.txt"
-  STDERR "--tol-position: Value 5 not in range")
+  STDERR "--tol-position: a number > 0 and at most 1 m is required, not 5")
+resection_cli_test(tolerance_position_zero EXIT 2 ARGS --tol-position 0 "${_data}/exercise.txt"
+  STDERR "--tol-position: a number > 0 and at most 1 m is required, not 0")
 resection_cli_test(tolerance_angle_too_large EXIT 2 ARGS --tol-angle 1e300 "${_data}/exercise.txt"
-  STDERR "--tol-angle: Value 1e300 not in range")
+  STDERR "--tol-angle: a number > 0 and at most 0\\.01 degrees is required, not 1e300")
 resection_cli_test(help EXIT 0 ARGS --help STDOUT "Usage:.*--json.*Examples:")
 resection_cli_test(version EXIT 0 ARGS --version STDOUT "resect ${PROJECT_VERSION}")
 
@@ -381,7 +383,7 @@ resection_cli_test(selfcal_few_observations EXIT 0 ARGS "${_geo}/selfcal_six_poi
 resection_cli_test(simulate_plan EXIT 0 ARGS simulate --runs 50 "${_data}/plan.txt"
   STDOUT "truth: the planned pose \\(`approx`\\).*X0     m +0\\.14222[0-9] .*Predicted reliability at the truth.*\n  1 +0\\.747 +0\\.627 +0\\.0191 ")
 resection_cli_test(simulate_plan_json EXIT 0 ARGS simulate --json --runs 50 "${_data}/plan.txt"
-  STDOUT "\"schema_version\": 2,.*\"mode\": \"simulate\",\n  \"planned\": true,.*\"predicted_std\": {\n    \"X0\": 0\\.14222.*\"points\": \\[\n    {\n      \"id\": \"1\",.*\"mdb_x\": 0\\.0191")
+  STDOUT "\"schema_version\": 2,.*\"mode\": \"simulate\",\n  \"status\": \"converged\",\n  \"usable\": true,\n  \"planned\": true,.*\"predicted_std\": {\n    \"X0\": 0\\.14222.*\"points\": \\[\n    {\n      \"id\": \"1\",.*\"mdb_x\": 0\\.0191")
 # Without sigma the noise is the data's own: the predicted σ of X0 is then the plain run's
 # a-posteriori one (10.6189 m for the exercise). A fit resect refuses is no truth; a plan needs
 # sigma; an option simulate would ignore is refused.
@@ -500,6 +502,23 @@ add_test(NAME "lang: every message of the test inputs in Portuguese" COMMAND ${C
   "-DRESECT=$<TARGET_FILE:resect>"
   "-DDIRS=${_data}|${_cli}|${_scr}|${_geo}|${CMAKE_CURRENT_SOURCE_DIR}/bad"
   -P "${CMAKE_CURRENT_SOURCE_DIR}/lang_sweep.cmake")
+# `fix` and `estimate` as many: each flag counts (the run crashed and the JSON gave the plain
+# model's answer).
+resection_cli_test(fix_and_estimate EXIT 1 ARGS "${_cli}/fix_and_estimate.txt"
+  STDOUT "Status: undetermined_parameters: self-calibration refused: Z0 and f correlate at ρ = 0\\.99")
+# --decimal-comma changes the numbers of a library message, not a point id that looks like one.
+resection_cli_test(decimal_comma_id EXIT 1 ARGS --decimal-comma "${_cli}/id_with_dot.txt"
+  STDOUT "Status: point_behind_camera: point 1\\.5 \\(line 18\\) is behind")
+resection_cli_test(simulate_json_unreadable EXIT 2 ARGS simulate --json "${_bad}/missing_f.txt"
+  STDOUT "^{\n  \"schema_version\": 2,.*\"mode\": \"simulate\",\n  \"status\": \"invalid_input\",\n  \"usable\": false,\n  \"error\": \"[^\"]*missing_f\\.txt:5: ")
+resection_cli_test(empty_csv_equals EXIT 2 ARGS --csv= "${_data}/exercise.txt" "${_data}/exercise.txt"
+  STDERR "--csv=: an empty file name")
+resection_cli_test(simulate_two_files EXIT 2 ARGS simulate "${_data}/plan.txt" "${_data}/exercise.txt"
+  STDERR "simulate takes one FILE")
+resection_cli_test(seed_negative EXIT 2 ARGS simulate --seed -1 "${_data}/plan.txt" STDERR "--seed")
+resection_cli_test(seed_too_large EXIT 2 ARGS simulate --seed 18446744073709551616 "${_data}/plan.txt"
+  STDERR "a whole number from 0 to 18446744073709551615 is required")
+resection_cli_test(check_json EXIT 2 ARGS --check --json "${_data}/exercise.txt" STDERR "--json excludes --check")
 resection_cli_test(decimal_comma_english EXIT 0 ARGS --decimal-comma "${_data}/exercise.txt"
   STDOUT "Input: [^\n]*exercise\\.txt\n.*X0 = +2429,3484 m.*Residuals v = F\\(Xa\\) − Lb")
 resection_cli_test(decimal_comma_json EXIT 0 ARGS --json --lang pt --decimal-comma "${_data}/exercise.txt"

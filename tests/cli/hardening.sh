@@ -186,5 +186,14 @@ rc=$?
 expect "photo coordinates of 1.7e308 in the plot" 1 ""
 grep -q "too large to draw" "$tmp/huge.svg" || fail "the plot of 1.7e308 does not say it"
 if grep -qi "nan" "$tmp/huge.svg"; then fail "the plot of 1.7e308 holds NaN"; fi
+# ... and check points at ±1e160, whose difference's length overflows: not drawn, no NaN.
+{ grep -v '^[1-7] ' "$ex"; echo "allow wide_angle"; echo "columns id x y X Y Z use"
+  grep '^[1-7] ' "$ex" | sed 's/$/ control/'
+  echo "C1 1e160 1e160 2000 4000 900 check"; echo "C2 -1e160 -1e160 2100 4100 900 check"
+} > "$tmp/check_huge.txt"
+"$resect" --plot "$tmp/check_huge.svg" "$tmp/check_huge.txt" > /dev/null 2> "$tmp/err"
+rc=$?
+expect "check points at 1e160 in the plot" 0 ""
+if grep -qi "nan" "$tmp/check_huge.svg"; then fail "the plot of check points at 1e160 holds NaN"; fi
 
 [ "$failures" = 0 ] || exit 1

@@ -146,8 +146,26 @@ TEST_CASE("tr_message: nested messages, clauses, and what has no translation", "
         "seu próprio ajustamento mais de 3 vezes melhor (RMS) que neste: erros grosseiros — "
         "verifique esses pontos, ou remova-os com --snooping ou --robust (biblioteca: "
         "data_snooping(), robust_adjustment())");
-  // A sentence the catalogue does not have: left in English, and said so.
+  // Two causes that begin alike: the first cause's pattern fits the pair whole (its first part
+  // reaching into the second cause), so the pair is translated clause by clause.
   std::string out;
+  const std::string flat_f =
+      "the control points are flat (relief 0 % of their extent) and one image of a plane "
+      "determines eight parameters (a homography), not the six of the pose and f, x0, y0: fix f "
+      "or the principal point, or add control points at other heights";
+  const std::string flat_square =
+      "the control points are flat (relief 0 % of their extent) and seen square-on (the optical "
+      "axis 0.5° from their normal), where f and the distance to them scale the image alike, and "
+      "a shift of the principal point moves it as a shift of the camera does: fix f, x0 and y0, or "
+      "add control points at other heights or an oblique view";
+  std::string first, second, pair;
+  REQUIRE(resect::detail::translate(flat_f, &first));
+  REQUIRE(resect::detail::translate(flat_square, &second));
+  CHECK(resect::detail::translate(flat_f + "; " + flat_square, &pair));
+  CHECK(pair == first + "; " + second);
+  // An id of three words joined by hyphens is not a sentence left in English.
+  CHECK(resect::detail::translate("point abc-def-ghi", &out));
+  // A sentence the catalogue does not have: left in English, and said so.
   CHECK_FALSE(resect::detail::translate("the geometry is weak: a cause nobody wrote down", &out));
   CHECK(out == "a geometria é fraca: a cause nobody wrote down");
   CHECK_FALSE(resect::detail::translate("something else entirely", &out));

@@ -60,7 +60,7 @@ void conclude_converged(const Problem<Scalar>& problem, const Options<Scalar>& o
                        "three points, a flat field seen square-on, a narrow bundle): check the "
                        "points' identification, or add control points");
   } else {
-    report.message = "converged after " + std::to_string(gn.iterations) + " iterations";
+    report.message = "converged after " + count_of(gn.iterations, "iteration");
   }
 }
 
@@ -83,12 +83,13 @@ void conclude_non_finite(const Problem<Scalar>& problem, const Model& model, con
   if (b >= 0 && std::size_t(b) < problem.points.size()) {
     report.point = b;
     report.message = describe_point(problem.points[std::size_t(b)]) +
-                     " gives a non-finite photo coordinate after " + std::to_string(gn.iterations) +
-                     " iterations: it lies in the plane of the projection centre parallel "
+                     " gives a non-finite photo coordinate after " +
+                     count_of(gn.iterations, "iteration") +
+                     ": it lies in the plane of the projection centre parallel "
                      "to the image (Qz = 0), or the values overflow";
   } else {
-    report.message = "a non-finite value appeared after " + std::to_string(gn.iterations) +
-                     " iterations (overflow)";
+    report.message =
+        "a non-finite value appeared after " + count_of(gn.iterations, "iteration") + " (overflow)";
   }
 }
 
@@ -104,16 +105,18 @@ void conclude(const Problem<Scalar>& problem, const Options<Scalar>& options, co
       break;
     case GaussNewtonStatus::max_iterations:
       report.status = Status::max_iterations;
-      report.message = "did not converge in " + std::to_string(gn.iterations) + " iterations" +
-                       last_correction(report);
+      report.message =
+          "did not converge in " + count_of(gn.iterations, "iteration") + last_correction(report);
       if (const std::string cause = geometry_cause(problem, report, ""); !cause.empty())
         report.message += "; the geometry is weak: " + cause;
       break;
     case GaussNewtonStatus::diverged:
       report.status = Status::diverged;
-      report.message = "vᵀPv grew in " + std::to_string(options.gauss_newton.divergence_increases) +
-                       " consecutive iterations (to " + format_number(double(gn.vtpv)) +
-                       "); the approximation is probably too far from the solution";
+      report.message =
+          "vᵀPv grew in " +
+          count_of(options.gauss_newton.divergence_increases, "consecutive iteration") + " (to " +
+          format_number(double(gn.vtpv)) +
+          "); the approximation is probably too far from the solution";
       break;
     case GaussNewtonStatus::singular:
       report.status = Status::singular_normal_matrix;

@@ -14,4 +14,9 @@ inline std::string format_number(double v, const char* fmt = "%.6g") {
   return buf;
 }
 
+/// "1 iteration", "5 iterations": n and the noun, in the plural unless n is 1.
+inline std::string count_of(int n, const char* noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
 }  // namespace resection::detail
