@@ -25,6 +25,7 @@
 #include "plot.hpp"
 #include "settings.hpp"
 #include "simulation_report.hpp"
+#include "steps.hpp"
 #include "summary.hpp"
 #include "text_report.hpp"
 
@@ -41,7 +42,7 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv) {
   // `--csv=` (a script's `--csv=$OUT` with OUT unset): CLI11 would take the next argument, an
   // input file, as the file to write.
   for (int i = 1; i < argc; ++i)
-    for (const char* option : {"--csv=", "--plot="})
+    for (const char* option : {"--csv=", "--plot=", "--steps-dir="})
       if (std::strcmp(argv[i], option) == 0) {
         std::cerr << "resect: " << option << ": an empty file name: name the file to write\n";
         return kExitBadInput;
@@ -69,6 +70,8 @@ std::string unused_by_simulate(const resect::Settings& s) {
   if (s.snooping) return "--snooping";
   if (!s.robust.empty()) return "--robust";
   if (s.check_only) return "--check";
+  if (s.steps) return "--steps";
+  if (!s.steps_dir.empty()) return "--steps-dir";
   if (s.angles != "deg") return "--angles";
   if (s.lang != "en") return "--lang";
   return {};
@@ -196,6 +199,54 @@ void write_text(const Job& job, std::size_t k, std::size_t n, bool single,
   resect::print_text_report(std::cout, job.label(), *job.data, options, job.out());
 }
 
+/// Why the steps of an image cannot be shown (empty when they can): a model other than the plain
+/// one, or an adjustment that never started.
+std::string steps_refused(const Job& job) {
+  const auto& r = job.out().screening.report;
+  if (!r.approximation.to_vector().allFinite())
+    return resect::tr("the adjustment did not start (see the status)");
+  return resect::steps_refusal(job.data->problem);
+}
+
+/// --steps: the parametric method step by step after the text report of a read image, from the
+/// start its adjustment used.
+void write_steps(const Job& job, const resect::Settings& s) {
+  if (const std::string why = steps_refused(job); !why.empty()) {
+    std::cout << resect::fmt(resect::tr("\nThe parametric method step by step: not shown: %s; "
+                                        "the steps are those of the plain model (the six "
+                                        "exterior parameters, fixed control, no distortion)\n"),
+                             why.c_str());
+    return;
+  }
+  const auto& r = job.out().screening.report;
+  resect::print_steps(std::cout, job.data->problem,
+                      resect::parametric_steps(job.data->problem, r.approximation, s.options));
+}
+
+/// --steps-dir: the matrices of the steps of the only image as CSV; the exit code.
+int write_steps_dir(const std::vector<Job>& all, const std::string& dir,
+                    const resection::Options<double>& options) {
+  if (all.size() != 1 || all.front().data == nullptr) {
+    std::cerr << "resect: --steps-dir writes the steps of one image, not " << all.size() << "\n";
+    return kExitBadInput;
+  }
+  const Job& job = all.front();
+  if (const std::string why = steps_refused(job); !why.empty()) {
+    std::cerr << "resect: " << job.label() << ": --steps-dir: " << why
+              << "; the steps are those of the plain model\n";
+    return kExitBadInput;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const auto& r = job.out().screening.report;
+  const std::string failed = resect::write_steps_dir(
+      dir, job.data->problem,
+      resect::parametric_steps(job.data->problem, r.approximation, options));
+  if (failed.empty()) return kExitOk;
+  std::cerr << "resect: " << failed << ": cannot write the steps\n";
+  return kExitIo;
+}
+
 /// The report of every image on stdout, its errors on stderr, then the summary table of
 /// several; the worst exit code. A single image whose input the solver refused: its error (and
 /// with --json its report, whose status says so), and *stop (no CSV and no plot are written).
@@ -230,6 +281,7 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
       write_json(job, single);
     else
       write_text(job, k, all.size(), single, s.options);
+    if (s.steps) write_steps(job, s);
     if (job.exit == kExitUnusable)
       std::cerr << "resect: " << job.label() << ": " << resection::to_string(report.status) << ": "
                 << message << "\n";
@@ -279,6 +331,8 @@ int run(resect::Settings& s) {
   if (stop || none_read) return worst;
   if (!s.plot_file.empty()) worst = std::max(worst, write_plot(in.jobs, s.plot_file));
   if (!s.csv_file.empty()) worst = std::max(worst, write_csv(in.jobs, s.csv_file));
+  if (!s.steps_dir.empty())
+    worst = std::max(worst, write_steps_dir(in.jobs, s.steps_dir, s.options));
   return worst;
 }
 

@@ -28,6 +28,8 @@ struct Settings {
   bool check_only = false;         ///< read and validate, no adjustment
   bool snooping = false;           ///< iterative data snooping
   std::string robust;              ///< robust weight function (huber, danish); empty: none
+  bool steps = false;              ///< --steps: the parametric method step by step (text)
+  std::string steps_dir;           ///< --steps-dir: its matrices as CSV there; empty: none
   resection::Options<double> options;
   double tol_angle_deg = resection::rad_to_deg(options.angle_tolerance);  ///< [degrees]
   resection::QualityOptions<double> quality;
@@ -242,6 +244,25 @@ inline void add_quality_options(CLI::App& app, Settings& s) {
                "Baarda's w");
 }
 
+/// The parametric method step by step: --steps, --steps-dir (after the options they exclude).
+inline void add_steps_options(CLI::App& app, Settings& s) {
+  app.add_flag("--steps", s.steps,
+               "print the parametric method step by step after the report: per iteration X0, "
+               "L0 = F(X0), Lb, L, A, P, N = AᵀPA, U = AᵀPL, X = −N⁻¹U, Xa; then V, vᵀPv, σ̂0², "
+               "ΣXa, ΣLa (the plain model)")
+      ->excludes("--json")
+      ->excludes("--check")
+      ->excludes("--snooping")
+      ->excludes("--robust");
+  app.add_option("--steps-dir", s.steps_dir,
+                 "write every matrix of the steps to this directory as CSV, with steps.m to load "
+                 "them in Octave or MATLAB (one image)")
+      ->check(output_file())
+      ->excludes("--check")
+      ->excludes("--snooping")
+      ->excludes("--robust");
+}
+
 /// Every option of resect, in the order of the help text.
 inline void add_options(CLI::App& app, Settings& s) {
   describe(app);
@@ -255,6 +276,7 @@ inline void add_options(CLI::App& app, Settings& s) {
   add_output_options(app, s);
   add_solver_options(app, s);
   add_quality_options(app, s);
+  add_steps_options(app, s);
   app.set_version_flag("--version", "resect " RESECTION_VERSION_STRING);
 }
 

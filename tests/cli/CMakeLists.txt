@@ -490,7 +490,8 @@ foreach(_case "pixels|--snooping|${_data}/selfcal_pixels.txt" "prior|${_data}/ex
     "robust|--robust|danish|${_data}/exercise_blunder.txt" "blunder|${_data}/exercise_blunder.txt"
     "noapprox|${_data}/exercise_noapprox.txt" "flight|-j|2|${_data}/flight.txt|${_data}/flight_broken.txt"
     "collinear|${_data}/collinear.txt" "gon|--angles|dms|${_data}/flat_selfcal.txt"
-    "no_sigma|--robust|danish|${_cli}/blunder_no_sigma.txt")
+    "no_sigma|--robust|danish|${_cli}/blunder_no_sigma.txt" "steps|--steps|${_data}/exercise.txt"
+    "steps_refused|--steps|${_data}/flat_selfcal.txt")
   string(REPLACE "|" ";" _words "${_case}")
   list(POP_FRONT _words _name)
   resection_cli_test(portuguese_${_name} EXIT "[0-9]" ENV "${_strict}" STDERR_NOT "no Portuguese"
@@ -502,6 +503,22 @@ add_test(NAME "lang: every message of the test inputs in Portuguese" COMMAND ${C
   "-DRESECT=$<TARGET_FILE:resect>"
   "-DDIRS=${_data}|${_cli}|${_scr}|${_geo}|${CMAKE_CURRENT_SOURCE_DIR}/bad"
   -P "${CMAKE_CURRENT_SOURCE_DIR}/lang_sweep.cmake")
+# --steps: the parametric method step by step (the matrices are tested in test_cli_reports.cpp
+# against the source's derivatives), its refusals, its truncation over 12 points.
+resection_cli_test(steps EXIT 0 ARGS --steps "${_data}/exercise.txt"
+  STDOUT "Status: converged after 5 iterations.*\nThe parametric method step by step \\(La = F\\(Xa\\)\\).*\nIteration 1\n  X0, the parameters of this iteration\n    X0 \\[m\\] +2400\\.0000000000\n.*\n  N = AᵀPA\n.*\nIteration 5\n.*\nAfter iteration 5 \\(every correction within the tolerances\\)\n  V = AX \\+ L \\[mm\\]\n.*\n    4 +-0\\.676495 .*σ̂0² = VᵀPV / r = 0\\.557436\n  ΣXa = σ̂0²·N⁻¹")
+resection_cli_test(steps_not_plain EXIT 1 ARGS --steps "${_data}/flat_selfcal.txt"
+  STDOUT "The parametric method step by step: not shown: the file fixes or adds parameters")
+resection_cli_test(steps_truncated EXIT "[01]" ARGS --steps "${_geo}/planar_ambiguous.txt"
+  STDOUT "  … 3 points left out \\(--steps-dir writes every row\\)")
+resection_cli_test(steps_json EXIT 2 ARGS --steps --json "${_data}/exercise.txt" STDERR "--json excludes --steps")
+resection_cli_test(steps_dir_not_plain EXIT 2 ARGS --steps-dir "${CMAKE_CURRENT_BINARY_DIR}/steps_refused" "${_data}/flat_selfcal.txt"
+  STDERR "--steps-dir: the file fixes or adds parameters")
+resection_cli_test(steps_dir_two EXIT 2 ARGS --steps-dir "${CMAKE_CURRENT_BINARY_DIR}/steps_two" "${_data}/flight.txt"
+  STDERR "--steps-dir writes the steps of one image, not 3")
+set(_steps "${CMAKE_CURRENT_BINARY_DIR}/steps_exercise")
+resection_cli_test(steps_dir EXIT 0 ARGS --steps-dir "${_steps}" "${_data}/exercise.txt"
+  OUTFILE "${_steps}/summary.csv" OUTFILE_MATCH "^quantity,value\nvtpv,4\\.4594(89[5-9]|9[0-4])[0-9]*\nr,8\nsigma0_squared,0\\.55743[0-9]*\n$")
 # `fix` and `estimate` as many: each flag counts (the run crashed and the JSON gave the plain
 # model's answer).
 resection_cli_test(fix_and_estimate EXIT 1 ARGS "${_cli}/fix_and_estimate.txt"
