@@ -280,10 +280,15 @@ bool write_csv_matrix(const std::string& dir, const std::string& name, const cha
 
 }  // namespace detail
 
+/// Up to this many points --steps-dir also writes the whole ΣLa (2n×2n; 100 points: 40 000
+/// numbers), beyond them only each point's block.
+constexpr std::size_t kStepsFullSigmaLa = 100;
+
 /// --steps-dir: every matrix of every iteration as CSV in `dir` (iterationK_X0.csv, _L0, _Lb,
-/// _L, _A, _P, _N, _U, _X, _Xa; then V.csv, SigmaXa.csv, SigmaLa.csv, summary.csv) and
-/// steps.m, which loads them into Octave or MATLAB. P and ΣLa as the 2×2 block of each point
-/// (columns xx, xy, yy). The file that could not be written, or empty.
+/// _L, _A, _P, _N, _U, _X, _Xa; then V.csv, SigmaXa.csv, SigmaLa.csv, summary.csv, and up to
+/// kStepsFullSigmaLa points SigmaLa_full.csv) and steps.m, which loads them into Octave or
+/// MATLAB. P and SigmaLa.csv as the 2×2 block of each point (columns xx, xy, yy). The file that
+/// could not be written, or empty.
 inline std::string write_steps_dir(const std::string& dir, const resection::Problem<double>& pb,
                                    const ParametricSteps& st) {
   using detail::write_csv_matrix;
@@ -338,6 +343,13 @@ inline std::string write_steps_dir(const std::string& dir, const resection::Prob
   if (!ok) return dir + "/V.csv, SigmaXa.csv, SigmaLa.csv or summary.csv";
   for (const char* name : {"V", "SigmaXa", "SigmaLa", "summary"})
     load(name, std::string(name) + ".csv");
+  if (pb.points.size() <= kStepsFullSigmaLa) {  // the whole 2n×2n matrix, as a course writes it
+    const auto& A = st.iterations.back().A;
+    const Eigen::MatrixXd full = A * st.sigma_Xa * A.transpose();
+    if (!write_csv_matrix(dir, "SigmaLa_full.csv", "observation", obs, obs, mat(full)))
+      return dir + "/SigmaLa_full.csv";
+    load("SigmaLa_full", "SigmaLa_full.csv");
+  }
   return m.flush() ? std::string() : dir + "/steps.m";
 }
 

@@ -304,6 +304,15 @@ TEST_CASE("steps directory: the CSV files hold what the text shows, with all dig
   const std::string loader((std::istreambuf_iterator<char>(m)), std::istreambuf_iterator<char>());
   CHECK(loader.find("A1 = dlmread('iteration1_A.csv', ',', 1, 1);") != std::string::npos);
   CHECK(loader.find("SigmaXa = dlmread('SigmaXa.csv', ',', 1, 1);") != std::string::npos);
+  // The whole ΣLa of 7 points: its diagonal blocks are SigmaLa.csv's.
+  std::ifstream full(dir / "SigmaLa_full.csv");
+  REQUIRE(std::getline(full, line));
+  std::vector<std::vector<double>> la;
+  while (std::getline(full, line)) la.push_back(csv_numbers(line));
+  REQUIRE(la.size() == 14);
+  CHECK_THAT(la[6][6], Catch::Matchers::WithinRel(st.sigma_La[3](0, 0), 1e-12));
+  CHECK_THAT(la[6][7], Catch::Matchers::WithinRel(st.sigma_La[3](0, 1), 1e-12));
+  CHECK_THAT(la[7][6], Catch::Matchers::WithinRel(la[6][7], 1e-12));
   for (std::size_t k = 1; k <= st.iterations.size(); ++k)
     CHECK(std::filesystem::exists(dir / ("iteration" + std::to_string(k) + "_Xa.csv")));
   std::filesystem::remove_all(dir);
