@@ -350,6 +350,10 @@ inline const char* const kPortuguese[][2] = {
     {"the file gives priors", "o arquivo dá injunções a priori"},
     {"the file weights ground coordinates", "o arquivo pondera coordenadas do terreno"},
     {"the adjustment did not start (see the status)", "o ajustamento não começou (veja o estado)"},
+    {"no iteration was made (--max-iterations 0)",
+     "nenhuma iteração foi feita (--max-iterations 0)"},
+    {"\nThe parametric method step by step: not shown: %s\n",
+     "\nO método paramétrico passo a passo: não mostrado: %s\n"},
     {"significant", "significativo"},
     {"not significant (could be held at p₀)", "não significativo (poderia ser fixado em p₀)"},
     {"  WARNING: the redundancy r = %d is less than the u = %d unknowns: the self-calibration "

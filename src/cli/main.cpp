@@ -44,7 +44,9 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     for (const char* option : {"--csv=", "--plot=", "--steps-dir="})
       if (std::strcmp(argv[i], option) == 0) {
-        std::cerr << "resect: " << option << ": an empty file name: name the file to write\n";
+        std::cerr << "resect: " << option
+                  << ": an empty name: name the file (or directory) to "
+                     "write\n";
         return kExitBadInput;
       }
   try {
@@ -199,22 +201,28 @@ void write_text(const Job& job, std::size_t k, std::size_t n, bool single,
   resect::print_text_report(std::cout, job.label(), *job.data, options, job.out());
 }
 
-/// Why the steps of an image cannot be shown (empty when they can): a model other than the plain
-/// one, or an adjustment that never started.
-std::string steps_refused(const Job& job) {
-  const auto& r = job.out().screening.report;
-  if (!r.approximation.to_vector().allFinite())
+/// Why the steps of an image cannot be shown although its model is the plain one (empty when
+/// they can): its adjustment never started, or made no iteration.
+std::string steps_not_taken(const Job& job, const resection::Options<double>& options) {
+  if (!job.out().screening.report.approximation.to_vector().allFinite())
     return resect::tr("the adjustment did not start (see the status)");
-  return resect::steps_refusal(job.data->problem);
+  if (options.gauss_newton.max_iterations < 1)
+    return resect::tr("no iteration was made (--max-iterations 0)");
+  return {};
 }
 
 /// --steps: the parametric method step by step after the text report of a read image, from the
 /// start its adjustment used.
 void write_steps(const Job& job, const resect::Settings& s) {
-  if (const std::string why = steps_refused(job); !why.empty()) {
+  if (const std::string why = resect::steps_refusal(job.data->problem); !why.empty()) {
     std::cout << resect::fmt(resect::tr("\nThe parametric method step by step: not shown: %s; "
                                         "the steps are those of the plain model (the six "
                                         "exterior parameters, fixed control, no distortion)\n"),
+                             why.c_str());
+    return;
+  }
+  if (const std::string why = steps_not_taken(job, s.options); !why.empty()) {
+    std::cout << resect::fmt(resect::tr("\nThe parametric method step by step: not shown: %s\n"),
                              why.c_str());
     return;
   }
@@ -223,18 +231,26 @@ void write_steps(const Job& job, const resect::Settings& s) {
                       resect::parametric_steps(job.data->problem, r.approximation, s.options));
 }
 
-/// --steps-dir: the matrices of the steps of the only image as CSV; the exit code.
-int write_steps_dir(const std::vector<Job>& all, const std::string& dir,
-                    const resection::Options<double>& options) {
-  if (all.size() != 1 || all.front().data == nullptr) {
-    std::cerr << "resect: --steps-dir writes the steps of one image, not " << all.size() << "\n";
-    return kExitBadInput;
-  }
+/// --steps-dir, before anything is written: the error when the inputs are not one readable image
+/// of the plain model (empty when they are).
+std::string steps_dir_refusal(const std::vector<Job>& all) {
+  if (all.size() != 1)
+    return "--steps-dir writes the steps of one image, not " + std::to_string(all.size());
   const Job& job = all.front();
-  if (const std::string why = steps_refused(job); !why.empty()) {
-    std::cerr << "resect: " << job.label() << ": --steps-dir: " << why
-              << "; the steps are those of the plain model\n";
-    return kExitBadInput;
+  if (job.data == nullptr) return {};  // its error is the report's
+  if (const std::string why = resect::steps_refusal(job.data->problem); !why.empty())
+    return job.label() + ": --steps-dir: " + why + "; the steps are those of the plain model";
+  return {};
+}
+
+/// --steps-dir: the matrices of the steps of the only image as CSV; the exit code (of the
+/// image, when its adjustment never started: a note says the steps were not written).
+int write_steps_dir(const Job& job, const std::string& dir,
+                    const resection::Options<double>& options) {
+  if (job.data == nullptr) return job.exit;
+  if (const std::string why = steps_not_taken(job, options); !why.empty()) {
+    std::cerr << "resect: " << job.label() << ": --steps-dir: not written: " << why << "\n";
+    return job.exit;
   }
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -242,8 +258,9 @@ int write_steps_dir(const std::vector<Job>& all, const std::string& dir,
   const std::string failed = resect::write_steps_dir(
       dir, job.data->problem,
       resect::parametric_steps(job.data->problem, r.approximation, options));
-  if (failed.empty()) return kExitOk;
-  std::cerr << "resect: " << failed << ": cannot write the steps\n";
+  if (failed.empty()) return job.exit;
+  std::cerr << "resect: " << failed << ": cannot write the steps"
+            << (ec ? " (" + ec.message() + ")" : std::string()) << "\n";
   return kExitIo;
 }
 
@@ -323,6 +340,11 @@ int run(resect::Settings& s) {
   if (s.check_only) return run_check(in.jobs);
   resect::refuse_plans(in.jobs);
   resect::solve_all(in.jobs, s);
+  if (!s.steps_dir.empty())
+    if (const std::string refused = steps_dir_refusal(in.jobs); !refused.empty()) {
+      std::cerr << "resect: " << refused << "\n";
+      return kExitBadInput;
+    }
   bool stop = false;
   int worst = write_reports(in.jobs, s, in.single(), &stop);
   // Nothing read, nothing to tabulate or draw: no header-only CSV over a good one.
@@ -332,7 +354,7 @@ int run(resect::Settings& s) {
   if (!s.plot_file.empty()) worst = std::max(worst, write_plot(in.jobs, s.plot_file));
   if (!s.csv_file.empty()) worst = std::max(worst, write_csv(in.jobs, s.csv_file));
   if (!s.steps_dir.empty())
-    worst = std::max(worst, write_steps_dir(in.jobs, s.steps_dir, s.options));
+    worst = std::max(worst, write_steps_dir(in.jobs.front(), s.steps_dir, s.options));
   return worst;
 }
 
@@ -373,6 +395,10 @@ bool same_file(const std::string& a, const std::string& b) {
 std::string output_over_input(const resect::Settings& s) {
   if (!s.csv_file.empty() && !s.plot_file.empty() && same_file(s.csv_file, s.plot_file))
     return "--csv and --plot name the same file " + s.csv_file;
+  for (const auto* out : {&s.csv_file, &s.plot_file})
+    if (!out->empty() && !s.steps_dir.empty() && same_file(*out, s.steps_dir))
+      return "--steps-dir " + s.steps_dir + " is the file of " +
+             (out == &s.csv_file ? "--csv" : "--plot");
   struct stat in {};
   const bool stdin_file = fstat(STDIN_FILENO, &in) == 0;
   for (const auto* out : {&s.csv_file, &s.plot_file}) {

@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <ostream>
@@ -83,12 +84,15 @@ inline ParametricSteps parametric_steps(const resection::Problem<double>& pb,
       s.L0.segment<2>(2 * i) = F.project(p.ground, J);
       s.Lb.segment<2>(2 * i) = p.image;
       s.A.middleRows<2>(2 * i) = J;
-      s.P.push_back(p.weight * resection::image_covariance(pb, p).inverse());
+      // + 0: no −0 where a point has no correlation
+      s.P.push_back(p.weight * resection::image_covariance(pb, p).inverse() +
+                    Eigen::Matrix2d::Zero());
       const Eigen::Matrix<double, 6, 2> AtP = J.transpose() * s.P.back();
       s.N += AtP * J;
       s.U += AtP * (s.L0.segment<2>(2 * i) - p.image);
     }
     s.L = s.L0 - s.Lb;
+    s.N = (0.5 * (s.N + s.N.transpose())).eval();  // symmetric to the last bit, as printed
     s.X = -s.N.ldlt().solve(s.U);
     s.Xa = s.X0 + s.X;
     out.iterations.push_back(std::move(s));
@@ -280,6 +284,30 @@ bool write_csv_matrix(const std::string& dir, const std::string& name, const cha
 
 }  // namespace detail
 
+/// A point id as a label of the steps' CSV files: its commas become `;`, so that a reader that
+/// splits at every comma (Octave's and MATLAB's dlmread) keeps the columns.
+inline std::string steps_label(std::string id) {
+  for (char& c : id) c = c == ',' ? ';' : c;
+  return id;
+}
+
+/// Removes from `dir` the files an earlier --steps-dir wrote there (steps.m, iterationK_*.csv,
+/// V, SigmaXa, SigmaLa, SigmaLa_full, summary), so that a run of fewer iterations or points
+/// leaves none of them beside its own; nothing else is touched.
+inline void remove_earlier_steps(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const bool ours =
+        name == "steps.m" || name == "V.csv" || name == "SigmaXa.csv" || name == "SigmaLa.csv" ||
+        name == "SigmaLa_full.csv" || name == "summary.csv" ||
+        (name.rfind("iteration", 0) == 0 && name.size() > 4 &&
+         name.compare(name.size() - 4, 4, ".csv") == 0 && name.find('_') != std::string::npos);
+    if (ours && e.is_regular_file(ec)) fs::remove(e.path(), ec);
+  }
+}
+
 /// Up to this many points --steps-dir also writes the whole ΣLa (2n×2n; 100 points: 40 000
 /// numbers), beyond them only each point's block.
 constexpr std::size_t kStepsFullSigmaLa = 100;
@@ -291,12 +319,13 @@ constexpr std::size_t kStepsFullSigmaLa = 100;
 /// could not be written, or empty.
 inline std::string write_steps_dir(const std::string& dir, const resection::Problem<double>& pb,
                                    const ParametricSteps& st) {
-  using detail::write_csv_matrix;
+  remove_earlier_steps(dir);
   const std::vector<std::string> params = {"X0", "Y0", "Z0", "omega", "phi", "kappa"};
   std::vector<std::string> obs, points;
   for (const auto& p : pb.points) {
-    obs.push_back(p.id + " x"), obs.push_back(p.id + " y");
-    points.push_back(p.id);
+    const std::string label = steps_label(p.id);
+    obs.push_back(label + " x"), obs.push_back(label + " y");
+    points.push_back(label);
   }
   const std::vector<std::string> value = {"value"}, block = {"xx", "xy", "yy"};
   auto vec = [](const auto& v) {
@@ -312,44 +341,45 @@ inline std::string write_steps_dir(const std::string& dir, const resection::Prob
   };
   std::ofstream m(dir + "/steps.m", std::ios::binary);
   m << "% The matrices of resect --steps, each CSV file with a header row and a label column.\n";
-  auto load = [&m](const std::string& var, const std::string& file) {
+  std::string failed;  // the first file that could not be written
+  auto write = [&](const std::string& var, const std::string& file, const char* corner,
+                   const std::vector<std::string>& heads, const std::vector<std::string>& labels,
+                   auto&& v) {
+    if (!failed.empty()) return;
+    if (!detail::write_csv_matrix(dir, file, corner, heads, labels, v)) {
+      failed = dir + "/" + file;
+      return;
+    }
     m << var << " = dlmread('" << file << "', ',', 1, 1);\n";
   };
   for (std::size_t k = 0; k < st.iterations.size(); ++k) {
     const ParametricStep& s = st.iterations[k];
-    const std::string it = "iteration" + std::to_string(k + 1);
-    const bool ok = write_csv_matrix(dir, it + "_X0.csv", "parameter", value, params, vec(s.X0)) &&
-                    write_csv_matrix(dir, it + "_L0.csv", "observation", value, obs, vec(s.L0)) &&
-                    write_csv_matrix(dir, it + "_Lb.csv", "observation", value, obs, vec(s.Lb)) &&
-                    write_csv_matrix(dir, it + "_L.csv", "observation", value, obs, vec(s.L)) &&
-                    write_csv_matrix(dir, it + "_A.csv", "observation", params, obs, mat(s.A)) &&
-                    write_csv_matrix(dir, it + "_P.csv", "point", block, points, blocks(s.P)) &&
-                    write_csv_matrix(dir, it + "_N.csv", "parameter", params, params, mat(s.N)) &&
-                    write_csv_matrix(dir, it + "_U.csv", "parameter", value, params, vec(s.U)) &&
-                    write_csv_matrix(dir, it + "_X.csv", "parameter", value, params, vec(s.X)) &&
-                    write_csv_matrix(dir, it + "_Xa.csv", "parameter", value, params, vec(s.Xa));
-    if (!ok) return dir + "/" + it + "_*.csv";
-    for (const char* name : {"X0", "L0", "Lb", "L", "A", "P", "N", "U", "X", "Xa"})
-      load(std::string(name) + std::to_string(k + 1), it + "_" + name + ".csv");
+    const std::string it = "iteration" + std::to_string(k + 1), n = std::to_string(k + 1);
+    write("X0" + n, it + "_X0.csv", "parameter", value, params, vec(s.X0));
+    write("L0" + n, it + "_L0.csv", "observation", value, obs, vec(s.L0));
+    write("Lb" + n, it + "_Lb.csv", "observation", value, obs, vec(s.Lb));
+    write("L" + n, it + "_L.csv", "observation", value, obs, vec(s.L));
+    write("A" + n, it + "_A.csv", "observation", params, obs, mat(s.A));
+    write("P" + n, it + "_P.csv", "point", block, points, blocks(s.P));
+    write("N" + n, it + "_N.csv", "parameter", params, params, mat(s.N));
+    write("U" + n, it + "_U.csv", "parameter", value, params, vec(s.U));
+    write("X" + n, it + "_X.csv", "parameter", value, params, vec(s.X));
+    write("Xa" + n, it + "_Xa.csv", "parameter", value, params, vec(s.Xa));
   }
-  const Eigen::Vector3d summary(st.vtpv, double(st.redundancy),
-                                st.redundancy > 0 ? st.sigma0_squared : std::nan(""));
-  const bool ok =
-      write_csv_matrix(dir, "V.csv", "observation", value, obs, vec(st.V)) &&
-      write_csv_matrix(dir, "SigmaXa.csv", "parameter", params, params, mat(st.sigma_Xa)) &&
-      write_csv_matrix(dir, "SigmaLa.csv", "point", block, points, blocks(st.sigma_La)) &&
-      write_csv_matrix(dir, "summary.csv", "quantity", value, {"vtpv", "r", "sigma0_squared"},
-                       vec(summary));
-  if (!ok) return dir + "/V.csv, SigmaXa.csv, SigmaLa.csv or summary.csv";
-  for (const char* name : {"V", "SigmaXa", "SigmaLa", "summary"})
-    load(name, std::string(name) + ".csv");
+  const Eigen::Matrix<double, 5, 1> summary(st.vtpv, double(st.redundancy),
+                                            st.redundancy > 0 ? st.sigma0_squared : std::nan(""),
+                                            double(st.iterations.size()), st.converged ? 1.0 : 0.0);
+  write("V", "V.csv", "observation", value, obs, vec(st.V));
+  write("SigmaXa", "SigmaXa.csv", "parameter", params, params, mat(st.sigma_Xa));
+  write("SigmaLa", "SigmaLa.csv", "point", block, points, blocks(st.sigma_La));
+  write("summary", "summary.csv", "quantity", value,
+        {"vtpv", "r", "sigma0_squared", "iterations", "converged"}, vec(summary));
   if (pb.points.size() <= kStepsFullSigmaLa) {  // the whole 2n×2n matrix, as a course writes it
     const auto& A = st.iterations.back().A;
     const Eigen::MatrixXd full = A * st.sigma_Xa * A.transpose();
-    if (!write_csv_matrix(dir, "SigmaLa_full.csv", "observation", obs, obs, mat(full)))
-      return dir + "/SigmaLa_full.csv";
-    load("SigmaLa_full", "SigmaLa_full.csv");
+    write("SigmaLa_full", "SigmaLa_full.csv", "observation", obs, obs, mat(full));
   }
+  if (!failed.empty()) return failed;
   return m.flush() ? std::string() : dir + "/steps.m";
 }
 

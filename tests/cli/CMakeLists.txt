@@ -515,10 +515,14 @@ resection_cli_test(steps_json EXIT 2 ARGS --steps --json "${_data}/exercise.txt"
 resection_cli_test(steps_dir_not_plain EXIT 2 ARGS --steps-dir "${CMAKE_CURRENT_BINARY_DIR}/steps_refused" "${_data}/flat_selfcal.txt"
   STDERR "--steps-dir: the file fixes or adds parameters")
 resection_cli_test(steps_dir_two EXIT 2 ARGS --steps-dir "${CMAKE_CURRENT_BINARY_DIR}/steps_two" "${_data}/flight.txt"
-  STDERR "--steps-dir writes the steps of one image, not 3")
+  STDERR "--steps-dir writes the steps of one image, not 3" STDOUT_NOT ".")
+resection_cli_test(steps_dir_not_started EXIT 1 ARGS --steps-dir "${CMAKE_CURRENT_BINARY_DIR}/steps_collinear" "${_data}/collinear.txt"
+  STDERR "--steps-dir: not written: the adjustment did not start")
+resection_cli_test(steps_no_iteration EXIT 1 ARGS --steps --max-iterations 0 "${_data}/exercise.txt"
+  STDOUT "step by step: not shown: no iteration was made \\(--max-iterations 0\\)\n$")
 set(_steps "${CMAKE_CURRENT_BINARY_DIR}/steps_exercise")
 resection_cli_test(steps_dir EXIT 0 ARGS --steps-dir "${_steps}" "${_data}/exercise.txt"
-  OUTFILE "${_steps}/summary.csv" OUTFILE_MATCH "^quantity,value\nvtpv,4\\.4594(89[5-9]|9[0-4])[0-9]*\nr,8\nsigma0_squared,0\\.55743[0-9]*\n$")
+  OUTFILE "${_steps}/summary.csv" OUTFILE_MATCH "^quantity,value\nvtpv,4\\.4594(89[5-9]|9[0-4])[0-9]*\nr,8\nsigma0_squared,0\\.55743[0-9]*\niterations,5\nconverged,1\n$")
 # `fix` and `estimate` as many: each flag counts (the run crashed and the JSON gave the plain
 # model's answer).
 resection_cli_test(fix_and_estimate EXIT 1 ARGS "${_cli}/fix_and_estimate.txt"
@@ -529,7 +533,7 @@ resection_cli_test(decimal_comma_id EXIT 1 ARGS --decimal-comma "${_cli}/id_with
 resection_cli_test(simulate_json_unreadable EXIT 2 ARGS simulate --json "${_bad}/missing_f.txt"
   STDOUT "^{\n  \"schema_version\": 2,.*\"mode\": \"simulate\",\n  \"status\": \"invalid_input\",\n  \"usable\": false,\n  \"error\": \"[^\"]*missing_f\\.txt:5: ")
 resection_cli_test(empty_csv_equals EXIT 2 ARGS --csv= "${_data}/exercise.txt" "${_data}/exercise.txt"
-  STDERR "--csv=: an empty file name")
+  STDERR "--csv=: an empty name")
 resection_cli_test(simulate_two_files EXIT 2 ARGS simulate "${_data}/plan.txt" "${_data}/exercise.txt"
   STDERR "simulate takes one FILE")
 resection_cli_test(seed_negative EXIT 2 ARGS simulate --seed -1 "${_data}/plan.txt" STDERR "--seed")

@@ -315,5 +315,28 @@ TEST_CASE("steps directory: the CSV files hold what the text shows, with all dig
   CHECK_THAT(la[7][6], Catch::Matchers::WithinRel(la[6][7], 1e-12));
   for (std::size_t k = 1; k <= st.iterations.size(); ++k)
     CHECK(std::filesystem::exists(dir / ("iteration" + std::to_string(k) + "_Xa.csv")));
+  // A second run of two iterations into the same directory leaves none of the first's others,
+  // and says in summary.csv that it did not converge; a file of the user's stays.
+  { std::ofstream(dir / "notes.txt") << "mine\n"; }
+  resection::Options<double> two;
+  two.gauss_newton.max_iterations = 2;
+  const auto st2 = resect::parametric_steps(pb, *read.data.approximation, two);
+  REQUIRE_FALSE(st2.converged);
+  REQUIRE(resect::write_steps_dir(dir.string(), pb, st2).empty());
+  CHECK(std::filesystem::exists(dir / "iteration2_A.csv"));
+  CHECK_FALSE(std::filesystem::exists(dir / "iteration3_A.csv"));
+  CHECK(std::filesystem::exists(dir / "notes.txt"));
+  std::ifstream summary(dir / "summary.csv");
+  const std::string sum((std::istreambuf_iterator<char>(summary)),
+                        std::istreambuf_iterator<char>());
+  CHECK(sum.find("\niterations,2\nconverged,0\n") != std::string::npos);
+  // A point id with a comma keeps the columns for a reader that splits at every comma.
+  auto comma = pb;
+  comma.points[0].id = "a,b";
+  REQUIRE(resect::write_steps_dir(dir.string(), comma, st2).empty());
+  std::ifstream l(dir / "iteration1_L.csv");
+  std::getline(l, line);
+  std::getline(l, line);
+  CHECK(line.rfind("a;b x,", 0) == 0);
   std::filesystem::remove_all(dir);
 }
