@@ -65,7 +65,7 @@ inline std::string steps_refusal(const resection::Problem<double>& pb) {
 }
 
 /// The parametric method from `start`, iterated until every correction is within the options'
-/// tolerances or max_iterations is reached; `pb` must pass steps_refusal().
+/// tolerances or max_iterations (at least one) is reached; `pb` must pass steps_refusal().
 inline ParametricSteps parametric_steps(const resection::Problem<double>& pb,
                                         const resection::ExteriorOrientation<double>& start,
                                         const resection::Options<double>& options) {
@@ -103,13 +103,17 @@ inline ParametricSteps parametric_steps(const resection::Problem<double>& pb,
     if (out.converged || !X.allFinite()) break;
   }
   const ParametricStep& last = out.iterations.back();
-  out.V = last.A * last.X + last.L;
+  // Point by point, with fixed-size products: a dynamic one instantiates Eigen's blocked
+  // matrix product, which doubled the CLI's compile time.
+  out.V.resize(2 * n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    out.V.segment<2>(2 * i) = Eigen::Matrix<double, 2, 6>(last.A.middleRows<2>(2 * i)) * last.X +
+                              last.L.segment<2>(2 * i);
   out.vtpv = 0;
   for (Eigen::Index i = 0; i < n; ++i)
     out.vtpv += out.V.segment<2>(2 * i).dot(last.P[std::size_t(i)] * out.V.segment<2>(2 * i));
   out.redundancy = int(2 * n) - resection::kNumEop;
-  // Without redundancy (or without `sigma`, σ0 = 1 mm of unit weights) σ̂0² is no estimate
-  // of anything the a-priori σ0² = 1 is not: the cofactor matrix is then scaled by 1.
+  // Without redundancy σ̂0² is not defined: ΣXa is then σ0²·N⁻¹ with the a-priori σ0² = 1.
   out.sigma0_squared = out.redundancy > 0 ? out.vtpv / out.redundancy : 1.0;
   out.sigma_Xa = out.sigma0_squared * last.N.inverse();
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -376,7 +380,12 @@ inline std::string write_steps_dir(const std::string& dir, const resection::Prob
         {"vtpv", "r", "sigma0_squared", "iterations", "converged"}, vec(summary));
   if (pb.points.size() <= kStepsFullSigmaLa) {  // the whole 2n×2n matrix, as a course writes it
     const auto& A = st.iterations.back().A;
-    const Eigen::MatrixXd full = A * st.sigma_Xa * A.transpose();
+    Eigen::MatrixXd full(A.rows(), A.rows());  // A·ΣXa·Aᵀ, an entry at a time (no dynamic GEMM)
+    for (Eigen::Index r = 0; r < A.rows(); ++r) {
+      const Eigen::Matrix<double, 1, 6> a = A.row(r) * st.sigma_Xa;
+      for (Eigen::Index c = 0; c < A.rows(); ++c)
+        full(r, c) = a.dot(Eigen::Matrix<double, 1, 6>(A.row(c)));
+    }
     write("SigmaLa_full", "SigmaLa_full.csv", "observation", obs, obs, mat(full));
   }
   if (!failed.empty()) return failed;

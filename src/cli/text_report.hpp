@@ -298,7 +298,8 @@ inline std::string report_message(const std::string& english,
   for (std::size_t at = 0; at < s.size();) {
     const std::size_t space = std::min(s.find(' ', at), s.size());
     const std::string word = s.substr(at, space - at);
-    out += is_point_id(word, data) ? word : comma_text(word);
+    // only a word with a dot can change, and only then are the ids looked through
+    out += word.find('.') == std::string::npos || is_point_id(word, data) ? word : comma_text(word);
     if (space < s.size()) out += ' ';
     at = space + 1;
   }
