@@ -13,10 +13,35 @@ target_link_libraries(resection_test_reference PUBLIC Eigen3::Eigen)
 resection_warnings(resection_test_reference)
 resection_test_options(resection_test_reference)
 
-set(RESECTION_UNIT_TESTS rotation collinearity gauss_newton precision solve kernels io
-  statistics quality outliers closed_form camera_model reliability)
+# The CLI's two Catch2 programs (sources in cli/) are defined here, before the unit tests, and
+# the unit tests largest first: ninja starts the translation units in this order, and the
+# largest last left one core idle for 40 s at the end of the build.
+if(RESECTION_BUILD_CLI)
+  # The writers of the CLI (JSON points as text, names that are not UTF-8, CSV fields, options,
+  # the steps).
+  find_package(CLI11 2 REQUIRED CONFIG)
+  find_package(nlohmann_json 3 REQUIRED CONFIG)
+  add_executable(test_cli_reports cli/test_cli_reports.cpp)
+  target_link_libraries(test_cli_reports PRIVATE resection::resection resection_catch_main
+    CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_include_directories(test_cli_reports PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
+  target_compile_definitions(test_cli_reports PRIVATE RESECTION_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  resection_warnings(test_cli_reports)
+  resection_test_options(test_cli_reports)
+  catch_discover_tests(test_cli_reports TEST_PREFIX "cli reports: ")
+  # The text layer of the CLI (catalogue, decimal comma, angle units, XML escaping).
+  add_executable(test_cli_text cli/test_cli_text.cpp)
+  target_link_libraries(test_cli_text PRIVATE resection::resection resection_catch_main)
+  target_include_directories(test_cli_text PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
+  resection_warnings(test_cli_text)
+  resection_test_options(test_cli_text)
+  catch_discover_tests(test_cli_text TEST_PREFIX "cli text: ")
+endif()
+
+set(RESECTION_UNIT_TESTS camera_model gauss_newton collinearity closed_form quality solve
+  reliability io kernels rotation outliers precision statistics)
 if(RESECTION_HEADER_ONLY_TESTS)
-  list(APPEND RESECTION_UNIT_TESTS no_malloc solve_float)
+  list(PREPEND RESECTION_UNIT_TESTS no_malloc solve_float)
 endif()
 # Tests that spend seconds in Monte-Carlo loops: compiled without RESECTION_TEST_COMPILE_OPTIONS,
 # since the linker may keep their copies of the library's inline code (Eigen's, the collinearity

@@ -589,27 +589,8 @@ if(NOT CMAKE_VERSION VERSION_LESS 3.19)  # string(JSON)
     -P "${CMAKE_CURRENT_SOURCE_DIR}/same_answers.cmake")
 endif()
 
-# The text layer of the CLI (catalogue, decimal comma, angle units, XML escaping).
-add_executable(test_cli_text test_cli_text.cpp)
-target_link_libraries(test_cli_text PRIVATE resection::resection resection_catch_main)
-target_include_directories(test_cli_text PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
-resection_warnings(test_cli_text)
-resection_test_options(test_cli_text)
-catch_discover_tests(test_cli_text TEST_PREFIX "cli text: ")
 resection_cli_test(plot_unwritable EXIT 3 ARGS --plot /nonexistent-dir/plot.svg "${_data}/exercise.txt"
   STDERR "plot\\.svg: cannot write the SVG file")
-
-# The writers of the CLI (JSON points as text, names that are not UTF-8, CSV fields, options).
-find_package(CLI11 2 REQUIRED CONFIG)
-find_package(nlohmann_json 3 REQUIRED CONFIG)
-add_executable(test_cli_reports test_cli_reports.cpp)
-target_link_libraries(test_cli_reports PRIVATE resection::resection resection_catch_main
-  CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_include_directories(test_cli_reports PRIVATE "${PROJECT_SOURCE_DIR}/src/cli")
-target_compile_definitions(test_cli_reports PRIVATE RESECTION_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-resection_warnings(test_cli_reports)
-resection_test_options(test_cli_reports)
-catch_discover_tests(test_cli_reports TEST_PREFIX "cli reports: ")
 
 # Issue 24: full and closed outputs, binary and endless input under a memory and a time limit,
 # a directory as standard input, names that are not UTF-8, output files that are the input.
