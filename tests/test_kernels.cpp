@@ -12,6 +12,7 @@
 #include <resection/models/plain_model.hpp>
 #include <resection/solve.hpp>
 
+#include "support/sanitizer.hpp"
 #include "support/scenes.hpp"
 
 namespace kernels = resection::detail::kernels;
@@ -203,7 +204,9 @@ TEST_CASE("the image-frame sums two points at a time equal those of one point at
 
 TEST_CASE("the solver with every kernel off gives the answers it gives with every kernel on",
           "[kernels][solve]") {
-  for (int n : {5, 12, 40, 25001}) {  // 25 001 points: the subsampled first iterations
+  // 25 001 points: the subsampled first iterations (10 s under ASan, where "solve: the
+  // subsampled first iterations …" runs that path)
+  for (int n : {5, 12, 40, testdata::kSceneShare == 1 ? 25001 : 40}) {
     const auto s = testdata::near_vertical(n, unsigned(n) + 7, 0.005);
     resection::Report<double> on, off;
     {
