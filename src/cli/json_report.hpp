@@ -99,6 +99,19 @@ inline nlohmann::ordered_json json_head(const std::string& file, const std::stri
   return j;
 }
 
+/// The object of an image that has no report (unreadable, refused, not simulated): json_head(),
+/// `mode` when given ("simulate"), then `status`, `usable: false` and the error.
+inline nlohmann::ordered_json error_json(const std::string& file, const std::string& image,
+                                         const char* mode, const std::string& status,
+                                         const std::string& error) {
+  nlohmann::ordered_json j = json_head(file, image);
+  if (mode != nullptr) j["mode"] = mode;
+  j["status"] = status;
+  j["usable"] = false;
+  j["error"] = error;
+  return j;
+}
+
 /// The units of the report's numbers.
 inline nlohmann::ordered_json units_json() {
   return {{"ground", "m"},

@@ -153,14 +153,11 @@ int run_simulation(const std::vector<Job>& all, resect::Settings& s) {
     worst = std::max(worst, failure.exit);
     std::cerr << "resect: " << failure.message << "\n";
     if (!s.json && !single) std::cout << "not simulated: " << failure.message << "\n";
-    if (s.json) {  // a JSON reader sees why there is no simulation
-      nlohmann::ordered_json j = resect::json_head(job.file, job.image);
-      j["mode"] = "simulate";
-      j["status"] = failure.status;
-      j["usable"] = false;
-      j["error"] = failure.message;
-      std::cout << resect::json_text(j, single ? 2 : -1) << "\n";
-    }
+    if (s.json)  // a JSON reader sees why there is no simulation
+      std::cout << resect::json_text(resect::error_json(job.file, job.image, "simulate",
+                                                        failure.status, failure.message),
+                                     single ? 2 : -1)
+                << "\n";
   }
   return worst;
 }
@@ -274,13 +271,11 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
     worst = std::max(worst, job.exit);
     if (job.data == nullptr) {  // unreadable: the file or the image's block
       std::cerr << "resect: " << job.error.what() << "\n";
-      if (s.json) {  // the error in the output too: a JSON reader sees why there is no report
-        nlohmann::ordered_json j = resect::json_head(job.file, job.image);
-        j["status"] = "invalid_input";
-        j["usable"] = false;
-        j["error"] = job.error.what();
-        std::cout << resect::json_text(j, single ? 2 : -1) << "\n";
-      }
+      if (s.json)  // the error in the output too: a JSON reader sees why there is no report
+        std::cout << resect::json_text(resect::error_json(job.file, job.image, nullptr,
+                                                          "invalid_input", job.error.what()),
+                                       single ? 2 : -1)
+                  << "\n";
       continue;
     }
     const auto& report = job.out().screening.report;
