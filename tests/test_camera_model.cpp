@@ -7,7 +7,6 @@
 #include <random>
 #include <resection/distortion.hpp>
 #include <resection/models/general_model.hpp>
-#include <resection/opencv_camera.hpp>
 #include <resection/quality.hpp>
 #include <resection/solve.hpp>
 
@@ -157,7 +156,7 @@ TEST_CASE("general model: ∂F/∂θ against central differences", "[distortion]
   for (const auto& p : s.problem.points) {
     Eigen::Vector2d F;
     Model::Jacobian J;
-    REQUIRE(Model::project(t, p.ground, F, &J));
+    REQUIRE(Model::project(s.problem.interior, t, p.ground, F, &J));
     for (int k = 0; k < resection::kNumTheta; ++k) {
       // Steps that move the image by about 1e-6 mm at r ≈ 20 mm.
       const double r = 20;
@@ -181,8 +180,8 @@ TEST_CASE("general model: ∂F/∂θ against central differences", "[distortion]
       auto tp = t, tm = t;
       tp(k) += h, tm(k) -= h;
       Eigen::Vector2d Fp, Fm;
-      REQUIRE(Model::project(tp, p.ground, Fp));
-      REQUIRE(Model::project(tm, p.ground, Fm));
+      REQUIRE(Model::project(s.problem.interior, tp, p.ground, Fp));
+      REQUIRE(Model::project(s.problem.interior, tm, p.ground, Fm));
       const Eigen::Vector2d d = (Fp - Fm) / (2 * h);
       CHECK((J.col(k) - d).norm() <= 1e-5 * (1 + d.norm()));
     }
@@ -626,44 +625,4 @@ TEST_CASE("self-calibration of f over flat ground seen vertically is refused",
   CHECK(r.status == Status::undetermined_parameters);
   CHECK_THAT(r.message, Catch::Matchers::Contains("f") && Catch::Matchers::Contains("Z0"));
   CHECK_FALSE(r.usable());
-}
-
-TEST_CASE("OpenCV's k1 k2 p1 p2 k3 converted to this library's distortion", "[distortion]") {
-  // A camera calibrated with OpenCV: 6000 × 4000 px of 3.9 µm, fx ≠ fy slightly.
-  resection::OpenCvCamera cv;
-  cv.fx = 9010.0, cv.fy = 9000.0, cv.cx = 3012.4, cv.cy = 1990.2;
-  cv.k1 = -0.12, cv.k2 = 0.09, cv.p1 = 4e-4, cv.p2 = -3e-4, cv.k3 = -0.02;
-  const int W = 6000, H = 4000;
-  const double ps = 0.0039;
-  const auto conv = resection::from_opencv(cv, W, H, ps);
-  INFO("fit rms " << conv.rms_px << " px, max " << conv.max_px << " px");
-  CHECK(conv.rms_px < 0.05);
-  CHECK_THAT(conv.interior.f, WithinAbs(9000.0 * ps, 1e-12));
-  // A scene imaged by OpenCV's model (written out here), then solved in photo coordinates.
-  auto s = close_range(InteriorOrientation<double>{conv.interior.f, 0, 0}, 0, 1, 0);
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<double> U(-1, 1);
-  const Eigen::Matrix3d M = resection::rotation_matrix(s.truth.omega, s.truth.phi, s.truth.kappa);
-  Problem<double> p;
-  p.interior = conv.interior;
-  p.image_sigma.setConstant(0.5 * ps);  // half a pixel
-  p.sigma_given = true;
-  while (p.points.size() < 30) {
-    const Eigen::Vector3d X(1000 + 9 * U(rng), 2020 + 3 * U(rng), 101 + 6 * U(rng));
-    const Eigen::Vector3d Q = M * (X - s.truth.position);
-    // OpenCV camera frame: (Qx, −Qy, −Qz).
-    const Eigen::Vector2d px = cv.pixel(Q.x() / -Q.z(), -Q.y() / -Q.z());
-    if (px.x() < 0 || px.x() > W - 1 || px.y() < 0 || px.y() > H - 1) continue;
-    resection::ControlPoint<double> c;
-    c.id = std::to_string(p.points.size());
-    c.ground = X;
-    c.image << (px.x() + 0.5 - W / 2.0) * ps, (H / 2.0 - px.y() - 0.5) * ps;
-    p.points.push_back(c);
-  }
-  const auto r = resection::solve(p, s.approximation);
-  REQUIRE(r.status == Status::converged);
-  CHECK((r.estimate.position - s.truth.position).norm() < 5e-3);
-  double worst = 0;
-  for (const auto& v : r.residuals) worst = std::max(worst, v.cwiseAbs().maxCoeff() / ps);
-  CHECK(worst < 0.2);  // px
 }

@@ -16,7 +16,9 @@
 /// Units of the Jacobian: mm/m for the position columns, mm/rad for the angle columns.
 ///
 /// With lens distortion (InteriorOrientation, distortion.hpp) the photo point is x0 + u with
-/// u + Δ(u) = −f·(Qx, Qy)/Qz, and the Jacobian is (I + ∂Δ/∂u)⁻¹ times the one above.
+/// u + Δ(u) = −f·(Qx, Qy)/Qz, and the Jacobian is (I + ∂Δ/∂u)⁻¹ times the one above; with the
+/// forward distortion of a camera model of computer vision, u is that distortion of the ideal
+/// point and the Jacobian is its ∂u/∂p times the one above.
 
 #include <Eigen/Core>
 #include <Eigen/LU>
@@ -93,10 +95,10 @@ class Collinearity {
     J_xy_eop(1, 5) = -s * Q(0);
     if (!distorted_) return Vector2<Scalar>(io_.x0 + s * Q(0), io_.y0 + s * Q(1));
     Vector2<Scalar> uv;
-    Matrix2<Scalar> D;  // I + ∂Δ/∂u
-    distort(io_, Vector2<Scalar>(s * Q(0), s * Q(1)), uv, &D);
+    Matrix2<Scalar> du_dp;
+    distort(io_, Vector2<Scalar>(s * Q(0), s * Q(1)), uv, &du_dp);
     const Matrix26<Scalar> J_pinhole = J_xy_eop;
-    detail::multiply(Matrix2<Scalar>(D.inverse()), J_pinhole, J_xy_eop);
+    detail::multiply(du_dp, J_pinhole, J_xy_eop);
     return Vector2<Scalar>(io_.x0 + uv(0), io_.y0 + uv(1));
   }
 

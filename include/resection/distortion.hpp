@@ -1,7 +1,8 @@
 #pragma once
 /// \file distortion.hpp
 /// Lens distortion (Brown–Conrady in the photogrammetric form of Fraser 1997, as used by
-/// Australis and PhotoModeler); opencv_camera.hpp converts OpenCV's camera model into it.
+/// Australis and PhotoModeler), and the place of a camera model of computer vision
+/// (camera_models.hpp: a forward distortion) in the same photo frame.
 ///
 /// With u = (x̄, ȳ) = (x − x0, y − y0) the observed photo coordinates reduced to the principal
 /// point [mm] and r² = x̄² + ȳ² (see InteriorOrientation for the formula of Δ and its signs),
@@ -14,8 +15,16 @@
 /// v = F(Xa) − Lb in the observed coordinates; by the implicit-function theorem
 ///
 ///   ∂u/∂p = (I + ∂Δ/∂u)⁻¹,   ∂u/∂k = −(I + ∂Δ/∂u)⁻¹·∂Δ/∂k   (k = K1 K2 K3 P1 P2 B1 B2).
+///
+/// A camera model of computer vision (InteriorOrientation::forward_distortion) maps the other
+/// way, and explicitly: with the photo frame's y up and the camera frame's y down,
+///   (a, b) = (p_x, −p_y)/f,  (a', b') = its distortion (forward_distortion.hpp),
+///   u = (f·a', −aspect·f·b'),
+/// so that with f = fx·(pixel size) the observed pixel is (fx·a' + cx, fy·b' + cy); undistort()
+/// then inverts it by Newton.
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 
@@ -65,23 +74,48 @@ Eigen::Matrix<Scalar, 2, 7> distortion_dk(const Eigen::Matrix<Scalar, 2, 1>& u) 
   return J;
 }
 
-/// The ideal (pin-hole) reduced photo point p = u + Δ(u) [mm] of an observed point (x, y) [mm].
+/// The observed reduced point u [mm] of the ideal one p [mm] under a forward distortion (the
+/// file comment), and ∂u/∂p in *du_dp when not null. False when it is not finite.
+template <typename Scalar>
+bool distort_forward(const InteriorOrientation<Scalar>& io, const Eigen::Matrix<Scalar, 2, 1>& p,
+                     Eigen::Matrix<Scalar, 2, 1>& u, Eigen::Matrix<Scalar, 2, 2>* du_dp = nullptr) {
+  const auto& fd = io.forward_distortion;
+  Eigen::Matrix<Scalar, 2, 2> J;
+  const Eigen::Matrix<Scalar, 2, 1> d =
+      fd.apply(Eigen::Matrix<Scalar, 2, 1>(p(0) / io.f, -p(1) / io.f), du_dp ? &J : nullptr);
+  u << io.f * d(0), -fd.aspect * io.f * d(1);
+  if (du_dp != nullptr)  // diag(f, −aspect·f)·J·diag(1/f, −1/f)
+    *du_dp << J(0, 0), -J(0, 1), -fd.aspect * J(1, 0), fd.aspect * J(1, 1);
+  using std::abs;
+  return abs(u(0)) + abs(u(1)) < Scalar(std::numeric_limits<double>::infinity());
+}
+
+/// The ideal (pin-hole) reduced photo point p [mm] of an observed point (x, y) [mm]: p = u + Δ(u)
+/// with u = (x − x0, y − y0), or under a forward distortion its inverse by Newton (NaN where
+/// that does not converge).
 template <typename Scalar>
 Eigen::Matrix<Scalar, 2, 1> undistort(const InteriorOrientation<Scalar>& io,
                                       const Eigen::Matrix<Scalar, 2, 1>& observed) {
   const Eigen::Matrix<Scalar, 2, 1> u(observed(0) - io.x0, observed(1) - io.y0);
-  return u + distortion(io, u);
+  const auto& fd = io.forward_distortion;
+  if (!fd.enabled) return u + distortion(io, u);
+  Eigen::Matrix<Scalar, 2, 1> ab;
+  if (!fd.remove(Eigen::Matrix<Scalar, 2, 1>(u(0) / io.f, -u(1) / (fd.aspect * io.f)), ab))
+    return Eigen::Matrix<Scalar, 2, 1>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
+  return Eigen::Matrix<Scalar, 2, 1>(io.f * ab(0), -io.f * ab(1));
 }
 
-/// Solves u + Δ(u) = p for the reduced observed point u [mm] (Newton from u = p; at most
-/// max_iterations steps, stopping when a step is below 1e-13·(1 + |p|) mm). False when it does
-/// not converge (a distortion so strong that the mapping folds over); u is then the last
-/// iterate. *D receives I + ∂Δ/∂u at u when not null.
+/// The reduced observed point u [mm] of the ideal one p [mm]: solves u + Δ(u) = p (Newton from
+/// u = p; at most max_iterations steps, stopping when a step is below 1e-13·(1 + |p|) mm), or
+/// applies the forward distortion (distort_forward()). False when it does not converge (a
+/// distortion so strong that the mapping folds over; u is then the last iterate) or u is not
+/// finite. *du_dp receives ∂u/∂p at u when not null ((I + ∂Δ/∂u)⁻¹).
 template <typename Scalar>
 bool distort(const InteriorOrientation<Scalar>& io, const Eigen::Matrix<Scalar, 2, 1>& p,
-             Eigen::Matrix<Scalar, 2, 1>& u, Eigen::Matrix<Scalar, 2, 2>* D = nullptr,
+             Eigen::Matrix<Scalar, 2, 1>& u, Eigen::Matrix<Scalar, 2, 2>* du_dp = nullptr,
              int max_iterations = 20) {
   using std::abs;
+  if (io.forward_distortion.enabled) return distort_forward(io, p, u, du_dp);
   u = p;
   const Scalar tol = Scalar(1e-13) * (Scalar(1) + abs(p(0)) + abs(p(1)));
   bool converged = false;
@@ -98,7 +132,7 @@ bool distort(const InteriorOrientation<Scalar>& io, const Eigen::Matrix<Scalar, 
       break;
     }
   }
-  if (D != nullptr) *D = A;
+  if (du_dp != nullptr) *du_dp = A.inverse();
   // Finite (false for NaN and ±∞), written with a comparison so that autodiff types pass.
   return converged && abs(u(0)) + abs(u(1)) < Scalar(std::numeric_limits<double>::infinity());
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "camera_models.hpp"
 #include "observations.hpp"
 #include "orientation.hpp"
 
@@ -43,6 +44,9 @@ struct ObservationFile {
   std::optional<ExteriorOrientation<double>> approximation;
   /// From `image`: the rows were pixels (column, row); empty when they were mm.
   std::optional<PixelGrid> pixels;
+  /// From `camera`: the camera model of computer vision that problem.interior holds (with the
+  /// grid of `image`); the rows were pixels of its convention.
+  std::optional<CameraModel> camera;
   /// The rows with `use off`: read, checked, not used.
   std::vector<ControlPoint<double>> off_points;
   /// The `use` of every point row, in file order.

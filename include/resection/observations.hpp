@@ -291,6 +291,22 @@ Validation validate_settings(const Problem<Scalar>& problem) {
         "sigma");
   if (!problem.interior.to_vector().allFinite())
     return fail("the distortion coefficients must be finite numbers", "radial");
+  const auto& fd = problem.interior.forward_distortion;
+  if (fd.enabled && !fd.valid())
+    return fail("the camera model's distortion coefficients must be finite numbers and fy/fx > 0",
+                "camera");
+  if (fd.enabled && !problem.interior.to_vector().template tail<kNumIop - 3>().isZero(0))
+    return fail(
+        "a camera model of computer vision (`camera`) has its own distortion: the "
+        "photogrammetric K1 ... B2 must be 0 with it",
+        "camera");
+  for (int k = kK1; fd.enabled && k < kNumIop; ++k)
+    if (problem.estimate[std::size_t(k)])
+      return fail(std::string("estimating ") + iop_names[std::size_t(k)] +
+                      " is the photogrammetric distortion, which a camera model of computer "
+                      "vision (`camera`) does not have; with a camera model only f x0 y0 "
+                      "(fx with fy/fx held, cx, cy) can be estimated",
+                  "estimate");
   if (!ground_sigma_in_range(problem.ground_sigma))
     return fail("the standard deviations of the ground coordinates must be 0 (fixed) or " +
                     sigma_range() + " [m]",

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "forward_distortion.hpp"
 #include "rotation.hpp"
 
 namespace resection {
@@ -108,6 +109,10 @@ inline const char* theta_name(int k) {
 /// is *added* to the observed point to give the ideal (pin-hole) one: x̄ + Δx = −f·Qx/Qz. So
 /// K1 > 0 is barrel distortion (the observed points lie nearer the principal point than the ideal
 /// ones), K1 < 0 pincushion. Units: K1 mm⁻², K2 mm⁻⁴, K3 mm⁻⁶, P1 P2 mm⁻¹, B1 B2 unitless.
+///
+/// A camera model of computer vision (camera_models.hpp) is f = fx·pixel size, the principal
+/// point from (cx, cy), K1 … B2 zero and its distortion in `forward_distortion`, applied to the
+/// ideal point instead (distortion.hpp: distort()).
 template <typename Scalar = double>
 struct InteriorOrientation {
   Scalar f = Scalar(0);   ///< principal distance [mm], > 0
@@ -120,11 +125,14 @@ struct InteriorOrientation {
   Scalar P2 = Scalar(0);  ///< decentering distortion [mm⁻¹]
   Scalar B1 = Scalar(0);  ///< affinity (difference of scale x/y) [1]
   Scalar B2 = Scalar(0);  ///< shear (non-orthogonality) [1]
+  /// The forward distortion of a camera model of computer vision (not part of the parameter
+  /// vector; enabled only with K1 … B2 zero).
+  ForwardDistortion<Scalar> forward_distortion{};
 
-  /// True when any distortion coefficient is not zero.
+  /// True when any distortion coefficient is not zero, or a forward distortion is enabled.
   bool distorted() const {
     return K1 != Scalar(0) || K2 != Scalar(0) || K3 != Scalar(0) || P1 != Scalar(0) ||
-           P2 != Scalar(0) || B1 != Scalar(0) || B2 != Scalar(0);
+           P2 != Scalar(0) || B1 != Scalar(0) || B2 != Scalar(0) || forward_distortion.enabled;
   }
 
   /// The parameter vector in IopIndex order (f x0 y0 K1 K2 K3 P1 P2 B1 B2).
@@ -134,7 +142,8 @@ struct InteriorOrientation {
     return v;
   }
 
-  /// From a parameter vector in IopIndex order.
+  /// From a parameter vector in IopIndex order (no forward distortion: with_vector() keeps
+  /// one).
   template <typename Derived>
   static InteriorOrientation from_vector(const Eigen::MatrixBase<Derived>& v) {
     InteriorOrientation io;
@@ -144,10 +153,22 @@ struct InteriorOrientation {
     return io;
   }
 
+  /// This interior orientation with the parameters of `v` (IopIndex order), the forward
+  /// distortion kept.
+  template <typename Derived>
+  InteriorOrientation with_vector(const Eigen::MatrixBase<Derived>& v) const {
+    InteriorOrientation io = from_vector(v);
+    io.forward_distortion = forward_distortion;
+    return io;
+  }
+
   /// The same interior orientation in another scalar type.
   template <typename Other>
   InteriorOrientation<Other> cast() const {
-    return InteriorOrientation<Other>::from_vector(to_vector().template cast<Other>());
+    InteriorOrientation<Other> io =
+        InteriorOrientation<Other>::from_vector(to_vector().template cast<Other>());
+    io.forward_distortion = forward_distortion.template cast<Other>();
+    return io;
   }
 };
 

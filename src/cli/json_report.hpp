@@ -149,6 +149,14 @@ inline void add_run_json(nlohmann::ordered_json& j, const std::string& name,
                                ? json::array({pb.image_sigma(0) / grid->pixel_size,
                                               pb.image_sigma(1) / grid->pixel_size})
                                : json(nullptr);
+  j["input"]["camera"] =
+      data.camera ? json{{"model", data.camera->info->name},
+                         {"params", data.camera->params},
+                         {"pixel_centre_of_top_left",
+                          data.camera->info->convention == resection::PixelConvention::colmap
+                              ? json::array({0.5, 0.5})
+                              : json::array({0.0, 0.0})}}
+                  : json(nullptr);
   j["relative_precision"] = r.relative_precision;
   j["approximation"] =
       data.approximation ? eop_json(data.approximation->to_vector()) : json(nullptr);

@@ -18,6 +18,14 @@ inline const char* const kPortuguese[][2] = {
      "%.6g, B2 = %.6g\n",
      "  distorção                     K1 = %.6g, K2 = %.6g, K3 = %.6g, P1 = %.6g, P2 = %.6g, B1 = "
      "%.6g, B2 = %.6g\n"},
+    {"  camera model                  %s %s (COLMAP's pixels: the centre of the top-left pixel "
+     "at (0.5, 0.5))\n",
+     "  modelo de câmera              %s %s (pixels do COLMAP: o centro do pixel superior "
+     "esquerdo em (0,5, 0,5))\n"},
+    {"  camera model                  %s %s (OpenCV's pixels: the centre of the top-left pixel "
+     "at (0, 0))\n",
+     "  modelo de câmera              %s %s (pixels do OpenCV: o centro do pixel superior "
+     "esquerdo em (0, 0))\n"},
     {"  pixel coordinates             image %g × %g px of %g mm; σ and rows in px\n",
      "  coordenadas em pixels         imagem de %g × %g px de %g mm; σ e linhas em px\n"},
     {"  own std devs of (x, y)        %d point(s)\n",
@@ -345,6 +353,8 @@ inline const char* const kPortuguese[][2] = {
      "\nO método paramétrico passo a passo: não mostrado: %s; os passos são os do modelo simples "
      "(os seis parâmetros de orientação exterior, pontos de apoio fixos, sem distorção)\n"},
     {"the file gives a lens distortion", "o arquivo dá uma distorção das lentes"},
+    {"the file gives a camera model of computer vision (`camera`)",
+     "o arquivo dá um modelo de câmera da visão computacional (`camera`)"},
     {"the file fixes or adds parameters (`fix`, `estimate`)",
      "o arquivo fixa ou acrescenta parâmetros (`fix`, `estimate`)"},
     {"the file gives priors", "o arquivo dá injunções a priori"},

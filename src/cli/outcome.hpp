@@ -102,7 +102,9 @@ inline std::optional<CornerDistortion> corner_distortion(
   c.at_corner = bool(data.pixels);
   for (const auto& x : where) {
     const Eigen::Vector2d u = x - pp;
-    const double m = resection::distortion(io, u).norm();
+    // |ideal − observed|: Δ(u) of the photogrammetric correction, or what a camera model's
+    // forward distortion moved (NaN where it cannot be inverted: left out)
+    const double m = (resection::undistort(io, x) - u).norm();
     // the corner where |Δ| is largest; without `image` the farthest point
     if (data.pixels ? m > c.magnitude : u.norm() > c.radius) c.radius = u.norm(), c.magnitude = m;
   }

@@ -54,6 +54,8 @@ struct ParametricSteps {
 
 /// Why --steps cannot show `pb` (empty when it can): its model is not the plain one.
 inline std::string steps_refusal(const resection::Problem<double>& pb) {
+  if (pb.interior.forward_distortion.enabled)
+    return tr("the file gives a camera model of computer vision (`camera`)");
   if (pb.interior.distorted()) return tr("the file gives a lens distortion");
   if (!resection::plain_settings(pb))
     return resection::num_priors(pb) != 0

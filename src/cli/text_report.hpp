@@ -23,10 +23,21 @@ inline const char* const kSymbols[6] = {"X0", "Y0", "Z0", "ω ", "φ ", "κ "};
 inline void print_model_input(std::ostream& os, const resection::ObservationFile& data) {
   const auto& pb = data.problem;
   const auto& io = pb.interior;
-  if (io.distorted())
+  if (data.camera) {
+    std::string params;
+    for (const double v : data.camera->params)
+      params += (params.empty() ? "" : " ") + fmt("%.10g", v);
+    const bool colmap = data.camera->info->convention == resection::PixelConvention::colmap;
+    os << fmt(colmap ? tr("  camera model                  %s %s (COLMAP's pixels: the centre of "
+                          "the top-left pixel at (0.5, 0.5))\n")
+                     : tr("  camera model                  %s %s (OpenCV's pixels: the centre of "
+                          "the top-left pixel at (0, 0))\n"),
+              data.camera->info->name, params.c_str());
+  } else if (io.distorted()) {
     os << fmt(tr("  distortion                    K1 = %.6g, K2 = %.6g, K3 = %.6g, P1 = %.6g, "
                  "P2 = %.6g, B1 = %.6g, B2 = %.6g\n"),
               io.K1, io.K2, io.K3, io.P1, io.P2, io.B1, io.B2);
+  }
   if (data.pixels)
     os << fmt(tr("  pixel coordinates             image %g × %g px of %g mm; σ and rows in px\n"),
               data.pixels->width, data.pixels->height, data.pixels->pixel_size);

@@ -306,6 +306,13 @@ resection_cli_test(prior_json EXIT 0 ARGS --json "${_data}/exercise_prior.txt"
   STDOUT "\"prior_residuals\": {[^}]*\"X0\": -[0-9.]+,.*\"prior_test\": {[^}]*\"statistic\": [0-9.e-]+,[^}]*\"dof\": 6,")
 resection_cli_test(selfcal_pixels EXIT 0 ARGS "${_data}/selfcal_pixels.txt"
   STDOUT "self-calibration of +f x0 y0 K1.*Adjusted interior orientation.*\n  f += +35\\.[12][0-9]+ +± .*Correlations of all adjusted parameters.*vx \\[px\\].*Check points.*RMS: x [0-9.]+ mm, y [0-9.]+ mm over 6 check point\\(s\\) \\([0-9.]+ px")
+# A camera model of computer vision (COLMAP's OPENCV, data/camera_opencv.txt from
+# tests/support/make_camera_pixels.py): the model echoed, the pose within 3σ of the generator's
+# truth (X0 = 512310.4 ± 0.98 m, Z0 = 912.6 ± 0.23 m, kappa = 131° ± 0.014°), residuals in px.
+resection_cli_test(camera_opencv EXIT 0 ARGS "${_data}/camera_opencv.txt"
+  STDOUT "camera model +OPENCV 2850 2862 2003\\.2 1497\\.6 -0\\.28 0\\.11 0\\.0008 -0\\.0005 \\(COLMAP's pixels: the centre of the top-left pixel at \\(0\\.5, 0\\.5\\)\\).*Status: converged.*X0 = +5123(0[89]|1[0-3])\\.[0-9]+ m.*Z0 = +912\\.[0-9]+ m.*κ  = +131\\.0[0-4][0-9]+°.*vx \\[px\\] +vy \\[px\\]\n  G1 ")
+resection_cli_test(camera_opencv_json EXIT 0 ARGS --json "${_data}/camera_opencv.txt"
+  STDOUT "\"status\": \"converged\".*\"camera\": {\n +\"model\": \"OPENCV\",\n +\"params\": \\[\n +2850\\.0,.*\"pixel_centre_of_top_left\": \\[\n +0\\.5,")
 # Pixel users see pixels: the file's σ = 0.3 px (0.3 × 0.006 = 0.0018 mm), ∇ in px beside mm,
 # a removed point's misclosure in px, the plot's scale bar in px (0.002 mm / 0.006 = 0.333 px).
 resection_cli_test(pixels_everywhere EXIT 0 ARGS --snooping --plot
@@ -443,6 +450,18 @@ add_test(NAME "cli: man page covers --help and the file format"
     "-DMAN=${PROJECT_SOURCE_DIR}/src/cli/resect.1"
     "-DKEYWORDS=${PROJECT_SOURCE_DIR}/include/resection/io/keywords.hpp" -P "${CMAKE_CURRENT_SOURCE_DIR}/man_page.cmake")
 
+# The camera models against OpenCV itself (cv2.projectPoints, cv2.fisheye.projectPoints): a
+# noise-free image of each gives back its pose to 1e-9. Debian's python3 (where python3-opencv
+# installs cv2) before any other; skipped (77) without the bindings.
+find_program(RESECTION_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(RESECTION_SYSTEM_PYTHON3 python3)
+if(RESECTION_SYSTEM_PYTHON3)
+  add_test(NAME "cli: camera models against OpenCV (cv2)"
+    COMMAND "${RESECTION_SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/cv2_check.py"
+      "$<TARGET_FILE:resect>" "${CMAKE_CURRENT_BINARY_DIR}/cv2_check")
+  set_tests_properties("cli: camera models against OpenCV (cv2)" PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # Other conventions in JSON (conventions.hpp): M and OpenCV's tvec from the exercise's 40-digit answer
 # (m11 = cos φ cos κ = 0.8653228, m12 = 0.5012025, tvec_x = −M row 1 · C = −4230.0786 m).
 resection_cli_test(rotation_json EXIT 0 ARGS --json "${_data}/exercise.txt"
@@ -509,6 +528,8 @@ resection_cli_test(steps EXIT 0 ARGS --steps "${_data}/exercise.txt"
   STDOUT "Status: converged after 5 iterations.*\nThe parametric method step by step \\(La = F\\(Xa\\)\\).*\nIteration 1\n  X0, the parameters of this iteration\n    X0 \\[m\\] +2400\\.0000000000\n.*\n  N = AᵀPA\n.*\nIteration 5\n.*\nAfter iteration 5 \\(every correction within the tolerances\\)\n  V = AX \\+ L \\[mm\\]\n.*\n    4 +-0\\.676495 .*σ̂0² = VᵀPV / r = 0\\.557436\n  ΣXa = σ̂0²·N⁻¹")
 resection_cli_test(steps_not_plain EXIT 1 ARGS --steps "${_data}/flat_selfcal.txt"
   STDOUT "The parametric method step by step: not shown: the file fixes or adds parameters")
+resection_cli_test(steps_camera EXIT 0 ARGS --steps "${_data}/camera_opencv.txt"
+  STDOUT "The parametric method step by step: not shown: the file gives a camera model of computer vision \\(`camera`\\)")
 resection_cli_test(steps_truncated EXIT "[01]" ARGS --steps "${_geo}/planar_ambiguous.txt"
   STDOUT "  … 3 points left out \\(--steps-dir writes every row\\)")
 resection_cli_test(steps_json EXIT 2 ARGS --steps --json "${_data}/exercise.txt" STDERR "--json excludes --steps")

@@ -85,6 +85,37 @@ case("pp_in_pixels.txt", text(insert(2, b"pp 3000 2000", PX_GOOD)), 2,
      "the principal point \\(3000, 2000\\) mm lies outside the image .*is it in pixels")
 case("point_outside_image.txt", text(replace(7, b"3 9000 3000 0 -1 0", PX_GOOD)), 7,
      "point 3 lies at \\(column 9000, row 3000\\), outside the image of 6000 .+ 4000 px")
+# A camera model of computer vision (`camera`, issue 25): its own errors, and what may not
+# stand beside it.
+CAM_HEAD = [b"image 6000 4000 0.006", b"camera OPENCV 5833 5840 3000.5 2000.5 -0.1 0.02 0 0",
+            b"sigma 0.3", b"approx 0 0 10 0 0 0"]
+CAM_GOOD = CAM_HEAD + PX_ROWS  # lines 1-4 the keywords, 5-8 the points
+case("camera_unknown_model.txt", text(replace(2, b"camera OPENCV5 5833 5840 3000 2000", CAM_GOOD)),
+     2, "`camera`: unknown camera model `OPENCV5` \\(known: SIMPLE_PINHOLE PINHOLE")
+case("camera_wrong_count.txt",
+     text(replace(2, b"camera OPENCV 5833 5840 3000 2000 -0.1 0.02 0", CAM_GOOD)), 2,
+     "the camera model OPENCV takes 8 parameters \\(fx fy cx cy k1 k2 p1 p2\\), not 7")
+case("camera_distcoeffs_count.txt",
+     text(replace(2, b"camera OPENCV_DISTCOEFFS 5833 5840 3000 2000 -0.1 0.02 0 0 0 0", CAM_GOOD)),
+     2, "OPENCV_DISTCOEFFS takes 8, 9, 12 or 16 parameters .*, not 10")
+case("camera_fov.txt", text(replace(2, b"camera FOV 5833 5840 3000 2000 0.9", CAM_GOOD)), 2,
+     "the camera model FOV is not supported")
+case("camera_not_number.txt",
+     text(replace(2, b"camera OPENCV 5833 5840 3000 2000 k1 0.02 0 0", CAM_GOOD)), 2,
+     "`camera`: the parameter `k1` is not a number")
+case("camera_no_values.txt", text(replace(2, b"camera", CAM_GOOD)), 2,
+     "`camera` takes a camera model and its parameters")
+case("camera_zero_focal.txt",
+     text(replace(2, b"camera SIMPLE_RADIAL 0 3000 2000 -0.1", CAM_GOOD)), 2,
+     "the focal length of SIMPLE_RADIAL must be > 0 \\[px\\]")
+case("camera_without_image.txt", text(CAM_GOOD[1:]), 1,
+     "`camera` needs `image W H PIXEL_SIZE`: its rows are pixels")
+case("camera_with_f.txt", text(insert(3, b"f 35", CAM_GOOD)), 3,
+     "`f` beside `camera`: the camera model gives the principal distance")
+case("camera_with_radial.txt", text(insert(5, b"radial 1e-5", CAM_GOOD)), 5,
+     "`radial` beside `camera`")
+case("camera_estimate_k1.txt", text(insert(5, b"estimate f K1", CAM_GOOD)), 5,
+     "estimating K1 is the photogrammetric distortion, which a camera model of computer vision")
 # The exercise with its photo coordinates in hundredths of a mm (like pixels) and no `image`:
 # point 6, (-10409, 625.1), is √(10409² + 625.1²) = 10427.75 mm from the principal point:
 # atan(10427.75/153.01) = 89.16°.

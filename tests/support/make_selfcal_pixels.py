@@ -7,18 +7,12 @@ Usage: python3 tests/support/make_selfcal_pixels.py > data/selfcal_pixels.txt"""
 import math
 import random
 
+from rotation import rotation  # tests/support/rotation.py
+
 W, H, PS = 6000, 4000, 0.006  # px, px, mm
 F, X0P, Y0P, K1 = 35.2, 0.11, -0.07, 8e-5  # the truth: mm, mm, mm, mm^-2
 EOP = (1000.3, 2000.7, 101.2, 88.0, 3.0, -2.0)  # m, degrees
 SIGMA_PX = 0.3
-
-
-def rotation(o, p, k):
-    co, so, cp, sp, ck, sk = math.cos(o), math.sin(o), math.cos(p), math.sin(p), math.cos(k), math.sin(k)
-    # M = R(kappa) R(phi) R(omega), written out.
-    return [[cp * ck, co * sk + so * sp * ck, so * sk - co * sp * ck],
-            [-cp * sk, co * ck - so * sp * sk, so * ck + co * sp * sk],
-            [sp, -so * cp, co * cp]]
 
 
 def observed(X):

@@ -5,8 +5,8 @@
 // rot.
 
 #include <cstdio>
+#include <resection/camera_models.hpp>
 #include <resection/io.hpp>
-#include <resection/opencv_camera.hpp>
 #include <resection/resection.hpp>
 
 namespace {
@@ -69,11 +69,13 @@ int main(int argc, char** argv) {
                            qcov.allFinite() && cvcov.allFinite() && hcov.allFinite() &&
                            std::abs(ka - r.estimate.kappa) < 1e-9 && hpr_f.heading == 0.0f &&
                            resection::quaternion_of(r.estimate).w() > 0;
-  const auto cv =
-      resection::from_opencv(resection::OpenCvCamera{4000, 4000, 2000, 1500}, 4000, 3000, 0.006);
+  resection::CameraModel cv;
+  const bool camera =
+      resection::make_camera_model("OPENCV", {4000, 4000, 2000, 1500, -0.1, 0, 0, 0}, cv).empty() &&
+      cv.interior(resection::PixelGrid{4000, 3000, 0.006}).f > 0;
   const bool ok = r.usable() && !poor && r0.usable() && q.computed && snoop.report.usable() &&
                   robust.report.usable() && compact.usable() && batch[1].usable() && sim.ok() &&
-                  cf.ok && cv.interior.f > 0 && conventions;
+                  cf.ok && camera && conventions;
   std::printf("%s: X0 = %.4f m\n", ok ? "ok" : "FAILED", r.estimate.position.x());
   return ok ? 0 : 1;
 }

@@ -291,7 +291,7 @@ void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
   exterior_history(gn.history, layout, report);
   const VectorTheta<Scalar> t = model.theta(gn.x);
   report.estimate = in_input_frame(Vector6<Scalar>(t.template head<kNumEop>()), g);
-  report.interior = InteriorOrientation<Scalar>::from_vector(t.template tail<kNumIop>());
+  report.interior = problem.interior.with_vector(t.template tail<kNumIop>());
   report.rcond = gn.rcond;
   report.parameter_index = layout.theta;
   report.parameters =

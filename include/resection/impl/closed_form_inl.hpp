@@ -4,7 +4,6 @@
 /// points, scored by the truncated cost on a spread subset of the points, in an MSAC loop.
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -194,8 +193,13 @@ ClosedFormResult closed_form_start(const Problem<Scalar>& problem,
     if (io.distorted()) {  // the start is computed on the ideal (undistorted) photo points
       Problem<double> pinhole = problem;
       pinhole.check_points.clear();
-      for (auto& p : pinhole.points)
-        p.image = Eigen::Vector2d(io.x0, io.y0) + undistort(io, p.image);
+      const Eigen::Vector2d pp(io.x0, io.y0);
+      for (auto& p : pinhole.points) {
+        // Where a forward distortion cannot be inverted (NaN), the observed point stands in
+        // (the indices stay those of the problem; RANSAC treats it as any outlier).
+        const Eigen::Vector2d ideal = undistort(io, p.image);
+        if (ideal.allFinite()) p.image = pp + ideal;
+      }
       pinhole.interior = InteriorOrientation<double>{io.f, io.x0, io.y0};
       return closed_form_start(pinhole, options);
     }

@@ -106,6 +106,30 @@ inline std::string project_plan(ReadState& s, int* line) {
   return {};
 }
 
+/// With `camera`: the camera model becomes the interior orientation, on the grid of `image`
+/// (which it needs), and its pixel convention that of the grid (the rows gain grid_offset());
+/// the keywords of the photogrammetric camera may not be given beside it.
+inline std::string apply_camera(ReadState& s, int* line) {
+  auto& out = s.out;
+  *line = keyword_line(s, "camera");
+  if (!out.pixels)
+    return "`camera` needs `image W H PIXEL_SIZE`: its rows are pixels (the pixel size [mm] "
+           "only scales the mm of the report; the pose does not depend on it)";
+  for (const char* k : {"f", "pp", "radial", "decentering", "affinity"})
+    if (keyword_line(s, k) != 0) {
+      *line = keyword_line(s, k);
+      return std::string("`") + k +
+             "` beside `camera`: the camera model gives the principal distance, the principal "
+             "point and the distortion (in pixels); give one or the other";
+    }
+  out.problem.interior = out.camera->interior(*out.pixels);
+  s.have_f = true;
+  const double o = grid_offset(out.camera->info->convention);
+  for (auto* list : {&out.problem.points, &out.problem.check_points, &out.off_points})
+    for (auto& p : *list) p.image += Eigen::Vector2d(o, o);
+  return {};
+}
+
 /// The checks of an image once its lines are read (`last`: its last line, `end`: how the
 /// messages call its end); on an error, *line receives the line it concerns. Also converts
 /// pixel rows into photo coordinates.
@@ -113,6 +137,10 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
   auto& out = s.out;
   const int line_prior = keyword_line(s, "prior"),
             line_prior_sigma = keyword_line(s, "prior_sigma");
+  if (out.camera) {
+    std::string odd = apply_camera(s, line);
+    if (!odd.empty()) return odd;
+  }
   *line = last;
   if (!s.have_f) return end + " without the principal distance: add a line `f VALUE` [mm]";
   *line = line_prior;

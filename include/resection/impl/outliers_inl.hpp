@@ -631,7 +631,7 @@ Vector2<Scalar> misclosure(const Problem<Scalar>& problem, const Report<Scalar>&
   theta.template head<3>() -= pt.ground;  // reduced to the point itself: no digits lost
   typename Model::Jacobian J;
   Vector2<Scalar> F;
-  Model::project(theta, Vector3<Scalar>::Zero(), F, &J);
+  Model::project(report.interior, theta, Vector3<Scalar>::Zero(), F, &J);
   const auto& idx = report.parameter_index;
   const auto& Q = report.parameters.covariance_apriori;
   Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kNumTheta> B(2, Eigen::Index(idx.size()));

@@ -114,6 +114,24 @@ inline std::string handle_image(ReadState& s, const KeywordLine& k) {
   return {};
 }
 
+/// `camera MODEL P1 P2 …`: a camera model of computer vision (camera_models.hpp) and its
+/// parameters in its order, pixels of its convention.
+inline std::string handle_camera(ReadState& s, const KeywordLine& k) {
+  std::vector<double> params;
+  for (std::size_t t = 2; t < k.tokens.size(); ++t) {
+    double v = 0;
+    std::string why;
+    if (!parse_number(k.tokens[t], v, &why))
+      return "`camera`: the parameter `" + std::string(k.tokens[t]) + "` " + why;
+    params.push_back(v);
+  }
+  CameraModel cam;
+  const std::string error = make_camera_model(k.tokens[1], params, cam);
+  if (!error.empty()) return "`camera`: " + error;
+  s.out.camera = cam;
+  return {};
+}
+
 inline std::string handle_sigma_ground(ReadState& s, const KeywordLine& k) {
   const double sX = k.v[0], sY = k.nvalues == 1 ? sX : k.v[1], sZ = k.nvalues == 1 ? sX : k.v[2];
   if (sX < 0 || sY < 0 || sZ < 0)
@@ -238,6 +256,9 @@ inline constexpr KeywordSpec kKeywordTable[] = {
      handle_affinity},
     {"image", counts({3}), "3 values (WIDTH HEIGHT [px] PIXEL_SIZE [mm])", false,
      KeywordValues::numbers, handle_image},
+    {"camera", kOneOrMore,
+     "a camera model and its parameters (`camera OPENCV fx fy cx cy k1 k2 p1 p2`)", false,
+     KeywordValues::names, handle_camera},
     {"sigma_ground", counts({1, 3}), "1 value (σX = σY = σZ) or 3 (σX σY σZ) [m; 0: fixed]", false,
      KeywordValues::numbers, handle_sigma_ground},
     {"prior", counts({6}), "6 values (X0 Y0 Z0 [m], omega phi kappa [degrees]; - for none)", true,
@@ -309,7 +330,8 @@ inline constexpr const char* kByDistortion =
 inline constexpr const char* kByRadial =
     "`radial K1 K2 K3` (photogrammetric convention, mm^-2 mm^-4 mm^-6)";
 inline constexpr const char* kByF = "`f` [mm] (and `image W H PIXEL_SIZE` for pixels)";
-inline constexpr const char* kByCamera = "`f` and `pp` [mm]";
+inline constexpr const char* kByCamera =
+    "`f` and `pp` [mm], or `camera MODEL PARAMETERS` (a camera model of computer vision, px)";
 inline constexpr const char* kByApprox = "`approx X0 Y0 Z0 omega phi kappa`";
 
 /// The names a point id is not allowed to be by accident (compared without case), with the
@@ -334,7 +356,6 @@ inline constexpr ForeignName kForeignNames[] = {
     {"cx", "`pp x0 y0` [mm]"},
     {"cy", "`pp x0 y0` [mm]"},
     {"principal_point", "`pp x0 y0` [mm]"},
-    {"camera", kByCamera},
     {"camera_matrix", kByCamera},
     {"cameramatrix", kByCamera},
     {"intrinsics", kByCamera},

@@ -126,14 +126,16 @@ class GeneralModel {
   }
   bool weighted_ground(std::size_t i) const { return local_[i] >= 0; }
 
-  /// F_i = (x, y) [mm] of ground point G (reduced) under θ; J = ∂F/∂θ (2×16) when not null, and
-  /// Qz [m] in *depth. False when the projection or the distortion's inversion fails. With
-  /// D = I + ∂Δ/∂u (distortion.hpp) and p the pin-hole point,
-  ///   J = [D⁻¹·∂p/∂(X0 … κ), D⁻¹·p/f, e_x, e_y, −D⁻¹·∂Δ/∂(K1 … B2)].
-  static bool project(const VectorTheta<Scalar>& t, const Vector3<Scalar>& G, Vector2<Scalar>& F,
-                      Jacobian* J = nullptr, Scalar* depth = nullptr) {
-    const InteriorOrientation<Scalar> io =
-        InteriorOrientation<Scalar>::from_vector(t.template tail<kNumIop>());
+  /// F_i = (x, y) [mm] of ground point G (reduced) under θ, with the forward distortion of
+  /// `base` (if any; its other values are θ's); J = ∂F/∂θ (2×16) when not null, and Qz [m] in
+  /// *depth. False when the projection or the distortion fails. With ∂u/∂p (distortion.hpp) and
+  /// p the pin-hole point,
+  ///   J = [∂u/∂p·∂p/∂(X0 … κ), ∂u/∂p·p/f, e_x, e_y, −∂u/∂p·∂Δ/∂(K1 … B2)];
+  /// under a forward distortion u = f·(distortion of p/f) and ∂u/∂f = u/f, the K1 … B2 columns 0.
+  static bool project(const InteriorOrientation<Scalar>& base, const VectorTheta<Scalar>& t,
+                      const Vector3<Scalar>& G, Vector2<Scalar>& F, Jacobian* J = nullptr,
+                      Scalar* depth = nullptr) {
+    const InteriorOrientation<Scalar> io = base.with_vector(t.template tail<kNumIop>());
     InteriorOrientation<Scalar> pinhole;
     pinhole.f = io.f;
     const Collinearity<Scalar> cam(
@@ -141,14 +143,18 @@ class GeneralModel {
     Matrix26<Scalar> Je;
     const Vector2<Scalar> p = cam.project(G, Je, depth);  // ideal, reduced [mm]
     Vector2<Scalar> u = p;
-    Matrix2<Scalar> D = Matrix2<Scalar>::Identity();
+    Matrix2<Scalar> du_dp = Matrix2<Scalar>::Identity();
     bool ok = p.allFinite();
-    if (io.distorted()) ok = distort(io, p, u, &D) && ok;
+    if (io.distorted()) ok = distort(io, p, u, &du_dp) && ok;
     F << io.x0 + u(0), io.y0 + u(1);
     if (J != nullptr) {
-      Eigen::Matrix<Scalar, 2, 14> pinhole_side, distorted_side;  // before and after D⁻¹
+      Eigen::Matrix<Scalar, 2, 14> pinhole_side, distorted_side;  // before and after ∂u/∂p
       pinhole_side << Je, p / io.f, -distortion_dk(u);
-      multiply(Matrix2<Scalar>(D.inverse()), pinhole_side, distorted_side);
+      multiply(du_dp, pinhole_side, distorted_side);
+      if (io.forward_distortion.enabled) {
+        distorted_side.col(kNumEop) = u / io.f;
+        distorted_side.template rightCols<7>().setZero();
+      }
       J->template leftCols<7>() = distorted_side.template leftCols<7>();
       J->col(kNumEop + kPpx) << Scalar(1), Scalar(0);
       J->col(kNumEop + kPpy) << Scalar(0), Scalar(1);
@@ -177,7 +183,7 @@ class GeneralModel {
     Jacobian J;
     Vector2<Scalar> F;
     const Vector3<Scalar> G = ground(i);
-    b.ok = project(t, G, F, &J, &b.depth);
+    b.ok = project(problem_.interior, t, G, F, &J, &b.depth);
     b.r = F - pt.image;
     b.P = image_covariance(problem_, pt).inverse() * pt.weight;
     b.Jx.resize(2, layout_.size());
@@ -288,7 +294,8 @@ class GeneralModel {
       const auto& pt = problem_.points[i];
       Scalar depth(0);
       const Vector3<Scalar> G = ground(i);
-      if (!project(t, G, F, nullptr, &depth)) return std::numeric_limits<Scalar>::quiet_NaN();
+      if (!project(problem_.interior, t, G, F, nullptr, &depth))
+        return std::numeric_limits<Scalar>::quiet_NaN();
       const Vector2<Scalar> v = F - pt.image;
       Vector2<Scalar> Wv;  // Σ⁻¹·v
       multiply(Matrix2<Scalar>(image_covariance(problem_, pt).inverse()), v, Wv);

@@ -1,0 +1,152 @@
+#pragma once
+/// \file forward_distortion.hpp
+/// The distortion of computer vision (OpenCV, COLMAP): applied *forward*, from the ideal
+/// normalised point of a ray to the distorted one, before the focal lengths and the principal
+/// point make pixels of it. The photogrammetric distortion of distortion.hpp is the opposite, a
+/// correction added to the observed point; camera_models.hpp writes every camera model of
+/// COLMAP and OpenCV as one ForwardDistortion.
+///
+/// Camera frame of computer vision: x right, y down, z forward; the normalised ideal point of
+/// (Xc, Yc, Zc) is (a, b) = (Xc/Zc, Yc/Zc). Fisheye models first map it to the angle of the ray,
+///   (a, b) ← (a, b)·θ/ρ,  ρ = √(a² + b²), θ = atan ρ  (equidistant: the radius becomes θ),
+/// then, with r² = a² + b² of that point,
+///   R  = (1 + k1 r² + k2 r⁴ + k3 r⁶ + k4 r⁸) / (1 + d1 r² + d2 r⁴ + d3 r⁶)
+///   a' = a·R + 2 p1 a b + p2 (r² + 2a²) + s1 r² + s2 r⁴
+///   b' = b·R + p1 (r² + 2b²) + 2 p2 a b + s3 r² + s4 r⁴
+/// OpenCV's rational model with its thin prism (cv::projectPoints: k1 k2 k3 in the numerator,
+/// its k4 k5 k6 as d1 d2 d3 here, s1 … s4), COLMAP's fisheye polynomial (k1 … k4 of θ², θ⁴, θ⁶,
+/// θ⁸) and each simpler model are this formula with some coefficients zero. Pixels then follow
+/// as u = fx·a' + cx, v = fy·b' + cy (camera_models.hpp).
+
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+
+namespace resection {
+
+/// A forward distortion of normalised coordinates (see the file comment for the formula).
+/// `enabled` false: none (the photogrammetric model, with distortion.hpp's correction).
+template <typename Scalar = double>
+struct ForwardDistortion {
+  /// k1 k2 k3 k4: the numerator of R, coefficients of r², r⁴, r⁶, r⁸ [1].
+  Eigen::Matrix<Scalar, 4, 1> radial = Eigen::Matrix<Scalar, 4, 1>::Zero();
+  /// s1 s2 s3 s4: thin prism, a' += s1 r² + s2 r⁴, b' += s3 r² + s4 r⁴ [1].
+  Eigen::Matrix<Scalar, 4, 1> prism = Eigen::Matrix<Scalar, 4, 1>::Zero();
+  /// fy/fx, the ratio of the focal lengths in pixels [1] (the photogrammetric f is fx).
+  Scalar aspect = Scalar(1);
+  /// p1 p2: tangential (decentering) distortion [1].
+  Eigen::Matrix<Scalar, 2, 1> tangential = Eigen::Matrix<Scalar, 2, 1>::Zero();
+  /// d1 d2 d3: the denominator of R (OpenCV's k4 k5 k6), of r², r⁴, r⁶ [1].
+  Eigen::Matrix<Scalar, 3, 1> rational = Eigen::Matrix<Scalar, 3, 1>::Zero();
+  bool enabled = false;  ///< a camera model of computer vision (camera_models.hpp)
+  bool fisheye = false;  ///< the equidistant angle θ = atan ρ replaces the radius first
+
+  /// All coefficients and the aspect finite, the aspect > 0.
+  bool valid() const {
+    return radial.allFinite() && rational.allFinite() && tangential.allFinite() &&
+           prism.allFinite() && aspect > Scalar(0) &&
+           aspect < Scalar(std::numeric_limits<double>::infinity());
+  }
+
+  /// The distorted normalised point (a', b') of the ideal one (a, b); *J = ∂(a', b')/∂(a, b)
+  /// when not null.
+  Eigen::Matrix<Scalar, 2, 1> apply(const Eigen::Matrix<Scalar, 2, 1>& ab,
+                                    Eigen::Matrix<Scalar, 2, 2>* J = nullptr) const {
+    Eigen::Matrix<Scalar, 2, 1> q = ab;
+    Eigen::Matrix<Scalar, 2, 2> Jf = Eigen::Matrix<Scalar, 2, 2>::Identity();
+    if (fisheye) q = to_angle(ab, J != nullptr ? &Jf : nullptr);
+    const Scalar a = q(0), b = q(1);
+    const Scalar r2 = a * a + b * b, r4 = r2 * r2;
+    const Scalar num =
+        Scalar(1) + r2 * (radial(0) + r2 * (radial(1) + r2 * (radial(2) + r2 * radial(3))));
+    const Scalar den = Scalar(1) + r2 * (rational(0) + r2 * (rational(1) + r2 * rational(2)));
+    const Scalar R = num / den;
+    const Scalar p1 = tangential(0), p2 = tangential(1);
+    Eigen::Matrix<Scalar, 2, 1> out(a * R + Scalar(2) * p1 * a * b + p2 * (r2 + Scalar(2) * a * a) +
+                                        prism(0) * r2 + prism(1) * r4,
+                                    b * R + p1 * (r2 + Scalar(2) * b * b) + Scalar(2) * p2 * a * b +
+                                        prism(2) * r2 + prism(3) * r4);
+    if (J == nullptr) return out;
+    // dR/d(r²) by the quotient rule; each term's derivative in a and b written out.
+    const Scalar dnum =
+        radial(0) +
+        r2 * (Scalar(2) * radial(1) + r2 * (Scalar(3) * radial(2) + Scalar(4) * r2 * radial(3)));
+    const Scalar dden = rational(0) + r2 * (Scalar(2) * rational(1) + Scalar(3) * r2 * rational(2));
+    const Scalar dR = (dnum * den - num * dden) / (den * den);
+    const Scalar sx = prism(0) + Scalar(2) * prism(1) * r2;  // d(s1 r² + s2 r⁴)/d(r²)
+    const Scalar sy = prism(2) + Scalar(2) * prism(3) * r2;
+    Eigen::Matrix<Scalar, 2, 2> Jd;
+    Jd(0, 0) =
+        R + Scalar(2) * a * a * dR + Scalar(2) * p1 * b + Scalar(6) * p2 * a + Scalar(2) * a * sx;
+    Jd(0, 1) =
+        Scalar(2) * a * b * dR + Scalar(2) * p1 * a + Scalar(2) * p2 * b + Scalar(2) * b * sx;
+    Jd(1, 0) =
+        Scalar(2) * a * b * dR + Scalar(2) * p1 * a + Scalar(2) * p2 * b + Scalar(2) * a * sy;
+    Jd(1, 1) =
+        R + Scalar(2) * b * b * dR + Scalar(6) * p1 * b + Scalar(2) * p2 * a + Scalar(2) * b * sy;
+    *J = Jd * Jf;
+    return out;
+  }
+
+  /// Solves apply(ab) = distorted for the ideal normalised point ab (Newton from ab =
+  /// distorted; at most max_iterations steps, stopping when a step is below 1e-14·(1 + |ab|)).
+  /// False when it does not converge (the model folds over there) or ab is not finite.
+  bool remove(const Eigen::Matrix<Scalar, 2, 1>& distorted, Eigen::Matrix<Scalar, 2, 1>& ab,
+              int max_iterations = 50) const {
+    using std::abs;
+    ab = distorted;
+    Eigen::Matrix<Scalar, 2, 2> J;
+    for (int k = 0; k < max_iterations; ++k) {
+      const Eigen::Matrix<Scalar, 2, 1> e = apply(ab, &J) - distorted;
+      const Scalar det = J(0, 0) * J(1, 1) - J(0, 1) * J(1, 0);
+      if (!(abs(det) > Scalar(0))) return false;
+      const Eigen::Matrix<Scalar, 2, 1> step((J(1, 1) * e(0) - J(0, 1) * e(1)) / det,
+                                             (J(0, 0) * e(1) - J(1, 0) * e(0)) / det);
+      ab -= step;
+      if (abs(step(0)) + abs(step(1)) <= Scalar(1e-14) * (Scalar(1) + abs(ab(0)) + abs(ab(1))))
+        return ab.allFinite();
+    }
+    return false;
+  }
+
+  /// The same distortion in another scalar type.
+  template <typename Other>
+  ForwardDistortion<Other> cast() const {
+    ForwardDistortion<Other> o;
+    o.enabled = enabled;
+    o.fisheye = fisheye;
+    o.radial = radial.template cast<Other>();
+    o.rational = rational.template cast<Other>();
+    o.tangential = tangential.template cast<Other>();
+    o.prism = prism.template cast<Other>();
+    o.aspect = Other(aspect);
+    return o;
+  }
+
+ private:
+  /// (a, b)·θ/ρ with θ = atan ρ, and its Jacobian in *J: (θ/ρ)·I + h·(a, b)ᵀ(a, b), where
+  /// h = d(θ/ρ)/dρ / ρ = (1/(1 + ρ²) − θ/ρ)/ρ²; for ρ² < 1e-4 both by their series in ρ²
+  /// (θ/ρ = 1 − ρ²/3 + ρ⁴/5 − ρ⁶/7, h = −2/3 + 4ρ²/5 − 6ρ⁴/7 + 8ρ⁶/9: truncation below 1e-16),
+  /// which avoid the cancellation of the closed forms there.
+  static Eigen::Matrix<Scalar, 2, 1> to_angle(const Eigen::Matrix<Scalar, 2, 1>& ab,
+                                              Eigen::Matrix<Scalar, 2, 2>* J) {
+    using std::atan2;
+    using std::sqrt;
+    const Scalar x = ab.squaredNorm();  // ρ²
+    const bool small = x < Scalar(1e-4);
+    Scalar g, h;  // θ/ρ and h
+    if (small) {
+      g = Scalar(1) - x * (Scalar(1) / Scalar(3) - x * (Scalar(1) / Scalar(5) - x / Scalar(7)));
+      h = Scalar(-2) / Scalar(3) +
+          x * (Scalar(4) / Scalar(5) - x * (Scalar(6) / Scalar(7) - x * Scalar(8) / Scalar(9)));
+    } else {
+      const Scalar rho = sqrt(x);
+      g = atan2(rho, Scalar(1)) / rho;
+      h = (Scalar(1) / (Scalar(1) + x) - g) / x;
+    }
+    if (J != nullptr) *J = g * Eigen::Matrix<Scalar, 2, 2>::Identity() + h * ab * ab.transpose();
+    return g * ab;
+  }
+};
+
+}  // namespace resection
