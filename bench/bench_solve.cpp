@@ -24,10 +24,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <random>
 #include <resection/batch.hpp>
+#include <resection/colmap.hpp>
 #include <resection/detail/kernels/switches.hpp>
 #include <resection/resection.hpp>
 #include <string>
@@ -429,6 +431,138 @@ void batch_case(const std::vector<resection::Problem<double>>& problems,
   }
 }
 
+// A synthetic COLMAP model of `images` photos × about `matches` 2D–3D matches each: an OPENCV
+// camera (4000 × 3000 px, strong distortion) at 300 m over flat ground on a grid of strips
+// (100 m apart: each ground point is seen by about a dozen photos), 0.5 px of noise, stored
+// poses 10 cm and 0.05° from the truth. The truth of each photo goes into *truth.
+resection::ColmapModel synthetic_colmap(int images, int matches, std::vector<EO>* truth) {
+  std::mt19937 rng(25);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::normal_distribution<double> N(0.0, 1.0);
+  resection::ColmapModel m;
+  m.binary = true;
+  resection::ColmapCamera cam;
+  cam.id = 1, cam.width = 4000, cam.height = 3000;
+  resection::make_camera_model("OPENCV", {3000, 3004, 2001.5, 1499.5, -0.12, 0.03, 2e-4, -1e-4},
+                               cam.model);
+  m.cameras.push_back(cam);
+  const int columns = int(std::ceil(std::sqrt(images * 1.6)));
+  const double spacing = 100, width = spacing * columns + 600,
+               height = spacing * (images / columns + 1) + 600;
+  // Points: the density that puts `matches` into one footprint (400 × 300 m at 300 m).
+  const int n_points = int(double(matches) / (400.0 * 300.0) * width * height);
+  const double cell = 50;
+  const int cw = int(width / cell) + 1, ch = int(height / cell) + 1;
+  std::vector<std::vector<std::uint32_t>> cells(std::size_t(cw * ch));
+  for (int j = 0; j < n_points; ++j) {
+    resection::ColmapPoint3D p;
+    p.id = std::uint64_t(j + 1);
+    p.xyz << width * U(rng), height * U(rng), 10 * U(rng);
+    cells[std::size_t(int(p.xyz.y() / cell) * cw + int(p.xyz.x() / cell))].push_back(
+        std::uint32_t(j));
+    m.points.push_back(std::move(p));
+  }
+  for (int i = 0; i < images; ++i) {
+    EO eo = EO::from_degrees(300 + spacing * (i % columns), 300 + spacing * (i / columns), 300,
+                             2 * (U(rng) - 0.5), 2 * (U(rng) - 0.5), 360 * U(rng));
+    truth->push_back(eo);
+    resection::ColmapImage img;
+    img.id = std::uint32_t(i + 1), img.camera_id = 1, img.name = "IMG_" + std::to_string(i + 1);
+    const auto pose = resection::to_colmap(eo);
+    const Eigen::Matrix3d R = pose.qvec.toRotationMatrix();
+    const int x0 = std::max(0, int((eo.position.x() - 260) / cell)),
+              x1 = std::min(cw - 1, int((eo.position.x() + 260) / cell));
+    const int y0 = std::max(0, int((eo.position.y() - 260) / cell)),
+              y1 = std::min(ch - 1, int((eo.position.y() + 260) / cell));
+    for (int cy = y0; cy <= y1 && int(img.points2D.size()) < matches; ++cy)
+      for (int cx = x0; cx <= x1 && int(img.points2D.size()) < matches; ++cx)
+        for (const std::uint32_t j : cells[std::size_t(cy * cw + cx)]) {
+          const Eigen::Vector3d c = R * m.points[j].xyz + pose.tvec;
+          const Eigen::Vector2d uv = cam.model.pixel(c);
+          if (!(c.z() > 0) || uv.x() < 0 || uv.x() > 4000 || uv.y() < 0 || uv.y() > 3000) continue;
+          resection::ColmapPoint2D p2;
+          p2.xy = uv + 0.5 * Eigen::Vector2d(N(rng), N(rng));
+          p2.point3D_id = m.points[j].id;
+          m.points[j].track.push_back({img.id, std::uint32_t(img.points2D.size())});
+          img.points2D.push_back(p2);
+          if (int(img.points2D.size()) == matches) break;
+        }
+    EO stored = eo;
+    stored.position += Eigen::Vector3d(0.1, -0.1, 0.1);
+    stored.kappa += resection::deg_to_rad(0.05);
+    const auto sp = resection::to_colmap(stored);
+    img.qvec << sp.qvec.w(), sp.qvec.x(), sp.qvec.y(), sp.qvec.z();
+    img.tvec = sp.tvec;
+    m.images.push_back(std::move(img));
+  }
+  return m;
+}
+
+// COLMAP in (issue 25): a synthetic binary model of 1000 photos × 2000 matches (quick: 100 ×
+// 500) written to a scratch directory, then timed as a user's run is: read (read_colmap), the
+// problems (colmap_images), and every photo solved with its precision on 2 threads (solve():
+// estimate, σ̂0, both covariances); the total must stay within 3 s. Each stage's median of 3
+// runs; the difference: the largest distance of a solved centre from the truth.
+void colmap_case(bool quick, std::vector<Row>& rows) {
+  const int images = quick ? 100 : 1000, matches = quick ? 500 : 2000;
+  std::vector<EO> truth;
+  const auto model = synthetic_colmap(images, matches, &truth);
+  const auto dir = std::filesystem::temp_directory_path() / "resection_bench_colmap";
+  std::filesystem::create_directories(dir);
+  if (!resection::write_colmap(model, dir.string()).empty()) {
+    std::fprintf(stderr, "colmap: cannot write %s\n", dir.string().c_str());
+    return;
+  }
+  std::array<std::vector<double>, 4> t;  // read, problems, solve, total [s]
+  double worst_m = 0;
+  int failures = 0;
+  if (cpus.fastest >= 0) run_on(cpus.all);
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto t0 = Clock::now();
+    const auto read = resection::read_colmap(dir.string());
+    const auto t1 = Clock::now();
+    const auto problems = resection::colmap_images(read.model);
+    const auto t2 = Clock::now();
+    std::vector<resection::Report<double>> reports(problems.images.size());
+    resection::Options<double> o;
+    o.allow_upward_view = true;
+    resection::parallel_for(problems.images.size(), 2, [&](std::size_t k) {
+      const auto& d = problems.images[k].read.data;
+      if (problems.images[k].read.ok())
+        reports[k] = resection::solve(d.problem, *d.approximation, o);
+    });
+    const auto t3 = Clock::now();
+    t[0].push_back(std::chrono::duration<double>(t1 - t0).count());
+    t[1].push_back(std::chrono::duration<double>(t2 - t1).count());
+    t[2].push_back(std::chrono::duration<double>(t3 - t2).count());
+    t[3].push_back(std::chrono::duration<double>(t3 - t0).count());
+    worst_m = 0, failures = 0;
+    for (std::size_t k = 0; k < reports.size(); ++k) {
+      if (!reports[k].usable())
+        ++failures;
+      else
+        worst_m = std::max(worst_m, (reports[k].estimate.position - truth[k].position).norm());
+    }
+  }
+  if (cpus.fastest >= 0) run_on({cpus.fastest});
+  std::filesystem::remove_all(dir);
+  const char* names[4] = {"colmap_read", "colmap_problems", "colmap_solve", "colmap_total"};
+  for (int s = 0; s < 4; ++s) {
+    std::sort(t[std::size_t(s)].begin(), t[std::size_t(s)].end());
+    Row r;
+    r.case_name = names[s];
+    r.solver = "resection";
+    r.threads = s == 2 || s == 3 ? 2 : 1;
+    r.median_us = t[std::size_t(s)][1] * 1e6;
+    r.min_us = t[std::size_t(s)][0] * 1e6;
+    r.failures = failures;
+    if (s >= 2) r.diff_m = worst_m;
+    rows.push_back(r);
+    std::fprintf(stderr, "  %-18s %10.3f s (%d photos x %d matches; %d not usable)\n", names[s],
+                 t[std::size_t(s)][1], images, matches, failures);
+  }
+}
+
 // Each speed kernel of the plain model (detail/kernels/) against its reference, A/B in one run:
 // every workload timed with all kernels on and with that one off, in interleaved rounds
 // (interleaved_median_us), so that the machine's changes of speed touch both alike. A kernel
@@ -721,8 +855,8 @@ void print_table(const std::vector<Row>& rows) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  static const char* const kCases[] = {"exercise", "n7",       "n100",  "n1000", "n10000",
-                                       "n100000",  "n1000000", "batch", "cli",   "kernels"};
+  static const char* const kCases[] = {"exercise", "n7",    "n100", "n1000",   "n10000", "n100000",
+                                       "n1000000", "batch", "cli",  "kernels", "colmap"};
   if (argc == 3 && std::strcmp(argv[1], "--child-rss") == 0) return child_rss_main(argv[2]);
   bool json = false, quick = false, pin = true;
   std::vector<std::string> only;  // --case NAME: run these cases alone
@@ -745,7 +879,8 @@ int main(int argc, char** argv) {
                    "usage: resection-bench [--json] [--quick] [--no-pin] [--case NAME]...\n"
                    "  NAME: exercise (with noapprox_exercise), n7, n100, n1000, n10000, n100000,\n"
                    "  n1000000, batch (with batch_parallel), cli, kernels (each speed kernel\n"
-                   "  against its reference, A/B; not in the default run)\n"
+                   "  against its reference, A/B; not in the default run), colmap (a COLMAP\n"
+                   "  model of 1000 photos x 2000 matches read, and solved on 2 threads)\n"
                    "  --no-pin: do not pin the single-thread cases to the fastest CPU\n");
       return 2;
     }
@@ -794,6 +929,11 @@ int main(int argc, char** argv) {
   if (!only.empty() && wanted("kernels")) {
     pin_to_fastest("before the kernels case");
     kernels_case(quick, rows);
+  }
+  if (wanted("colmap")) {
+    pin_to_fastest("before the COLMAP case");
+    colmap_case(quick, rows);
+    probe("after the COLMAP case");
   }
   if (wanted("cli")) {
     pin_to_fastest("before the CLI case");

@@ -38,7 +38,7 @@ if(RESECTION_BUILD_CLI)
   catch_discover_tests(test_cli_text TEST_PREFIX "cli text: ")
 endif()
 
-set(RESECTION_UNIT_TESTS camera_model camera_models gauss_newton collinearity closed_form quality solve
+set(RESECTION_UNIT_TESTS camera_model camera_models colmap gauss_newton collinearity closed_form quality solve
   reliability io kernels rotation outliers precision statistics)
 if(RESECTION_HEADER_ONLY_TESTS)
   list(PREPEND RESECTION_UNIT_TESTS no_malloc solve_float)

@@ -252,6 +252,12 @@ TEST_CASE("camera models: COLMAP's and OpenCV's pixel centres", "[camera_models]
   CHECK(a.y0 == Approx(b.y0).margin(1e-15));
   const Eigen::Vector3d Xc(0.4, -0.3, 1.0);
   CHECK((colmap.pixel(Xc) - opencv.pixel(Xc) - Eigen::Vector2d(0.5, 0.5)).norm() < 1e-9);
+  // with_interior() inverts interior(): the parameters come back.
+  for (const auto* m : {&colmap, &opencv}) {
+    const auto back = m->with_interior(m->interior(kGrid), kGrid);
+    for (std::size_t k = 0; k < m->params.size(); ++k)
+      CHECK(back.params[k] == Approx(m->params[k]).epsilon(1e-14).margin(1e-12));
+  }
   // The principal point of a centred COLMAP camera, (W/2, H/2), is the image centre: (0, 0) mm.
   CameraModel centred;
   REQUIRE(resection::make_camera_model("SIMPLE_PINHOLE", {2800, 2000, 1500}, centred).empty());
@@ -418,4 +424,31 @@ TEST_CASE("camera models: one image in COLMAP's and in OpenCV's pixels gives one
   REQUIRE(rc.usable());
   const resection::Vector6<double> d = rc.estimate.to_vector() - ra.estimate.to_vector();
   CHECK(d.tail<3>().norm() > 0.5 * 0.5 / 2815);
+}
+
+TEST_CASE("camera models: estimate f x0 y0 adjusts fx (fy/fx held), cx and cy", "[camera_models]") {
+  // A scene 30-80 m deep seen by an OPENCV camera, noise 0.3 px; the start of fx, cx, cy off by
+  // 1 %, 12 px and -9 px: the adjustment returns the truth within 4.5 sigma.
+  const auto eo = pose();
+  CameraModel truth;
+  REQUIRE(resection::make_camera_model(
+              "OPENCV", {2800, 2815, 2001.5, 1499.5, -0.21, 0.08, 6e-4, -4e-4}, truth)
+              .empty());
+  auto pb = pixel_problem(truth, eo, 200, 0.3, 21);
+  CameraModel start = truth;
+  start.params[0] *= 1.01, start.params[1] *= 1.01, start.params[2] += 12, start.params[3] -= 9;
+  pb.interior = start.interior(kGrid);
+  pb.estimate[resection::kF] = pb.estimate[resection::kPpx] = pb.estimate[resection::kPpy] = true;
+  resection::Options<double> options;
+  options.allow_upward_view = true;
+  const auto r = resection::solve(pb, eo, options);
+  INFO(r.message);
+  REQUIRE(r.usable());
+  const auto io = truth.interior(kGrid);
+  CHECK(std::abs(r.interior.f - io.f) < 4.5 * r.iop_std_dev(resection::kF));
+  CHECK(std::abs(r.interior.x0 - io.x0) < 4.5 * r.iop_std_dev(resection::kPpx));
+  CHECK(std::abs(r.interior.y0 - io.y0) < 4.5 * r.iop_std_dev(resection::kPpy));
+  const auto adjusted = truth.with_interior(r.interior, kGrid);
+  CHECK(adjusted.params[1] / adjusted.params[0] == Approx(2815.0 / 2800.0).epsilon(1e-12));
+  CHECK(std::abs(adjusted.params[2] - 2001.5) < 1.0);  // cx [px]
 }

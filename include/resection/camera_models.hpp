@@ -147,6 +147,16 @@ inline std::string count_list(const CameraModelInfo& m) {
   return s;
 }
 
+/// A camera as OpenCV takes it: the camera matrix K (OpenCV's pixels, the centre of the top-left
+/// pixel at (0, 0)) and the distortion coefficients of cv::projectPoints (distCoeffs: 4, 5, 8 or
+/// 12) or, with `fisheye`, the D = (k1, k2, k3, k4) of cv::fisheye::projectPoints.
+struct OpenCvIntrinsics {
+  bool ok = false;  ///< false: OpenCV has no model of this camera (THIN_PRISM_FISHEYE)
+  bool fisheye = false;
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  std::vector<double> dist;
+};
+
 /// A camera model and its parameters (in its order, pixels and unitless coefficients).
 struct CameraModel {
   const CameraModelInfo* info = nullptr;
@@ -219,6 +229,29 @@ struct CameraModel {
     return {fx() * d(0) + cx(), fy() * d(1) + cy()};
   }
 
+  /// The same camera as OpenCV takes it (OpenCvIntrinsics): K with (cx, cy) in OpenCV's pixels
+  /// (COLMAP's less ½), and the coefficients in OpenCV's order.
+  OpenCvIntrinsics opencv() const {
+    OpenCvIntrinsics o;
+    const auto d = distortion();
+    const double shift = 0.5 - grid_offset(info->convention);  // COLMAP → OpenCV: −½ px
+    o.K << fx(), 0, cx() - shift, 0, fy(), cy() - shift, 0, 0, 1;
+    o.fisheye = d.fisheye;
+    if (d.fisheye) {  // cv::fisheye: θd = θ(1 + k1θ² + k2θ⁴ + k3θ⁶ + k4θ⁸), nothing else
+      o.ok = d.tangential.isZero(0) && d.prism.isZero(0);
+      o.dist = {d.radial(0), d.radial(1), d.radial(2), d.radial(3)};
+      return o;
+    }
+    o.ok = true;
+    o.dist = {d.radial(0), d.radial(1), d.tangential(0), d.tangential(1)};
+    const bool rational = !d.rational.isZero(0), prism = !d.prism.isZero(0);
+    if (d.radial(2) != 0 || rational || prism) o.dist.push_back(d.radial(2));
+    if (rational || prism)
+      o.dist.insert(o.dist.end(), {d.rational(0), d.rational(1), d.rational(2)});
+    if (prism) o.dist.insert(o.dist.end(), {d.prism(0), d.prism(1), d.prism(2), d.prism(3)});
+    return o;
+  }
+
   /// The interior orientation of this camera on an image of `grid` (W × H px of PS mm): f =
   /// fx·PS, (x0, y0) = grid.photo((cx, cy) + grid_offset()) [mm], the distortion forward
   /// (see the file comment).
@@ -231,6 +264,22 @@ struct CameraModel {
     io.y0 = pp(1);
     io.forward_distortion = distortion();
     return io;
+  }
+
+  /// This model with fx, fy, cx, cy from the interior orientation `io` on `grid` (the inverse of
+  /// interior(): fx = f/PS, fy = fx·(fy/fx of the model), (cx, cy) the pixel of (x0, y0)); the
+  /// distortion coefficients as they are. For a self-calibration's adjusted f, x0, y0.
+  CameraModel with_interior(const InteriorOrientation<double>& io, const PixelGrid& grid) const {
+    CameraModel m = *this;
+    const double o = grid_offset(info->convention);
+    const double aspect = fy() / fx();
+    const Eigen::Vector2d c = grid.pixel(Eigen::Vector2d(io.x0, io.y0)) - Eigen::Vector2d(o, o);
+    const std::size_t k = single_focal() ? 1 : 2;  // where cx is
+    m.params[0] = io.f / grid.pixel_size;
+    if (!single_focal()) m.params[1] = m.params[0] * aspect;
+    m.params[k] = c(0);
+    m.params[k + 1] = c(1);
+    return m;
   }
 
   /// The photo coordinates [mm] of a pixel (u, v) of this model's convention on `grid`.

@@ -1,8 +1,8 @@
 #pragma once
 /// \file conventions.hpp
-/// The exterior orientation in other conventions: the unit quaternion of M, OpenCV's rvec/tvec
-/// and heading/pitch/roll; each with its covariance carried over from that of X0 Y0 Z0 ω φ κ by the
-/// Jacobian of the conversion, Σ_y = J·Σ·Jᵀ.
+/// The exterior orientation in other conventions: the unit quaternion of M, OpenCV's rvec/tvec,
+/// COLMAP's qvec/tvec and heading/pitch/roll; each with its covariance carried over from that of X0
+/// Y0 Z0 ω φ κ by the Jacobian of the conversion, Σ_y = J·Σ·Jᵀ.
 ///
 /// Conventions (rotation.hpp): M = R(κ)R(φ)R(ω) rotates object (ground) vectors into
 /// the image frame, whose z axis points from the image towards the projection centre (a point in
@@ -77,21 +77,56 @@ OpenCvPose<Scalar> to_opencv(const ExteriorOrientation<Scalar>& eo) {
   return p;
 }
 
-/// The exterior orientation of OpenCV's rvec and tvec (angles wrapped as angles_from_rotation()
-/// gives them: φ ∈ [−π/2, π/2]).
+/// The exterior orientation of a world → camera rotation R_cv of computer vision and its tvec
+/// (X_cam = R_cv·X + tvec): C = −R_cvᵀ·tvec, M = diag(1, −1, −1)·R_cv, the angles as
+/// angles_from_rotation() gives them (φ ∈ [−π/2, π/2]).
 template <typename Scalar>
-ExteriorOrientation<Scalar> from_opencv_pose(const OpenCvPose<Scalar>& p) {
-  using std::sqrt;
-  const Scalar theta = p.rvec.norm();
-  Matrix3<Scalar> R = theta > Scalar(0)
-                          ? Eigen::AngleAxis<Scalar>(theta, p.rvec / theta).toRotationMatrix()
-                          : Matrix3<Scalar>::Identity();
+ExteriorOrientation<Scalar> from_camera_rotation(Matrix3<Scalar> R, const Vector3<Scalar>& tvec) {
   ExteriorOrientation<Scalar> eo;
-  eo.position = -R.transpose() * p.tvec;
-  R.row(1) = -R.row(1);  // M = diag(1, −1, −1)·R_cv
+  eo.position = -R.transpose() * tvec;
+  R.row(1) = -R.row(1);
   R.row(2) = -R.row(2);
   angles_from_rotation(R, eo.omega, eo.phi, eo.kappa);
   return eo;
+}
+
+/// The exterior orientation of OpenCV's rvec and tvec (from_camera_rotation()).
+template <typename Scalar>
+ExteriorOrientation<Scalar> from_opencv_pose(const OpenCvPose<Scalar>& p) {
+  const Scalar theta = p.rvec.norm();
+  return from_camera_rotation<Scalar>(
+      theta > Scalar(0)
+          ? Matrix3<Scalar>(Eigen::AngleAxis<Scalar>(theta, p.rvec / theta).toRotationMatrix())
+          : Matrix3<Scalar>::Identity(),
+      p.tvec);
+}
+
+/// COLMAP's pose of an image (its cam_from_world): qvec the unit quaternion (w, x, y, z) of
+/// R_cv = diag(1, −1, −1)·M (world → camera frame of computer vision, x right, y down, z
+/// forward), w ≥ 0, and tvec = −R_cv·C [ground units]: X_cam = R_cv·X + tvec, as OpenCV's.
+template <typename Scalar>
+struct ColmapPose {
+  Eigen::Quaternion<Scalar> qvec = Eigen::Quaternion<Scalar>::Identity();
+  Vector3<Scalar> tvec = Vector3<Scalar>::Zero();
+};
+
+/// The exterior orientation as COLMAP's qvec and tvec.
+template <typename Scalar>
+ColmapPose<Scalar> to_colmap(const ExteriorOrientation<Scalar>& eo) {
+  const Matrix3<Scalar> R = opencv_rotation(eo);
+  ColmapPose<Scalar> p;
+  p.qvec = Eigen::Quaternion<Scalar>(R);
+  p.qvec.normalize();
+  if (p.qvec.w() < Scalar(0)) p.qvec.coeffs() = -p.qvec.coeffs();
+  p.tvec = -R * eo.position;
+  return p;
+}
+
+/// The exterior orientation of COLMAP's qvec (normalised here) and tvec
+/// (from_camera_rotation()).
+template <typename Scalar>
+ExteriorOrientation<Scalar> from_colmap_pose(const ColmapPose<Scalar>& p) {
+  return from_camera_rotation<Scalar>(p.qvec.normalized().toRotationMatrix(), p.tvec);
 }
 
 /// Heading ψ, pitch θ, roll ρ [rad] of the camera (see the file comment).
@@ -172,6 +207,21 @@ Eigen::Matrix<Scalar, 4, 4> quaternion_covariance(const ExteriorOrientation<Scal
     Eigen::Quaternion<Scalar> q = quaternion_of(e);
     if (q.coeffs().dot(q0.coeffs()) < Scalar(0)) q.coeffs() = -q.coeffs();  // the same branch
     return Eigen::Matrix<Scalar, 4, 1>(q.w(), q.x(), q.y(), q.z());
+  });
+}
+
+/// The covariance of COLMAP's (qvec w x y z [1], tvec [ground units]) from that of the
+/// orientation (m, rad); the quaternion's differences taken on the branch of the estimate.
+template <typename Scalar>
+Eigen::Matrix<Scalar, 7, 7> colmap_covariance(const ExteriorOrientation<Scalar>& eo,
+                                              const Matrix6<Scalar>& covariance) {
+  const ColmapPose<Scalar> p0 = to_colmap(eo);
+  return propagate<7>(eo, covariance, [&](const ExteriorOrientation<Scalar>& e) {
+    ColmapPose<Scalar> p = to_colmap(e);
+    if (p.qvec.coeffs().dot(p0.qvec.coeffs()) < Scalar(0)) p.qvec.coeffs() = -p.qvec.coeffs();
+    Eigen::Matrix<Scalar, 7, 1> y;
+    y << p.qvec.w(), p.qvec.x(), p.qvec.y(), p.qvec.z(), p.tvec;
+    return y;
   });
 }
 

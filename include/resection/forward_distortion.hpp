@@ -90,7 +90,10 @@ struct ForwardDistortion {
 
   /// Solves apply(ab) = distorted for the ideal normalised point ab (Newton from ab =
   /// distorted; at most max_iterations steps, stopping when a step is below 1e-14·(1 + |ab|)).
-  /// False when it does not converge (the model folds over there) or ab is not finite.
+  /// False when it does not converge, when ab is not finite, or when the root lies beyond a
+  /// fold of the model: where the symmetric part of J = ∂(a', b')/∂(a, b) is not positive
+  /// definite (for a radial model its eigenvalues are R and d(rR)/dr: one of them ≤ 0 means a
+  /// ray imaged inside out, or from the other side of the axis, which no lens does).
   bool remove(const Eigen::Matrix<Scalar, 2, 1>& distorted, Eigen::Matrix<Scalar, 2, 1>& ab,
               int max_iterations = 50) const {
     using std::abs;
@@ -103,8 +106,11 @@ struct ForwardDistortion {
       const Eigen::Matrix<Scalar, 2, 1> step((J(1, 1) * e(0) - J(0, 1) * e(1)) / det,
                                              (J(0, 0) * e(1) - J(1, 0) * e(0)) / det);
       ab -= step;
-      if (abs(step(0)) + abs(step(1)) <= Scalar(1e-14) * (Scalar(1) + abs(ab(0)) + abs(ab(1))))
-        return ab.allFinite();
+      if (abs(step(0)) + abs(step(1)) <= Scalar(1e-14) * (Scalar(1) + abs(ab(0)) + abs(ab(1)))) {
+        apply(ab, &J);
+        const Scalar s01 = (J(0, 1) + J(1, 0)) / Scalar(2);
+        return ab.allFinite() && J(0, 0) > Scalar(0) && J(0, 0) * J(1, 1) - s01 * s01 > Scalar(0);
+      }
     }
     return false;
   }

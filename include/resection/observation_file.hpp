@@ -4,6 +4,7 @@
 /// approximation, the pixel grid, the uses of the rows), the images of a file of several, and
 /// the error that stopped the reading, naming the file and the line.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,9 @@ struct ObservationFile {
   /// From `camera`: the camera model of computer vision that problem.interior holds (with the
   /// grid of `image`); the rows were pixels of its convention.
   std::optional<CameraModel> camera;
+  /// The image's id in the COLMAP model it came from (colmap.hpp: colmap_images()); empty for
+  /// an observation file.
+  std::optional<std::uint32_t> colmap_image_id;
   /// The rows with `use off`: read, checked, not used.
   std::vector<ControlPoint<double>> off_points;
   /// The `use` of every point row, in file order.

@@ -9,6 +9,8 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <resection/colmap.hpp>
 #include <resection/io.hpp>
 #include <resection/resection.hpp>
 #include <string>
@@ -47,9 +49,34 @@ struct Inputs {
   std::vector<resection::ImagesResult> reads;
   std::vector<Job> jobs;
   bool blocks = false;  ///< some file holds `photo` blocks
+  /// --colmap: the model read (its images are the jobs, in its order).
+  std::optional<resection::ColmapModel> colmap;
   /// One image of a file without `photo` blocks: its report is not wrapped as one of many.
   bool single() const { return jobs.size() == 1 && !blocks; }
 };
+
+/// One job per image of `r` (its data, or the error of its block), from `name`; each named by its
+/// `photo` line, or (`all_named`: the photos of a COLMAP model) all by their names.
+inline void add_image_jobs(const resection::ImagesResult& r, const std::string& name,
+                           bool all_named, Inputs& in) {
+  for (const auto& img : r.images) {
+    Job j;
+    j.file = name;
+    j.image = all_named ? displayable(img.name) : img.line > 0 ? img.name : std::string();
+    j.line = img.line;
+    in.blocks = in.blocks || all_named || img.line > 0;
+    if (img.read.ok()) {
+      j.data = &img.read.data;
+    } else {
+      j.error = img.read.error;
+      j.error.file = name;
+      // a COLMAP image's name in its message, as any name: no control byte reaches a terminal
+      if (all_named) j.error.message = displayable(j.error.message);
+      j.exit = kExitBadInput;
+    }
+    in.jobs.push_back(std::move(j));
+  }
+}
 
 /// Reads every file; each yields its images (one for a file without `photo` lines), or one job
 /// with the error when it cannot be read. `in` must not move while its jobs are in use.
@@ -71,22 +98,32 @@ inline void read_inputs(const std::vector<std::string>& files, Inputs& in) {
       in.jobs.push_back(std::move(j));
       continue;
     }
-    for (const auto& img : r.images) {
-      Job j;
-      j.file = name;
-      j.image = img.line > 0 ? img.name : std::string();
-      j.line = img.line;
-      in.blocks = in.blocks || img.line > 0;
-      if (img.read.ok()) {
-        j.data = &img.read.data;
-      } else {
-        j.error = img.read.error;
-        j.error.file = name;
-        j.exit = kExitBadInput;
-      }
-      in.jobs.push_back(std::move(j));
-    }
+    add_image_jobs(r, name, false, in);
   }
+}
+
+/// --colmap DIR: the model's registered images as the jobs (colmap_images(): each a problem, or
+/// the error that keeps it from being solved), or one job with the error that keeps the model
+/// from being read.
+inline void read_colmap_input(const Settings& s, Inputs& in) {
+  const std::string name = displayable(s.colmap_dir);
+  resection::ColmapRead read = resection::read_colmap(s.colmap_dir);
+  if (read.ok() && read.model.images.empty())  // nothing to resect is no success
+    read.error = resection::ReadError{resection::ReadError::Kind::parse, name, 0,
+                                      "the model has no registered images"};
+  if (!read.ok()) {
+    Job j;
+    j.file = name;
+    j.error = read.error;
+    j.exit = read.error.kind == resection::ReadError::Kind::io ? kExitIo : kExitBadInput;
+    in.jobs.push_back(std::move(j));
+    return;
+  }
+  resection::ColmapProblemOptions options;
+  options.sigma_px = s.colmap_sigma;
+  in.reads.push_back(resection::colmap_images(read.model, options));
+  in.colmap = std::move(read.model);
+  add_image_jobs(in.reads.back(), name, true, in);
 }
 
 /// A plan (ObservationFile::planned) has no measurements to adjust: outside `resect simulate`

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "colmap_pose.hpp"
 #include "outcome.hpp"
 
 namespace resect {
@@ -79,10 +80,46 @@ inline nlohmann::ordered_json rotation_json(const resection::Report<double>& r) 
       "degrees; R_nb = P*M^T*P = Rz(heading)*Ry(pitch)*Rx(roll), body frame x forward = image +y, "
       "y right = image +x, z down = viewing direction; navigation frame north-east-down with the "
       "ground frame taken as east-north-up; P = [[0,1,0],[1,0,0],[0,0,-1]]; covariances in rad^2";
+  const auto cm = resection::to_colmap(e);
+  json colmap = {{"qvec", {cm.qvec.w(), cm.qvec.x(), cm.qvec.y(), cm.qvec.z()}},
+                 {"tvec", {cm.tvec(0), cm.tvec(1), cm.tvec(2)}},
+                 {"order", "qw qx qy qz tx ty tz"}};
+  colmap["covariance"] =
+      post ? rows_json(resection::colmap_covariance(e, p.covariance)) : json(nullptr);
+  colmap["covariance_apriori"] = rows_json(resection::colmap_covariance(e, p.covariance_apriori));
   return json{{"M", rows_json(resection::rotation_matrix(e.omega, e.phi, e.kappa))},
               {"quaternion", quat},
               {"opencv", opencv},
+              {"colmap", colmap},
               {"heading_pitch_roll", hpr}};
+}
+
+/// The image of a COLMAP model (--colmap): its id, the pose the model stored (qvec, tvec) and
+/// how far the adjustment moved it (colmap_pose.hpp); null for an observation file.
+inline nlohmann::ordered_json colmap_image_json(const resection::ObservationFile& data,
+                                                const resection::Report<double>& r) {
+  using json = nlohmann::ordered_json;
+  if (!data.colmap_image_id || !data.approximation) return json(nullptr);
+  const auto s = resection::to_colmap(*data.approximation);
+  const StoredDifference d = difference_from_stored(data, r);
+  return json{{"image_id", *data.colmap_image_id},
+              {"stored",
+               {{"qvec", {s.qvec.w(), s.qvec.x(), s.qvec.y(), s.qvec.z()}},
+                {"tvec", {s.tvec(0), s.tvec(1), s.tvec(2)}}}},
+              {"difference", d.known() ? json{{"position", d.position},
+                                              {"rotation", resection::rad_to_deg(d.rotation)}}
+                                       : json(nullptr)}};
+}
+
+/// A camera model as OpenCV takes it (camera_models.hpp: OpenCvIntrinsics): K, and distCoeffs
+/// (or the fisheye module's D); null when OpenCV has no such model.
+inline nlohmann::ordered_json opencv_camera_json(const resection::CameraModel& cam) {
+  using json = nlohmann::ordered_json;
+  const auto o = cam.opencv();
+  if (!o.ok) return json(nullptr);
+  return json{{"K", rows_json(o.K)},
+              {o.fisheye ? "D" : "dist", o.dist},
+              {"function", o.fisheye ? "cv::fisheye::projectPoints" : "cv::projectPoints"}};
 }
 
 /// The version of the JSON report's layout (docs/cli.md): raised whenever a key changes its
@@ -131,6 +168,7 @@ inline void add_run_json(nlohmann::ordered_json& j, const std::string& name,
   using json = nlohmann::ordered_json;
   const auto& pb = data.problem;
   j["units"] = units_json();
+  if (data.colmap_image_id) j["units"]["ground"] = "the COLMAP model's units (m in the text)";
   j["status"] = resection::to_string(r.status);
   j["message"] = r.message;
   j["usable"] = r.usable();
@@ -155,7 +193,8 @@ inline void add_run_json(nlohmann::ordered_json& j, const std::string& name,
                          {"pixel_centre_of_top_left",
                           data.camera->info->convention == resection::PixelConvention::colmap
                               ? json::array({0.5, 0.5})
-                              : json::array({0.0, 0.0})}}
+                              : json::array({0.0, 0.0})},
+                         {"opencv", opencv_camera_json(*data.camera)}}
                   : json(nullptr);
   j["relative_precision"] = r.relative_precision;
   j["approximation"] =
@@ -631,6 +670,10 @@ inline void add_interior_json(nlohmann::ordered_json& j, const resection::Observ
                      {"alpha", t.alpha},
                      {"significant", t.significant}});
   j["interior_tests"] = tests;
+  // the adjusted interior orientation as the file's camera model (px): fx fy cx cy adjusted
+  j["camera_adjusted"] = data.camera && data.pixels && r.has_estimate()
+                             ? json(data.camera->with_interior(r.interior, *data.pixels).params)
+                             : json(nullptr);
   const auto c = r.has_estimate() ? corner_distortion(data, r.interior) : std::nullopt;
   j["distortion_at_corner"] =
       c ? json{{"at", c->at_corner ? "image_corner" : "farthest_point"},
@@ -650,6 +693,7 @@ inline nlohmann::ordered_json json_report(const std::string& name, nlohmann::ord
   const auto& r = out.screening.report;
   add_run_json(j, name, data, r);
   add_estimate_json(j, data.problem, r);
+  j["colmap"] = colmap_image_json(data, r);
   add_interior_json(j, data, r, out.screening.quality);
   j["check_points"] = check_points_json(data, r);
   add_priors_json(j, data.problem, r, out.screening.quality);

@@ -21,7 +21,7 @@ inline const char* const kPortuguese[][2] = {
     {"  camera model                  %s %s (COLMAP's pixels: the centre of the top-left pixel "
      "at (0.5, 0.5))\n",
      "  modelo de câmera              %s %s (pixels do COLMAP: o centro do pixel superior "
-     "esquerdo em (0,5, 0,5))\n"},
+     "esquerdo em (0,5; 0,5))\n"},
     {"  camera model                  %s %s (OpenCV's pixels: the centre of the top-left pixel "
      "at (0, 0))\n",
      "  modelo de câmera              %s %s (pixels do OpenCV: o centro do pixel superior "
@@ -201,6 +201,27 @@ inline const char* const kPortuguese[][2] = {
      "largest test statistic of a photo coordinate; check RMS x, y [mm])\n",
      "  (σ̂0: desvio-padrão a posteriori da unidade de peso; X0 Y0 Z0 [m]; ω φ κ [%s]; max |w|: a\n "
      " maior estatística de teste de uma fotocoordenada; EMQ verif. x, y [mm])\n"},
+    {"\n==== Summary: %zu photos of the COLMAP model, %d usable ====\n",
+     "\n==== Resumo: %zu fotos do modelo do COLMAP, %d utilizáveis ====\n"},
+    {"  (matches: used/read; flagged: beyond the critical value or removed; σ̂0: a-posteriori std "
+     "dev\n  of unit weight; ΔC: distance of the projection centre from the stored one [model "
+     "units];\n  Δrot: angle of the rotation from the stored one [%s])\n",
+     "  (corresp.: usadas/lidas; marcadas: além do valor crítico ou removidas; σ̂0: desvio-padrão "
+     "a\n  posteriori da unidade de peso; ΔC: distância do centro de projeção ao armazenado "
+     "[unidades do modelo];\n  Δrot: ângulo da rotação em relação à armazenada [%s])\n"},
+    {"photo", "foto"},
+    {"matches", "corresp."},
+    {"flagged", "marcadas"},
+    {"not solved", "não resolvida"},
+    {"\nCOLMAP pose of image %u (cam_from_world: X_cam = R(qvec)·X + tvec)\n",
+     "\nPose do COLMAP da imagem %u (cam_from_world: X_cam = R(qvec)·X + tvec)\n"},
+    {"  %s qvec = (%.9f, %.9f, %.9f, %.9f), tvec = (%.6f, %.6f, %.6f)\n",
+     "  %s qvec = (%.9f, %.9f, %.9f, %.9f), tvec = (%.6f, %.6f, %.6f)\n"},
+    {"adjusted", "ajustada"},
+    {"  as the camera model: %s%s [px]\n", "  como o modelo de câmera: %s%s [px]\n"},
+    {"stored  ", "armazen."},
+    {"  difference: projection centre %.6g (model units), rotation %s\n",
+     "  diferença: centro de projeção %.6g (unidades do modelo), rotação %s\n"},
     {"image", "imagem"},
     {"status", "estado"},
     {"check RMS", "EMQ verif."},

@@ -264,7 +264,8 @@ int write_steps_dir(const Job& job, const std::string& dir,
 /// The report of every image on stdout, its errors on stderr, then the summary table of
 /// several; the worst exit code. A single image whose input the solver refused: its error (and
 /// with --json its report, whose status says so), and *stop (no CSV and no plot are written).
-int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool single, bool* stop) {
+int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool single, bool colmap,
+                  bool* stop) {
   int worst = kExitOk;
   for (std::size_t k = 0; k < all.size(); ++k) {
     const Job& job = all[k];
@@ -298,7 +299,8 @@ int write_reports(const std::vector<Job>& all, const resect::Settings& s, bool s
       std::cerr << "resect: " << job.label() << ": " << resection::to_string(report.status) << ": "
                 << message << "\n";
   }
-  if (!single && !s.json) resect::print_summary(std::cout, all);
+  if (!single && !s.json)
+    colmap ? resect::print_colmap_summary(std::cout, all) : resect::print_summary(std::cout, all);
   return worst;
 }
 
@@ -327,10 +329,57 @@ int write_csv(const std::vector<Job>& all, const std::string& file) {
   return kExitIo;
 }
 
+/// --export-colmap: the model read with the adjusted pose of every usable photo (the others keep
+/// the stored one, and a note says how many), written in the format read; kExitIo when it
+/// cannot be written.
+int export_colmap(const resection::ColmapModel& model, const std::vector<Job>& jobs,
+                  const std::string& dir) {
+  resection::ColmapModel out = model;
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < jobs.size() && k < out.images.size(); ++k) {
+    const Job& job = jobs[k];
+    if (job.data == nullptr || !job.out().screening.report.usable()) {
+      ++kept;
+      continue;
+    }
+    const auto pose = resection::to_colmap(job.out().screening.report.estimate);
+    out.images[k].qvec << pose.qvec.w(), pose.qvec.x(), pose.qvec.y(), pose.qvec.z();
+    out.images[k].tvec = pose.tvec;
+  }
+  // A model of the other format there would be read instead of this one (COLMAP and resect
+  // read .bin before .txt): refused rather than left stale beside it.
+  for (const char* name : {"cameras", "images", "points3D"}) {
+    const auto other =
+        std::filesystem::path(dir) / (std::string(name) + (out.binary ? ".txt" : ".bin"));
+    std::error_code exists;
+    if (std::filesystem::exists(other, exists)) {
+      std::cerr << "resect: --export-colmap: " << other.string()
+                << " is there: a model of the other format would be read instead of the one "
+                   "written (.bin before .txt); remove it or choose another directory\n";
+      return kExitBadInput;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string failed = resection::write_colmap(out, dir);
+  if (!failed.empty()) {
+    std::cerr << "resect: --export-colmap: " << failed
+              << (ec ? " (" + ec.message() + ")" : std::string()) << "\n";
+    return kExitIo;
+  }
+  if (kept > 0)
+    std::cerr << "resect: --export-colmap: " << kept << " of " << jobs.size()
+              << " photos are not usable and keep the stored pose\n";
+  return kExitOk;
+}
+
 /// Reads, solves and reports; the exit code.
 int run(resect::Settings& s) {
   resect::Inputs in;
-  resect::read_inputs(s.files, in);
+  if (!s.colmap_dir.empty())
+    resect::read_colmap_input(s, in);
+  else
+    resect::read_inputs(s.files, in);
   if (s.simulate->parsed()) return run_simulation(in.jobs, s);
   if (s.check_only) return run_check(in.jobs);
   resect::refuse_plans(in.jobs);
@@ -341,7 +390,7 @@ int run(resect::Settings& s) {
       return kExitBadInput;
     }
   bool stop = false;
-  int worst = write_reports(in.jobs, s, in.single(), &stop);
+  int worst = write_reports(in.jobs, s, in.single(), bool(in.colmap), &stop);
   // Nothing read, nothing to tabulate or draw: no header-only CSV over a good one.
   const bool none_read = std::none_of(in.jobs.begin(), in.jobs.end(),
                                       [](const Job& job) { return job.data != nullptr; });
@@ -350,6 +399,8 @@ int run(resect::Settings& s) {
   if (!s.csv_file.empty()) worst = std::max(worst, write_csv(in.jobs, s.csv_file));
   if (!s.steps_dir.empty())
     worst = std::max(worst, write_steps_dir(in.jobs.front(), s.steps_dir, s.options));
+  if (!s.export_colmap.empty() && in.colmap)
+    worst = std::max(worst, export_colmap(*in.colmap, in.jobs, s.export_colmap));
   return worst;
 }
 
@@ -384,12 +435,39 @@ bool same_file(const std::string& a, const std::string& b) {
   return a == b || (!ea && !eb && pa == pb) || (ia && ia == file_id(b));
 }
 
+/// --colmap and --export-colmap against the other outputs: the export directory that is the
+/// model's, --csv or --plot naming a file of the model read or of the export, or the export
+/// directory itself (each would overwrite the other). The message, or empty.
+std::string colmap_clash(const resect::Settings& s) {
+  namespace fs = std::filesystem;
+  if (s.colmap_dir.empty()) return {};
+  if (!s.export_colmap.empty() && same_file(s.export_colmap, s.colmap_dir))
+    return "--export-colmap " + s.export_colmap +
+           ": is the directory of the model read (--colmap); it would be overwritten";
+  const char* names[] = {"cameras.txt", "images.txt", "points3D.txt",
+                         "cameras.bin", "images.bin", "points3D.bin"};
+  for (const auto* out : {&s.csv_file, &s.plot_file}) {
+    if (out->empty()) continue;
+    const char* option = out == &s.csv_file ? "--csv " : "--plot ";
+    if (!s.export_colmap.empty() && same_file(*out, s.export_colmap))
+      return option + *out + ": is the directory of --export-colmap";
+    for (const char* name : names) {
+      if (same_file(*out, (fs::path(s.colmap_dir) / name).string()))
+        return option + *out + ": is a file of the COLMAP model read; it would be overwritten";
+      if (!s.export_colmap.empty() && same_file(*out, (fs::path(s.export_colmap) / name).string()))
+        return option + *out + ": is a file --export-colmap writes";
+    }
+  }
+  return {};
+}
+
 /// The settings' output files that are also input files: refused before anything is written
 /// (--csv or --plot given the observation file, also behind `-`, would overwrite it; the two
 /// given one file would overwrite each other). The message, or empty.
 std::string output_over_input(const resect::Settings& s) {
   if (!s.csv_file.empty() && !s.plot_file.empty() && same_file(s.csv_file, s.plot_file))
     return "--csv and --plot name the same file " + s.csv_file;
+  if (const std::string e = colmap_clash(s); !e.empty()) return e;
   for (const auto* out : {&s.csv_file, &s.plot_file})
     if (!out->empty() && !s.steps_dir.empty() && same_file(*out, s.steps_dir))
       return "--steps-dir " + s.steps_dir + " is the file of " +
@@ -428,8 +506,18 @@ int main(int argc, char** argv) {
       return checked_output(kExitBadInput);
     }
     s.files = {s.sim_file};
-  } else if (s.files.empty()) {
-    std::cerr << "resect: FILE is required\nRun with --help for more information.\n";
+    if (!s.colmap_dir.empty()) {
+      std::cerr << "resect: simulate takes FILE, not --colmap\n";
+      return checked_output(kExitBadInput);
+    }
+  } else if (!s.colmap_dir.empty() && !s.files.empty()) {
+    std::cerr << "resect: --colmap reads the photos of a COLMAP model instead of FILE: give one "
+                 "or the other, not also "
+              << s.files.front() << "\n";
+    return checked_output(kExitBadInput);
+  } else if (s.files.empty() && s.colmap_dir.empty()) {
+    std::cerr << "resect: FILE (or --colmap DIR) is required\nRun with --help for more "
+                 "information.\n";
     return kExitBadInput;
   }
   const std::string clash = output_over_input(s);

@@ -88,7 +88,9 @@ struct CornerDistortion {
 /// CornerDistortion of `io` over the image of `data`; nothing when `io` has no distortion.
 inline std::optional<CornerDistortion> corner_distortion(
     const resection::ObservationFile& data, const resection::InteriorOrientation<double>& io) {
-  if (!io.distorted()) return std::nullopt;
+  const auto& fd = io.forward_distortion;
+  // a fisheye's r = f·θ is a projection of its own, not a distortion of the pin-hole
+  if (!io.distorted() || (fd.enabled && fd.fisheye)) return std::nullopt;
   const Eigen::Vector2d pp(io.x0, io.y0);
   std::vector<Eigen::Vector2d> where;
   if (data.pixels) {
@@ -104,7 +106,9 @@ inline std::optional<CornerDistortion> corner_distortion(
     const Eigen::Vector2d u = x - pp;
     // |ideal − observed|: Δ(u) of the photogrammetric correction, or what a camera model's
     // forward distortion moved (NaN where it cannot be inverted: left out)
-    const double m = (resection::undistort(io, x) - u).norm();
+    Eigen::Vector2d ideal = resection::undistort(io, x);
+    if (fd.enabled) ideal.y() *= fd.aspect;  // the pin-hole of fx and fy: fy/fx is no distortion
+    const double m = (ideal - u).norm();
     // the corner where |Δ| is largest; without `image` the farthest point
     if (data.pixels ? m > c.magnitude : u.norm() > c.radius) c.radius = u.norm(), c.magnitude = m;
   }

@@ -30,6 +30,9 @@ struct Settings {
   std::string robust;              ///< robust weight function (huber, danish); empty: none
   bool steps = false;              ///< --steps: the parametric method step by step (text)
   std::string steps_dir;           ///< --steps-dir: its matrices as CSV there; empty: none
+  std::string colmap_dir;          ///< --colmap: a COLMAP model's directory; empty: none
+  double colmap_sigma = 1.0;       ///< --colmap-sigma: σ of its 2D points [px]
+  std::string export_colmap;       ///< --export-colmap: the adjusted model's directory
   resection::Options<double> options;
   double tol_angle_deg = resection::rad_to_deg(options.angle_tolerance);  ///< [degrees]
   resection::QualityOptions<double> quality;
@@ -115,6 +118,8 @@ inline void describe(CLI::App& app) {
       "  resect --angles gon FILE            angles in gon (also rad, dms; JSON stays degrees)\n"
       "  resect --lang pt --decimal-comma FILE  relatório em português, vírgula decimal\n"
       "  resect simulate --runs 10000 FILE   how precise will it be? Monte-Carlo of its setup\n"
+      "  resect --colmap sparse/0 -j 0       every photo of a COLMAP model, then a summary\n"
+      "  resect --colmap sparse/0 --export-colmap out   ... and the model with the adjusted poses\n"
       "Exit codes: 0 converged, 1 not converged or unusable, 2 bad input or usage,\n"
       "3 a file cannot be read, or the report cannot be written.");
 }
@@ -263,6 +268,32 @@ inline void add_steps_options(CLI::App& app, Settings& s) {
       ->excludes("--robust");
 }
 
+/// COLMAP models: --colmap, --colmap-sigma, --export-colmap.
+inline void add_colmap_options(CLI::App& app, Settings& s) {
+  auto* colmap =
+      app.add_option("--colmap", s.colmap_dir,
+                     "resect every registered photo of the COLMAP sparse model in this directory "
+                     "(cameras, images and points3D, .bin or .txt) from its 2D-3D matches, "
+                     "instead of FILE");
+  app.add_option("--colmap-sigma", s.colmap_sigma,
+                 "with --colmap: the a-priori standard deviation of its 2D points [px]")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double v = 0;
+            if (CLI::detail::lexical_cast(text, v) && v >= 1e-9 && v <= 1e9) return {};
+            return "a standard deviation within [1e-9, 1e9] px is required, not " + text;
+          },
+          "", "PX"))
+      ->needs(colmap);
+  app.add_option("--export-colmap", s.export_colmap,
+                 "with --colmap: write the model into this directory (created) with the "
+                 "adjusted poses of the usable photos, in the format read; cameras and points "
+                 "unchanged")
+      ->check(output_file())
+      ->needs(colmap);
+}
+
 /// Every option of resect, in the order of the help text.
 inline void add_options(CLI::App& app, Settings& s) {
   describe(app);
@@ -277,6 +308,7 @@ inline void add_options(CLI::App& app, Settings& s) {
   add_solver_options(app, s);
   add_quality_options(app, s);
   add_steps_options(app, s);
+  add_colmap_options(app, s);
   app.set_version_flag("--version", "resect " RESECTION_VERSION_STRING);
 }
 

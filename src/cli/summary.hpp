@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "colmap_pose.hpp"
 #include "jobs.hpp"
 #include "lang_pt.hpp"
 
@@ -58,6 +59,46 @@ inline void print_summary(std::ostream& os, const std::vector<Job>& all) {
      << pad_left("φ", std::size_t(aw + 1)) << pad_left("κ", std::size_t(aw + 1))
      << fmt(" %7s %15s\n", "max|w|", tr("check RMS"));
   for (const Job& j : all) print_summary_row(os, j, width, aw);
+}
+
+/// One photo's row of a COLMAP model: status, the matches used of those read, the points flagged
+/// (beyond the critical value) and removed, σ̂0, and how far the pose moved from the stored one.
+inline void print_colmap_summary_row(std::ostream& os, const Job& j, std::size_t width) {
+  const std::string name = pad_right(j.image, width);
+  if (j.data == nullptr) {
+    os << "  " << name << " " << pad_right(tr("not solved"), 24) << "  " << j.error.message << "\n";
+    return;
+  }
+  const auto& sc = j.out().screening;
+  const auto& r = sc.report;
+  const std::size_t n = j.data->problem.points.size(), removed = sc.rejected.size();
+  const std::size_t flagged = (sc.quality.computed ? sc.quality.num_flagged : 0) + removed;
+  const double s0 =
+      r.precision.redundancy > 0 ? std::sqrt(r.precision.sigma0_squared) : std::nan("");
+  const StoredDifference d = difference_from_stored(*j.data, r);
+  os << "  " << name << " " << pad_right(tr(resection::to_string(r.status)), 24)
+     << fmt(" %13s %7zu %8s", fmt("%zu/%zu", n - removed, n).c_str(), flagged,
+            std::isfinite(s0) ? fmt("%.4f", s0).c_str() : "-");
+  if (d.known()) os << fmt(" %12.6g ", d.position) << angle_field(d.rotation, 12, 6);
+  os << "\n";
+}
+
+/// The table of the photos of a COLMAP model (--colmap), one row each in the model's order.
+inline void print_colmap_summary(std::ostream& os, const std::vector<Job>& all) {
+  int usable = 0;
+  for (const Job& j : all) usable += j.exit == kExitOk ? 1 : 0;
+  os << fmt(tr("\n==== Summary: %zu photos of the COLMAP model, %d usable ====\n"), all.size(),
+            usable);
+  os << fmt(tr("  (matches: used/read; flagged: beyond the critical value or removed; σ̂0: "
+               "a-posteriori std dev\n  of unit weight; ΔC: distance of the projection centre "
+               "from the stored one [model units];\n  Δrot: angle of the rotation from the "
+               "stored one [%s])\n"),
+            angle_unit());
+  std::size_t width = 5;
+  for (const Job& j : all) width = std::max(width, j.image.size());
+  os << "  " << pad_right(tr("photo"), width) << " " << pad_right(tr("status"), 24)
+     << fmt(" %13s %7s %8s %12s %12s\n", tr("matches"), tr("flagged"), "σ̂0", "ΔC", "Δrot");
+  for (const Job& j : all) print_colmap_summary_row(os, j, width);
 }
 
 }  // namespace resect

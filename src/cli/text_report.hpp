@@ -10,6 +10,7 @@
 #include <resection/resection.hpp>
 #include <string>
 
+#include "colmap_pose.hpp"
 #include "lang_pt.hpp"
 #include "lang_pt_messages.hpp"
 #include "outcome.hpp"
@@ -111,6 +112,12 @@ inline void print_interior(std::ostream& os, const resection::ObservationFile& d
         os << fmt(tr("  given %-10.6g t = %8.2f  %s"), t.given, t.statistic,
                   t.significant ? tr("significant") : tr("not significant (could be held at p₀)"));
     os << "\n";
+  }
+  if (data.camera && data.pixels) {  // the same in the camera model's own parameters
+    const auto m = data.camera->with_interior(r.interior, *data.pixels);
+    std::string params;
+    for (const double x : m.params) params += fmt(" %.10g", x);
+    os << fmt(tr("  as the camera model: %s%s [px]\n"), m.info->name, params.c_str());
   }
   print_corner_distortion(os, data, r);
   const int u = r.precision.redundancy > 0 ? int(r.parameter_index.size()) : 0;
@@ -612,7 +619,9 @@ inline void print_orientation(std::ostream& os, const resection::ObservationFile
               angle_text(alt.eop.omega, 7).c_str(), angle_text(alt.eop.phi, 7).c_str(),
               angle_text(alt.eop.kappa, 7).c_str(), alt.vtpv);
   }
-  print_heading_pitch_roll(os, r);
+  // heading, pitch and roll take the ground frame as east-north-up, which COLMAP's is not
+  if (!data.colmap_image_id) print_heading_pitch_roll(os, r);
+  print_colmap_pose(os, data, r);
 }
 
 /// Variance factor, standard deviations a posteriori and a priori, correlation matrix.

@@ -1,5 +1,6 @@
-// The precompiled library (RESECTION_PRECOMPILED): the observation-file reader and P3P (the
-// library's non-template functions).
+// The precompiled library (RESECTION_PRECOMPILED): the observation-file reader, COLMAP's
+// models and P3P (the library's non-template functions).
+#include <resection/impl/colmap_inl.hpp>
 #include <resection/impl/io_inl.hpp>
 #include <resection/impl/p3p_inl.hpp>
 

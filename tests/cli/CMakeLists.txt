@@ -361,7 +361,7 @@ resection_cli_test(simulate_unusable EXIT 1 ARGS simulate "${_data}/collinear.tx
   STDERR "not usable \\(collinear_points.*simulate takes its orientation as the truth")
 resection_cli_test(simulate_runs EXIT 2 ARGS simulate --runs 1 "${_data}/exercise.txt"
   STDERR "--runs")
-resection_cli_test(no_file EXIT 2 ARGS --json STDERR "FILE is required")
+resection_cli_test(no_file EXIT 2 ARGS --json STDERR "FILE \\(or --colmap DIR\\) is required")
 
 # Many images (issue 8): photo blocks, several files, -j, JSON Lines, a broken image among good
 # ones. The numbers are the exercise's (40-digit reference); `east` is the exercise moved 1000 m east
@@ -450,8 +450,42 @@ add_test(NAME "cli: man page covers --help and the file format"
     "-DMAN=${PROJECT_SOURCE_DIR}/src/cli/resect.1"
     "-DKEYWORDS=${PROJECT_SOURCE_DIR}/include/resection/io/keywords.hpp" -P "${CMAKE_CURRENT_SOURCE_DIR}/man_page.cmake")
 
+# COLMAP models (issue 25): data/colmap_model from tests/support/make_colmap_model.py (5 photos,
+# SIMPLE_RADIAL, 0.5 px noise; photo 2 sees a 3D point twice, photo 4 has a 25 px blunder on its
+# 7th match, photo 5 has 2 matches; the stored poses are the truth moved by up to 5 cm / 0.2°).
+resection_cli_test(colmap_text EXIT 2 ARGS --colmap "${_data}/colmap_model"
+  STDOUT "==== Image 1 of 5: [^\n]*colmap_model, photo IMG_0101\\.JPG ====.*camera model +SIMPLE_RADIAL 1500 1000\\.5 750\\.25 -0\\.07 .*COLMAP pose of image 1 \\(cam_from_world.*adjusted qvec = \\([-0-9.]+, [-0-9.]+, [-0-9.]+, [-0-9.]+\\), tvec = \\(-?0\\.00[0-9]+, -?0\\.00[0-9]+, 15\\.29[0-9]+\\)\n  stored +qvec.*difference: projection centre 0\\.0[0-9]+ \\(model units\\), rotation 0\\.[0-9]+°.*==== Summary: 5 photos of the COLMAP model, 4 usable ====.*\n  IMG_0102\\.JPG converged +81/81 +0 +0\\.[0-9]+ .*\n  IMG_0104\\.JPG converged +80/80 +1 +[0-9.]+ .*\n  IMG_0105\\.JPG not solved +image 5 \\(IMG_0105\\.JPG\\) of the images file: 2 2D points see a 3D point: at least 3 are needed"
+  STDERR "colmap_model: image 5 \\(IMG_0105\\.JPG\\) of the images file: 2 2D points see a 3D point")
+resection_cli_test(colmap_snooping EXIT 2 ARGS --snooping --colmap "${_data}/colmap_model"
+  STDOUT "\n  IMG_0104\\.JPG converged +79/80 +1 +0\\.[0-9]+ ")
+resection_cli_test(colmap_json EXIT 2 ARGS --json -j 2 --colmap "${_data}/colmap_model"
+  STDOUT "^{\"schema_version\":2,\"file\":\"[^\"]*colmap_model\",\"image\":\"IMG_0101\\.JPG\".*\"camera\":{\"model\":\"SIMPLE_RADIAL\",\"params\":\\[1500\\.0,1000\\.5,750\\.25,-0\\.07\\],\"pixel_centre_of_top_left\":\\[0\\.5,0\\.5\\],\"opencv\":{\"K\":\\[\\[1500\\.0,0\\.0,1000\\.0\\],\\[0\\.0,1500\\.0,749\\.75\\],.*\"dist\":\\[-0\\.07,0\\.0,0\\.0,0\\.0\\].*\"colmap\":{\"qvec\":\\[.*\"colmap\":{\"image_id\":1,\"stored\":{\"qvec\":.*\"difference\":{\"position\":0\\.0[0-9]+,\"rotation\":0\\.[0-9]+}.*\n{.*\"image\":\"IMG_0105\\.JPG\",\"status\":\"invalid_input\"")
+resection_cli_test(colmap_pt EXIT 2 ARGS --lang pt --colmap "${_data}/colmap_model" ENV RESECT_STRICT_LANG=1
+  STDOUT "Pose do COLMAP da imagem 1.*==== Resumo: 5 fotos do modelo do COLMAP, 4 utilizáveis ====")
+resection_cli_test(colmap_empty EXIT 2 ARGS --colmap "${CMAKE_CURRENT_SOURCE_DIR}/colmap_empty"
+  STDERR "colmap_empty: the model has no registered images")
+resection_cli_test(colmap_missing EXIT 3 ARGS --colmap "${CMAKE_CURRENT_BINARY_DIR}/no_such_model"
+  STDERR "no_such_model: is not a directory")
+resection_cli_test(colmap_and_file EXIT 2 ARGS --colmap "${_data}/colmap_model" "${_data}/exercise.txt"
+  STDERR "--colmap reads the photos of a COLMAP model instead of FILE")
+resection_cli_test(colmap_export_needs EXIT 2 ARGS --export-colmap out "${_data}/exercise.txt"
+  STDERR "--export-colmap requires --colmap")
+resection_cli_test(colmap_export_over EXIT 2 ARGS --colmap "${_data}/colmap_model" --export-colmap "${_data}/colmap_model"
+  STDERR "is the directory of the model read \\(--colmap\\); it would be overwritten")
+resection_cli_test(colmap_csv_over_model EXIT 2 ARGS --colmap "${_data}/colmap_model" --csv "${_data}/colmap_model/images.txt"
+  STDERR "--csv [^\n]*images\\.txt: is a file of the COLMAP model read; it would be overwritten")
+resection_cli_test(colmap_plot_in_export EXIT 2 ARGS --colmap "${_data}/colmap_model" --export-colmap "${CMAKE_CURRENT_BINARY_DIR}/colmap_out" --plot "${CMAKE_CURRENT_BINARY_DIR}/colmap_out/points3D.txt"
+  STDERR "--plot [^\n]*points3D\\.txt: is a file --export-colmap writes")
+resection_cli_test(colmap_sigma_zero EXIT 2 ARGS --colmap "${_data}/colmap_model" --colmap-sigma 0
+  STDERR "a standard deviation within \\[1e-9, 1e9\\] px is required, not 0")
+add_test(NAME "cli: colmap model written back and resected again"
+  COMMAND ${CMAKE_COMMAND} "-DRESECT=$<TARGET_FILE:resect>" "-DMODEL=${_data}/colmap_model"
+    "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/colmap_roundtrip"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/colmap_roundtrip.cmake")
+
 # The camera models against OpenCV itself (cv2.projectPoints, cv2.fisheye.projectPoints): a
-# noise-free image of each gives back its pose to 1e-9. Debian's python3 (where python3-opencv
+# noise-free image of each gives back its pose to 1e-9, and the K, dist, rvec, tvec of a COLMAP
+# photo's JSON project onto its adjusted observations. Debian's python3 (where python3-opencv
 # installs cv2) before any other; skipped (77) without the bindings.
 find_program(RESECTION_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(RESECTION_SYSTEM_PYTHON3 python3)

@@ -4,7 +4,9 @@ of 4, 5, 8 and 12 coefficients) and cv2.fisheye.projectPoints, written as observ
 `camera OPENCV_DISTCOEFFS` (OpenCV's pixels) and `camera OPENCV_FISHEYE` (COLMAP's pixels: OpenCV's
 plus 0.5), must give back the pose they were made from, compared as the camera centre and the
 rotation matrix M = diag(1, -1, -1) R_cv (the photogrammetric image frame is (x, -y, -z) of the
-camera frame of computer vision). Exit 77 (skipped) without OpenCV's Python bindings.
+camera frame of computer vision). And a photo of data/colmap_model resected: the K, dist, rvec
+and tvec of its JSON, given to cv2.projectPoints, must put every point on its adjusted
+observation. Exit 77 (skipped) without OpenCV's Python bindings.
 Usage: cv2_check.py RESECT WORK_DIR"""
 import json
 import math
@@ -81,4 +83,21 @@ X = world_points((Kf[0, 0], Kf[1, 1]))
 px, _ = cv2.fisheye.projectPoints(X.reshape(-1, 1, 3), rvec, tvec, Kf, D)
 line = "camera OPENCV_FISHEYE %.10g %.10g %.10g %.10g " % (Kf[0, 0], Kf[1, 1], Kf[0, 2] + 0.5, Kf[1, 2] + 0.5)
 ok &= check("fisheye_colmap_pixels", line + " ".join("%.10g" % d for d in D), px.reshape(-1, 2) + 0.5, X)
+
+# The other way: a photo of a COLMAP model (data/colmap_model), resected; its JSON's camera as
+# OpenCV takes it (input.camera.opencv: K, dist) with its rvec and tvec must project each
+# ground point where resect's adjusted observation is: col + vx_px (COLMAP's pixels) less 0.5.
+model = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "colmap_model")
+out = subprocess.run([resect, "--json", "--colmap", model], capture_output=True, text=True)
+first = json.loads(out.stdout.splitlines()[0])
+cam = first["input"]["camera"]["opencv"]
+cv = first["rotation"]["opencv"]
+pts = [p for p in first["points"] if p["used"]]
+X = np.array([[p["X"], p["Y"], p["Z"]] for p in pts])
+px, _ = cv2.projectPoints(X, np.array(cv["rvec"]), np.array(cv["tvec"]), np.array(cam["K"]),
+                          np.array(cam["dist"]))
+adjusted = np.array([[p["col"] + p["vx_px"] - 0.5, p["row"] + p["vy_px"] - 0.5] for p in pts])
+d = np.abs(px.reshape(-1, 2) - adjusted).max()
+print("%-22s |d| = %.2e px: %s" % ("colmap_model K dist", d, "ok" if d < 1e-6 else "DIFFERENT"))
+ok &= d < 1e-6
 sys.exit(0 if ok else 1)

@@ -114,6 +114,14 @@ case("camera_with_f.txt", text(insert(3, b"f 35", CAM_GOOD)), 3,
      "`f` beside `camera`: the camera model gives the principal distance")
 case("camera_with_radial.txt", text(insert(5, b"radial 1e-5", CAM_GOOD)), 5,
      "`radial` beside `camera`")
+case("camera_pp_outside.txt",
+     text(replace(2, b"camera OPENCV 5833 5840 30005 2000.5 -0.1 0.02 0 0", CAM_GOOD)), 2,
+     "the camera model's principal point \\(cx, cy\\) = \\(30005, 2000.5\\) px lies outside the "
+     "image of 6000 .+ 4000 px")
+case("camera_narrow_angle.txt",
+     text(replace(2, b"camera OPENCV 583300 584000 3000.5 2000.5 -0.1 0.02 0 0", CAM_GOOD)), 2,
+     "the camera model's fx = 583300 px on an image whose half diagonal is 3605.55 px gives a "
+     "half field of view of 0.354")
 case("camera_estimate_k1.txt", text(insert(5, b"estimate f K1", CAM_GOOD)), 5,
      "estimating K1 is the photogrammetric distortion, which a camera model of computer vision")
 # The exercise with its photo coordinates in hundredths of a mm (like pixels) and no `image`:

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <resection/camera_models.hpp>
+#include <resection/colmap.hpp>
 #include <resection/io.hpp>
 #include <resection/resection.hpp>
 
@@ -72,10 +73,16 @@ int main(int argc, char** argv) {
   resection::CameraModel cv;
   const bool camera =
       resection::make_camera_model("OPENCV", {4000, 4000, 2000, 1500, -0.1, 0, 0, 0}, cv).empty() &&
-      cv.interior(resection::PixelGrid{4000, 3000, 0.006}).f > 0;
+      cv.interior(resection::PixelGrid{4000, 3000, 0.006}).f > 0 && cv.opencv().ok;
+  const auto colmap_model = resection::read_colmap(RESECTION_DATA_DIR "/colmap_model");
+  const bool colmap = colmap_model.ok() &&
+                      resection::colmap_images(colmap_model.model).images.size() == 5 &&
+                      resection::from_colmap_pose(resection::to_colmap(r.estimate))
+                          .position.isApprox(r.estimate.position) &&
+                      resection::colmap_covariance(r.estimate, r.precision.covariance).allFinite();
   const bool ok = r.usable() && !poor && r0.usable() && q.computed && snoop.report.usable() &&
                   robust.report.usable() && compact.usable() && batch[1].usable() && sim.ok() &&
-                  cf.ok && camera && conventions;
+                  cf.ok && camera && colmap && conventions;
   std::printf("%s: X0 = %.4f m\n", ok ? "ok" : "FAILED", r.estimate.position.x());
   return ok ? 0 : 1;
 }

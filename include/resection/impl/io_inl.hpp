@@ -126,7 +126,19 @@ inline std::string apply_camera(ReadState& s, int* line) {
   s.have_f = true;
   const double o = grid_offset(out.camera->info->convention);
   for (auto* list : {&out.problem.points, &out.problem.check_points, &out.off_points})
-    for (auto& p : *list) p.image += Eigen::Vector2d(o, o);
+    for (auto& p : *list) {
+      // A point the model cannot have imaged (beyond a fold of its distortion, or a fisheye's
+      // 90°) would end the adjustment singular, far from the truth: named here instead.
+      if (!out.planned &&
+          !undistort(out.problem.interior, out.camera->photo(*out.pixels, p.image)).allFinite()) {
+        *line = p.line;
+        return "point " + p.id + " at (" + format_number(p.image(0)) + ", " +
+               format_number(p.image(1)) +
+               ") px lies where the camera model cannot be inverted (beyond its field: its "
+               "distortion folds over there, or a fisheye's 90°)";
+      }
+      p.image += Eigen::Vector2d(o, o);
+    }
   return {};
 }
 

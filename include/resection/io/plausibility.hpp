@@ -50,6 +50,13 @@ inline std::string check_principal_point(const ReadState& s, int* line) {
   const auto& io = s.out.problem.interior;
   const double half_w = g.width * g.pixel_size / 2, half_h = g.height * g.pixel_size / 2;
   if (std::abs(io.x0) <= half_w && std::abs(io.y0) <= half_h) return {};
+  if (s.out.camera) {  // the camera model gave it, in pixels
+    *line = keyword_line(s, "camera");
+    return "the camera model's principal point (cx, cy) = (" + format_number(s.out.camera->cx()) +
+           ", " + format_number(s.out.camera->cy()) + ") px lies outside the image of " +
+           format_number(g.width) + " × " + format_number(g.height) +
+           " px given by `image` (`allow outside_image` if it is right)";
+  }
   *line = keyword_line(s, "pp");
   return "the principal point (" + format_number(io.x0) + ", " + format_number(io.y0) +
          ") mm lies outside the image (±" + format_number(half_w) + " mm × ±" +
@@ -101,6 +108,13 @@ inline std::string check_wide_angle(const ReadState& s, int* line) {
   const double half_angle = rad_to_deg(std::atan2(r_max, pb.interior.f));
   if (far == nullptr || half_angle <= kMaxHalfFieldOfView) return {};
   *line = far->line;
+  if (s.out.camera && !s.out.planned)
+    return "point " + far->id + " is " + format_number(r_max / s.out.pixels->pixel_size) +
+           " px from the principal point with the camera model's fx = " +
+           format_number(s.out.camera->fx()) + " px: a half field of view of " +
+           format_number(half_angle, "%.1f") + "° (over " + format_number(kMaxHalfFieldOfView) +
+           "°): the camera's parameters or the rows are wrong (`allow wide_angle` if it is "
+           "right)";
   if (s.out.planned)
     return "at the planned pose point " + far->id + " is seen " +
            format_number(half_angle, "%.1f") + "° off the optical axis (over " +
@@ -139,6 +153,14 @@ inline std::string check_narrow_angle(const ReadState& s, int* line) {
            "° of the optical axis (under " + format_number(kMinHalfFieldOfView) +
            "°): check `approx` (is the camera that far away?) and f (`allow narrow_angle` if it "
            "is right)";
+  }
+  if (s.out.camera) {  // the camera model gave f, in pixels
+    *line = keyword_line(s, "camera");
+    return "the camera model's fx = " + format_number(s.out.camera->fx()) +
+           " px on an image whose half diagonal is " + format_number(r / grid->pixel_size) +
+           " px gives a half field of view of " + format_number(half_angle, "%.3g") + "° (under " +
+           format_number(kMinHalfFieldOfView) +
+           "°): is fx in the wrong unit? (`allow narrow_angle` if it is right)";
   }
   *line = keyword_line(s, "f");
   return std::string("f = ") + format_number(pb.interior.f) + " mm and " +
