@@ -265,11 +265,11 @@ TEST_CASE("colmap: a 3D point seen twice, an image with too few matches, blunder
   CHECK(one.data.problem.points.front().id == id);
   CHECK(one.data.problem.points.back().id == id + "#2");
   CHECK(resection::solve(one.data.problem, *one.data.approximation, options()).usable());
-  const auto& two = images.images[1].read;
-  CHECK_FALSE(two.ok());
-  CHECK_THAT(two.error.message,
-             Catch::Contains("image 2 (photo 2.jpg) of the images file: 2 2D points see a 3D "
-                             "point: at least 3 are needed"));
+  const auto& two = images.images[1].read;  // not usable, for want of data: the model is fine
+  REQUIRE(two.ok());
+  CHECK(two.data.problem.points.size() == 2);
+  CHECK(resection::solve(two.data.problem, *two.data.approximation, options()).status ==
+        resection::Status::too_few_points);
   const auto& three = images.images[2].read;
   REQUIRE(three.ok());
   const auto snoop =

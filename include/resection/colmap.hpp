@@ -109,8 +109,11 @@ struct ColmapProblemOptions {
 /// a grid of the camera's size, each 2D point that sees a 3D point as a control point with id
 /// the 3D point's (a second sighting of one 3D point in the same image gets `#2`, a third `#3`,
 /// …: each is an observation), the stored pose as the approximation, ObservationFile::
-/// allow_upward_view and colmap_image_id set. An image with fewer than 3 such points is an
-/// error of its own (the others are not affected).
+/// allow_upward_view and colmap_image_id set (an identity pose is none: the closed-form start
+/// takes its place). An image with fewer than 3 such points is a problem of them, which solve()
+/// reports as too_few_points; an image whose camera or 3D points the model does not have, or a
+/// 2D point where its camera model cannot be inverted, is an error of its own (the others are
+/// not affected).
 RESECTION_INLINE ImagesResult colmap_images(const ColmapModel& model,
                                             const ColmapProblemOptions& options = {});
 

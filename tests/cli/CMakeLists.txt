@@ -453,14 +453,14 @@ add_test(NAME "cli: man page covers --help and the file format"
 # COLMAP models (issue 25): data/colmap_model from tests/support/make_colmap_model.py (5 photos,
 # SIMPLE_RADIAL, 0.5 px noise; photo 2 sees a 3D point twice, photo 4 has a 25 px blunder on its
 # 7th match, photo 5 has 2 matches; the stored poses are the truth moved by up to 5 cm / 0.2°).
-resection_cli_test(colmap_text EXIT 2 ARGS --colmap "${_data}/colmap_model"
-  STDOUT "==== Image 1 of 5: [^\n]*colmap_model, photo IMG_0101\\.JPG ====.*camera model +SIMPLE_RADIAL 1500 1000\\.5 750\\.25 -0\\.07 .*COLMAP pose of image 1 \\(cam_from_world.*adjusted qvec = \\([-0-9.]+, [-0-9.]+, [-0-9.]+, [-0-9.]+\\), tvec = \\(-?0\\.00[0-9]+, -?0\\.00[0-9]+, 15\\.29[0-9]+\\)\n  stored +qvec.*difference: projection centre 0\\.0[0-9]+ \\(model units\\), rotation 0\\.[0-9]+°.*==== Summary: 5 photos of the COLMAP model, 4 usable ====.*\n  IMG_0102\\.JPG converged +81/81 +0 +0\\.[0-9]+ .*\n  IMG_0104\\.JPG converged +80/80 +1 +[0-9.]+ .*\n  IMG_0105\\.JPG not solved +image 5 \\(IMG_0105\\.JPG\\) of the images file: 2 2D points see a 3D point: at least 3 are needed"
-  STDERR "colmap_model: image 5 \\(IMG_0105\\.JPG\\) of the images file: 2 2D points see a 3D point")
-resection_cli_test(colmap_snooping EXIT 2 ARGS --snooping --colmap "${_data}/colmap_model"
+resection_cli_test(colmap_text EXIT 1 ARGS --colmap "${_data}/colmap_model"
+  STDOUT "==== Image 1 of 5: [^\n]*colmap_model, photo IMG_0101\\.JPG ====.*camera model +SIMPLE_RADIAL 1500 1000\\.5 750\\.25 -0\\.07 .*COLMAP pose of image 1 \\(cam_from_world.*adjusted qvec = \\([-0-9.]+, [-0-9.]+, [-0-9.]+, [-0-9.]+\\), tvec = \\(-?0\\.00[0-9]+, -?0\\.00[0-9]+, 15\\.29[0-9]+\\)\n  stored +qvec.*difference: projection centre 0\\.0[0-9]+ \\(model units\\), rotation 0\\.[0-9]+°.*==== Summary: 5 photos of the COLMAP model, 4 usable ====.*\n  IMG_0102\\.JPG converged +81/81 +0 +0\\.[0-9]+ .*\n  IMG_0104\\.JPG converged +80/80 +1 +[0-9.]+ .*\n  IMG_0105\\.JPG too_few_points +2/2 +0 +-\n"
+  STDERR "colmap_model, photo IMG_0105\\.JPG: too_few_points: at least 3 control points are needed")
+resection_cli_test(colmap_snooping EXIT 1 ARGS --snooping --colmap "${_data}/colmap_model"
   STDOUT "\n  IMG_0104\\.JPG converged +79/80 +1 +0\\.[0-9]+ ")
-resection_cli_test(colmap_json EXIT 2 ARGS --json -j 2 --colmap "${_data}/colmap_model"
-  STDOUT "^{\"schema_version\":2,\"file\":\"[^\"]*colmap_model\",\"image\":\"IMG_0101\\.JPG\".*\"camera\":{\"model\":\"SIMPLE_RADIAL\",\"params\":\\[1500\\.0,1000\\.5,750\\.25,-0\\.07\\],\"pixel_centre_of_top_left\":\\[0\\.5,0\\.5\\],\"opencv\":{\"K\":\\[\\[1500\\.0,0\\.0,1000\\.0\\],\\[0\\.0,1500\\.0,749\\.75\\],.*\"dist\":\\[-0\\.07,0\\.0,0\\.0,0\\.0\\].*\"colmap\":{\"qvec\":\\[.*\"colmap\":{\"image_id\":1,\"stored\":{\"qvec\":.*\"difference\":{\"position\":0\\.0[0-9]+,\"rotation\":0\\.[0-9]+}.*\n{.*\"image\":\"IMG_0105\\.JPG\",\"status\":\"invalid_input\"")
-resection_cli_test(colmap_pt EXIT 2 ARGS --lang pt --colmap "${_data}/colmap_model" ENV RESECT_STRICT_LANG=1
+resection_cli_test(colmap_json EXIT 1 ARGS --json -j 2 --colmap "${_data}/colmap_model"
+  STDOUT "^{\"schema_version\":2,\"file\":\"[^\"]*colmap_model\",\"image\":\"IMG_0101\\.JPG\".*\"camera\":{\"model\":\"SIMPLE_RADIAL\",\"params\":\\[1500\\.0,1000\\.5,750\\.25,-0\\.07\\],\"pixel_centre_of_top_left\":\\[0\\.5,0\\.5\\],\"opencv\":{\"K\":\\[\\[1500\\.0,0\\.0,1000\\.0\\],\\[0\\.0,1500\\.0,749\\.75\\],.*\"dist\":\\[-0\\.07,0\\.0,0\\.0,0\\.0\\].*\"colmap\":{\"qvec\":\\[.*\"colmap\":{\"image_id\":1,\"stored\":{\"qvec\":.*\"difference\":{\"position\":0\\.0[0-9]+,\"rotation\":0\\.[0-9]+}.*\n{.*\"image\":\"IMG_0105\\.JPG\",\"units\":{[^}]*},\"status\":\"too_few_points\"")
+resection_cli_test(colmap_pt EXIT 1 ARGS --lang pt --colmap "${_data}/colmap_model" ENV RESECT_STRICT_LANG=1
   STDOUT "Pose do COLMAP da imagem 1.*==== Resumo: 5 fotos do modelo do COLMAP, 4 utilizáveis ====")
 resection_cli_test(colmap_empty EXIT 2 ARGS --colmap "${CMAKE_CURRENT_SOURCE_DIR}/colmap_empty"
   STDERR "colmap_empty: the model has no registered images")

@@ -8,8 +8,8 @@
 file(REMOVE_RECURSE "${OUT}")
 execute_process(COMMAND "${RESECT}" --snooping --colmap "${MODEL}" --export-colmap "${OUT}/once"
   RESULT_VARIABLE rc1 OUTPUT_QUIET ERROR_VARIABLE err1)
-if(NOT rc1 EQUAL 2 OR NOT err1 MATCHES "1 of 5 photos are not usable and keep the stored pose")
-  message(FATAL_ERROR "first run: exit ${rc1} (expected 2: photo 5 has 2 matches)\n${err1}")
+if(NOT rc1 EQUAL 1 OR NOT err1 MATCHES "1 of 5 photos are not usable and keep the stored pose")
+  message(FATAL_ERROR "first run: exit ${rc1} (expected 1: photo 5 has 2 matches)\n${err1}")
 endif()
 foreach(f cameras.txt images.txt points3D.txt)
   if(NOT EXISTS "${OUT}/once/${f}")

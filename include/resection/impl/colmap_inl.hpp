@@ -661,10 +661,9 @@ inline std::string colmap_image_problem(
       seen[order[k]].second = seen[order[k - 1]].second + 1;
       data.problem.points[order[k]].id += "#" + std::to_string(seen[order[k]].second + 1);
     }
-  const std::size_t n = data.problem.points.size();
-  if (n < 3)
-    return std::to_string(n) + (n == 1 ? " 2D point sees" : " 2D points see") +
-           " a 3D point: at least 3 are needed";
+  // Fewer than 3 matches: a problem still, which solve() reports as too_few_points (the photo
+  // is not usable; the model is not broken).
+  if (data.problem.points.size() < 3) return {};
   const Validation v = validate(data.problem);
   return v.ok ? std::string() : v.message;
 }
