@@ -303,7 +303,10 @@ inline std::string make_camera_model(std::string_view name, const std::vector<do
   }
   if (!accepts_count(*m, params.size()))
     return std::string("the camera model ") + m->name + " takes " + count_list(*m) +
-           " parameters (" + m->params + "), not " + std::to_string(params.size());
+           " parameters (" + m->params + "), not " + std::to_string(params.size()) +
+           (m->id == CameraModelId::opencv && params.size() > 8
+                ? " (OpenCV's camera matrix with 5, 8 or 12 distCoeffs: OPENCV_DISTCOEFFS)"
+                : "");
   for (const double p : params)
     if (!std::isfinite(p)) return std::string("a parameter of ") + m->name + " is not finite";
   out.info = m;

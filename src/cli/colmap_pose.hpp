@@ -36,8 +36,8 @@ inline StoredDifference difference_from_stored(const resection::ObservationFile&
 /// The text lines of the pose in COLMAP's convention, the stored one and the difference.
 inline void print_colmap_pose(std::ostream& os, const resection::ObservationFile& data,
                               const resection::Report<double>& r) {
-  if (!data.colmap_image_id || !data.approximation) return;
-  const auto a = resection::to_colmap(r.estimate), s = resection::to_colmap(*data.approximation);
+  if (!data.colmap_image_id) return;
+  const auto a = resection::to_colmap(r.estimate);
   const StoredDifference d = difference_from_stored(data, r);
   os << fmt(tr("\nCOLMAP pose of image %u (cam_from_world: X_cam = R(qvec)·X + tvec)\n"),
             unsigned(*data.colmap_image_id));
@@ -46,7 +46,11 @@ inline void print_colmap_pose(std::ostream& os, const resection::ObservationFile
               p.qvec.w(), p.qvec.x(), p.qvec.y(), p.qvec.z(), p.tvec(0), p.tvec(1), p.tvec(2));
   };
   line(tr("adjusted"), a);
-  line(tr("stored  "), s);
+  if (!data.approximation) {  // the identity: a photo the model had not posed
+    os << tr("  stored   none (the identity: the model had not posed this photo)\n");
+    return;
+  }
+  line(tr("stored  "), resection::to_colmap(*data.approximation));
   os << fmt(tr("  difference: projection centre %.6g (model units), rotation %s\n"), d.position,
             angle_text(d.rotation, 6).c_str());
 }

@@ -99,13 +99,16 @@ inline nlohmann::ordered_json rotation_json(const resection::Report<double>& r) 
 inline nlohmann::ordered_json colmap_image_json(const resection::ObservationFile& data,
                                                 const resection::Report<double>& r) {
   using json = nlohmann::ordered_json;
-  if (!data.colmap_image_id || !data.approximation) return json(nullptr);
-  const auto s = resection::to_colmap(*data.approximation);
+  if (!data.colmap_image_id) return json(nullptr);
+  json stored = nullptr;  // an identity pose is none (colmap_images())
+  if (data.approximation) {
+    const auto s = resection::to_colmap(*data.approximation);
+    stored = {{"qvec", {s.qvec.w(), s.qvec.x(), s.qvec.y(), s.qvec.z()}},
+              {"tvec", {s.tvec(0), s.tvec(1), s.tvec(2)}}};
+  }
   const StoredDifference d = difference_from_stored(data, r);
   return json{{"image_id", *data.colmap_image_id},
-              {"stored",
-               {{"qvec", {s.qvec.w(), s.qvec.x(), s.qvec.y(), s.qvec.z()}},
-                {"tvec", {s.tvec(0), s.tvec(1), s.tvec(2)}}}},
+              {"stored", stored},
               {"difference", d.known() ? json{{"position", d.position},
                                               {"rotation", resection::rad_to_deg(d.rotation)}}
                                        : json(nullptr)}};

@@ -218,6 +218,8 @@ inline const char* const kPortuguese[][2] = {
     {"  %s qvec = (%.9f, %.9f, %.9f, %.9f), tvec = (%.6f, %.6f, %.6f)\n",
      "  %s qvec = (%.9f, %.9f, %.9f, %.9f), tvec = (%.6f, %.6f, %.6f)\n"},
     {"adjusted", "ajustada"},
+    {"  stored   none (the identity: the model had not posed this photo)\n",
+     "  armazen. nenhuma (a identidade: o modelo não tinha orientado esta foto)\n"},
     {"  as the camera model: %s%s [px]\n", "  como o modelo de câmera: %s%s [px]\n"},
     {"stored  ", "armazen."},
     {"  difference: projection centre %.6g (model units), rotation %s\n",
