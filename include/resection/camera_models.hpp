@@ -258,8 +258,7 @@ struct CameraModel {
   InteriorOrientation<double> interior(const PixelGrid& grid) const {
     InteriorOrientation<double> io;
     io.f = fx() * grid.pixel_size;
-    const double o = grid_offset(info->convention);
-    const Eigen::Vector2d pp = grid.photo(Eigen::Vector2d(cx() + o, cy() + o));
+    const Eigen::Vector2d pp = photo(grid, Eigen::Vector2d(cx(), cy()));
     io.x0 = pp(0);
     io.y0 = pp(1);
     io.forward_distortion = distortion();
@@ -289,6 +288,19 @@ struct CameraModel {
   }
 };
 
+/// The names of the models, space-separated (colmap_only: COLMAP's only), for messages.
+inline std::string camera_model_names(bool colmap_only) {
+  std::string names;
+  for (const auto& m : kCameraModels)
+    if (!colmap_only || m.colmap_id >= 0) names += (names.empty() ? "" : " ") + std::string(m.name);
+  return names;
+}
+
+/// Where a camera model cannot be inverted, for the messages that name such a point.
+inline constexpr const char* kBeyondCameraField =
+    "where the camera model cannot be inverted (beyond its field: its distortion folds over "
+    "there, or a fisheye's 90°)";
+
 /// The camera model `name` with `params`, or the message saying what is wrong with them (an
 /// unknown name, with the known ones; a wrong count, with the parameters' names; a focal
 /// length that is not > 0; a parameter that is not finite).
@@ -296,8 +308,7 @@ inline std::string make_camera_model(std::string_view name, const std::vector<do
                                      CameraModel& out) {
   const CameraModelInfo* m = find_camera_model(name);
   if (m == nullptr) {
-    std::string known;
-    for (const auto& k : kCameraModels) known += (known.empty() ? "" : " ") + std::string(k.name);
+    const std::string known = camera_model_names(false);
     if (name == "FOV") return "the camera model FOV is not supported (known: " + known + ")";
     return "unknown camera model `" + std::string(name) + "` (known: " + known + ")";
   }

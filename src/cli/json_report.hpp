@@ -43,6 +43,12 @@ inline nlohmann::ordered_json eop_json(const resection::Vector6<double>& v) {
   return j;
 }
 
+/// COLMAP's pose as JSON: {"qvec": [w, x, y, z], "tvec": [x, y, z]}.
+inline nlohmann::ordered_json colmap_pose_json(const resection::ColmapPose<double>& p) {
+  return {{"qvec", {p.qvec.w(), p.qvec.x(), p.qvec.y(), p.qvec.z()}},
+          {"tvec", {p.tvec(0), p.tvec(1), p.tvec(2)}}};
+}
+
 /// The orientation in other conventions (conventions.hpp): M (object → image, rows), its unit
 /// quaternion (w, x, y, z; w ≥ 0), OpenCV's rvec [rad] / tvec [m] and heading/pitch/roll
 /// [degrees], each with its a-posteriori and a-priori covariance (rad², m²) carried over by the
@@ -80,10 +86,8 @@ inline nlohmann::ordered_json rotation_json(const resection::Report<double>& r) 
       "degrees; R_nb = P*M^T*P = Rz(heading)*Ry(pitch)*Rx(roll), body frame x forward = image +y, "
       "y right = image +x, z down = viewing direction; navigation frame north-east-down with the "
       "ground frame taken as east-north-up; P = [[0,1,0],[1,0,0],[0,0,-1]]; covariances in rad^2";
-  const auto cm = resection::to_colmap(e);
-  json colmap = {{"qvec", {cm.qvec.w(), cm.qvec.x(), cm.qvec.y(), cm.qvec.z()}},
-                 {"tvec", {cm.tvec(0), cm.tvec(1), cm.tvec(2)}},
-                 {"order", "qw qx qy qz tx ty tz"}};
+  json colmap = colmap_pose_json(resection::to_colmap(e));
+  colmap["order"] = "qw qx qy qz tx ty tz";
   colmap["covariance"] =
       post ? rows_json(resection::colmap_covariance(e, p.covariance)) : json(nullptr);
   colmap["covariance_apriori"] = rows_json(resection::colmap_covariance(e, p.covariance_apriori));
@@ -100,12 +104,9 @@ inline nlohmann::ordered_json colmap_image_json(const resection::ObservationFile
                                                 const resection::Report<double>& r) {
   using json = nlohmann::ordered_json;
   if (!data.colmap_image_id) return json(nullptr);
-  json stored = nullptr;  // an identity pose is none (colmap_images())
-  if (data.approximation) {
-    const auto s = resection::to_colmap(*data.approximation);
-    stored = {{"qvec", {s.qvec.w(), s.qvec.x(), s.qvec.y(), s.qvec.z()}},
-              {"tvec", {s.tvec(0), s.tvec(1), s.tvec(2)}}};
-  }
+  // an identity pose is none (colmap_images())
+  const json stored =
+      data.approximation ? colmap_pose_json(resection::to_colmap(*data.approximation)) : json();
   const StoredDifference d = difference_from_stored(data, r);
   return json{{"image_id", *data.colmap_image_id},
               {"stored", stored},

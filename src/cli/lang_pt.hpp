@@ -18,13 +18,13 @@ inline const char* const kPortuguese[][2] = {
      "%.6g, B2 = %.6g\n",
      "  distorção                     K1 = %.6g, K2 = %.6g, K3 = %.6g, P1 = %.6g, P2 = %.6g, B1 = "
      "%.6g, B2 = %.6g\n"},
-    {"  camera model                  %s %s (COLMAP's pixels: the centre of the top-left pixel "
+    {"  camera model                  %s (COLMAP's pixels: the centre of the top-left pixel "
      "at (0.5, 0.5))\n",
-     "  modelo de câmera              %s %s (pixels do COLMAP: o centro do pixel superior "
+     "  modelo de câmera              %s (pixels do COLMAP: o centro do pixel superior "
      "esquerdo em (0,5; 0,5))\n"},
-    {"  camera model                  %s %s (OpenCV's pixels: the centre of the top-left pixel "
+    {"  camera model                  %s (OpenCV's pixels: the centre of the top-left pixel "
      "at (0, 0))\n",
-     "  modelo de câmera              %s %s (pixels do OpenCV: o centro do pixel superior "
+     "  modelo de câmera              %s (pixels do OpenCV: o centro do pixel superior "
      "esquerdo em (0, 0))\n"},
     {"  pixel coordinates             image %g × %g px of %g mm; σ and rows in px\n",
      "  coordenadas em pixels         imagem de %g × %g px de %g mm; σ e linhas em px\n"},
@@ -220,7 +220,7 @@ inline const char* const kPortuguese[][2] = {
     {"adjusted", "ajustada"},
     {"  stored   none (the identity: the model had not posed this photo)\n",
      "  armazen. nenhuma (a identidade: o modelo não tinha orientado esta foto)\n"},
-    {"  as the camera model: %s%s [px]\n", "  como o modelo de câmera: %s%s [px]\n"},
+    {"  as the camera model: %s [px]\n", "  como o modelo de câmera: %s [px]\n"},
     {"stored  ", "armazen."},
     {"  difference: projection centre %.6g (model units), rotation %s\n",
      "  diferença: centro de projeção %.6g (unidades do modelo), rotação %s\n"},

@@ -19,21 +19,25 @@ namespace resect {
 
 inline const char* const kSymbols[6] = {"X0", "Y0", "Z0", "ω ", "φ ", "κ "};
 
+/// A camera model as the file writes it: "NAME P1 P2 …" (10 significant digits).
+inline std::string camera_text(const resection::CameraModel& m) {
+  std::string s = m.info->name;
+  for (const double v : m.params) s += fmt(" %.10g", v);
+  return s;
+}
+
 /// Input lines of the general model (distortion, pixels, weighted ground, priors, fixed and
 /// estimated parameters); nothing for the plain collinearity model.
 inline void print_model_input(std::ostream& os, const resection::ObservationFile& data) {
   const auto& pb = data.problem;
   const auto& io = pb.interior;
   if (data.camera) {
-    std::string params;
-    for (const double v : data.camera->params)
-      params += (params.empty() ? "" : " ") + fmt("%.10g", v);
     const bool colmap = data.camera->info->convention == resection::PixelConvention::colmap;
-    os << fmt(colmap ? tr("  camera model                  %s %s (COLMAP's pixels: the centre of "
+    os << fmt(colmap ? tr("  camera model                  %s (COLMAP's pixels: the centre of "
                           "the top-left pixel at (0.5, 0.5))\n")
-                     : tr("  camera model                  %s %s (OpenCV's pixels: the centre of "
+                     : tr("  camera model                  %s (OpenCV's pixels: the centre of "
                           "the top-left pixel at (0, 0))\n"),
-              data.camera->info->name, params.c_str());
+              camera_text(*data.camera).c_str());
   } else if (io.distorted()) {
     os << fmt(tr("  distortion                    K1 = %.6g, K2 = %.6g, K3 = %.6g, P1 = %.6g, "
                  "P2 = %.6g, B1 = %.6g, B2 = %.6g\n"),
@@ -114,10 +118,8 @@ inline void print_interior(std::ostream& os, const resection::ObservationFile& d
     os << "\n";
   }
   if (data.camera && data.pixels) {  // the same in the camera model's own parameters
-    const auto m = data.camera->with_interior(r.interior, *data.pixels);
-    std::string params;
-    for (const double x : m.params) params += fmt(" %.10g", x);
-    os << fmt(tr("  as the camera model: %s%s [px]\n"), m.info->name, params.c_str());
+    os << fmt(tr("  as the camera model: %s [px]\n"),
+              camera_text(data.camera->with_interior(r.interior, *data.pixels)).c_str());
   }
   print_corner_distortion(os, data, r);
   const int u = r.precision.redundancy > 0 ? int(r.parameter_index.size()) : 0;

@@ -464,7 +464,18 @@ resection_cli_test(colmap_pt EXIT 1 ARGS --lang pt --colmap "${_data}/colmap_mod
   STDOUT "Pose do COLMAP da imagem 1.*==== Resumo: 5 fotos do modelo do COLMAP, 4 utilizáveis ====")
 resection_cli_test(colmap_empty EXIT 2 ARGS --colmap "${CMAKE_CURRENT_SOURCE_DIR}/colmap_empty"
   STDERR "colmap_empty: the model has no registered images")
-resection_cli_test(colmap_identity EXIT 1 ARGS --colmap "${CMAKE_CURRENT_SOURCE_DIR}/colmap_identity"
+# data/colmap_model with photo 1 at the identity pose (one COLMAP has not posed), made here.
+set(_identity "${CMAKE_CURRENT_BINARY_DIR}/colmap_identity")
+file(MAKE_DIRECTORY "${_identity}")
+foreach(_f cameras.txt points3D.txt)
+  configure_file("${_data}/colmap_model/${_f}" "${_identity}/${_f}" COPYONLY)
+endforeach()
+file(READ "${_data}/colmap_model/images.txt" _images)
+string(REGEX REPLACE "\n1 [^\n]* 1 IMG_0101\\.JPG\n" "\n1 1 0 0 0 0 0 0 1 IMG_0101.JPG\n"
+       _images "${_images}")
+file(WRITE "${_identity}/images.txt" "${_images}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_data}/colmap_model/images.txt")
+resection_cli_test(colmap_identity EXIT 1 ARGS --colmap "${_identity}"
   STDOUT "approximation +closed-form start.*COLMAP pose of image 1 [^\n]*\n  adjusted qvec = \\(0\\.60858[0-9]+, 0\\.74190[0-9]+, [^\n]*\n  stored   none \\(the identity: the model had not posed this photo\\)\n.*\n  IMG_0101\\.JPG converged +80/80 +0 +0\\.4604 *\n")
 resection_cli_test(colmap_missing EXIT 3 ARGS --colmap "${CMAKE_CURRENT_BINARY_DIR}/no_such_model"
   STDERR "no_such_model: is not a directory")

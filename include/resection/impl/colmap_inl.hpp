@@ -125,19 +125,6 @@ class ByteWriter {
   std::string out_;
 };
 
-/// "the names of the supported models" for messages.
-inline std::string known_camera_models() {
-  std::string known;
-  for (const auto& m : kCameraModels)
-    if (m.colmap_id >= 0) known += (known.empty() ? "" : " ") + std::string(m.name);
-  return known;
-}
-
-/// The number of parameters of COLMAP model `m` (one count each).
-inline int colmap_param_count(const CameraModelInfo& m) {
-  return m.counts[0];
-}
-
 /// The largest image side accepted [px]: beyond it (a width of 2⁶³ read from a broken file) the
 /// grid's coordinates lose their digits.
 inline constexpr std::uint64_t kMaxImageSide = 1000000;
@@ -160,8 +147,8 @@ inline std::string read_binary_camera(ByteReader& r, ColmapCamera& cam) {
   if (m == nullptr)
     return "camera " + std::to_string(cam.id) + ": COLMAP model id " + std::to_string(model_id) +
            (model_id == 7 ? " (FOV) is not supported" : " is unknown") +
-           " (supported: " + known_camera_models() + ")";
-  std::vector<double> params(std::size_t(colmap_param_count(*m)));
+           " (supported: " + camera_model_names(true) + ")";
+  std::vector<double> params(std::size_t(m->counts[0]));  // one count each
   for (double& p : params)
     if (!r.f64(p)) return "truncated";
   const std::string error = make_camera_model(m->name, params, cam.model);
@@ -315,7 +302,7 @@ inline ReadError read_text_cameras(const std::string& path, std::vector<ColmapCa
     const CameraModelInfo* m = find_camera_model(f[1]);
     if (m == nullptr || m->colmap_id < 0)  // OPENCV_DISTCOEFFS is not COLMAP's
       return "camera " + std::to_string(cam.id) + ": `" + std::string(f[1]) +
-             "` is not a supported COLMAP model (supported: " + known_camera_models() + ")";
+             "` is not a supported COLMAP model (supported: " + camera_model_names(true) + ")";
     if (std::string e = camera_size_error(cam); !e.empty()) return e;
     const std::string e = make_camera_model(f[1], params, cam.model);
     if (!e.empty()) return "camera " + std::to_string(cam.id) + ": " + e;
@@ -629,7 +616,7 @@ inline std::string colmap_image_problem(
   // start takes its place.
   if (!(img.qvec == Eigen::Vector4d(1, 0, 0, 0) && img.tvec.isZero(0)))
     data.approximation = from_colmap_pose(pose);
-  std::vector<std::pair<std::uint64_t, int>> seen;  // 3D point id → sightings so far
+  std::vector<std::uint64_t> seen;  // the 3D point of each control point
   for (std::size_t k = 0; k < img.points2D.size(); ++k) {
     const auto& p2 = img.points2D[k];
     if (p2.point3D_id == kColmapNoPoint) continue;
@@ -643,24 +630,23 @@ inline std::string colmap_image_problem(
     c.image = cam->model.photo(grid, p2.xy);
     if (!undistort(data.problem.interior, c.image).allFinite())
       return "its 2D point " + std::to_string(k) + " (3D point " + c.id + ") at (" +
-             format_number(p2.xy(0)) + ", " + format_number(p2.xy(1)) +
-             ") px is where the camera model cannot be inverted (beyond its field: the "
-             "distortion folds over there, or a fisheye's 90°)";
+             format_number(p2.xy(0)) + ", " + format_number(p2.xy(1)) + ") px lies " +
+             kBeyondCameraField;
     c.ground = m.points[it->second].xyz;
     data.problem.points.push_back(std::move(c));
     data.uses.push_back(PointUse::control);
-    seen.emplace_back(p2.point3D_id, 0);
+    seen.push_back(p2.point3D_id);
   }
   // A 3D point seen twice in one image: two observations, the second named `ID#2`.
   std::vector<std::size_t> order(seen.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return seen[a].first < seen[b].first; });
-  for (std::size_t k = 1; k < order.size(); ++k)
-    if (seen[order[k]].first == seen[order[k - 1]].first) {
-      seen[order[k]].second = seen[order[k - 1]].second + 1;
-      data.problem.points[order[k]].id += "#" + std::to_string(seen[order[k]].second + 1);
-    }
+                   [&](std::size_t a, std::size_t b) { return seen[a] < seen[b]; });
+  int sighting = 1;  // of the current 3D point, in the order of the 2D points
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    sighting = seen[order[k]] == seen[order[k - 1]] ? sighting + 1 : 1;
+    if (sighting > 1) data.problem.points[order[k]].id += "#" + std::to_string(sighting);
+  }
   // Fewer than 3 matches: a problem still, which solve() reports as too_few_points (the photo
   // is not usable; the model is not broken).
   if (data.problem.points.size() < 3) return {};

@@ -133,9 +133,7 @@ inline std::string apply_camera(ReadState& s, int* line) {
           !undistort(out.problem.interior, out.camera->photo(*out.pixels, p.image)).allFinite()) {
         *line = p.line;
         return "point " + p.id + " at (" + format_number(p.image(0)) + ", " +
-               format_number(p.image(1)) +
-               ") px lies where the camera model cannot be inverted (beyond its field: its "
-               "distortion folds over there, or a fisheye's 90°)";
+               format_number(p.image(1)) + ") px lies " + kBeyondCameraField;
       }
       p.image += Eigen::Vector2d(o, o);
     }

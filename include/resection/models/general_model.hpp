@@ -149,11 +149,13 @@ class GeneralModel {
     F << io.x0 + u(0), io.y0 + u(1);
     if (J != nullptr) {
       Eigen::Matrix<Scalar, 2, 14> pinhole_side, distorted_side;  // before and after ∂u/∂p
-      pinhole_side << Je, p / io.f, -distortion_dk(u);
-      multiply(du_dp, pinhole_side, distorted_side);
-      if (io.forward_distortion.enabled) {
-        distorted_side.col(kNumEop) = u / io.f;
-        distorted_side.template rightCols<7>().setZero();
+      if (io.forward_distortion.enabled) {                        // ∂u/∂f = u/f, no K1 … B2
+        Eigen::Matrix<Scalar, 2, 6> Jd;
+        multiply(du_dp, Je, Jd);
+        distorted_side << Jd, u / io.f, Eigen::Matrix<Scalar, 2, 7>::Zero();
+      } else {
+        pinhole_side << Je, p / io.f, -distortion_dk(u);
+        multiply(du_dp, pinhole_side, distorted_side);
       }
       J->template leftCols<7>() = distorted_side.template leftCols<7>();
       J->col(kNumEop + kPpx) << Scalar(1), Scalar(0);
