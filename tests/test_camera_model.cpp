@@ -157,25 +157,27 @@ TEST_CASE("general model: ∂F/∂θ against central differences", "[distortion]
     Eigen::Vector2d F;
     Model::Jacobian J;
     REQUIRE(Model::project(s.problem.interior, t, p.ground, F, &J));
-    for (int k = 0; k < resection::kNumTheta; ++k) {
+    // a camera model's forward distortion has no part in the photogrammetric camera
+    CHECK(J.rightCols<resection::kNumForwardIop>().isZero(0));
+    for (int k = 0; k < resection::kNumEop + resection::kNumPhotogrammetricIop; ++k) {
       // Steps that move the image by about 1e-6 mm at r ≈ 20 mm.
       const double r = 20;
-      const double steps[resection::kNumTheta] = {1e-5,
-                                                  1e-5,
-                                                  1e-5,
-                                                  1e-8,
-                                                  1e-8,
-                                                  1e-8,
-                                                  1e-6,
-                                                  1e-6,
-                                                  1e-6,
-                                                  1e-6 / std::pow(r, 3),
-                                                  1e-6 / std::pow(r, 5),
-                                                  1e-6 / std::pow(r, 7),
-                                                  1e-6 / (r * r),
-                                                  1e-6 / (r * r),
-                                                  1e-6 / r,
-                                                  1e-6 / r};
+      const double steps[] = {1e-5,
+                              1e-5,
+                              1e-5,
+                              1e-8,
+                              1e-8,
+                              1e-8,
+                              1e-6,
+                              1e-6,
+                              1e-6,
+                              1e-6 / std::pow(r, 3),
+                              1e-6 / std::pow(r, 5),
+                              1e-6 / std::pow(r, 7),
+                              1e-6 / (r * r),
+                              1e-6 / (r * r),
+                              1e-6 / r,
+                              1e-6 / r};
       const double h = steps[k];
       auto tp = t, tm = t;
       tp(k) += h, tm(k) -= h;

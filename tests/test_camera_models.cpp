@@ -4,13 +4,17 @@
 // inversion by Newton, the pixel conventions, and resections in pixels against a synthetic
 // truth and against the optimality condition of the independent projection.
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 #include <resection/camera_models.hpp>
 #include <resection/collinearity.hpp>
+#include <resection/detail/adjustment.hpp>
+#include <resection/io.hpp>
 #include <resection/models/general_model.hpp>
 #include <resection/solve.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -219,17 +223,24 @@ TEST_CASE("camera models: ∂F/∂θ of the general model under a forward distor
       Eigen::Vector2d F;
       Model::Jacobian J;
       REQUIRE(Model::project(io, theta, G, F, &J));
-      for (int k = 0; k < resection::kNumEop + 3; ++k) {  // the pose, f, x0, y0
-        const double h = k < 3 ? 1e-4 : k < 6 ? 1e-7 : 1e-5;
+      for (int k = 0; k < resection::kNumTheta; ++k) {
+        // the pose, f, x0, y0, then fy/fx and the model's coefficients (of its whole formula,
+        // also those it holds at 0); no photogrammetric K1 … B2 under a camera model
+        if (k >= resection::kNumEop + resection::kK1 &&
+            k < resection::kNumEop + resection::kAspect) {
+          CHECK(J.col(k).isZero(0));
+          continue;
+        }
+        const double h = k < 3 ? 1e-4 : k < 6 ? 1e-7 : k < 9 ? 1e-5 : 1e-7;
         auto tp = theta, tm = theta;
         tp(k) += h, tm(k) -= h;
         Eigen::Vector2d Fp, Fm;
         REQUIRE(Model::project(io, tp, G, Fp));
         REQUIRE(Model::project(io, tm, G, Fm));
         const Eigen::Vector2d num = (Fp - Fm) / (2 * h);
+        INFO(resection::theta_name(k, io));
         CHECK((J.col(k) - num).norm() <= 1e-6 * (1 + num.norm()));
       }
-      CHECK(J.rightCols<7>().isZero(0));
     }
   }
 }
@@ -259,8 +270,7 @@ TEST_CASE("camera models: COLMAP's and OpenCV's pixel centres", "[camera_models]
       CHECK(back.params[k] == Approx(m->params[k]).epsilon(1e-14).margin(1e-12));
   }
   // The principal point of a centred COLMAP camera, (W/2, H/2), is the image centre: (0, 0) mm.
-  CameraModel centred;
-  REQUIRE(resection::make_camera_model("SIMPLE_PINHOLE", {2800, 2000, 1500}, centred).empty());
+  const CameraModel centred = make({"SIMPLE_PINHOLE", {2800, 2000, 1500}});
   CHECK(centred.interior(kGrid).x0 == 0.0);
   CHECK(centred.interior(kGrid).y0 == 0.0);
 }
@@ -430,10 +440,8 @@ TEST_CASE("camera models: estimate f x0 y0 adjusts fx (fy/fx held), cx and cy", 
   // A scene 30-80 m deep seen by an OPENCV camera, noise 0.3 px; the start of fx, cx, cy off by
   // 1 %, 12 px and -9 px: the adjustment returns the truth within 4.5 sigma.
   const auto eo = pose();
-  CameraModel truth;
-  REQUIRE(resection::make_camera_model(
-              "OPENCV", {2800, 2815, 2001.5, 1499.5, -0.21, 0.08, 6e-4, -4e-4}, truth)
-              .empty());
+  const CameraModel truth =
+      make({"OPENCV", {2800, 2815, 2001.5, 1499.5, -0.21, 0.08, 6e-4, -4e-4}});
   auto pb = pixel_problem(truth, eo, 200, 0.3, 21);
   CameraModel start = truth;
   start.params[0] *= 1.01, start.params[1] *= 1.01, start.params[2] += 12, start.params[3] -= 9;
@@ -451,4 +459,328 @@ TEST_CASE("camera models: estimate f x0 y0 adjusts fx (fy/fx held), cx and cy", 
   const auto adjusted = truth.with_interior(r.interior, kGrid);
   CHECK(adjusted.params[1] / adjusted.params[0] == Approx(2815.0 / 2800.0).epsilon(1e-12));
   CHECK(std::abs(adjusted.params[2] - 2001.5) < 1.0);  // cx [px]
+}
+
+namespace {
+
+/// `estimate` with every parameter of `cam` (its own names, as a file gives them), in flags.
+std::array<bool, resection::kNumIop> estimate_all(const CameraModel& cam) {
+  std::array<bool, resection::kNumIop> flags{};
+  auto names = resection::parameter_names(*cam.info);
+  names.resize(cam.params.size());  // OpenCV's distCoeffs: those given
+  const std::string error = cam.estimate(names, flags);
+  INFO(error);
+  REQUIRE(error.empty());
+  return flags;
+}
+
+/// `cam` with every parameter moved off: the focal lengths by 1 %, the principal point by
+/// (9, −7) px, each coefficient to 0.8 of itself.
+CameraModel perturbed(const CameraModel& cam) {
+  CameraModel start = cam;
+  for (std::size_t j = 0; j < cam.params.size(); ++j) {
+    const int k = cam.slot(j);
+    start.params[j] = k == resection::kF || k == resection::kAspect ? cam.params[j] * 1.01
+                      : k == resection::kPpx                        ? cam.params[j] + 9
+                      : k == resection::kPpy                        ? cam.params[j] - 7
+                                                                    : cam.params[j] * 0.8;
+  }
+  return start;
+}
+
+}  // namespace
+
+TEST_CASE("camera models: self-calibration of every parameter of every model reaches the truth",
+          "[camera_models]") {
+  // Noise-free pixels of the test's own projection (reference_pixel), 300 points 30-80 m deep;
+  // every parameter of the model estimated from a start off by perturbed() (but OpenCV's k4 k5 k6,
+  // see below): the model's parameters come back to the truth. The coefficients correlate
+  // beyond the default refusal (0.999) by nature: the limit is lifted here, where the data are
+  // exact.
+  const auto eo = pose();
+  resection::Options<double> options;
+  options.allow_upward_view = true;
+  options.max_iop_correlation = 1.0;
+  for (const auto& t : test_cameras()) {
+    const CameraModel truth = make(t);
+    INFO(t.name << " with " << t.params.size() << " parameters");
+    auto pb = pixel_problem(truth, eo, 300, 0.0, 5);
+    pb.interior = perturbed(truth).interior(kGrid);
+    pb.estimate = estimate_all(truth);
+    // OpenCV's rational model has r² r⁴ r⁶ above and below the fraction: one photo cannot
+    // separate them (its normal matrix is singular, and the solver says which two), so its
+    // denominator k4 k5 k6 is held at the truth
+    if (pb.estimate[resection::kFd1]) {
+      const auto refused = resection::solve(pb, eo, options);
+      CHECK(refused.status == resection::Status::undetermined_parameters);
+      CHECK_THAT(refused.message, Catch::Contains("cannot be separated by this geometry"));
+      for (int k = resection::kFd1; k <= resection::kFd3; ++k) pb.estimate[std::size_t(k)] = false;
+      pb.interior.forward_distortion.rational = truth.distortion().rational;
+    }
+    const auto r = resection::solve(pb, eo, options);
+    INFO(r.message);
+    REQUIRE(r.usable());
+    const CameraModel back = truth.with_interior(r.interior, kGrid);
+    for (std::size_t j = 0; j < truth.params.size(); ++j) {
+      INFO("parameter " << resection::parameter_names(*truth.info)[j]);
+      CHECK(back.params[j] == Approx(truth.params[j]).epsilon(1e-7).margin(1e-9));
+    }
+    CHECK((r.estimate.position - eo.position).norm() < 1e-5);
+    // every parameter of the model has a standard deviation, and nothing else is adjusted
+    const auto sd = truth.std_devs(r.parameter_index, r.parameters.covariance, r.interior, kGrid);
+    std::size_t adjusted = 0;
+    for (std::size_t j = 0; j < sd.size(); ++j) {
+      CHECK(std::isfinite(sd[j]) == pb.estimate[std::size_t(truth.slot(j))]);
+      adjusted += pb.estimate[std::size_t(truth.slot(j))] ? 1 : 0;
+    }
+    CHECK(r.parameter_index.size() == 6 + adjusted);
+  }
+}
+
+TEST_CASE("camera models: a noisy self-calibration holds the truth within its precision",
+          "[camera_models]") {
+  // OPENCV, 0.3 px of noise, 200 points: every parameter within 4.5 of its reported σ of the
+  // truth; and over 150 noisy images, the spread of the estimates of fy (f·(fy/fx)/PS, whose
+  // σ std_devs() propagates from two parameters) and of k1 is the σ predicted.
+  const auto eo = pose();
+  const CameraModel truth =
+      make({"OPENCV", {2800, 2815, 2001.5, 1499.5, -0.21, 0.08, 6e-4, -4e-4}});
+  resection::Options<double> options;
+  options.allow_upward_view = true;
+  const int runs = 150;
+  std::vector<double> fy, k1;
+  double predicted_fy = 0, predicted_k1 = 0;
+  for (int run = 0; run < runs; ++run) {
+    auto pb = pixel_problem(truth, eo, 200, 0.3, 100 + unsigned(run));
+    pb.interior = perturbed(truth).interior(kGrid);
+    pb.estimate = estimate_all(truth);
+    const auto r = resection::solve(pb, eo, options);
+    INFO(r.message);
+    REQUIRE(r.usable());
+    const CameraModel m = truth.with_interior(r.interior, kGrid);
+    const auto sd = truth.std_devs(r.parameter_index, r.parameters.covariance, r.interior, kGrid);
+    if (run == 0) {
+      for (std::size_t j = 0; j < truth.params.size(); ++j)
+        CHECK(std::abs(m.params[j] - truth.params[j]) < 4.5 * sd[j]);
+      // std_devs() against a second method: G·C·Gᵀ with G = ∂(model's parameters)/∂x by
+      // central differences of with_interior()
+      const std::size_t u = r.parameter_index.size(), np = truth.params.size();
+      Eigen::MatrixXd G(np, u);
+      const auto v = r.interior.to_vector();
+      for (std::size_t a = 0; a < u; ++a) {
+        const int k = r.parameter_index[a] - resection::kNumEop;
+        if (k < 0) {
+          G.col(Eigen::Index(a)).setZero();
+          continue;
+        }
+        const double h = 1e-6 * std::max(std::abs(v(k)), 1e-3);
+        auto vp = v, vm = v;
+        vp(k) += h, vm(k) -= h;
+        const auto mp = truth.with_interior(r.interior.with_vector(vp), kGrid);
+        const auto mm = truth.with_interior(r.interior.with_vector(vm), kGrid);
+        for (std::size_t j = 0; j < np; ++j)
+          G(Eigen::Index(j), Eigen::Index(a)) = (mp.params[j] - mm.params[j]) / (2 * h);
+      }
+      const Eigen::MatrixXd C = G * r.parameters.covariance * G.transpose();
+      for (std::size_t j = 0; j < np; ++j)
+        CHECK(sd[j] == Approx(std::sqrt(C(Eigen::Index(j), Eigen::Index(j)))).epsilon(1e-6));
+    }
+    fy.push_back(m.params[1]);
+    k1.push_back(m.params[4]);
+    // the a-priori σ (σ0 = 1) is the one a spread over runs estimates: σ̂ / σ̂0
+    const double s0 = std::sqrt(r.precision.sigma0_squared);
+    predicted_fy += sd[1] / s0 / runs;
+    predicted_k1 += sd[4] / s0 / runs;
+  }
+  const auto spread = [](const std::vector<double>& v) {
+    double mean = 0, ss = 0;
+    for (const double x : v) mean += x / double(v.size());
+    for (const double x : v) ss += (x - mean) * (x - mean);
+    return std::sqrt(ss / double(v.size() - 1));
+  };
+  // 150 runs: the sample σ is within ±20 % of the true one with a probability above 99.8 %
+  CHECK(spread(fy) / predicted_fy == Approx(1.0).margin(0.2));
+  CHECK(spread(k1) / predicted_k1 == Approx(1.0).margin(0.2));
+}
+
+TEST_CASE("camera models: the names `estimate` takes beside a model", "[camera_models]") {
+  const auto flags_of = [](const char* model, const std::vector<double>& params,
+                           const std::vector<std::string>& names, std::string* error) {
+    CameraModel cam;
+    REQUIRE(resection::make_camera_model(model, params, cam).empty());
+    std::array<bool, resection::kNumIop> flags{};
+    *error = cam.estimate(names, flags);
+    return flags;
+  };
+  std::string error;
+  // FULL_OPENCV's k4 is OpenCV's first coefficient of the denominator, d1
+  auto f = flags_of("FULL_OPENCV", {2800, 2815, 2000, 1500, -0.2, 0.05, 0, 0, 0.01, 0.1, 0, 0},
+                    {"k3", "k4", "x0", "cy"}, &error);
+  CHECK(error.empty());
+  CHECK(f[resection::kFk3]);
+  CHECK(f[resection::kFd1]);
+  CHECK(!f[resection::kFk4]);
+  CHECK(f[resection::kPpx]);
+  CHECK(f[resection::kPpy]);
+  // COLMAP's fisheye k4 is the coefficient of θ⁸; SIMPLE_RADIAL's k is k1
+  f = flags_of("OPENCV_FISHEYE", {1300, 1310, 2000, 1500, 0.05, -0.02, 0.004, -0.001}, {"k4"},
+               &error);
+  CHECK(f[resection::kFk4]);
+  f = flags_of("SIMPLE_RADIAL", {2800, 2000, 1500, -0.1}, {"f", "k"}, &error);
+  CHECK(error.empty());
+  CHECK(f[resection::kF]);
+  CHECK(f[resection::kFk1]);
+  // fx fy: f and fy/fx; fy alone refused; a name of another model refused with the known ones
+  f = flags_of("PINHOLE", {2800, 2815, 2000, 1500}, {"fx", "fy"}, &error);
+  CHECK(error.empty());
+  CHECK(f[resection::kF]);
+  CHECK(f[resection::kAspect]);
+  flags_of("PINHOLE", {2800, 2815, 2000, 1500}, {"fy"}, &error);
+  CHECK_THAT(error, Catch::Contains("fy alone: PINHOLE adjusts fx and fy together"));
+  flags_of("SIMPLE_RADIAL", {2800, 2000, 1500, -0.1}, {"k1"}, &error);
+  CHECK_THAT(error, Catch::Contains("`k1` is not a parameter of SIMPLE_RADIAL (known: f cx cy k"));
+  // the names a model gives the coefficients also name them in reports
+  const CameraModel full =
+      make({"FULL_OPENCV", {2800, 2815, 2000, 1500, -0.2, 0.05, 0, 0, 0.01, 0.1, 0, 0}});
+  const auto io = full.interior(kGrid);
+  CHECK(std::string(io.name(resection::kFd1)) == "k4");
+  CHECK(std::string(io.name(resection::kAspect)) == "fy/fx");
+  CHECK(io.has(resection::kFd3));
+  CHECK(!io.has(resection::kFk4));  // FULL_OPENCV has no θ⁸ term
+  CHECK(!io.has(resection::kK1));   // nor the photogrammetric distortion
+  CHECK(!resection::InteriorOrientation<double>().has(resection::kFk1));
+}
+
+TEST_CASE("camera models: a self-calibration's model read from a file", "[camera_models]") {
+  // `estimate` before `camera` in the file: names resolved against the model once it is known.
+  std::string file =
+      "estimate fx fy cx cy k1\nimage 4000 3000 0.004\n"
+      "camera OPENCV 2800 2815 2001.5 1499.5 -0.21 0.08 6e-4 -4e-4\nsigma 0.3\n";
+  for (int i = 0; i < 8; ++i)
+    file += "P" + std::to_string(i) + " " + std::to_string(500 + 400 * i) + " " +
+            std::to_string(400 + 300 * i) + " " + std::to_string(10 * i) + " " +
+            std::to_string(7 * (i % 3)) + " " + std::to_string(i % 2) + "\n";
+  std::istringstream in(file);
+  const auto r = resection::read_observations(in, "<test>");
+  INFO(r.error.message);
+  REQUIRE(r.ok());
+  const auto& e = r.data.problem.estimate;
+  CHECK(e[resection::kF]);
+  CHECK(e[resection::kAspect]);
+  CHECK(e[resection::kPpx]);
+  CHECK(e[resection::kPpy]);
+  CHECK(e[resection::kFk1]);
+  CHECK(!e[resection::kFk2]);
+  CHECK(!e[resection::kK1]);
+}
+
+TEST_CASE("camera models: a self-calibration's start is only a start", "[camera_models]") {
+  // Points the start model cannot invert (its k1 = -0.6 folds over inside the image) are read
+  // when the file estimates the model, and the adjustment reaches the truth; without
+  // `estimate` the same file is refused, naming the point.
+  const auto eo = local_pose();
+  const CameraModel truth =
+      make({"OPENCV", {2800, 2815, 2001.5, 1499.5, -0.12, 0.05, 4e-4, -3e-4}});
+  const auto pb = pixel_problem(truth, eo, 150, 0.0, 9);
+  std::string rows;
+  for (const auto& p : pb.points) {
+    const Eigen::Vector2d uv = kGrid.pixel(p.image);  // COLMAP's pixels are the grid's
+    rows += p.id + " " + std::to_string(uv(0)) + " " + std::to_string(uv(1)) + " " +
+            std::to_string(p.ground(0)) + " " + std::to_string(p.ground(1)) + " " +
+            std::to_string(p.ground(2)) + "\n";
+  }
+  const std::string head =
+      "image 4000 3000 0.004\ncamera OPENCV 2800 2800 2000 1500 -0.6 0 0 0\nsigma 0.01\n"
+      "approx 12.5 -8 31 4 -7 128\nallow upward_view\n";
+  std::istringstream given(head + rows);
+  const auto refused = resection::read_observations(given, "<test>");
+  REQUIRE(!refused.ok());
+  CHECK_THAT(refused.error.message,
+             Catch::Contains("lies where the camera model cannot be inverted"));
+  std::istringstream start(head + "estimate fx fy cx cy k1 k2 p1 p2\n" + rows);
+  const auto read = resection::read_observations(start, "<test>");
+  INFO(read.error.message);
+  REQUIRE(read.ok());
+  const auto r = resection::solve(read.data.problem, *read.data.approximation);
+  INFO(r.message);
+  REQUIRE(r.usable());
+  const auto back = read.data.camera->with_interior(r.interior, *read.data.pixels);
+  for (std::size_t j = 0; j < truth.params.size(); ++j)  // rows rounded to 1e-6 px
+    CHECK(back.params[j] == Approx(truth.params[j]).epsilon(1e-5).margin(1e-6));
+  CHECK(r.notes.empty());
+}
+
+TEST_CASE("camera models: why a self-calibration is refused", "[camera_models]") {
+  const auto eo = pose();
+  resection::Options<double> options;
+  options.allow_upward_view = true;
+  SECTION("a rational model's k1 and k4 from a start without distortion") {
+    // at R = 1 the columns of k_j and d_j are opposite, whatever the geometry
+    CameraModel truth, start;
+    REQUIRE(resection::make_camera_model(
+                "FULL_OPENCV", {2800, 2815, 2000, 1500, -0.12, 0, 0, 0, 0, 0.1, 0, 0}, truth)
+                .empty());
+    REQUIRE(resection::make_camera_model("FULL_OPENCV",
+                                         {2800, 2815, 2000, 1500, 0, 0, 0, 0, 0, 0, 0, 0}, start)
+                .empty());
+    auto pb = pixel_problem(truth, eo, 200, 0.0, 3);
+    pb.interior = start.interior(kGrid);
+    pb.estimate[resection::kFk1] = pb.estimate[resection::kFd1] = true;
+    const auto r = resection::solve(pb, eo, options);
+    CHECK(r.status == resection::Status::undetermined_parameters);
+    CHECK_THAT(r.message, Catch::Contains("k1 and k4") &&
+                              Catch::Contains("numerator's and the denominator's coefficient") &&
+                              !Catch::Contains("oblique view"));
+  }
+  SECTION("a start far off: the truth, or diverged, never a geometry verdict") {
+    const CameraModel truth = make({"OPENCV", {2850, 2862, 2003, 1497, -0.12, 0.05, 4e-4, -3e-4}});
+    auto pb = pixel_problem(truth, eo, 120, 0.3, 4);
+    CameraModel start = truth;
+    start.params = {1000, 1000, 2000, 1500, 0, 0, 0, 0};
+    pb.interior = start.interior(kGrid);
+    std::array<bool, resection::kNumIop> flags{};
+    REQUIRE(start.estimate({"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2"}, flags).empty());
+    pb.estimate = flags;
+    const auto r = resection::solve(pb, options);  // the closed-form start, from fx = 1000
+    INFO(r.message);
+    // here the closed-form start and the adjustment find the truth; where they do not
+    // (tests/cli/camera_far_start.txt) the status is diverged
+    if (r.usable()) {
+      const auto m = truth.with_interior(r.interior, kGrid);
+      const auto sd = truth.std_devs(r.parameter_index, r.parameters.covariance, r.interior, kGrid);
+      for (std::size_t j = 0; j < truth.params.size(); ++j)
+        CHECK(std::abs(m.params[j] - truth.params[j]) < 4.5 * sd[j]);
+    } else {
+      CHECK(r.status == resection::Status::diverged);
+    }
+  }
+}
+
+TEST_CASE("camera models: a note where the adjusted model folds among the points",
+          "[camera_models]") {
+  // detail::note_points_beyond_fold() on an adjusted OPENCV whose k2 = -0.9 folds the field
+  // at ρ ≈ 0.63: the points beyond are counted, the first named.
+  const auto eo = pose();
+  CameraModel truth, folded;
+  REQUIRE(resection::make_camera_model("OPENCV", {2800, 2815, 2001.5, 1499.5, 0, 0, 0, 0}, truth)
+              .empty());
+  REQUIRE(
+      resection::make_camera_model("OPENCV", {2800, 2815, 2001.5, 1499.5, 0, -0.9, 0, 0}, folded)
+          .empty());
+  const auto pb = pixel_problem(truth, eo, 50, 0.0, 12);
+  resection::Report<double> report;
+  report.interior = folded.interior(kGrid);
+  std::size_t beyond = 0;
+  for (const auto& p : pb.points)
+    beyond += resection::undistort(report.interior, p.image).allFinite() ? 0 : 1;
+  REQUIRE(beyond > 0);
+  REQUIRE(beyond < pb.points.size());
+  resection::detail::note_points_beyond_fold(pb, report);
+  REQUIRE(report.notes.size() == 1);
+  CHECK_THAT(report.notes[0], Catch::Contains("cannot be inverted at " + std::to_string(beyond) +
+                                              " of the 50 points"));
+  resection::Report<double> fine;
+  fine.interior = truth.interior(kGrid);
+  resection::detail::note_points_beyond_fold(pb, fine);
+  CHECK(fine.notes.empty());
 }

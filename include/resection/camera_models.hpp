@@ -18,9 +18,11 @@
 /// model becomes a pixel of the grid by adding grid_offset() to both coordinates.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -67,54 +69,122 @@ struct CameraModelInfo {
   CameraModelId id;
   int colmap_id;  ///< COLMAP's model id in cameras.bin (−1: not a COLMAP model)
   PixelConvention convention;
+  bool fisheye;  ///< the equidistant angle replaces the radius (forward_distortion.hpp)
+  /// The entry of the interior parameter vector (IopIndex) each parameter sets: fx (or f) kF,
+  /// fy kAspect (as fy/fx), cx kPpx, cy kPpy, each coefficient its place in k1 … s4.
+  std::array<int, 16> slots;
 };
 
 /// COLMAP's models (ids as in its cameras.bin; FOV, id 7, is not among them) and OpenCV's
 /// cv::calibrateCamera / cv::projectPoints model (distCoeffs k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3
-/// s4]]]; the 14-coefficient tilted model is not).
+/// s4]]]; the 14-coefficient tilted model is not). COLMAP's fisheye k1 … k4 are the
+/// coefficients of θ² … θ⁸ (kFk1 … kFk4), OpenCV's k4 k5 k6 the denominator (kFd1 … kFd3).
 inline constexpr CameraModelInfo kCameraModels[] = {
-    {"SIMPLE_PINHOLE", "f cx cy", {3}, CameraModelId::simple_pinhole, 0, PixelConvention::colmap},
-    {"PINHOLE", "fx fy cx cy", {4}, CameraModelId::pinhole, 1, PixelConvention::colmap},
-    {"SIMPLE_RADIAL", "f cx cy k", {4}, CameraModelId::simple_radial, 2, PixelConvention::colmap},
-    {"RADIAL", "f cx cy k1 k2", {5}, CameraModelId::radial, 3, PixelConvention::colmap},
-    {"OPENCV", "fx fy cx cy k1 k2 p1 p2", {8}, CameraModelId::opencv, 4, PixelConvention::colmap},
+    {"SIMPLE_PINHOLE",
+     "f cx cy",
+     {3},
+     CameraModelId::simple_pinhole,
+     0,
+     PixelConvention::colmap,
+     false,
+     {kF, kPpx, kPpy}},
+    {"PINHOLE",
+     "fx fy cx cy",
+     {4},
+     CameraModelId::pinhole,
+     1,
+     PixelConvention::colmap,
+     false,
+     {kF, kAspect, kPpx, kPpy}},
+    {"SIMPLE_RADIAL",
+     "f cx cy k",
+     {4},
+     CameraModelId::simple_radial,
+     2,
+     PixelConvention::colmap,
+     false,
+     {kF, kPpx, kPpy, kFk1}},
+    {"RADIAL",
+     "f cx cy k1 k2",
+     {5},
+     CameraModelId::radial,
+     3,
+     PixelConvention::colmap,
+     false,
+     {kF, kPpx, kPpy, kFk1, kFk2}},
+    {"OPENCV",
+     "fx fy cx cy k1 k2 p1 p2",
+     {8},
+     CameraModelId::opencv,
+     4,
+     PixelConvention::colmap,
+     false,
+     {kF, kAspect, kPpx, kPpy, kFk1, kFk2, kFp1, kFp2}},
     {"OPENCV_FISHEYE",
      "fx fy cx cy k1 k2 k3 k4",
      {8},
      CameraModelId::opencv_fisheye,
      5,
-     PixelConvention::colmap},
+     PixelConvention::colmap,
+     true,
+     {kF, kAspect, kPpx, kPpy, kFk1, kFk2, kFk3, kFk4}},
     {"FULL_OPENCV",
      "fx fy cx cy k1 k2 p1 p2 k3 k4 k5 k6",
      {12},
      CameraModelId::full_opencv,
      6,
-     PixelConvention::colmap},
+     PixelConvention::colmap,
+     false,
+     {kF, kAspect, kPpx, kPpy, kFk1, kFk2, kFp1, kFp2, kFk3, kFd1, kFd2, kFd3}},
     {"SIMPLE_RADIAL_FISHEYE",
      "f cx cy k",
      {4},
      CameraModelId::simple_radial_fisheye,
      8,
-     PixelConvention::colmap},
+     PixelConvention::colmap,
+     true,
+     {kF, kPpx, kPpy, kFk1}},
     {"RADIAL_FISHEYE",
      "f cx cy k1 k2",
      {5},
      CameraModelId::radial_fisheye,
      9,
-     PixelConvention::colmap},
+     PixelConvention::colmap,
+     true,
+     {kF, kPpx, kPpy, kFk1, kFk2}},
     {"THIN_PRISM_FISHEYE",
      "fx fy cx cy k1 k2 p1 p2 k3 k4 sx1 sy1",
      {12},
      CameraModelId::thin_prism_fisheye,
      10,
-     PixelConvention::colmap},
+     PixelConvention::colmap,
+     true,
+     {kF, kAspect, kPpx, kPpy, kFk1, kFk2, kFp1, kFp2, kFk3, kFk4, kFs1, kFs3}},
     {"OPENCV_DISTCOEFFS",
      "fx fy cx cy k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4]]]",
      {8, 9, 12, 16},
      CameraModelId::opencv_distcoeffs,
      -1,
-     PixelConvention::opencv},
+     PixelConvention::opencv,
+     false,
+     {kF, kAspect, kPpx, kPpy, kFk1, kFk2, kFp1, kFp2, kFk3, kFd1, kFd2, kFd3, kFs1, kFs2, kFs3,
+      kFs4}},
 };
+
+/// The names of model m's parameters, in order (the brackets of optional ones left out).
+inline std::vector<std::string> parameter_names(const CameraModelInfo& m) {
+  std::vector<std::string> names;
+  std::string name;
+  for (const char* c = m.params;; ++c) {
+    if (*c == ' ' || *c == '\0') {
+      if (!name.empty()) names.push_back(name);
+      name.clear();
+      if (*c == '\0') return names;
+    } else if (*c != '[' && *c != ']') {
+      name += *c;
+    }
+  }
+}
 
 /// The model called `name` (exactly as written above), or null.
 inline const CameraModelInfo* find_camera_model(std::string_view name) {
@@ -157,6 +227,41 @@ struct OpenCvIntrinsics {
   std::vector<double> dist;
 };
 
+/// What model m with `count` parameters calls fy/fx and the forward distortion's 13
+/// coefficients (ForwardDistortion::names: "fy/fx" when it has fx and fy, then each
+/// coefficient's name in m; null for those it does not have), or null when m is not one of
+/// kCameraModels or does not take `count` parameters.
+inline const char* const* forward_names(const CameraModelInfo& m, std::size_t count) {
+  constexpr std::size_t n = sizeof(kCameraModels) / sizeof(kCameraModels[0]);
+  constexpr std::size_t counts = std::tuple_size<decltype(m.counts)>::value;
+  using Names = std::array<std::array<std::string, kNumForwardIop>, n * counts>;
+  static const Names text = [] {  // per model and accepted count
+    Names t;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto names = parameter_names(kCameraModels[i]);
+      for (std::size_t c = 0; c < counts; ++c)
+        for (std::size_t j = 0; j < std::size_t(std::max(kCameraModels[i].counts[c], 0)); ++j) {
+          const int k = kCameraModels[i].slots[j];
+          if (k >= kAspect)
+            t[i * counts + c][std::size_t(k - kAspect)] = k == kAspect ? "fy/fx" : names[j];
+        }
+    }
+    return t;
+  }();
+  static const auto pointers = [] {
+    std::array<std::array<const char*, kNumForwardIop>, n * counts> p{};
+    for (std::size_t i = 0; i < n * counts; ++i)
+      for (std::size_t k = 0; k < std::size_t(kNumForwardIop); ++k)
+        p[i][k] = text[i][k].empty() ? nullptr : text[i][k].c_str();
+    return p;
+  }();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < counts; ++c)
+      if (&m == &kCameraModels[i] && m.counts[c] > 0 && std::size_t(m.counts[c]) == count)
+        return pointers[i * counts + c].data();
+  return nullptr;
+}
+
 /// A camera model and its parameters (in its order, pixels and unitless coefficients).
 struct CameraModel {
   const CameraModelInfo* info = nullptr;
@@ -169,56 +274,19 @@ struct CameraModel {
   double cx() const { return params[single_focal() ? 1 : 2]; }
   double cy() const { return params[single_focal() ? 2 : 3]; }
 
+  /// The entry of the interior parameter vector (IopIndex) that parameter j sets
+  /// (CameraModelInfo::slots).
+  int slot(std::size_t j) const { return info->slots[j]; }
+
   /// The model's distortion as one forward distortion (the aspect fy/fx included).
   ForwardDistortion<double> distortion() const {
-    ForwardDistortion<double> d;
+    Eigen::Matrix<double, kNumIop, 1> v = InteriorOrientation<double>().to_vector();
+    v(kAspect) = fy() / fx();
+    for (std::size_t j = single_focal() ? 3 : 4; j < params.size(); ++j) v(slot(j)) = params[j];
+    ForwardDistortion<double> d = InteriorOrientation<double>::from_vector(v).forward_distortion;
     d.enabled = true;
-    d.aspect = fy() / fx();
-    const double* k = params.data() + (single_focal() ? 3 : 4);  // after fx fy cx cy
-    switch (info->id) {
-      case CameraModelId::simple_pinhole:
-      case CameraModelId::pinhole:
-        break;
-      case CameraModelId::simple_radial_fisheye:
-        d.fisheye = true;
-        [[fallthrough]];
-      case CameraModelId::simple_radial:
-        d.radial(0) = k[0];
-        break;
-      case CameraModelId::radial_fisheye:
-        d.fisheye = true;
-        [[fallthrough]];
-      case CameraModelId::radial:
-        d.radial << k[0], k[1], 0, 0;
-        break;
-      case CameraModelId::opencv:
-        d.radial << k[0], k[1], 0, 0;
-        d.tangential << k[2], k[3];
-        break;
-      case CameraModelId::opencv_fisheye:
-        d.fisheye = true;
-        d.radial << k[0], k[1], k[2], k[3];
-        break;
-      case CameraModelId::full_opencv:
-        d.radial << k[0], k[1], k[4], 0;
-        d.tangential << k[2], k[3];
-        d.rational << k[5], k[6], k[7];
-        break;
-      case CameraModelId::thin_prism_fisheye:
-        d.fisheye = true;
-        d.radial << k[0], k[1], k[4], k[5];
-        d.tangential << k[2], k[3];
-        d.prism << k[6], 0, k[7], 0;
-        break;
-      case CameraModelId::opencv_distcoeffs: {
-        const std::size_t n = params.size() - 4;
-        d.radial << k[0], k[1], n > 4 ? k[4] : 0.0, 0;
-        d.tangential << k[2], k[3];
-        if (n > 5) d.rational << k[5], k[6], k[7];
-        if (n > 8) d.prism << k[8], k[9], k[10], k[11];
-        break;
-      }
-    }
+    d.fisheye = info->fisheye;
+    d.names = forward_names(*info, params.size());
     return d;
   }
 
@@ -265,20 +333,93 @@ struct CameraModel {
     return io;
   }
 
-  /// This model with fx, fy, cx, cy from the interior orientation `io` on `grid` (the inverse of
-  /// interior(): fx = f/PS, fy = fx·(fy/fx of the model), (cx, cy) the pixel of (x0, y0)); the
-  /// distortion coefficients as they are. For a self-calibration's adjusted f, x0, y0.
+  /// This model with the parameters of the interior orientation `io` on `grid` (the inverse of
+  /// interior(): fx = f/PS, fy = fx·(fy/fx), (cx, cy) the pixel of (x0, y0), each coefficient
+  /// from the forward distortion). For a self-calibration's adjusted interior orientation (a
+  /// single focal length takes f, whatever fy/fx).
   CameraModel with_interior(const InteriorOrientation<double>& io, const PixelGrid& grid) const {
     CameraModel m = *this;
     const double o = grid_offset(info->convention);
-    const double aspect = fy() / fx();
     const Eigen::Vector2d c = grid.pixel(Eigen::Vector2d(io.x0, io.y0)) - Eigen::Vector2d(o, o);
-    const std::size_t k = single_focal() ? 1 : 2;  // where cx is
-    m.params[0] = io.f / grid.pixel_size;
-    if (!single_focal()) m.params[1] = m.params[0] * aspect;
-    m.params[k] = c(0);
-    m.params[k + 1] = c(1);
+    const auto v = io.to_vector();
+    for (std::size_t j = 0; j < params.size(); ++j) {
+      const int k = slot(j);
+      m.params[j] = k == kF        ? io.f / grid.pixel_size
+                    : k == kAspect ? io.f / grid.pixel_size * v(kAspect)
+                    : k == kPpx    ? c(0)
+                    : k == kPpy    ? c(1)
+                                   : v(k);
+    }
     return m;
+  }
+
+  /// The standard deviations of this model's parameters [px, 1] from the covariance of the
+  /// adjusted parameters (`covariance`, in the order of the θ indices `parameter_index`, as
+  /// Report::parameters and Report::parameter_index) at the adjusted interior orientation `io`
+  /// on `grid`; NaN for the parameters held. fx, cx, cy are f, x0, y0 over the pixel size; fy =
+  /// f·(fy/fx)/PS takes the variance of both:
+  ///   σ²(fy) = (fy/fx·σ_f)² + (f·σ_a)² + 2·(fy/fx)·f·σ_fa, over PS².
+  std::vector<double> std_devs(const std::vector<int>& parameter_index,
+                               const Eigen::MatrixXd& covariance,
+                               const InteriorOrientation<double>& io, const PixelGrid& grid) const {
+    const auto at = [&](int k) {  // the position of interior entry k among the adjusted ones
+      for (std::size_t a = 0; a < parameter_index.size(); ++a)
+        if (parameter_index[a] == kNumEop + k) return Eigen::Index(a);
+      return Eigen::Index(-1);
+    };
+    const auto var = [&](Eigen::Index a, Eigen::Index b) {
+      return a < 0 || b < 0 ? 0.0 : covariance(a, b);
+    };
+    const double ps = grid.pixel_size, aspect = io.forward_distortion.aspect;
+    std::vector<double> out(params.size(), std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t j = 0; j < params.size(); ++j) {
+      const int k = slot(j);
+      const Eigen::Index a = at(k);
+      if (k == kAspect) {
+        const Eigen::Index f = at(kF);
+        if (a < 0 && f < 0) continue;
+        const double v =
+            aspect * aspect * var(f, f) + io.f * io.f * var(a, a) + 2 * aspect * io.f * var(f, a);
+        out[j] = std::sqrt(std::max(v, 0.0)) / ps;
+      } else if (a >= 0) {
+        out[j] = std::sqrt(covariance(a, a)) / (k == kF || k == kPpx || k == kPpy ? ps : 1.0);
+      }
+    }
+    return out;
+  }
+
+  /// The interior parameters (IopIndex) that `estimate NAMES` adjusts beside this model, set in
+  /// `flags`, or the message saying what is wrong. The names are the model's own (f, or fx and
+  /// fy together; cx cy; its coefficients), and f x0 y0 of the photogrammetric camera: f of a
+  /// model with fx and fy is their common scale, fy/fx held (OpenCV's CALIB_FIX_ASPECT_RATIO),
+  /// x0 y0 are cx cy. fx or fy alone is refused: fx fy adjusts both.
+  std::string estimate(const std::vector<std::string>& names,
+                       std::array<bool, kNumIop>& flags) const {
+    auto model = parameter_names(*info);
+    model.resize(params.size());  // OpenCV's distCoeffs: those given
+    const auto named = [&](const char* n) {
+      return std::find(names.begin(), names.end(), n) != names.end();
+    };
+    if (!single_focal() && named("fx") != named("fy") && !named("f"))
+      return std::string("`estimate`: ") + (named("fx") ? "fx" : "fy") + " alone: " + info->name +
+             " adjusts fx and fy together (`estimate fx fy`), or their common scale with fy/fx "
+             "held (`estimate f`)";
+    for (const std::string& n : names) {
+      int k = n == "x0" ? kPpx : n == "y0" ? kPpy : n == "f" ? kF : -1;
+      for (std::size_t j = 0; k < 0 && j < model.size(); ++j)
+        if (model[j] == n) k = slot(j);
+      if (k < 0) {
+        std::string known = single_focal() ? "f" : "f (or fx fy)";
+        for (std::size_t j = single_focal() ? 1 : 2; j < model.size(); ++j) known += " " + model[j];
+        return "`estimate`: `" + n + "` is not a parameter of " + info->name + " (known: " + known +
+               "; x0 y0 for cx cy)";
+      }
+      if (flags[std::size_t(k)])
+        return "`estimate`: `" + n +
+               "` names a parameter already named (f and fx are one, x0 and cx, y0 and cy)";
+      flags[std::size_t(k)] = true;
+    }
+    return {};
   }
 
   /// The photo coordinates [mm] of a pixel (u, v) of this model's convention on `grid`.

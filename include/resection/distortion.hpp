@@ -75,17 +75,27 @@ Eigen::Matrix<Scalar, 2, 7> distortion_dk(const Eigen::Matrix<Scalar, 2, 1>& u) 
 }
 
 /// The observed reduced point u [mm] of the ideal one p [mm] under a forward distortion (the
-/// file comment), and ∂u/∂p in *du_dp when not null. False when it is not finite.
+/// file comment), ∂u/∂p in *du_dp and ∂u/∂(fy/fx, k1 … s4) in *du_dc when not null:
+///   ∂u/∂(fy/fx) = (0, −f·b'),  ∂u/∂c = diag(f, −aspect·f)·∂(a', b')/∂c.
+/// False when it is not finite.
 template <typename Scalar>
 bool distort_forward(const InteriorOrientation<Scalar>& io, const Eigen::Matrix<Scalar, 2, 1>& p,
-                     Eigen::Matrix<Scalar, 2, 1>& u, Eigen::Matrix<Scalar, 2, 2>* du_dp = nullptr) {
+                     Eigen::Matrix<Scalar, 2, 1>& u, Eigen::Matrix<Scalar, 2, 2>* du_dp = nullptr,
+                     Eigen::Matrix<Scalar, 2, kNumForwardIop>* du_dc = nullptr) {
   const auto& fd = io.forward_distortion;
   Eigen::Matrix<Scalar, 2, 2> J;
+  typename ForwardDistortion<Scalar>::CoefficientJacobian Jc;
   const Eigen::Matrix<Scalar, 2, 1> d =
-      fd.apply(Eigen::Matrix<Scalar, 2, 1>(p(0) / io.f, -p(1) / io.f), du_dp ? &J : nullptr);
+      fd.apply(Eigen::Matrix<Scalar, 2, 1>(p(0) / io.f, -p(1) / io.f), du_dp ? &J : nullptr,
+               du_dc ? &Jc : nullptr);
   u << io.f * d(0), -fd.aspect * io.f * d(1);
   if (du_dp != nullptr)  // diag(f, −aspect·f)·J·diag(1/f, −1/f)
     *du_dp << J(0, 0), -J(0, 1), -fd.aspect * J(1, 0), fd.aspect * J(1, 1);
+  if (du_dc != nullptr) {
+    du_dc->col(0) << Scalar(0), -io.f * d(1);
+    du_dc->template rightCols<kNumForwardIop - 1>() << io.f * Jc.row(0),
+        -fd.aspect * io.f * Jc.row(1);
+  }
   using std::abs;
   return abs(u(0)) + abs(u(1)) < Scalar(std::numeric_limits<double>::infinity());
 }

@@ -40,6 +40,15 @@ struct ForwardDistortion {
   Eigen::Matrix<Scalar, 3, 1> rational = Eigen::Matrix<Scalar, 3, 1>::Zero();
   bool enabled = false;  ///< a camera model of computer vision (camera_models.hpp)
   bool fisheye = false;  ///< the equidistant angle θ = atan ρ replaces the radius first
+  /// The names its camera model gives fy/fx and the 13 coefficients, in the order of the
+  /// parameter vector (orientation.hpp: kAspect …; "k" of SIMPLE_RADIAL, "k4" of FULL_OPENCV for
+  /// d1, …; a null entry: one the model does not have); null: all of them, by the canonical
+  /// names of this file (iop_names).
+  const char* const* names = nullptr;
+
+  /// Number of coefficients: k1 … k4, d1 … d3, p1 p2, s1 … s4 (that order everywhere).
+  static constexpr int kNumCoefficients = 13;
+  using CoefficientJacobian = Eigen::Matrix<Scalar, 2, kNumCoefficients>;
 
   /// All coefficients and the aspect finite, the aspect > 0.
   bool valid() const {
@@ -49,9 +58,10 @@ struct ForwardDistortion {
   }
 
   /// The distorted normalised point (a', b') of the ideal one (a, b); *J = ∂(a', b')/∂(a, b)
-  /// when not null.
+  /// and *Jc = ∂(a', b')/∂(k1 … k4, d1 … d3, p1, p2, s1 … s4) when not null.
   Eigen::Matrix<Scalar, 2, 1> apply(const Eigen::Matrix<Scalar, 2, 1>& ab,
-                                    Eigen::Matrix<Scalar, 2, 2>* J = nullptr) const {
+                                    Eigen::Matrix<Scalar, 2, 2>* J = nullptr,
+                                    CoefficientJacobian* Jc = nullptr) const {
     Eigen::Matrix<Scalar, 2, 1> q = ab;
     Eigen::Matrix<Scalar, 2, 2> Jf = Eigen::Matrix<Scalar, 2, 2>::Identity();
     if (fisheye) q = to_angle(ab, J != nullptr ? &Jf : nullptr);
@@ -66,6 +76,7 @@ struct ForwardDistortion {
                                         prism(0) * r2 + prism(1) * r4,
                                     b * R + p1 * (r2 + Scalar(2) * b * b) + Scalar(2) * p2 * a * b +
                                         prism(2) * r2 + prism(3) * r4);
+    if (Jc != nullptr) coefficient_jacobian(a, b, r2, num, den, *Jc);
     if (J == nullptr) return out;
     // dR/d(r²) by the quotient rule; each term's derivative in a and b written out.
     const Scalar dnum =
@@ -126,10 +137,32 @@ struct ForwardDistortion {
     o.tangential = tangential.template cast<Other>();
     o.prism = prism.template cast<Other>();
     o.aspect = Other(aspect);
+    o.names = names;
     return o;
   }
 
  private:
+  /// ∂(a', b')/∂(coefficients) at the (angle-mapped) point (a, b): with R = num/den,
+  ///   ∂/∂k_j = (a, b)·r^2j/den,  ∂/∂d_j = −(a, b)·R·r^2j/den,  ∂/∂p1 = (2ab, r² + 2b²),
+  ///   ∂/∂p2 = (r² + 2a², 2ab),  ∂/∂s1 = (r², 0), ∂/∂s2 = (r⁴, 0), ∂/∂s3 = (0, r²), ∂/∂s4 = (0,
+  ///   r⁴).
+  static void coefficient_jacobian(const Scalar& a, const Scalar& b, const Scalar& r2,
+                                   const Scalar& num, const Scalar& den, CoefficientJacobian& Jc) {
+    const Scalar R = num / den;
+    Scalar power = r2;  // r^2j
+    for (int j = 0; j < 4; ++j) {
+      Jc.col(j) << a * power / den, b * power / den;
+      if (j < 3) Jc.col(4 + j) << -a * R * power / den, -b * R * power / den;
+      power *= r2;
+    }
+    Jc.col(7) << Scalar(2) * a * b, r2 + Scalar(2) * b * b;
+    Jc.col(8) << r2 + Scalar(2) * a * a, Scalar(2) * a * b;
+    Jc.col(9) << r2, Scalar(0);
+    Jc.col(10) << r2 * r2, Scalar(0);
+    Jc.col(11) << Scalar(0), r2;
+    Jc.col(12) << Scalar(0), r2 * r2;
+  }
+
   /// (a, b)·θ/ρ with θ = atan ρ, and its Jacobian in *J: (θ/ρ)·I + h·(a, b)ᵀ(a, b), where
   /// h = d(θ/ρ)/dρ / ρ = (1/(1 + ρ²) − θ/ρ)/ρ²; for ρ² < 1e-4 both by their series in ρ²
   /// (θ/ρ = 1 − ρ²/3 + ρ⁴/5 − ρ⁶/7, h = −2/3 + 4ρ²/5 − 6ρ⁴/7 + 8ρ⁶/9: truncation below 1e-16),

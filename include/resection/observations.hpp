@@ -295,18 +295,23 @@ Validation validate_settings(const Problem<Scalar>& problem) {
   if (fd.enabled && !fd.valid())
     return fail("the camera model's distortion coefficients must be finite numbers and fy/fx > 0",
                 "camera");
-  if (fd.enabled && !problem.interior.to_vector().template tail<kNumIop - 3>().isZero(0))
+  if (fd.enabled && !problem.interior.to_vector().template segment<7>(kK1).isZero(0))
     return fail(
         "a camera model of computer vision (`camera`) has its own distortion: the "
         "photogrammetric K1 ... B2 must be 0 with it",
         "camera");
-  for (int k = kK1; fd.enabled && k < kNumIop; ++k)
-    if (problem.estimate[std::size_t(k)])
+  for (int k = kK1; k < kNumIop; ++k) {
+    if (!problem.estimate[std::size_t(k)] || fd.enabled == (k >= kAspect)) continue;
+    if (fd.enabled)
       return fail(std::string("estimating ") + iop_names[std::size_t(k)] +
                       " is the photogrammetric distortion, which a camera model of computer "
-                      "vision (`camera`) does not have; with a camera model only f x0 y0 "
-                      "(fx with fy/fx held, cx, cy) can be estimated",
+                      "vision (`camera`) does not have: estimate the model's own parameters",
                   "estimate");
+    return fail(std::string("estimating ") + iop_names[std::size_t(k)] +
+                    " is a camera model's forward distortion (`camera`), which the "
+                    "photogrammetric camera does not have: K1 K2 K3 P1 P2 B1 B2 are its",
+                "estimate");
+  }
   if (!ground_sigma_in_range(problem.ground_sigma))
     return fail("the standard deviations of the ground coordinates must be 0 (fixed) or " +
                     sigma_range() + " [m]",

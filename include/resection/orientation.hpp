@@ -64,8 +64,9 @@ Scalar wrap_angle(const Scalar& a) {
   return w;
 }
 
-/// Indices of the interior-orientation parameter vector (f, x0, y0, then the lens distortion of
-/// distortion.hpp), in the one order used everywhere.
+/// Indices of the interior-orientation parameter vector, in the one order used everywhere: f,
+/// x0, y0, the photogrammetric lens distortion of distortion.hpp, then the forward distortion of
+/// a camera model of computer vision (forward_distortion.hpp: fy/fx and its 13 coefficients).
 enum IopIndex : int {
   kF = 0,
   kPpx = 1,  ///< x0
@@ -77,24 +78,43 @@ enum IopIndex : int {
   kP2 = 7,
   kB1 = 8,
   kB2 = 9,
+  kAspect = 10,  ///< fy/fx of a camera model
+  kFk1 = 11,     ///< forward distortion: k1 … k4 of the numerator of R
+  kFk2 = 12,
+  kFk3 = 13,
+  kFk4 = 14,
+  kFd1 = 15,  ///< d1 … d3 of the denominator of R
+  kFd2 = 16,
+  kFd3 = 17,
+  kFp1 = 18,  ///< p1 p2, tangential
+  kFp2 = 19,
+  kFs1 = 20,  ///< s1 … s4, thin prism
+  kFs2 = 21,
+  kFs3 = 22,
+  kFs4 = 23,
 };
 
-/// Number of interior-orientation parameters.
-inline constexpr int kNumIop = 10;
+/// Number of interior-orientation parameters (IopIndex), of the photogrammetric ones (f … B2)
+/// and of the forward distortion's (fy/fx, k1 … s4).
+inline constexpr int kNumIop = 24;
+inline constexpr int kNumPhotogrammetricIop = 10;
+inline constexpr int kNumForwardIop = kNumIop - kNumPhotogrammetricIop;
 
 /// ASCII names of the interior-orientation parameters, in IopIndex order (the file's keywords
-/// and the JSON keys).
-inline constexpr std::array<const char*, kNumIop> iop_names = {"f",  "x0", "y0", "K1", "K2",
-                                                               "K3", "P1", "P2", "B1", "B2"};
+/// and the JSON keys). The forward distortion's are the canonical names of forward_distortion.hpp;
+/// a camera model names them as it does (ForwardDistortion::names, interior_name()).
+inline constexpr std::array<const char*, kNumIop> iop_names = {
+    "f",  "x0", "y0", "K1", "K2", "K3", "P1", "P2", "B1", "B2", "fy/fx", "k1",
+    "k2", "k3", "k4", "d1", "d2", "d3", "p1", "p2", "s1", "s2", "s3",    "s4"};
 
 /// Size of the full parameter vector θ of an image: the 6 exterior parameters (EopIndex), then
-/// the 10 interior ones (kNumEop + IopIndex).
+/// the 24 interior ones (kNumEop + IopIndex).
 inline constexpr int kNumTheta = kNumEop + kNumIop;
 
 template <typename Scalar>
 using VectorTheta = Eigen::Matrix<Scalar, kNumTheta, 1>;
 
-/// Name of entry k of θ ("X0" … "kappa", "f" … "B2").
+/// Name of entry k of θ ("X0" … "kappa", "f" … "s4").
 inline const char* theta_name(int k) {
   return k < kNumEop ? eop_names[std::size_t(k)] : iop_names[std::size_t(k - kNumEop)];
 }
@@ -112,7 +132,8 @@ inline const char* theta_name(int k) {
 ///
 /// A camera model of computer vision (camera_models.hpp) is f = fx·pixel size, the principal
 /// point from (cx, cy), K1 … B2 zero and its distortion in `forward_distortion`, applied to the
-/// ideal point instead (distortion.hpp: distort()).
+/// ideal point instead (distortion.hpp: distort()); fy/fx and its coefficients are the last 14
+/// entries of the parameter vector (IopIndex), so that they can be estimated like the others.
 template <typename Scalar = double>
 struct InteriorOrientation {
   Scalar f = Scalar(0);   ///< principal distance [mm], > 0
@@ -125,8 +146,8 @@ struct InteriorOrientation {
   Scalar P2 = Scalar(0);  ///< decentering distortion [mm⁻¹]
   Scalar B1 = Scalar(0);  ///< affinity (difference of scale x/y) [1]
   Scalar B2 = Scalar(0);  ///< shear (non-orthogonality) [1]
-  /// The forward distortion of a camera model of computer vision (not part of the parameter
-  /// vector; enabled only with K1 … B2 zero).
+  /// The forward distortion of a camera model of computer vision (enabled only with K1 … B2
+  /// zero).
   ForwardDistortion<Scalar> forward_distortion{};
 
   /// True when any distortion coefficient is not zero, or a forward distortion is enabled.
@@ -135,30 +156,41 @@ struct InteriorOrientation {
            P2 != Scalar(0) || B1 != Scalar(0) || B2 != Scalar(0) || forward_distortion.enabled;
   }
 
-  /// The parameter vector in IopIndex order (f x0 y0 K1 K2 K3 P1 P2 B1 B2).
+  /// The parameter vector in IopIndex order (f x0 y0 K1 K2 K3 P1 P2 B1 B2, then fy/fx and the
+  /// forward distortion's k1 … k4, d1 … d3, p1 p2, s1 … s4).
   Eigen::Matrix<Scalar, kNumIop, 1> to_vector() const {
+    const auto& d = forward_distortion;
     Eigen::Matrix<Scalar, kNumIop, 1> v;
-    v << f, x0, y0, K1, K2, K3, P1, P2, B1, B2;
+    v << f, x0, y0, K1, K2, K3, P1, P2, B1, B2, d.aspect, d.radial, d.rational, d.tangential,
+        d.prism;
     return v;
   }
 
-  /// From a parameter vector in IopIndex order (no forward distortion: with_vector() keeps
-  /// one).
+  /// From a parameter vector in IopIndex order (the forward distortion's coefficients set, but
+  /// not enabled: with_vector() keeps what this one is).
   template <typename Derived>
   static InteriorOrientation from_vector(const Eigen::MatrixBase<Derived>& v) {
     InteriorOrientation io;
     io.f = v(kF), io.x0 = v(kPpx), io.y0 = v(kPpy);
     io.K1 = v(kK1), io.K2 = v(kK2), io.K3 = v(kK3);
     io.P1 = v(kP1), io.P2 = v(kP2), io.B1 = v(kB1), io.B2 = v(kB2);
+    auto& d = io.forward_distortion;
+    d.aspect = v(kAspect);
+    d.radial = v.template segment<4>(kFk1);
+    d.rational = v.template segment<3>(kFd1);
+    d.tangential = v.template segment<2>(kFp1);
+    d.prism = v.template segment<4>(kFs1);
     return io;
   }
 
   /// This interior orientation with the parameters of `v` (IopIndex order), the forward
-  /// distortion kept.
+  /// distortion's kind (enabled, fisheye, names) kept.
   template <typename Derived>
   InteriorOrientation with_vector(const Eigen::MatrixBase<Derived>& v) const {
     InteriorOrientation io = from_vector(v);
-    io.forward_distortion = forward_distortion;
+    io.forward_distortion.enabled = forward_distortion.enabled;
+    io.forward_distortion.fisheye = forward_distortion.fisheye;
+    io.forward_distortion.names = forward_distortion.names;
     return io;
   }
 
@@ -167,10 +199,37 @@ struct InteriorOrientation {
   InteriorOrientation<Other> cast() const {
     InteriorOrientation<Other> io =
         InteriorOrientation<Other>::from_vector(to_vector().template cast<Other>());
-    io.forward_distortion = forward_distortion.template cast<Other>();
+    io.forward_distortion.enabled = forward_distortion.enabled;
+    io.forward_distortion.fisheye = forward_distortion.fisheye;
+    io.forward_distortion.names = forward_distortion.names;
     return io;
   }
+
+  /// Whether interior parameter k (IopIndex) is one of this camera's: f … B2 of the
+  /// photogrammetric camera; f x0 y0 and the forward distortion's of a camera model (those its
+  /// model names, ForwardDistortion::names, or all of them when it names none).
+  bool has(int k) const {
+    const auto& d = forward_distortion;
+    if (k < kK1) return true;
+    if (!d.enabled) return k < kAspect;
+    return k >= kAspect && (d.names == nullptr || d.names[k - kAspect] != nullptr);
+  }
+
+  /// The name of interior parameter k (IopIndex): iop_names, or for fy/fx and the forward
+  /// distortion's coefficients the name its camera model gives it (ForwardDistortion::names).
+  const char* name(int k) const {
+    const auto* names = forward_distortion.names;
+    return k >= kAspect && names != nullptr && names[k - kAspect] != nullptr
+               ? names[k - kAspect]
+               : iop_names[std::size_t(k)];
+  }
 };
+
+/// Name of entry k of θ ("X0" … "kappa", then io.name()).
+template <typename Scalar>
+const char* theta_name(int k, const InteriorOrientation<Scalar>& io) {
+  return k < kNumEop ? eop_names[std::size_t(k)] : io.name(k - kNumEop);
+}
 
 /// Exterior orientation (POE): the projection centre in the ground frame and the rotation
 /// M(ω, φ, κ) = R(κ)R(φ)R(ω) from the ground frame into the image frame (rotation.hpp).

@@ -123,7 +123,9 @@ struct Options {
   /// ... and (self-calibration) no estimated interior parameter's correction moves a photo point
   /// by more than interior_tolerance [mm]: |df|, |dx0|, |dy0|, |dK1|·r³, |dK2|·r⁵, |dK3|·r⁷,
   /// |dP1|·3r², |dP2|·3r², |dB1|·r, |dB2|·r ≤ it, r the largest distance of a photo point from
-  /// the principal point [mm]; weighted ground points converge with position_tolerance.
+  /// the principal point [mm] (a camera model's coefficients: the same on the normalised radius
+  /// r/f, adjustment.hpp: general_tolerances()); weighted ground points converge with
+  /// position_tolerance.
   Scalar interior_tolerance = Scalar(1e-7);
   /// Self-calibration is refused (undetermined_parameters) when an estimated interior parameter
   /// correlates with another parameter beyond this |ρ|.

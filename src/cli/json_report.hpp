@@ -248,14 +248,15 @@ inline void add_estimate_json(nlohmann::ordered_json& j, const resection::Proble
   const auto iov = r.interior.to_vector();
   json iop = json::object(), std_iop = json::object();
   for (int k = 0; k < resection::kNumIop; ++k) {
-    iop[resection::iop_names[std::size_t(k)]] = iov(k);
+    if (!pb.interior.has(k)) continue;  // a camera model's: f x0 y0 and its own
+    iop[pb.interior.name(k)] = iov(k);
     if (pb.estimate[std::size_t(k)])
-      std_iop[resection::iop_names[std::size_t(k)]] = ok ? json(r.iop_std_dev(k)) : json(nullptr);
+      std_iop[pb.interior.name(k)] = ok ? json(r.iop_std_dev(k)) : json(nullptr);
   }
   j["iop"] = iop;
   j["std_iop"] = std_iop;
   json names = json::array();
-  for (int a : r.parameter_index) names.push_back(resection::theta_name(a));
+  for (int a : r.parameter_index) names.push_back(resection::theta_name(a, pb.interior));
   j["parameters"] = names;
   const auto all = [ok](const Eigen::MatrixXd& m) {
     return ok && m.size() > 0 && m.allFinite() ? rows_json(m) : json(nullptr);
@@ -316,7 +317,8 @@ inline void add_priors_json(nlohmann::ordered_json& j, const resection::Problem<
 
 /// The global test, the test of the observations and the high correlations (null when the
 /// quality was not computed).
-inline void add_tests_json(nlohmann::ordered_json& j, const resection::Quality<double>& q) {
+inline void add_tests_json(nlohmann::ordered_json& j, const resection::Quality<double>& q,
+                           const resection::InteriorOrientation<double>& io) {
   using json = nlohmann::ordered_json;
   if (!q.computed) {
     j["global_test"] = nullptr;
@@ -340,10 +342,10 @@ inline void add_tests_json(nlohmann::ordered_json& j, const resection::Quality<d
                {"delta0", q.delta0}};
   json flags = json::array();
   for (const auto& f : q.high_correlations)
-    flags.push_back(
-        {{"parameters", json::array({resection::theta_name(f.i), resection::theta_name(f.j)})},
-         {"rho", f.rho},
-         {"why", f.why}});
+    flags.push_back({{"parameters", json::array({resection::theta_name(f.i, io),
+                                                 resection::theta_name(f.j, io)})},
+                     {"rho", f.rho},
+                     {"why", f.why}});
   j["high_correlations"] = flags;
 }
 
@@ -665,7 +667,7 @@ inline void add_interior_json(nlohmann::ordered_json& j, const resection::Observ
   using json = nlohmann::ordered_json;
   json tests = json::array();
   for (const auto& t : q.interior)
-    tests.push_back({{"parameter", resection::iop_names[std::size_t(t.parameter)]},
+    tests.push_back({{"parameter", data.problem.interior.name(t.parameter)},
                      {"given", t.given},
                      {"estimate", t.estimate},
                      {"std", t.std_dev},
@@ -674,17 +676,30 @@ inline void add_interior_json(nlohmann::ordered_json& j, const resection::Observ
                      {"alpha", t.alpha},
                      {"significant", t.significant}});
   j["interior_tests"] = tests;
-  // the adjusted interior orientation as the file's camera model (px): fx fy cx cy adjusted
-  j["camera_adjusted"] = data.camera && data.pixels && r.has_estimate()
-                             ? json(data.camera->with_interior(r.interior, *data.pixels).params)
-                             : json(nullptr);
+  // the adjusted interior orientation as the file's camera model (px, coefficients unitless)
+  const bool camera = data.camera && data.pixels && r.has_estimate();
+  j["camera_adjusted"] =
+      camera ? json(data.camera->with_interior(r.interior, *data.pixels).params) : json(nullptr);
+  // their σ̂ (a posteriori) and σ (a priori), null where held or not defined
+  const auto std_json = [&](const Eigen::MatrixXd& covariance) {
+    if (!camera || !r.usable()) return json(nullptr);
+    json a = json::array();
+    for (const double s :
+         data.camera->std_devs(r.parameter_index, covariance, r.interior, *data.pixels))
+      a.push_back(std::isnan(s) ? json(nullptr) : json(s));
+    return a;
+  };
+  j["std_camera_adjusted"] = std_json(r.parameters.covariance);
+  j["std_camera_adjusted_apriori"] = std_json(r.parameters.covariance_apriori);
   const auto c = r.has_estimate() ? corner_distortion(data, r.interior) : std::nullopt;
   j["distortion_at_corner"] =
       c ? json{{"at", c->at_corner ? "image_corner" : "farthest_point"},
-               {"r", c->radius},
-               {"magnitude", c->magnitude},
-               {"magnitude_px",
-                data.pixels ? json(c->magnitude / data.pixels->pixel_size) : json(nullptr)}}
+               {"r", c->fisheye ? json(nullptr) : json(c->radius)},
+               {"magnitude", c->fisheye ? json(nullptr) : json(c->magnitude)},
+               {"magnitude_px", data.pixels && !c->fisheye
+                                    ? json(c->magnitude / data.pixels->pixel_size)
+                                    : json(nullptr)},
+               {"folds", c->folds}}
         : json(nullptr);
 }
 
@@ -701,7 +716,7 @@ inline nlohmann::ordered_json json_report(const std::string& name, nlohmann::ord
   add_interior_json(j, data, r, out.screening.quality);
   j["check_points"] = check_points_json(data, r);
   add_priors_json(j, data.problem, r, out.screening.quality);
-  add_tests_json(j, out.screening.quality);
+  add_tests_json(j, out.screening.quality, data.problem.interior);
   add_screening_json(j, out);
   return head;
 }

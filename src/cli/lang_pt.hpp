@@ -37,9 +37,15 @@ inline const char* const kPortuguese[][2] = {
     {"  self-calibration of          ", "  autocalibração de            "},
     {"  check points                  %zu (not adjusted); points off: %zu\n",
      "  pontos de verificação         %zu (não ajustados); pontos desativados: %zu\n"},
-    {"\nAdjusted interior orientation (± a-posteriori standard deviation; mm, mm⁻², ...)\n",
-     "\nPOI ajustados: parâmetros de orientação interior (± desvio-padrão a posteriori; mm, mm⁻², "
-     "...)\n"},
+    {"\nAdjusted interior orientation (± %s; %s)\n",
+     "\nPOI ajustados: parâmetros de orientação interior (± %s; %s)\n"},
+    {"a-posteriori standard deviation", "desvio-padrão a posteriori"},
+    {"a-priori standard deviation σ0²·N⁻¹: without redundancy the data cannot show their own "
+     "precision",
+     "desvio-padrão a priori σ0²·N⁻¹: sem redundância os dados não mostram a própria precisão"},
+    {"f x0 y0 in mm, the camera model's fy/fx and coefficients unitless",
+     "f x0 y0 em mm, fy/fx e os coeficientes do modelo de câmera sem unidade"},
+    {"mm, mm⁻², ...", "mm, mm⁻², ..."},
     {"\nCorrelations of all adjusted parameters\n",
      "\nCorrelações de todos os parâmetros ajustados\n"},
     {"\nWeighted ground points: adjusted [m], v = adjusted − observed [m], σ a posteriori [m]\n",
@@ -220,7 +226,18 @@ inline const char* const kPortuguese[][2] = {
     {"adjusted", "ajustada"},
     {"  stored   none (the identity: the model had not posed this photo)\n",
      "  armazen. nenhuma (a identidade: o modelo não tinha orientado esta foto)\n"},
-    {"  as the camera model: %s [px]\n", "  como o modelo de câmera: %s [px]\n"},
+    {"  as the camera model %s (± a-posteriori σ̂; px, the coefficients unitless)\n",
+     "  como o modelo de câmera %s (± σ̂ a posteriori; px, os coeficientes sem unidade)\n"},
+    {"  held", "  fixo"},
+    {"  as the camera model %s (± a-priori σ; px, the coefficients unitless)\n",
+     "  como o modelo de câmera %s (± σ a priori; px, os coeficientes sem unidade)\n"},
+    {"  WARNING: the camera model cannot be inverted at an image corner: its distortion folds "
+     "over before it (or, for a fisheye, the corner lies beyond 90°), so the model holds only "
+     "over the points (add points near the corners, or estimate fewer coefficients)\n",
+     "  ATENÇÃO: o modelo de câmera não pode ser invertido num canto da imagem: sua distorção se "
+     "dobra antes dele (ou, numa olho de peixe, o canto fica além de 90°), e o modelo vale só "
+     "sobre os pontos (acrescente pontos perto dos cantos, ou estime menos coeficientes)\n"},
+    {"  as the file writes it: camera %s\n", "  como o arquivo o escreve: camera %s\n"},
     {"stored  ", "armazen."},
     {"  difference: projection centre %.6g (model units), rotation %s\n",
      "  diferença: centro de projeção %.6g (unidades do modelo), rotação %s\n"},

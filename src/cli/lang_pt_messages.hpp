@@ -135,6 +135,24 @@ inline const char* const kPortugueseMessages[][2] = {
      "tell them apart; {}",
      "autocalibração recusada: {} e {} correlacionam-se a ρ = {} (limite {}): a geometria não os "
      "distingue; {}"},
+    {"the numerator's and the denominator's coefficient of the same power of r ({}, {}) have "
+     "opposite design columns where the distortion is small (at a start without distortion, "
+     "always): start from a calibration's values, or hold one of them",
+     "os coeficientes do numerador e do denominador da mesma potência de r ({}, {}) têm colunas "
+     "opostas na matriz A onde a distorção é pequena (num início sem distorção, sempre): parta "
+     "dos valores de uma calibração, ou fixe um deles"},
+    {"vᵀPv grew from {} to {} before the normal matrix became singular: the start (approx, and "
+     "the interior orientation given) is probably too far from the solution",
+     "vᵀPv cresceu de {} a {} antes de a matriz normal se tornar singular: o início (approx, e a "
+     "orientação interior dada) está provavelmente longe demais da solução"},
+    {"WARNING: the adjusted camera model cannot be inverted at {} of the {} points (first: point "
+     "{}): its "
+     "distortion folds over among the measured points, which no lens does; hold some "
+     "coefficients, or start from a calibration's values",
+     "ATENÇÃO: o modelo de câmera ajustado não pode ser invertido em {} dos {} pontos (o primeiro: "
+     "ponto {}): "
+     "sua distorção se dobra entre os pontos medidos, o que nenhuma lente faz; fixe alguns "
+     "coeficientes, ou parta dos valores de uma calibração"},
     {"fix one of them, or add control points at other depths or an oblique view",
      "fixe um deles, ou acrescente pontos de apoio em outras profundidades ou uma vista "
      "oblíqua"},

@@ -83,14 +83,20 @@ struct CornerDistortion {
   bool at_corner = false;  ///< the image's corner (else the farthest control point)
   double radius = 0;       ///< r [mm]
   double magnitude = 0;    ///< |Δ| [mm]
+  /// A corner where the camera model cannot be inverted: its distortion folds over before it
+  /// (a self-calibration extrapolated beyond its points), or a fisheye's corner lies beyond
+  /// 90°; left out of radius and magnitude.
+  bool folds = false;
+  /// A fisheye's r = f·θ is a projection of its own, not a distortion of the pin-hole: no
+  /// radius and magnitude, only `folds`.
+  bool fisheye = false;
 };
 
 /// CornerDistortion of `io` over the image of `data`; nothing when `io` has no distortion.
 inline std::optional<CornerDistortion> corner_distortion(
     const resection::ObservationFile& data, const resection::InteriorOrientation<double>& io) {
   const auto& fd = io.forward_distortion;
-  // a fisheye's r = f·θ is a projection of its own, not a distortion of the pin-hole
-  if (!io.distorted() || (fd.enabled && fd.fisheye)) return std::nullopt;
+  if (!io.distorted()) return std::nullopt;
   const Eigen::Vector2d pp(io.x0, io.y0);
   std::vector<Eigen::Vector2d> where;
   if (data.pixels) {
@@ -102,6 +108,7 @@ inline std::optional<CornerDistortion> corner_distortion(
   }
   CornerDistortion c;
   c.at_corner = bool(data.pixels);
+  c.fisheye = fd.enabled && fd.fisheye;
   for (const auto& x : where) {
     const Eigen::Vector2d u = x - pp;
     // |ideal − observed|: Δ(u) of the photogrammetric correction, or what a camera model's
@@ -109,6 +116,11 @@ inline std::optional<CornerDistortion> corner_distortion(
     Eigen::Vector2d ideal = resection::undistort(io, x);
     if (fd.enabled) ideal.y() *= fd.aspect;  // the pin-hole of fx and fy: fy/fx is no distortion
     const double m = (ideal - u).norm();
+    if (std::isnan(m)) {
+      c.folds = true;
+      continue;
+    }
+    if (c.fisheye) continue;
     // the corner where |Δ| is largest; without `image` the farthest point
     if (data.pixels ? m > c.magnitude : u.norm() > c.radius) c.radius = u.norm(), c.magnitude = m;
   }

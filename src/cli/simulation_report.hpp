@@ -97,9 +97,10 @@ inline void print_simulation(std::ostream& os, const std::string& name,
     // f x0 y0 in mm; the distortion terms in their own units (mm⁻², ..., docs/file-format.md)
     const char* unit = j < 3 ? "m" : angle ? "°" : j <= resection::kNumEop + 2 ? "mm" : "";
     const int i = int(a);
-    os << fmt("  %-6s %-3s %17.6g %17.6g %21.4f %14.3g\n", resection::theta_name(j), unit,
-              k * s.predicted_std_dev(i), k * s.empirical_std_dev(i),
-              s.empirical_std_dev(i) / s.predicted_std_dev(i), k * s.mean_error(i));
+    os << fmt("  %-6s %-3s %17.6g %17.6g %21.4f %14.3g\n",
+              resection::theta_name(j, data.problem.interior), unit, k * s.predicted_std_dev(i),
+              k * s.empirical_std_dev(i), s.empirical_std_dev(i) / s.predicted_std_dev(i),
+              k * s.mean_error(i));
   }
   double worst = 0;
   int wi = 0, wj = 0;
@@ -111,8 +112,9 @@ inline void print_simulation(std::ostream& os, const std::string& name,
     }
   if (u > 1)
     os << fmt("  correlations: largest |empirical − predicted| = %.3f (%s, %s: %.3f vs %.3f)\n",
-              worst, resection::theta_name(s.parameter_index[std::size_t(wi)]),
-              resection::theta_name(s.parameter_index[std::size_t(wj)]),
+              worst,
+              resection::theta_name(s.parameter_index[std::size_t(wi)], data.problem.interior),
+              resection::theta_name(s.parameter_index[std::size_t(wj)], data.problem.interior),
               s.empirical_correlation(wi, wj), s.predicted_correlation(wi, wj));
   if (s.redundancy > 0) {
     os << fmt("  mean σ̂0² = %.4f (expected 1; r = %d)\n", s.mean_sigma0_squared, s.redundancy);
@@ -128,12 +130,13 @@ inline void print_simulation(std::ostream& os, const std::string& name,
 
 /// {name: value} over the adjusted parameters of a simulation, in the report's units (m,
 /// degrees, mm, ...).
-inline nlohmann::ordered_json parameter_values_json(const resection::SimulationReport<double>& s,
+inline nlohmann::ordered_json parameter_values_json(const resection::ObservationFile& data,
+                                                    const resection::SimulationReport<double>& s,
                                                     const Eigen::VectorXd& v) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (std::size_t a = 0; a < s.parameter_index.size(); ++a) {
     const int k = s.parameter_index[a];
-    j[resection::theta_name(k)] =
+    j[resection::theta_name(k, data.problem.interior)] =
         k < resection::kNumEop ? report_units(k, v(Eigen::Index(a))) : v(Eigen::Index(a));
   }
   return j;
@@ -161,11 +164,12 @@ inline nlohmann::ordered_json simulation_json(const std::string& file, const std
     if (s.failures[k] > 0) failures[resection::to_string(resection::Status(k))] = s.failures[k];
   j["failures"] = failures;
   json names = json::array();
-  for (const int k : s.parameter_index) names.push_back(resection::theta_name(k));
+  for (const int k : s.parameter_index)
+    names.push_back(resection::theta_name(k, data.problem.interior));
   j["parameters"] = names;
-  j["predicted_std"] = parameter_values_json(s, s.predicted_std_dev);
-  j["empirical_std"] = parameter_values_json(s, s.empirical_std_dev);
-  j["mean_error"] = parameter_values_json(s, s.mean_error);
+  j["predicted_std"] = parameter_values_json(data, s, s.predicted_std_dev);
+  j["empirical_std"] = parameter_values_json(data, s, s.empirical_std_dev);
+  j["mean_error"] = parameter_values_json(data, s, s.mean_error);
   j["predicted_correlation"] = rows_json(s.predicted_correlation);
   j["empirical_correlation"] = rows_json(s.empirical_correlation);
   j["redundancy"] = s.redundancy;

@@ -69,8 +69,7 @@ inline void print_model_input(std::ostream& os, const resection::ObservationFile
   for (int j = 0; j < 6; ++j)
     if (pb.fixed[std::size_t(j)]) fixed += std::string(" ") + resection::eop_names[std::size_t(j)];
   for (int j = 0; j < resection::kNumIop; ++j)
-    if (pb.estimate[std::size_t(j)])
-      estimated += std::string(" ") + resection::iop_names[std::size_t(j)];
+    if (pb.estimate[std::size_t(j)]) estimated += std::string(" ") + data.problem.interior.name(j);
   if (!fixed.empty()) os << tr("  fixed at the approximation   ") << fixed << "\n";
   if (!estimated.empty()) os << tr("  self-calibration of          ") << estimated << "\n";
   if (!pb.check_points.empty() || !data.off_points.empty())
@@ -83,11 +82,46 @@ inline void print_corner_distortion(std::ostream& os, const resection::Observati
                                     const resection::Report<double>& r) {
   const auto c = corner_distortion(data, r.interior);
   if (!c) return;
+  if (c->folds)
+    os << tr(
+        "  WARNING: the camera model cannot be inverted at an image corner: its distortion "
+        "folds over before it (or, for a fisheye, the corner lies beyond 90°), so the model "
+        "holds only over the points (add points near the corners, or estimate fewer "
+        "coefficients)\n");
+  if ((c->magnitude == 0 && c->folds) || c->fisheye) return;
   os << fmt(c->at_corner ? tr("  distortion at the image corner (r = %.3f mm): |Δ| = %.1f µm")
                          : tr("  distortion at the farthest point (r = %.3f mm): |Δ| = %.1f µm"),
             c->radius, 1000 * c->magnitude);
   if (data.pixels) os << fmt(tr(" = %.2f px"), c->magnitude / data.pixels->pixel_size);
   os << "\n";
+}
+
+/// A self-calibration in the camera model's own parameters: each with its a-posteriori σ̂ (px
+/// for fx fy cx cy, unitless for the coefficients) or "held", then the model's line.
+inline void print_camera_adjusted(std::ostream& os, const resection::ObservationFile& data,
+                                  const resection::Report<double>& r, bool apriori) {
+  const auto& cam = *data.camera;
+  const auto m = cam.with_interior(r.interior, *data.pixels);
+  const auto sd = cam.std_devs(r.parameter_index,
+                               apriori ? r.parameters.covariance_apriori : r.parameters.covariance,
+                               r.interior, *data.pixels);
+  const auto names = resection::parameter_names(*m.info);
+  const auto& e = data.problem.estimate;
+  os << fmt(apriori ? tr("  as the camera model %s (± a-priori σ; px, the coefficients unitless)\n")
+                    : tr("  as the camera model %s (± a-posteriori σ̂; px, the coefficients "
+                         "unitless)\n"),
+            m.info->name);
+  for (std::size_t j = 0; j < m.params.size(); ++j) {
+    const int k = cam.slot(j);  // fy = f·(fy/fx)/PS moves with either
+    const bool adjusted =
+        e[std::size_t(k)] || (k == resection::kAspect && e[std::size_t(resection::kF)]);
+    os << fmt("    %-5s = %16.10g", names[j].c_str(), m.params[j])
+       << (!adjusted           ? tr("  held")
+           : std::isnan(sd[j]) ? "  ± -"
+                               : fmt("  ± %.4g", sd[j]))
+       << "\n";
+  }
+  os << fmt(tr("  as the file writes it: camera %s\n"), camera_text(m).c_str());
 }
 
 /// The adjusted interior orientation (self-calibration): each parameter with its test against
@@ -101,7 +135,14 @@ inline void print_interior(std::ostream& os, const resection::ObservationFile& d
   bool any = false;
   for (bool e : pb.estimate) any = any || e;
   if (!any) return;
-  os << tr("\nAdjusted interior orientation (± a-posteriori standard deviation; mm, mm⁻², ...)\n");
+  // without redundancy the data cannot show their own precision: σ0²·N⁻¹, as for the pose
+  const bool apriori = r.precision.redundancy == 0 && !r.relative_precision;
+  os << fmt(tr("\nAdjusted interior orientation (± %s; %s)\n"),
+            apriori ? tr("a-priori standard deviation σ0²·N⁻¹: without redundancy the data "
+                         "cannot show their own precision")
+                    : tr("a-posteriori standard deviation"),
+            data.camera ? tr("f x0 y0 in mm, the camera model's fy/fx and coefficients unitless")
+                        : tr("mm, mm⁻², ..."));
   if (!q.interior.empty())
     os << fmt(tr("  each tested against the value given, p₀: t = (p − p₀)/σ̂, critical value "
                  "t(%d; 1 − α/2) = %.3f (α = %g)\n"),
@@ -109,18 +150,16 @@ inline void print_interior(std::ostream& os, const resection::ObservationFile& d
   const auto v = r.interior.to_vector();
   for (int k = 0; k < resection::kNumIop; ++k) {
     if (!pb.estimate[std::size_t(k)]) continue;
-    os << fmt("  %-3s = %16.9g  ± %-10.4g", resection::iop_names[std::size_t(k)], v(k),
-              r.iop_std_dev(k));
+    const double sd = apriori ? r.iop_std_dev_apriori(k) : r.iop_std_dev(k);
+    os << fmt("  %-*s = %16.9g  ", data.camera ? 5 : 3, data.problem.interior.name(k), v(k))
+       << (std::isnan(sd) ? std::string("± -         ") : fmt("± %-10.4g", sd));
     for (const auto& t : q.interior)
       if (t.parameter == k)
         os << fmt(tr("  given %-10.6g t = %8.2f  %s"), t.given, t.statistic,
                   t.significant ? tr("significant") : tr("not significant (could be held at p₀)"));
     os << "\n";
   }
-  if (data.camera && data.pixels) {  // the same in the camera model's own parameters
-    os << fmt(tr("  as the camera model: %s [px]\n"),
-              camera_text(data.camera->with_interior(r.interior, *data.pixels)).c_str());
-  }
+  if (data.camera && data.pixels) print_camera_adjusted(os, data, r, apriori);
   print_corner_distortion(os, data, r);
   const int u = r.precision.redundancy > 0 ? int(r.parameter_index.size()) : 0;
   if (u > 0 && r.precision.redundancy < u)
@@ -129,10 +168,11 @@ inline void print_interior(std::ostream& os, const resection::ObservationFile& d
                  "and over the whole image\n"),
               r.precision.redundancy, u);
   os << tr("\nCorrelations of all adjusted parameters\n") << "      ";
-  for (int a : r.parameter_index) os << fmt(" %7s", resection::theta_name(a));
+  for (int a : r.parameter_index)
+    os << fmt(" %7s", resection::theta_name(a, data.problem.interior));
   os << "\n";
   for (std::size_t a = 0; a < r.parameter_index.size(); ++a) {
-    os << fmt("  %-5s", resection::theta_name(r.parameter_index[a]));
+    os << fmt("  %-5s", resection::theta_name(r.parameter_index[a], data.problem.interior));
     for (std::size_t b = 0; b < r.parameter_index.size(); ++b)
       os << fmt(" %7.3f", r.parameters.correlation(Eigen::Index(a), Eigen::Index(b)));
     os << "\n";
@@ -291,8 +331,9 @@ inline void print_findings(std::ostream& os, const resection::ObservationFile& d
   else
     os << fmt(tr("  %zu point(s) beyond the critical value\n"), flagged);
   for (const auto& f : q.high_correlations)
-    os << fmt(tr("  high correlation ρ(%s, %s) = %.4f: "), resection::theta_name(f.i),
-              resection::theta_name(f.j), f.rho)
+    os << fmt(tr("  high correlation ρ(%s, %s) = %.4f: "),
+              resection::theta_name(f.i, data.problem.interior),
+              resection::theta_name(f.j, data.problem.interior), f.rho)
        << comma_text(tr(f.why.c_str())) << "\n";
 }
 

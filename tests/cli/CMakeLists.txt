@@ -313,6 +313,29 @@ resection_cli_test(camera_opencv EXIT 0 ARGS "${_data}/camera_opencv.txt"
   STDOUT "camera model +OPENCV 2850 2862 2003\\.2 1497\\.6 -0\\.28 0\\.11 0\\.0008 -0\\.0005 \\(COLMAP's pixels: the centre of the top-left pixel at \\(0\\.5, 0\\.5\\)\\).*Status: converged.*X0 = +5123(0[89]|1[0-3])\\.[0-9]+ m.*Z0 = +912\\.[0-9]+ m.*κ  = +131\\.0[0-4][0-9]+°.*vx \\[px\\] +vy \\[px\\]\n  G1 ")
 resection_cli_test(camera_opencv_json EXIT 0 ARGS --json "${_data}/camera_opencv.txt"
   STDOUT "\"status\": \"converged\".*\"camera\": {\n +\"model\": \"OPENCV\",\n +\"params\": \\[\n +2850\\.0,.*\"pixel_centre_of_top_left\": \\[\n +0\\.5,")
+# Self-calibration of a camera model's own parameters (data/camera_selfcal.txt from
+# tests/support/make_camera_pixels.py --selfcal: a calibration field, truth OPENCV 2850 2862
+# 2003.2 1497.6 -0.12 0.05 4e-4 -3e-4, 0.3 px of noise, a start without distortion): each
+# parameter in the model's names and pixels within 4.5σ of the truth (σ: 0.36 0.36 0.57 0.43 px,
+# 4.4e-4, 5.3e-4, 4.5e-5, 5.4e-5).
+resection_cli_test(camera_selfcal EXIT 0 ARGS "${_data}/camera_selfcal.txt"
+  STDOUT "self-calibration of +f x0 y0 fy/fx k1 k2 p1 p2\n.*Status: converged.*as the camera model OPENCV \\(± a-posteriori σ̂. px, the coefficients unitless\\)\n +fx += +28(48\\.[5-9]|49\\.|50\\.|51\\.[0-5])[0-9]* +± [0-9.]+\n +fy += +28(60\\.[5-9]|61\\.|62\\.|63\\.[0-5])[0-9]* +± [0-9.]+\n +cx += +200(0\\.[6-9]|[1-4]\\.|5\\.[0-7])[0-9]* +± [0-9.]+\n +cy += +149(5\\.[7-9]|[6-8]\\.|9\\.[0-4])[0-9]* +± [0-9.]+\n +k1 += +-0\\.1(1[89]|2[01])[0-9]* +± [0-9.e-]+\n +k2 += +0\\.0(4[7-9]|5[0-2])[0-9]* +± [0-9.e-]+\n +p1 += +0\\.000[2-5][0-9]* +± [0-9.e-]+\n +p2 += +-(0\\.000[1-5][0-9]*|[6-9][0-9.]*e-05) +± [0-9.e-]+\n  as the file writes it: camera OPENCV 28")
+resection_cli_test(camera_selfcal_json EXIT 0 ARGS --json "${_data}/camera_selfcal.txt"
+  STDOUT "\"iop\": {\n +\"f\": [0-9.]+,\n +\"x0\": [0-9.e-]+,\n +\"y0\": [0-9.e-]+,\n +\"fy/fx\": 1\\.00[0-9]+,\n +\"k1\": -0\\.1[0-9]+,\n +\"k2\": [0-9.e-]+,\n +\"p1\": [0-9.e-]+,\n +\"p2\": [0-9.e-]+\n +},.*\"parameters\": \\[[^]]*\"fy/fx\",\n +\"k1\",.*\"camera_adjusted\": \\[\n +28[45][0-9.]+,.*\"std_camera_adjusted\": \\[\n +0\\.[0-9]+,\n +0\\.[0-9]+,\n +0\\.[0-9]+,\n +0\\.[0-9]+,\n +0\\.000[0-9]+,\n +0\\.000[0-9]+,\n +[0-9.e-]+,\n +[0-9.e-]+\n +\\],.*\"folds\": false")
+# Without redundancy (7 points, 14 unknowns: tests/cli/camera_selfcal_r0.txt) the adjusted
+# parameters are shown with their a-priori σ, labelled so, never as "held" or NaN.
+resection_cli_test(camera_selfcal_r0 EXIT 0 ARGS "${_cli}/camera_selfcal_r0.txt"
+  STDOUT "Adjusted interior orientation \\(± a-priori standard deviation σ0²·N⁻¹: without redundancy[^\n]*\n  f += +11\\.[0-9]+  ± 0\\.0[0-9]+ .*as the camera model OPENCV \\(± a-priori σ. px[^\n]*\n +fx += +28[0-9.]+  ± [0-9.]+\n"
+  STDOUT_NOT "held|nan")
+# A self-calibration whose camera model folds over inside the image (tests/cli/camera_fold.txt,
+# tests/support/make_camera_pixels.py --fold: OPENCV_FISHEYE, θd(θ) peaks at 0.63 rad, 1190 px
+# from the principal point, the points within 0.5 rad): warned, in the text and the JSON.
+resection_cli_test(camera_fold EXIT 0 ARGS "${_cli}/camera_fold.txt"
+  STDOUT "Status: converged.*WARNING: the camera model cannot be inverted at an image corner: its distortion folds over before it")
+resection_cli_test(camera_fold_json EXIT 0 ARGS --json "${_cli}/camera_fold.txt"
+  STDOUT "\"distortion_at_corner\": {\n +\"at\": \"image_corner\",\n +\"r\": null,\n +\"magnitude\": null,\n +\"magnitude_px\": null,\n +\"folds\": true")
+resection_cli_test(camera_far_start EXIT 1 ARGS "${_cli}/camera_far_start.txt"
+  STDERR "diverged: vᵀPv grew from [0-9.e+]+ to [0-9.e+]+ before the normal matrix became singular: the start \\(approx, and the interior orientation given\\) is probably too far")
 # Pixel users see pixels: the file's σ = 0.3 px (0.3 × 0.006 = 0.0018 mm), ∇ in px beside mm,
 # a removed point's misclosure in px, the plot's scale bar in px (0.002 mm / 0.006 = 0.333 px).
 resection_cli_test(pixels_everywhere EXIT 0 ARGS --snooping --plot

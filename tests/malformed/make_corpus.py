@@ -123,7 +123,17 @@ case("camera_narrow_angle.txt",
      "the camera model's fx = 583300 px on an image whose half diagonal is 3605.55 px gives a "
      "half field of view of 0.354")
 case("camera_estimate_k1.txt", text(insert(5, b"estimate f K1", CAM_GOOD)), 5,
-     "estimating K1 is the photogrammetric distortion, which a camera model of computer vision")
+     "`estimate`: `K1` is not a parameter of OPENCV \\(known: f \\(or fx fy\\) cx cy k1 k2 p1 p2")
+case("camera_estimate_fx_alone.txt", text(insert(5, b"estimate fx cx cy", CAM_GOOD)), 5,
+     "`estimate`: fx alone: OPENCV adjusts fx and fy together \\(`estimate fx fy`\\), or their "
+     "common scale with fy/fx held \\(`estimate f`\\)")
+case("camera_estimate_f_and_fx.txt", text(insert(5, b"estimate f fx fy k1", CAM_GOOD)), 5,
+     "`estimate`: `fx` names a parameter already named \\(f and fx are one, x0 and cx, y0 and cy\\)")
+case("camera_estimate_named_twice.txt", text(insert(5, b"estimate k1 k2 k1", CAM_GOOD)), 5,
+     "`estimate`: `k1` is named twice")
+case("estimate_camera_coefficient.txt", text(insert(4, b"estimate f k1")), 4,
+     "`estimate`: unknown parameter `k1` \\(known: f x0 y0 K1 K2 K3 P1 P2 B1 B2; a camera "
+     "model's own with `camera`\\)")
 # The exercise with its photo coordinates in hundredths of a mm (like pixels) and no `image`:
 # point 6, (-10409, 625.1), is √(10409² + 625.1²) = 10427.75 mm from the principal point:
 # atan(10427.75/153.01) = 89.16°.

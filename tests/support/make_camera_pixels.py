@@ -5,9 +5,20 @@ with strong barrel distortion. Pure Python, written independently of the library
 frame of computer vision is (Qx, -Qy, -Qz) of the photogrammetric image frame Q = M (X - X0),
 M = R(kappa) R(phi) R(omega); (a, b) = (Xc/Zc, Yc/Zc) is distorted forward as COLMAP does and
 u = fx a' + cx, v = fy b' + cy.
-Usage: python3 tests/support/make_camera_pixels.py > data/camera_opencv.txt"""
+With --selfcal it writes data/camera_selfcal.txt instead: a close-range calibration field
+(120 points 6-14 m deep over the whole image, 0.3 px of noise) whose file estimates every
+parameter of the OPENCV model with the pose.
+With --fold it writes tests/cli/camera_fold.txt: an OPENCV_FISHEYE camera whose distortion
+folds over 1190 px from the principal point (an equidistant fisheye of this focal
+length would reach the corners at 72°) (theta_d(theta) peaks at theta = 0.63 rad), 40
+noise-free points inside 0.5 rad of the axis, and `estimate cx cy`: the adjusted model cannot
+be inverted at the image corners.
+Usage: python3 tests/support/make_camera_pixels.py > data/camera_opencv.txt
+       python3 tests/support/make_camera_pixels.py --selfcal > data/camera_selfcal.txt
+       python3 tests/support/make_camera_pixels.py --fold > tests/cli/camera_fold.txt"""
 import math
 import random
+import sys
 
 from rotation import rotation  # tests/support/rotation.py
 
@@ -15,6 +26,15 @@ W, H, PS = 4000, 3000, 0.004  # px, px, mm (the pixel size only scales the repor
 CAM = (2850.0, 2862.0, 2003.2, 1497.6, -0.28, 0.11, 8e-4, -5e-4)  # fx fy cx cy k1 k2 p1 p2
 EOP = (512310.4, 7402087.9, 912.6, 3.0, -5.0, 131.0)  # m, degrees
 SIGMA_PX = 0.5
+SELFCAL = "--selfcal" in sys.argv
+FOLD = "--fold" in sys.argv
+if FOLD:  # COLMAP's OPENCV_FISHEYE: fx fy cx cy k1 k2 k3 k4 of theta^2 ... theta^8
+    CAM = (2000.0, 2000.0, 2000.0, 1500.0, 0.1165, -1.821, 10.87, -19.94)
+    EOP = (100.0, 200.0, 60.0, 0.0, 0.0, 20.0)
+if SELFCAL:  # a wall of targets 10 m in front of a horizontal camera looking north
+    CAM = (2850.0, 2862.0, 2003.2, 1497.6, -0.12, 0.05, 4e-4, -3e-4)
+    EOP = (1000.0, 2000.0, 101.5, 90.0, 0.0, 0.0)
+    SIGMA_PX = 0.3
 
 
 def pixel(X):
@@ -23,6 +43,13 @@ def pixel(X):
     Q = [sum(M[r][c] * d[c] for c in range(3)) for r in range(3)]
     xc, yc, zc = Q[0], -Q[1], -Q[2]
     a, b = xc / zc, yc / zc
+    if FOLD:
+        fx, fy, cx, cy, k1, k2, k3, k4 = CAM
+        r = math.hypot(a, b)
+        t = math.atan(r)
+        td = t * (1 + k1 * t**2 + k2 * t**4 + k3 * t**6 + k4 * t**8)
+        s = td / r if r > 0 else 1.0
+        return fx * a * s + cx, fy * b * s + cy, zc
     fx, fy, cx, cy, k1, k2, p1, p2 = CAM
     r2 = a * a + b * b
     radial = k1 * r2 + k2 * r2 * r2
@@ -33,20 +60,57 @@ def pixel(X):
 
 rng = random.Random(17)
 rows = []
-while len(rows) < 30:
-    # Ground points on a terrain 800-900 m below the camera, +-40 m of relief.
-    X = (EOP[0] + 200 * rng.uniform(-1, 1), EOP[1] + 160 * rng.uniform(-1, 1), 40 * rng.uniform(-1, 1))
+while len(rows) < (120 if SELFCAL else 40 if FOLD else 30):
+    if FOLD:
+        # Ground points 40-60 m below, within 0.5 rad of the nadir.
+        t, az, h = 0.5 * math.sqrt(rng.random()), rng.uniform(0, 2 * math.pi), rng.uniform(40, 60)
+        X = (EOP[0] + h * math.tan(t) * math.cos(az), EOP[1] + h * math.tan(t) * math.sin(az),
+             EOP[2] - h)
+    elif SELFCAL:
+        # Targets on a field 6-14 m in front of the camera (north, +Y), filling the image.
+        depth = rng.uniform(6, 14)
+        X = (EOP[0] + depth * rng.uniform(-0.75, 0.75), EOP[1] + depth,
+             EOP[2] + depth * rng.uniform(-0.55, 0.55))
+    else:
+        # Ground points on a terrain 800-900 m below the camera, +-40 m of relief.
+        X = (EOP[0] + 200 * rng.uniform(-1, 1), EOP[1] + 160 * rng.uniform(-1, 1),
+             40 * rng.uniform(-1, 1))
     u, v, zc = pixel(X)
     if zc <= 0 or not (20 < u < W - 20 and 20 < v < H - 20):
         continue
-    rows.append((u + rng.gauss(0, SIGMA_PX), v + rng.gauss(0, SIGMA_PX), X))
+    noise = 0 if FOLD else SIGMA_PX
+    rows.append((u + rng.gauss(0, noise), v + rng.gauss(0, noise), X))
 
-print("# Synthetic image of a camera of computer vision (tests/support/make_camera_pixels.py):")
-print("# COLMAP's OPENCV model, rows in COLMAP's pixels. Truth: X0 Y0 Z0 = %.1f %.1f %.1f m," % EOP[:3])
-print("# omega phi kappa = %.1f %.1f %.1f degrees; noise %.1f px on column and row." % (EOP[3:] + (SIGMA_PX,)))
+if FOLD:
+    print("# Synthetic image of a fisheye whose distortion folds over inside the image")
+    print("# (tests/support/make_camera_pixels.py --fold); truth: camera OPENCV_FISHEYE")
+    print("# " + " ".join("%g" % c for c in CAM) + ", the pose %g %g %g m, %g %g %g degrees." % EOP)
+elif SELFCAL:
+    print("# Synthetic image of a calibration field (tests/support/make_camera_pixels.py --selfcal):")
+    print("# COLMAP's OPENCV model, every parameter estimated with the pose. Truth: camera OPENCV")
+    print("# " + " ".join("%g" % c for c in CAM) + ";")
+else:
+    print("# Synthetic image of a camera of computer vision (tests/support/make_camera_pixels.py):")
+    print("# COLMAP's OPENCV model, rows in COLMAP's pixels. Truth: X0 Y0 Z0 = %.1f %.1f %.1f m," % EOP[:3])
+if FOLD:
+    pass
+elif SELFCAL:
+    print("# X0 Y0 Z0 = %.1f %.1f %.1f m, omega phi kappa = %.1f %.1f %.1f degrees;" % EOP)
+    print("# noise %.1f px on column and row." % SIGMA_PX)
+else:
+    print("# omega phi kappa = %.1f %.1f %.1f degrees; noise %.1f px on column and row." % (EOP[3:] + (SIGMA_PX,)))
 print("image %d %d %g                 # width, height [px], pixel size [mm]" % (W, H, PS))
-print("camera OPENCV " + " ".join("%g" % c for c in CAM))
-print("sigma %g                           # [px]" % SIGMA_PX)
+if FOLD:
+    print("camera OPENCV_FISHEYE " + " ".join("%g" % c for c in CAM))
+    print("estimate cx cy")
+    print("approx %g %g %g %g %g %g" % EOP)
+elif SELFCAL:  # the start: a nominal camera without distortion
+    print("camera OPENCV 2800 2800 2000 1500 0 0 0 0")
+    print("estimate fx fy cx cy k1 k2 p1 p2")
+    print("approx %.1f %.1f %.1f %.1f %.1f %.1f" % (EOP[0] + 0.3, EOP[1] - 0.2, EOP[2] + 0.1, 89.0, 1.0, 0.5))
+else:
+    print("camera OPENCV " + " ".join("%g" % c for c in CAM))
+print("sigma %g                           # [px]" % (0.0105 if FOLD else SIGMA_PX))
 print("columns id x y X Y Z")
 print("# id     column [px]   row [px]        X [m]          Y [m]       Z [m]")
 for i, (u, v, X) in enumerate(rows):

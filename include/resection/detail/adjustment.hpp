@@ -111,6 +111,10 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 1> general_tolerances(const Problem<Scalar
                                                             const ParameterLayout& layout,
                                                             const Options<Scalar>& options) {
   const Scalar r = image_radius(problem) + Scalar(1e-3);
+  // A forward distortion's coefficients act on the normalised radius ρ = r/f: a unit change
+  // of k_j or d_j moves a point by f·ρ^(2j+1), of p1 p2 by 3f·ρ², of s1 s3 by f·ρ², of s2 s4 by
+  // f·ρ⁴, of fy/fx by f·ρ.
+  const Scalar f = problem.interior.f, rho = r / f, rho2 = rho * rho;
   const Scalar effect[kNumIop] = {Scalar(1),
                                   Scalar(1),
                                   Scalar(1),
@@ -120,7 +124,21 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 1> general_tolerances(const Problem<Scalar
                                   Scalar(3) * r * r,
                                   Scalar(3) * r * r,
                                   r,
-                                  r};
+                                  r,
+                                  r,
+                                  r * rho2,
+                                  r * rho2 * rho2,
+                                  r * rho2 * rho2 * rho2,
+                                  r * rho2 * rho2 * rho2 * rho2,
+                                  r * rho2,
+                                  r * rho2 * rho2,
+                                  r * rho2 * rho2 * rho2,
+                                  Scalar(3) * f * rho2,
+                                  Scalar(3) * f * rho2,
+                                  f * rho2,
+                                  f * rho2 * rho2,
+                                  f * rho2,
+                                  f * rho2 * rho2};
   const int u = layout.size();
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> tol(u);
   for (int j = 0; j < u; ++j) {
@@ -183,8 +201,27 @@ void exterior_precision(Report<Scalar>& report) {
     }
 }
 
+/// The cause to give for two adjusted parameters (θ indices a < b) the geometry cannot
+/// separate: a rational model's k_j and d_j (numerator and denominator of r^2j) have opposite
+/// design columns wherever R ≈ 1, whatever the geometry; else geometry_cause().
+template <typename Scalar>
+std::string inseparable_cause(const Problem<Scalar>& problem, const Report<Scalar>& report, int a,
+                              int b) {
+  if (b - a == kFd1 - kFk1 && a >= kNumEop + kFk1 && a < kNumEop + kFk4)
+    return std::string(
+               "the numerator's and the denominator's coefficient of the same power of r "
+               "(") +
+           problem.interior.name(a - kNumEop) + ", " + problem.interior.name(b - kNumEop) +
+           ") have opposite design columns where the distortion is small (at a start without "
+           "distortion, always): start from a calibration's values, or hold one of them";
+  return geometry_cause(problem, report,
+                        "fix one of them, or add control points at other depths or an oblique "
+                        "view");
+}
+
 /// Self-calibration singular: the parameter whose pivot failed and its closest partner (by
-/// the correlation of their columns of N) are refused as undetermined_parameters.
+/// the correlation of their columns of N) are refused as undetermined_parameters, unless vᵀPv
+/// grew tenfold on the way there: then the start was too far (diverged).
 template <typename Scalar, class Summary>
 void refuse_singular_self_calibration(const Problem<Scalar>& problem, const Summary& gn,
                                       const ParameterLayout& layout, Report<Scalar>& report) {
@@ -194,6 +231,15 @@ void refuse_singular_self_calibration(const Problem<Scalar>& problem, const Summ
   const Eigen::Index j = gn.failed_parameter;
   const auto& N = gn.normal_matrix;
   if (!(j >= 0 && j < u && N.allFinite())) return;
+  if (gn.history.size() > 1 &&
+      gn.history.back().vtpv_after > Scalar(10) * gn.history.front().vtpv_before) {
+    report.status = Status::diverged;
+    report.message = "vᵀPv grew from " + format_number(double(gn.history.front().vtpv_before)) +
+                     " to " + format_number(double(gn.history.back().vtpv_after)) +
+                     " before the normal matrix became singular: the start (approx, and the "
+                     "interior orientation given) is probably too far from the solution";
+    return;
+  }
   Eigen::Index partner = -1;
   Scalar best(-1);
   for (Eigen::Index k = 0; k < u; ++k) {
@@ -202,17 +248,33 @@ void refuse_singular_self_calibration(const Problem<Scalar>& problem, const Summ
     if (c > best) best = c, partner = k;
   }
   if (partner < 0) return;
+  const int a = layout.theta[std::size_t(std::min(j, partner))],
+            b = layout.theta[std::size_t(std::max(j, partner))];
   report.status = Status::undetermined_parameters;
-  report.message =
-      std::string("self-calibration refused: ") +
-      theta_name(layout.theta[std::size_t(std::min(j, partner))]) + " and " +
-      theta_name(layout.theta[std::size_t(std::max(j, partner))]) +
-      " cannot be separated by this geometry (the normal matrix is singular; their design "
-      "columns correlate at " +
-      format_number(double(best), "%.6f") + "): " +
-      geometry_cause(problem, report,
-                     "fix one of them, or add control points at other depths or an oblique "
-                     "view");
+  report.message = std::string("self-calibration refused: ") + theta_name(a, problem.interior) +
+                   " and " + theta_name(b, problem.interior) +
+                   " cannot be separated by this geometry (the normal matrix is singular; their "
+                   "design columns correlate at " +
+                   format_number(double(best), "%.6f") +
+                   "): " + inseparable_cause(problem, report, a, b);
+}
+
+/// A self-calibrated camera model that cannot be inverted at some of the measured points (its
+/// distortion folds over among them, or a fisheye's 90° is passed): a note naming the first.
+template <typename Scalar>
+void note_points_beyond_fold(const Problem<Scalar>& problem, Report<Scalar>& report) {
+  std::size_t count = 0;
+  const ControlPoint<Scalar>* first = nullptr;
+  for (const auto& p : problem.points) {
+    if (undistort(report.interior, p.image).allFinite()) continue;
+    if (count++ == 0) first = &p;
+  }
+  if (count == 0) return;
+  report.notes.push_back(
+      "WARNING: the adjusted camera model cannot be inverted at " + std::to_string(count) +
+      " of the " + std::to_string(problem.points.size()) + " points (first: point " + first->id +
+      "): its distortion folds over among the measured points, which no lens does; hold some "
+      "coefficients, or start from a calibration's values");
 }
 
 /// Self-calibration converged: refused as undetermined_parameters when an interior parameter
@@ -234,14 +296,14 @@ void refuse_correlated_self_calibration(const Problem<Scalar>& problem,
   if (wa < 0 || !(worst > options.max_iop_correlation)) return;
   report.status = Status::undetermined_parameters;
   report.message =
-      std::string("self-calibration refused: ") + theta_name(layout.theta[std::size_t(wa)]) +
-      " and " + theta_name(layout.theta[std::size_t(wb)]) +
+      std::string("self-calibration refused: ") +
+      theta_name(layout.theta[std::size_t(wa)], problem.interior) + " and " +
+      theta_name(layout.theta[std::size_t(wb)], problem.interior) +
       " correlate at ρ = " + format_number(double(report.parameters.correlation(wa, wb)), "%.6f") +
       " (limit " + format_number(double(options.max_iop_correlation), "%g") +
       "): the geometry cannot tell them apart; " +
-      geometry_cause(problem, report,
-                     "fix one of them, or add control points at other depths or an oblique "
-                     "view");
+      inseparable_cause(problem, report, layout.theta[std::size_t(wa)],
+                        layout.theta[std::size_t(wb)]);
 }
 
 /// The weighted ground points of the general model: adjusted coordinates, residuals and std
@@ -303,6 +365,8 @@ void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
     refuse_singular_self_calibration(problem, gn, layout, report);
   else if (self_calibration && report.usable())
     refuse_correlated_self_calibration(problem, layout, options, report);
+  if (self_calibration && report.usable() && problem.interior.forward_distortion.enabled)
+    note_points_beyond_fold(problem, report);
   ground_results(problem, model, g, report);
   for (int j = 0; j < kNumEop; ++j)
     if (has_prior(problem, j)) report.prior_residuals(j) = model.prior_residual(t, j);

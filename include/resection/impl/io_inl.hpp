@@ -128,8 +128,9 @@ inline std::string apply_camera(ReadState& s, int* line) {
   for (auto* list : {&out.problem.points, &out.problem.check_points, &out.off_points})
     for (auto& p : *list) {
       // A point the model cannot have imaged (beyond a fold of its distortion, or a fisheye's
-      // 90°) would end the adjustment singular, far from the truth: named here instead.
-      if (!out.planned &&
+      // 90°) would end the adjustment singular, far from the truth: named here instead; unless
+      // the model is a self-calibration's start (the adjusted one is checked after the solve).
+      if (!out.planned && s.estimate_names.empty() &&
           !undistort(out.problem.interior, out.camera->photo(*out.pixels, p.image)).allFinite()) {
         *line = p.line;
         return "point " + p.id + " at (" + format_number(p.image(0)) + ", " +
@@ -151,6 +152,9 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
     std::string odd = apply_camera(s, line);
     if (!odd.empty()) return odd;
   }
+  *line = keyword_line(s, "estimate");
+  std::string unknown = resolve_estimate(s);
+  if (!unknown.empty()) return unknown;
   *line = last;
   if (!s.have_f) return end + " without the principal distance: add a line `f VALUE` [mm]";
   *line = line_prior;

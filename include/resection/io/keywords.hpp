@@ -186,10 +186,39 @@ inline std::string handle_fix(ReadState& s, const KeywordLine& k) {
   return set_named_flags(s.out.problem.fixed, eop_names, "fix", "parameter", k);
 }
 
+/// `estimate NAMES`: kept as names until the image's camera is known (resolve_estimate()).
 inline std::string handle_estimate(ReadState& s, const KeywordLine& k) {
   // An image block's `estimate` replaces the list of the shared lines.
-  if (k.previous != 0 && k.previous < s.block_line) s.out.problem.estimate = {};
-  return set_named_flags(s.out.problem.estimate, iop_names, "estimate", "parameter", k);
+  if (k.previous != 0 && k.previous < s.block_line) s.estimate_names.clear();
+  for (std::size_t t = 1; t < k.tokens.size(); ++t) {
+    const std::string name(k.tokens[t]);
+    if (std::find(s.estimate_names.begin(), s.estimate_names.end(), name) != s.estimate_names.end())
+      return "`estimate`: `" + name + "` is named twice";
+    s.estimate_names.push_back(name);
+  }
+  return {};
+}
+
+/// The interior parameters `estimate` names, in problem.estimate: the photogrammetric camera's
+/// f x0 y0 K1 K2 K3 P1 P2 B1 B2, or a camera model's own (CameraModel::estimate()).
+inline std::string resolve_estimate(ReadState& s) {
+  auto& out = s.out;
+  out.problem.estimate = {};
+  if (out.camera) return out.camera->estimate(s.estimate_names, out.problem.estimate);
+  for (const std::string& name : s.estimate_names) {
+    const auto* end = iop_names.begin() + kNumPhotogrammetricIop;
+    const auto* found =
+        std::find_if(iop_names.begin(), end, [&](const char* n) { return name == n; });
+    if (found == end) {
+      std::string known;
+      for (const auto* n = iop_names.begin(); n != end; ++n)
+        known += (known.empty() ? "" : " ") + std::string(*n);
+      return "`estimate`: unknown parameter `" + name + "` (known: " + known +
+             "; a camera model's own with `camera`)";
+    }
+    out.problem.estimate[std::size_t(found - iop_names.begin())] = true;
+  }
+  return {};
 }
 
 /// The plausibility checks that `allow` switches off: upward_view (Options::allow_upward_view,
@@ -268,8 +297,9 @@ inline constexpr KeywordSpec kKeywordTable[] = {
      KeywordValues::numbers_or_dash, handle_prior_sigma},
     {"fix", kOneOrMore, "the names of parameters: X0 Y0 Z0 omega phi kappa", true,
      KeywordValues::names, handle_fix},
-    {"estimate", kOneOrMore, "the names of parameters: f x0 y0 K1 K2 K3 P1 P2 B1 B2", false,
-     KeywordValues::names, handle_estimate},
+    {"estimate", kOneOrMore,
+     "the names of parameters: f x0 y0 K1 K2 K3 P1 P2 B1 B2 (with `camera`: the model's own)",
+     false, KeywordValues::names, handle_estimate},
     {"allow", kOneOrMore,
      "the names of checks to switch off: upward_view, wide_angle, any_pixel_size, "
      "outside_image",

@@ -49,6 +49,8 @@ struct ReadState {
   int block_line = 0;   ///< the first line of the image's block (0: the shared lines, or none)
   bool shared = false;  ///< reading the shared lines of a file of several images
   bool have_f = false;
+  /// `estimate`: the names given, resolved once the camera is known (finish_image()).
+  std::vector<std::string> estimate_names;
   std::array<bool, kAllowCount> allowed{};  ///< `allow`: the checks switched off (kAllowNames)
   std::vector<std::string> columns = {"id", "x", "y", "X", "Y", "Z"};  ///< the fields of a row
   std::vector<Column> kinds;  ///< the columns as indices into kColumnNames (from the first row)

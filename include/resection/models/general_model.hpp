@@ -4,8 +4,9 @@
 /// self-calibration, per-point weight matrices, weighted ground points, priors and fixed
 /// parameters (the plain collinearity model is models/plain_model.hpp).
 ///
-/// Full parameter vector θ (16): X0 − gX, Y0 − gY, Z0 − gZ [m], ω, φ, κ [rad], then the
-/// interior orientation f x0 y0 [mm], K1 K2 K3, P1 P2, B1 B2 (IopIndex); g is the centroid of the
+/// Full parameter vector θ (30): X0 − gX, Y0 − gY, Z0 − gZ [m], ω, φ, κ [rad], then the
+/// interior orientation f x0 y0 [mm], K1 K2 K3, P1 P2, B1 B2, and a camera model's fy/fx and
+/// forward distortion k1 … k4, d1 … d3, p1 p2, s1 … s4 [1] (IopIndex); g is the centroid of the
 /// ground points. The adjusted vector x holds the free entries of θ in that order
 /// (ParameterLayout); the others stay at their start.
 ///
@@ -69,7 +70,7 @@ class GeneralModel {
   static constexpr int kNumParams = Eigen::Dynamic;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  /// ∂F/∂θ of one photo point (2×16).
+  /// ∂F/∂θ of one photo point (2×30).
   using Jacobian = Eigen::Matrix<Scalar, 2, kNumTheta>;
   /// ∂F/∂x, the columns of the adjusted parameters (2×u).
   using Row2 = Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kNumTheta>;
@@ -88,6 +89,8 @@ class GeneralModel {
         layout_(parameter_layout(problem)),
         theta0_(theta0),
         ground_tolerance_(ground_tolerance) {
+    for (int k = kAspect; k < kNumIop; ++k)
+      coefficients_ = coefficients_ || problem.estimate[std::size_t(k)];
     local_.assign(problem.points.size(), -1);
     for (std::size_t i = 0; i < problem.points.size(); ++i) {
       const auto& p = problem.points[i];
@@ -126,15 +129,17 @@ class GeneralModel {
   }
   bool weighted_ground(std::size_t i) const { return local_[i] >= 0; }
 
-  /// F_i = (x, y) [mm] of ground point G (reduced) under θ, with the forward distortion of
-  /// `base` (if any; its other values are θ's); J = ∂F/∂θ (2×16) when not null, and Qz [m] in
+  /// F_i = (x, y) [mm] of ground point G (reduced) under θ, with the kind of forward distortion
+  /// of `base` (if any; the values are θ's); J = ∂F/∂θ (2×30) when not null, and Qz [m] in
   /// *depth. False when the projection or the distortion fails. With ∂u/∂p (distortion.hpp) and
   /// p the pin-hole point,
-  ///   J = [∂u/∂p·∂p/∂(X0 … κ), ∂u/∂p·p/f, e_x, e_y, −∂u/∂p·∂Δ/∂(K1 … B2)];
-  /// under a forward distortion u = f·(distortion of p/f) and ∂u/∂f = u/f, the K1 … B2 columns 0.
+  ///   J = [∂u/∂p·∂p/∂(X0 … κ), ∂u/∂p·p/f, e_x, e_y, −∂u/∂p·∂Δ/∂(K1 … B2), 0];
+  /// under a forward distortion u = f·(distortion of p/f), so ∂u/∂f = u/f, the K1 … B2 columns
+  /// are 0 and the last 14 are ∂u/∂(fy/fx, k1 … s4) (distort_forward(); left 0 without
+  /// `coefficient_columns`, when none of them is adjusted).
   static bool project(const InteriorOrientation<Scalar>& base, const VectorTheta<Scalar>& t,
                       const Vector3<Scalar>& G, Vector2<Scalar>& F, Jacobian* J = nullptr,
-                      Scalar* depth = nullptr) {
+                      Scalar* depth = nullptr, bool coefficient_columns = true) {
     const InteriorOrientation<Scalar> io = base.with_vector(t.template tail<kNumIop>());
     InteriorOrientation<Scalar> pinhole;
     pinhole.f = io.f;
@@ -144,26 +149,38 @@ class GeneralModel {
     const Vector2<Scalar> p = cam.project(G, Je, depth);  // ideal, reduced [mm]
     Vector2<Scalar> u = p;
     Matrix2<Scalar> du_dp = Matrix2<Scalar>::Identity();
+    Eigen::Matrix<Scalar, 2, kNumForwardIop> du_dc;
+    const bool forward = io.forward_distortion.enabled;
     bool ok = p.allFinite();
-    if (io.distorted()) ok = distort(io, p, u, &du_dp) && ok;
+    if (forward)
+      ok = distort_forward(io, p, u, &du_dp,
+                           J != nullptr && coefficient_columns ? &du_dc : nullptr) &&
+           ok;
+    else if (io.distorted())
+      ok = distort(io, p, u, &du_dp) && ok;
     F << io.x0 + u(0), io.y0 + u(1);
-    if (J != nullptr) {
+    if (J == nullptr) return ok && F.allFinite();
+    if (forward) {
+      Eigen::Matrix<Scalar, 2, 6> Jd;
+      multiply(du_dp, Je, Jd);
+      J->template leftCols<6>() = Jd;
+      J->col(kNumEop + kF) = u / io.f;
+      J->template middleCols<7>(kNumEop + kK1).setZero();
+      if (coefficient_columns)
+        J->template rightCols<kNumForwardIop>() = du_dc;
+      else
+        J->template rightCols<kNumForwardIop>().setZero();
+    } else {
       Eigen::Matrix<Scalar, 2, 14> pinhole_side, distorted_side;  // before and after ∂u/∂p
-      if (io.forward_distortion.enabled) {                        // ∂u/∂f = u/f, no K1 … B2
-        Eigen::Matrix<Scalar, 2, 6> Jd;
-        multiply(du_dp, Je, Jd);
-        distorted_side << Jd, u / io.f, Eigen::Matrix<Scalar, 2, 7>::Zero();
-      } else {
-        pinhole_side << Je, p / io.f, -distortion_dk(u);
-        multiply(du_dp, pinhole_side, distorted_side);
-      }
+      pinhole_side << Je, p / io.f, -distortion_dk(u);
+      multiply(du_dp, pinhole_side, distorted_side);
       J->template leftCols<7>() = distorted_side.template leftCols<7>();
-      J->col(kNumEop + kPpx) << Scalar(1), Scalar(0);
-      J->col(kNumEop + kPpy) << Scalar(0), Scalar(1);
-      J->template rightCols<7>() = distorted_side.template rightCols<7>();
-      ok = ok && J->allFinite();
+      J->template middleCols<7>(kNumEop + kK1) = distorted_side.template rightCols<7>();
+      J->template rightCols<kNumForwardIop>().setZero();
     }
-    return ok && F.allFinite();
+    J->col(kNumEop + kPpx) << Scalar(1), Scalar(0);
+    J->col(kNumEop + kPpy) << Scalar(0), Scalar(1);
+    return ok && J->allFinite() && F.allFinite();
   }
 
   /// One point's linearisation at θ: the design blocks of the adjusted parameters and of its
@@ -185,7 +202,7 @@ class GeneralModel {
     Jacobian J;
     Vector2<Scalar> F;
     const Vector3<Scalar> G = ground(i);
-    b.ok = project(problem_.interior, t, G, F, &J, &b.depth);
+    b.ok = project(problem_.interior, t, G, F, &J, &b.depth, coefficients_);
     b.r = F - pt.image;
     b.P = image_covariance(problem_, pt).inverse() * pt.weight;
     b.Jx.resize(2, layout_.size());
@@ -356,7 +373,8 @@ class GeneralModel {
   ParameterLayout layout_;
   VectorTheta<Scalar> theta0_;
   Scalar ground_tolerance_;
-  std::vector<int> local_;  // point → index of its ground block, or −1 (fixed)
+  bool coefficients_ = false;  // a forward distortion's fy/fx or coefficient adjusted
+  std::vector<int> local_;     // point → index of its ground block, or −1 (fixed)
   mutable std::vector<Vector3<Scalar>> ground_;  // adjusted ground points (reduced)
   mutable std::vector<Eliminated> eliminated_;   // of the last linearize(), per ground block
   std::vector<Vector2<Scalar>>* residuals_ = nullptr;
