@@ -60,6 +60,12 @@ Eigen::Vector2d reference_pixel(const std::string& model, const std::vector<doub
     const double s = r > 1e-300 ? thd / r : 1.0;
     return {p[0] * a * s + p[2], p[1] * b * s + p[3]};
   }
+  if (model == "FOV") {  // x = u·atan(2r·tan(ω/2))/(ω·r), COLMAP's FOVCameraModel
+    const double r = std::sqrt(a * a + b * b), w = p[4];
+    const double s =
+        r > 1e-300 ? std::atan(2 * r * std::tan(w / 2)) / (w * r) : 2 * std::tan(w / 2) / w;
+    return {p[0] * a * s + p[2], p[1] * b * s + p[3]};
+  }
   if (model == "THIN_PRISM_FISHEYE") {
     double u = a, v = b;
     fisheye(u, v);
@@ -102,6 +108,7 @@ std::vector<TestCamera> test_cameras() {
       {"RADIAL_FISHEYE", {1300, 2001.5, 1499.25, 0.04, -0.01}},
       {"THIN_PRISM_FISHEYE",
        {1300, 1310, 2001.5, 1499.25, 0.05, -0.02, 6e-4, -4e-4, 0.004, -0.001, 3e-4, -2e-4}},
+      {"FOV", {2000, 2010, 2001.5, 1499.25, 0.9}},
       {"OPENCV_DISTCOEFFS", {2800, 2815, 2001.0, 1498.75, -0.21, 0.08, 6e-4, -4e-4}},
       {"OPENCV_DISTCOEFFS", {2800, 2815, 2001.0, 1498.75, -0.21, 0.08, 6e-4, -4e-4, 0.01}},
       {"OPENCV_DISTCOEFFS",
@@ -283,13 +290,14 @@ TEST_CASE("camera models: the names and counts a file may give", "[camera_models
              Catch::Contains("takes 8, 9, 12 or 16 parameters"));
   CHECK_THAT(resection::make_camera_model("opencv", {1, 1, 0, 0, 0, 0, 0, 0}, cam),
              Catch::Contains("unknown camera model `opencv` (known: SIMPLE_PINHOLE"));
-  CHECK_THAT(resection::make_camera_model("FOV", {1, 1, 0, 0, 0.5}, cam),
-             Catch::Contains("FOV is not supported"));
+  CHECK_THAT(resection::make_camera_model("FOV", {1, 1, 0, 0, 3.5}, cam),
+             Catch::Contains("the field of view omega of FOV must lie within (-pi, pi) [rad]"));
   CHECK_THAT(resection::make_camera_model("PINHOLE", {1000, -1000, 0, 0}, cam),
              Catch::Contains("focal length of PINHOLE must be > 0"));
   for (const auto& m : resection::kCameraModels)
     if (m.colmap_id >= 0) CHECK(resection::find_colmap_model(m.colmap_id) == &m);
-  CHECK(resection::find_colmap_model(7) == nullptr);  // FOV
+  CHECK(std::string(resection::find_colmap_model(7)->name) == "FOV");
+  CHECK(resection::find_colmap_model(11) == nullptr);
 }
 
 namespace {
@@ -783,4 +791,31 @@ TEST_CASE("camera models: a note where the adjusted model folds among the points
   fine.interior = truth.interior(kGrid);
   resection::detail::note_points_beyond_fold(pb, fine);
   CHECK(fine.notes.empty());
+}
+
+TEST_CASE("camera models: FOV at small and large fields of view", "[camera_models]") {
+  // Across the series branch of c = 2·tan(ω/2)/ω (|ω| < 1e-3) and at ω = 0 (no distortion):
+  // the mapping against atan(2ρ·tan(ω/2))/(ω·ρ) written out, ∂/∂ω against central differences.
+  for (const double w : {0.0, 5e-4, 0.999e-3, 1.001e-3, 0.3, 0.9, 2.5}) {
+    INFO("omega " << w);
+    resection::ForwardDistortion<double> d;
+    d.enabled = d.fov = true;
+    d.fov_omega = w;
+    for (const Eigen::Vector2d& ab :
+         {Eigen::Vector2d(1e-4, -2e-4), Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(-0.9, 0.7)}) {
+      const double r = ab.norm();
+      const double s = w == 0 ? 1.0 : std::atan(2 * r * std::tan(w / 2)) / (w * r);
+      resection::ForwardDistortion<double>::CoefficientJacobian Jc;
+      const Eigen::Vector2d out = d.apply(ab, nullptr, &Jc);
+      CHECK((out - s * ab).norm() < 1e-15);
+      const double h = 1e-6;
+      auto dp = d, dm = d;
+      dp.fov_omega += h, dm.fov_omega -= h;
+      const Eigen::Vector2d num = (dp.apply(ab) - dm.apply(ab)) / (2 * h);
+      CHECK((Jc.col(13) - num).norm() <= 1e-8 * (1 + num.norm()));
+      Eigen::Vector2d back;
+      REQUIRE(d.remove(out, back));
+      CHECK((back - ab).norm() < 1e-12);
+    }
+  }
 }

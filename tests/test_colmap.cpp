@@ -326,7 +326,8 @@ TEST_CASE("colmap: truncated and malformed files are errors, never a crash", "[c
       CHECK_THAT(r.error.file, Catch::EndsWith(name));
     }
   }
-  // An unknown model id, FOV, a count that no file of this size holds.
+  // An unknown model id, a model (FOV, 5 parameters) whose count leaves the file misread, a
+  // count that no file of this size holds.
   auto patched = [&](const char* name, std::size_t at, std::uint64_t value, int bytes) {
     const fs::path dir = scratch("patched");
     fs::copy(good, dir);
@@ -338,8 +339,7 @@ TEST_CASE("colmap: truncated and malformed files are errors, never a crash", "[c
   };
   CHECK_THAT(patched("cameras.bin", 12, 42, 4).error.message,
              Catch::Contains("camera 1: COLMAP model id 42 is unknown"));
-  CHECK_THAT(patched("cameras.bin", 12, 7, 4).error.message,
-             Catch::Contains("COLMAP model id 7 (FOV) is not supported"));
+  CHECK_FALSE(patched("cameras.bin", 12, 7, 4).ok());
   CHECK_THAT(patched("images.bin", 0, std::uint64_t(1) << 40, 8).error.message,
              Catch::Contains("truncated, or not a COLMAP file"));
   // Text: a field that is not a number, with its line.

@@ -56,6 +56,7 @@ enum class CameraModelId {
   simple_radial_fisheye,
   radial_fisheye,
   thin_prism_fisheye,
+  fov,
   opencv_distcoeffs,
 };
 
@@ -70,12 +71,13 @@ struct CameraModelInfo {
   int colmap_id;  ///< COLMAP's model id in cameras.bin (−1: not a COLMAP model)
   PixelConvention convention;
   bool fisheye;  ///< the equidistant angle replaces the radius (forward_distortion.hpp)
+  bool fov;      ///< the FOV mapping replaces the radius (forward_distortion.hpp)
   /// The entry of the interior parameter vector (IopIndex) each parameter sets: fx (or f) kF,
   /// fy kAspect (as fy/fx), cx kPpx, cy kPpy, each coefficient its place in k1 … s4.
   std::array<int, 16> slots;
 };
 
-/// COLMAP's models (ids as in its cameras.bin; FOV, id 7, is not among them) and OpenCV's
+/// COLMAP's models (ids as in its cameras.bin) and OpenCV's
 /// cv::calibrateCamera / cv::projectPoints model (distCoeffs k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3
 /// s4]]]; the 14-coefficient tilted model is not). COLMAP's fisheye k1 … k4 are the
 /// coefficients of θ² … θ⁸ (kFk1 … kFk4), OpenCV's k4 k5 k6 the denominator (kFd1 … kFd3).
@@ -87,6 +89,7 @@ inline constexpr CameraModelInfo kCameraModels[] = {
      0,
      PixelConvention::colmap,
      false,
+     false,
      {kF, kPpx, kPpy}},
     {"PINHOLE",
      "fx fy cx cy",
@@ -94,6 +97,7 @@ inline constexpr CameraModelInfo kCameraModels[] = {
      CameraModelId::pinhole,
      1,
      PixelConvention::colmap,
+     false,
      false,
      {kF, kAspect, kPpx, kPpy}},
     {"SIMPLE_RADIAL",
@@ -103,6 +107,7 @@ inline constexpr CameraModelInfo kCameraModels[] = {
      2,
      PixelConvention::colmap,
      false,
+     false,
      {kF, kPpx, kPpy, kFk1}},
     {"RADIAL",
      "f cx cy k1 k2",
@@ -110,6 +115,7 @@ inline constexpr CameraModelInfo kCameraModels[] = {
      CameraModelId::radial,
      3,
      PixelConvention::colmap,
+     false,
      false,
      {kF, kPpx, kPpy, kFk1, kFk2}},
     {"OPENCV",
@@ -119,6 +125,7 @@ inline constexpr CameraModelInfo kCameraModels[] = {
      4,
      PixelConvention::colmap,
      false,
+     false,
      {kF, kAspect, kPpx, kPpy, kFk1, kFk2, kFp1, kFp2}},
     {"OPENCV_FISHEYE",
      "fx fy cx cy k1 k2 k3 k4",
@@ -127,6 +134,7 @@ inline constexpr CameraModelInfo kCameraModels[] = {
      5,
      PixelConvention::colmap,
      true,
+     false,
      {kF, kAspect, kPpx, kPpy, kFk1, kFk2, kFk3, kFk4}},
     {"FULL_OPENCV",
      "fx fy cx cy k1 k2 p1 p2 k3 k4 k5 k6",
@@ -134,6 +142,7 @@ inline constexpr CameraModelInfo kCameraModels[] = {
      CameraModelId::full_opencv,
      6,
      PixelConvention::colmap,
+     false,
      false,
      {kF, kAspect, kPpx, kPpy, kFk1, kFk2, kFp1, kFp2, kFk3, kFd1, kFd2, kFd3}},
     {"SIMPLE_RADIAL_FISHEYE",
@@ -143,6 +152,7 @@ inline constexpr CameraModelInfo kCameraModels[] = {
      8,
      PixelConvention::colmap,
      true,
+     false,
      {kF, kPpx, kPpy, kFk1}},
     {"RADIAL_FISHEYE",
      "f cx cy k1 k2",
@@ -151,6 +161,7 @@ inline constexpr CameraModelInfo kCameraModels[] = {
      9,
      PixelConvention::colmap,
      true,
+     false,
      {kF, kPpx, kPpy, kFk1, kFk2}},
     {"THIN_PRISM_FISHEYE",
      "fx fy cx cy k1 k2 p1 p2 k3 k4 sx1 sy1",
@@ -159,13 +170,24 @@ inline constexpr CameraModelInfo kCameraModels[] = {
      10,
      PixelConvention::colmap,
      true,
+     false,
      {kF, kAspect, kPpx, kPpy, kFk1, kFk2, kFp1, kFp2, kFk3, kFk4, kFs1, kFs3}},
+    {"FOV",
+     "fx fy cx cy omega",
+     {5},
+     CameraModelId::fov,
+     7,
+     PixelConvention::colmap,
+     false,
+     true,
+     {kF, kAspect, kPpx, kPpy, kFov}},
     {"OPENCV_DISTCOEFFS",
      "fx fy cx cy k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4]]]",
      {8, 9, 12, 16},
      CameraModelId::opencv_distcoeffs,
      -1,
      PixelConvention::opencv,
+     false,
      false,
      {kF, kAspect, kPpx, kPpy, kFk1, kFk2, kFp1, kFp2, kFk3, kFd1, kFd2, kFd3, kFs1, kFs2, kFs3,
       kFs4}},
@@ -227,9 +249,10 @@ struct OpenCvIntrinsics {
   std::vector<double> dist;
 };
 
-/// What model m with `count` parameters calls fy/fx and the forward distortion's 13
+/// What model m with `count` parameters calls fy/fx and the forward distortion's 14
 /// coefficients (ForwardDistortion::names: "fy/fx" when it has fx and fy, then each
-/// coefficient's name in m; null for those it does not have), or null when m is not one of
+/// coefficient's name in m, FOV's omega as "fov_omega"; null for those it does not have), or
+/// null when m is not one of
 /// kCameraModels or does not take `count` parameters.
 inline const char* const* forward_names(const CameraModelInfo& m, std::size_t count) {
   constexpr std::size_t n = sizeof(kCameraModels) / sizeof(kCameraModels[0]);
@@ -242,8 +265,11 @@ inline const char* const* forward_names(const CameraModelInfo& m, std::size_t co
       for (std::size_t c = 0; c < counts; ++c)
         for (std::size_t j = 0; j < std::size_t(std::max(kCameraModels[i].counts[c], 0)); ++j) {
           const int k = kCameraModels[i].slots[j];
+          // fy is adjusted as fy/fx; FOV's omega is fov_omega, apart from the attitude's
           if (k >= kAspect)
-            t[i * counts + c][std::size_t(k - kAspect)] = k == kAspect ? "fy/fx" : names[j];
+            t[i * counts + c][std::size_t(k - kAspect)] = k == kAspect ? "fy/fx"
+                                                          : k == kFov  ? iop_names[kFov]
+                                                                       : names[j];
         }
     }
     return t;
@@ -286,6 +312,7 @@ struct CameraModel {
     ForwardDistortion<double> d = InteriorOrientation<double>::from_vector(v).forward_distortion;
     d.enabled = true;
     d.fisheye = info->fisheye;
+    d.fov = info->fov;
     d.names = forward_names(*info, params.size());
     return d;
   }
@@ -305,6 +332,7 @@ struct CameraModel {
     const double shift = 0.5 - grid_offset(info->convention);  // COLMAP → OpenCV: −½ px
     o.K << fx(), 0, cx() - shift, 0, fy(), cy() - shift, 0, 0, 1;
     o.fisheye = d.fisheye;
+    if (d.fov) return o;  // OpenCV has no FOV model
     if (d.fisheye) {  // cv::fisheye: θd = θ(1 + k1θ² + k2θ⁴ + k3θ⁶ + k4θ⁸), nothing else
       o.ok = d.tangential.isZero(0) && d.prism.isZero(0);
       o.dist = {d.radial(0), d.radial(1), d.radial(2), d.radial(3)};
@@ -392,7 +420,7 @@ struct CameraModel {
   /// `flags`, or the message saying what is wrong. The names are the model's own (f, or fx and
   /// fy together; cx cy; its coefficients), and f x0 y0 of the photogrammetric camera: f of a
   /// model with fx and fy is their common scale, fy/fx held (OpenCV's CALIB_FIX_ASPECT_RATIO),
-  /// x0 y0 are cx cy. fx or fy alone is refused: fx fy adjusts both.
+  /// x0 y0 are cx cy, fov_omega is FOV's omega. fx or fy alone is refused: fx fy adjusts both.
   std::string estimate(const std::vector<std::string>& names,
                        std::array<bool, kNumIop>& flags) const {
     auto model = parameter_names(*info);
@@ -405,7 +433,11 @@ struct CameraModel {
              " adjusts fx and fy together (`estimate fx fy`), or their common scale with fy/fx "
              "held (`estimate f`)";
     for (const std::string& n : names) {
-      int k = n == "x0" ? kPpx : n == "y0" ? kPpy : n == "f" ? kF : -1;
+      int k = n == "x0"                           ? kPpx
+              : n == "y0"                         ? kPpy
+              : n == "f"                          ? kF
+              : n == iop_names[kFov] && info->fov ? kFov
+                                                  : -1;
       for (std::size_t j = 0; k < 0 && j < model.size(); ++j)
         if (model[j] == n) k = slot(j);
       if (k < 0) {
@@ -450,7 +482,6 @@ inline std::string make_camera_model(std::string_view name, const std::vector<do
   const CameraModelInfo* m = find_camera_model(name);
   if (m == nullptr) {
     const std::string known = camera_model_names(false);
-    if (name == "FOV") return "the camera model FOV is not supported (known: " + known + ")";
     return "unknown camera model `" + std::string(name) + "` (known: " + known + ")";
   }
   if (!accepts_count(*m, params.size()))
@@ -465,6 +496,8 @@ inline std::string make_camera_model(std::string_view name, const std::vector<do
   out.params = params;
   if (!(out.fx() > 0) || !(out.fy() > 0))
     return std::string("the focal length of ") + m->name + " must be > 0 [px]";
+  if (m->fov && !(std::abs(params[4]) < 3.141592653589793))
+    return "the field of view omega of FOV must lie within (-pi, pi) [rad]";
   return {};
 }
 

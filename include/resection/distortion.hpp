@@ -75,7 +75,7 @@ Eigen::Matrix<Scalar, 2, 7> distortion_dk(const Eigen::Matrix<Scalar, 2, 1>& u) 
 }
 
 /// The observed reduced point u [mm] of the ideal one p [mm] under a forward distortion (the
-/// file comment), ∂u/∂p in *du_dp and ∂u/∂(fy/fx, k1 … s4) in *du_dc when not null:
+/// file comment), ∂u/∂p in *du_dp and ∂u/∂(fy/fx, k1 … s4, ω) in *du_dc when not null:
 ///   ∂u/∂(fy/fx) = (0, −f·b'),  ∂u/∂c = diag(f, −aspect·f)·∂(a', b')/∂c.
 /// False when it is not finite.
 template <typename Scalar>

@@ -9,6 +9,8 @@
 /// Camera frame of computer vision: x right, y down, z forward; the normalised ideal point of
 /// (Xc, Yc, Zc) is (a, b) = (Xc/Zc, Yc/Zc). Fisheye models first map it to the angle of the ray,
 ///   (a, b) ← (a, b)·θ/ρ,  ρ = √(a² + b²), θ = atan ρ  (equidistant: the radius becomes θ),
+/// and COLMAP's FOV model (Devernay and Faugeras 2001, the field of view ω [rad]) maps it by
+///   (a, b) ← (a, b)·atan(2ρ·tan(ω/2))/(ω·ρ),
 /// then, with r² = a² + b² of that point,
 ///   R  = (1 + k1 r² + k2 r⁴ + k3 r⁶ + k4 r⁸) / (1 + d1 r² + d2 r⁴ + d3 r⁶)
 ///   a' = a·R + 2 p1 a b + p2 (r² + 2a²) + s1 r² + s2 r⁴
@@ -40,31 +42,39 @@ struct ForwardDistortion {
   Eigen::Matrix<Scalar, 3, 1> rational = Eigen::Matrix<Scalar, 3, 1>::Zero();
   bool enabled = false;  ///< a camera model of computer vision (camera_models.hpp)
   bool fisheye = false;  ///< the equidistant angle θ = atan ρ replaces the radius first
-  /// The names its camera model gives fy/fx and the 13 coefficients, in the order of the
+  bool fov = false;      ///< the FOV mapping of ω replaces the radius first
+  /// ω of the FOV model [rad], |ω| < π (0: no distortion, its limit).
+  Scalar fov_omega = Scalar(0);
+  /// The names its camera model gives fy/fx and the 14 coefficients, in the order of the
   /// parameter vector (orientation.hpp: kAspect …; "k" of SIMPLE_RADIAL, "k4" of FULL_OPENCV for
   /// d1, …; a null entry: one the model does not have); null: all of them, by the canonical
   /// names of this file (iop_names).
   const char* const* names = nullptr;
 
-  /// Number of coefficients: k1 … k4, d1 … d3, p1 p2, s1 … s4 (that order everywhere).
-  static constexpr int kNumCoefficients = 13;
+  /// Number of coefficients: k1 … k4, d1 … d3, p1 p2, s1 … s4, ω (that order everywhere).
+  static constexpr int kNumCoefficients = 14;
   using CoefficientJacobian = Eigen::Matrix<Scalar, 2, kNumCoefficients>;
 
-  /// All coefficients and the aspect finite, the aspect > 0.
+  /// All coefficients and the aspect finite, the aspect > 0, |ω| < π.
   bool valid() const {
+    using std::abs;
     return radial.allFinite() && rational.allFinite() && tangential.allFinite() &&
            prism.allFinite() && aspect > Scalar(0) &&
-           aspect < Scalar(std::numeric_limits<double>::infinity());
+           aspect < Scalar(std::numeric_limits<double>::infinity()) &&
+           abs(fov_omega) < Scalar(3.141592653589793);
   }
 
   /// The distorted normalised point (a', b') of the ideal one (a, b); *J = ∂(a', b')/∂(a, b)
-  /// and *Jc = ∂(a', b')/∂(k1 … k4, d1 … d3, p1, p2, s1 … s4) when not null.
+  /// and *Jc = ∂(a', b')/∂(k1 … k4, d1 … d3, p1, p2, s1 … s4, ω) when not null.
   Eigen::Matrix<Scalar, 2, 1> apply(const Eigen::Matrix<Scalar, 2, 1>& ab,
                                     Eigen::Matrix<Scalar, 2, 2>* J = nullptr,
                                     CoefficientJacobian* Jc = nullptr) const {
     Eigen::Matrix<Scalar, 2, 1> q = ab;
     Eigen::Matrix<Scalar, 2, 2> Jf = Eigen::Matrix<Scalar, 2, 2>::Identity();
+    Eigen::Matrix<Scalar, 2, 1> dq_domega = Eigen::Matrix<Scalar, 2, 1>::Zero();
+    const bool need_Jd = J != nullptr || (Jc != nullptr && fov);  // ∂(a', b')/∂q
     if (fisheye) q = to_angle(ab, J != nullptr ? &Jf : nullptr);
+    if (fov) q = fov_map(ab, fov_omega, J != nullptr ? &Jf : nullptr, Jc ? &dq_domega : nullptr);
     const Scalar a = q(0), b = q(1);
     const Scalar r2 = a * a + b * b, r4 = r2 * r2;
     const Scalar num =
@@ -77,7 +87,7 @@ struct ForwardDistortion {
                                     b * R + p1 * (r2 + Scalar(2) * b * b) + Scalar(2) * p2 * a * b +
                                         prism(2) * r2 + prism(3) * r4);
     if (Jc != nullptr) coefficient_jacobian(a, b, r2, num, den, *Jc);
-    if (J == nullptr) return out;
+    if (!need_Jd) return out;
     // dR/d(r²) by the quotient rule; each term's derivative in a and b written out.
     const Scalar dnum =
         radial(0) +
@@ -95,7 +105,8 @@ struct ForwardDistortion {
         Scalar(2) * a * b * dR + Scalar(2) * p1 * a + Scalar(2) * p2 * b + Scalar(2) * a * sy;
     Jd(1, 1) =
         R + Scalar(2) * b * b * dR + Scalar(6) * p1 * b + Scalar(2) * p2 * a + Scalar(2) * b * sy;
-    *J = Jd * Jf;
+    if (Jc != nullptr) Jc->col(13) = Jd * dq_domega;
+    if (J != nullptr) *J = Jd * Jf;
     return out;
   }
 
@@ -138,6 +149,8 @@ struct ForwardDistortion {
     o.prism = prism.template cast<Other>();
     o.aspect = Other(aspect);
     o.names = names;
+    o.fov = fov;
+    o.fov_omega = Other(fov_omega);
     return o;
   }
 
@@ -161,30 +174,64 @@ struct ForwardDistortion {
     Jc.col(10) << r2 * r2, Scalar(0);
     Jc.col(11) << Scalar(0), r2;
     Jc.col(12) << Scalar(0), r2 * r2;
+    Jc.col(13).setZero();  // ω: by apply(), through the FOV mapping
   }
 
-  /// (a, b)·θ/ρ with θ = atan ρ, and its Jacobian in *J: (θ/ρ)·I + h·(a, b)ᵀ(a, b), where
-  /// h = d(θ/ρ)/dρ / ρ = (1/(1 + ρ²) − θ/ρ)/ρ²; for ρ² < 1e-4 both by their series in ρ²
-  /// (θ/ρ = 1 − ρ²/3 + ρ⁴/5 − ρ⁶/7, h = −2/3 + 4ρ²/5 − 6ρ⁴/7 + 8ρ⁶/9: truncation below 1e-16),
-  /// which avoid the cancellation of the closed forms there.
-  static Eigen::Matrix<Scalar, 2, 1> to_angle(const Eigen::Matrix<Scalar, 2, 1>& ab,
-                                              Eigen::Matrix<Scalar, 2, 2>* J) {
+  /// G = atan(y)/y and H = G'(y)/y of y² = x, by their series in x below 1e-4 (G = 1 − x/3 +
+  /// x²/5 − x³/7, H = −2/3 + 4x/5 − 6x²/7 + 8x³/9: truncation below 1e-16), which avoid the
+  /// cancellation of the closed forms there (H = (1/(1 + x) − G)/x).
+  static void atan_ratio(const Scalar& x, Scalar& G, Scalar& H) {
     using std::atan2;
     using std::sqrt;
-    const Scalar x = ab.squaredNorm();  // ρ²
-    const bool small = x < Scalar(1e-4);
-    Scalar g, h;  // θ/ρ and h
-    if (small) {
-      g = Scalar(1) - x * (Scalar(1) / Scalar(3) - x * (Scalar(1) / Scalar(5) - x / Scalar(7)));
-      h = Scalar(-2) / Scalar(3) +
+    if (x < Scalar(1e-4)) {
+      G = Scalar(1) - x * (Scalar(1) / Scalar(3) - x * (Scalar(1) / Scalar(5) - x / Scalar(7)));
+      H = Scalar(-2) / Scalar(3) +
           x * (Scalar(4) / Scalar(5) - x * (Scalar(6) / Scalar(7) - x * Scalar(8) / Scalar(9)));
     } else {
-      const Scalar rho = sqrt(x);
-      g = atan2(rho, Scalar(1)) / rho;
-      h = (Scalar(1) / (Scalar(1) + x) - g) / x;
+      const Scalar y = sqrt(x);
+      G = atan2(y, Scalar(1)) / y;
+      H = (Scalar(1) / (Scalar(1) + x) - G) / x;
     }
+  }
+
+  /// (a, b)·θ/ρ with θ = atan ρ, and its Jacobian in *J: (θ/ρ)·I + h·(a, b)ᵀ(a, b), with θ/ρ and
+  /// h = d(θ/ρ)/dρ / ρ by atan_ratio().
+  static Eigen::Matrix<Scalar, 2, 1> to_angle(const Eigen::Matrix<Scalar, 2, 1>& ab,
+                                              Eigen::Matrix<Scalar, 2, 2>* J) {
+    Scalar g, h;
+    atan_ratio(ab.squaredNorm(), g, h);
     if (J != nullptr) *J = g * Eigen::Matrix<Scalar, 2, 2>::Identity() + h * ab * ab.transpose();
     return g * ab;
+  }
+
+  /// The FOV mapping (a, b)·g, g = atan(2tρ)/(ωρ) = c·G(2tρ) with t = tan(ω/2), c = 2t/ω and
+  /// G of atan_ratio(); *J = c·(G·I + 4t²·H·(a, b)ᵀ(a, b)), and *dq = (a, b)·∂g/∂ω with
+  ///   ∂g/∂ω = c'·G + c·2tρ²·H·(1 + t²),  c' = ((1 + t²)ω − 2t)/ω²;
+  /// for |ω| < 1e-3, c = 1 + ω²/12 + ω⁴/120 and c' = ω/6 + ω³/30 by their series (ω = 0: no
+  /// distortion, the limit).
+  static Eigen::Matrix<Scalar, 2, 1> fov_map(const Eigen::Matrix<Scalar, 2, 1>& ab,
+                                             const Scalar& omega, Eigen::Matrix<Scalar, 2, 2>* J,
+                                             Eigen::Matrix<Scalar, 2, 1>* dq) {
+    using std::abs;
+    using std::tan;
+    const Scalar t = tan(omega / Scalar(2)), w2 = omega * omega;
+    const bool small = abs(omega) < Scalar(1e-3);
+    Scalar c, dc;  // c and c'
+    if (small) {
+      c = Scalar(1) + w2 * (Scalar(1) / Scalar(12) + w2 / Scalar(120));
+      dc = omega * (Scalar(1) / Scalar(6) + w2 / Scalar(30));
+    } else {
+      c = Scalar(2) * t / omega;
+      dc = ((Scalar(1) + t * t) * omega - Scalar(2) * t) / w2;
+    }
+    const Scalar x = ab.squaredNorm();  // ρ²
+    Scalar G, H;
+    atan_ratio(Scalar(4) * t * t * x, G, H);
+    if (J != nullptr)
+      *J = c * (G * Eigen::Matrix<Scalar, 2, 2>::Identity() +
+                Scalar(4) * t * t * H * ab * ab.transpose());
+    if (dq != nullptr) *dq = ab * (dc * G + c * Scalar(2) * t * x * H * (Scalar(1) + t * t));
+    return c * G * ab;
   }
 };
 

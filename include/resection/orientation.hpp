@@ -66,7 +66,7 @@ Scalar wrap_angle(const Scalar& a) {
 
 /// Indices of the interior-orientation parameter vector, in the one order used everywhere: f,
 /// x0, y0, the photogrammetric lens distortion of distortion.hpp, then the forward distortion of
-/// a camera model of computer vision (forward_distortion.hpp: fy/fx and its 13 coefficients).
+/// a camera model of computer vision (forward_distortion.hpp: fy/fx and its 14 coefficients).
 enum IopIndex : int {
   kF = 0,
   kPpx = 1,  ///< x0
@@ -92,11 +92,12 @@ enum IopIndex : int {
   kFs2 = 21,
   kFs3 = 22,
   kFs4 = 23,
+  kFov = 24,  ///< ω of COLMAP's FOV model [rad]
 };
 
 /// Number of interior-orientation parameters (IopIndex), of the photogrammetric ones (f … B2)
 /// and of the forward distortion's (fy/fx, k1 … s4).
-inline constexpr int kNumIop = 24;
+inline constexpr int kNumIop = 25;
 inline constexpr int kNumPhotogrammetricIop = 10;
 inline constexpr int kNumForwardIop = kNumIop - kNumPhotogrammetricIop;
 
@@ -104,11 +105,11 @@ inline constexpr int kNumForwardIop = kNumIop - kNumPhotogrammetricIop;
 /// and the JSON keys). The forward distortion's are the canonical names of forward_distortion.hpp;
 /// a camera model names them as it does (ForwardDistortion::names, interior_name()).
 inline constexpr std::array<const char*, kNumIop> iop_names = {
-    "f",  "x0", "y0", "K1", "K2", "K3", "P1", "P2", "B1", "B2", "fy/fx", "k1",
-    "k2", "k3", "k4", "d1", "d2", "d3", "p1", "p2", "s1", "s2", "s3",    "s4"};
+    "f",  "x0", "y0", "K1", "K2", "K3", "P1", "P2", "B1", "B2", "fy/fx", "k1",       "k2",
+    "k3", "k4", "d1", "d2", "d3", "p1", "p2", "s1", "s2", "s3", "s4",    "fov_omega"};
 
 /// Size of the full parameter vector θ of an image: the 6 exterior parameters (EopIndex), then
-/// the 24 interior ones (kNumEop + IopIndex).
+/// the 25 interior ones (kNumEop + IopIndex).
 inline constexpr int kNumTheta = kNumEop + kNumIop;
 
 template <typename Scalar>
@@ -132,7 +133,7 @@ inline const char* theta_name(int k) {
 ///
 /// A camera model of computer vision (camera_models.hpp) is f = fx·pixel size, the principal
 /// point from (cx, cy), K1 … B2 zero and its distortion in `forward_distortion`, applied to the
-/// ideal point instead (distortion.hpp: distort()); fy/fx and its coefficients are the last 14
+/// ideal point instead (distortion.hpp: distort()); fy/fx and its coefficients are the last 15
 /// entries of the parameter vector (IopIndex), so that they can be estimated like the others.
 template <typename Scalar = double>
 struct InteriorOrientation {
@@ -157,12 +158,12 @@ struct InteriorOrientation {
   }
 
   /// The parameter vector in IopIndex order (f x0 y0 K1 K2 K3 P1 P2 B1 B2, then fy/fx and the
-  /// forward distortion's k1 … k4, d1 … d3, p1 p2, s1 … s4).
+  /// forward distortion's k1 … k4, d1 … d3, p1 p2, s1 … s4, ω).
   Eigen::Matrix<Scalar, kNumIop, 1> to_vector() const {
     const auto& d = forward_distortion;
     Eigen::Matrix<Scalar, kNumIop, 1> v;
     v << f, x0, y0, K1, K2, K3, P1, P2, B1, B2, d.aspect, d.radial, d.rational, d.tangential,
-        d.prism;
+        d.prism, d.fov_omega;
     return v;
   }
 
@@ -180,16 +181,18 @@ struct InteriorOrientation {
     d.rational = v.template segment<3>(kFd1);
     d.tangential = v.template segment<2>(kFp1);
     d.prism = v.template segment<4>(kFs1);
+    d.fov_omega = v(kFov);
     return io;
   }
 
   /// This interior orientation with the parameters of `v` (IopIndex order), the forward
-  /// distortion's kind (enabled, fisheye, names) kept.
+  /// distortion's kind (enabled, fisheye, fov, names) kept.
   template <typename Derived>
   InteriorOrientation with_vector(const Eigen::MatrixBase<Derived>& v) const {
     InteriorOrientation io = from_vector(v);
     io.forward_distortion.enabled = forward_distortion.enabled;
     io.forward_distortion.fisheye = forward_distortion.fisheye;
+    io.forward_distortion.fov = forward_distortion.fov;
     io.forward_distortion.names = forward_distortion.names;
     return io;
   }
@@ -201,6 +204,7 @@ struct InteriorOrientation {
         InteriorOrientation<Other>::from_vector(to_vector().template cast<Other>());
     io.forward_distortion.enabled = forward_distortion.enabled;
     io.forward_distortion.fisheye = forward_distortion.fisheye;
+    io.forward_distortion.fov = forward_distortion.fov;
     io.forward_distortion.names = forward_distortion.names;
     return io;
   }

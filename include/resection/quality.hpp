@@ -234,9 +234,9 @@ class PointAssessor {
   const Report<Scalar>& report_;
   QualityOptions<Scalar> options_;
   bool valid_;
+  bool plain_;                 // the plain model: the fixed-size path
   Vector3<Scalar> origin_;     // the positions reduced to the first point (to keep digits)
   VectorTheta<Scalar> theta_;  // the estimate and interior orientation, reduced
-  bool plain_;                 // the plain model: the fixed-size path
   std::unique_ptr<detail::GeneralModel<Scalar>> model_;  // else: its design blocks
   Matrix6<Scalar> Q6_;                                   // Q of the fixed-size path
   Collinearity<Scalar> cam_;

@@ -322,6 +322,11 @@ resection_cli_test(camera_selfcal EXIT 0 ARGS "${_data}/camera_selfcal.txt"
   STDOUT "self-calibration of +f x0 y0 fy/fx k1 k2 p1 p2\n.*Status: converged.*as the camera model OPENCV \\(± a-posteriori σ̂. px, the coefficients unitless\\)\n +fx += +28(48\\.[5-9]|49\\.|50\\.|51\\.[0-5])[0-9]* +± [0-9.]+\n +fy += +28(60\\.[5-9]|61\\.|62\\.|63\\.[0-5])[0-9]* +± [0-9.]+\n +cx += +200(0\\.[6-9]|[1-4]\\.|5\\.[0-7])[0-9]* +± [0-9.]+\n +cy += +149(5\\.[7-9]|[6-8]\\.|9\\.[0-4])[0-9]* +± [0-9.]+\n +k1 += +-0\\.1(1[89]|2[01])[0-9]* +± [0-9.e-]+\n +k2 += +0\\.0(4[7-9]|5[0-2])[0-9]* +± [0-9.e-]+\n +p1 += +0\\.000[2-5][0-9]* +± [0-9.e-]+\n +p2 += +-(0\\.000[1-5][0-9]*|[6-9][0-9.]*e-05) +± [0-9.e-]+\n  as the file writes it: camera OPENCV 28")
 resection_cli_test(camera_selfcal_json EXIT 0 ARGS --json "${_data}/camera_selfcal.txt"
   STDOUT "\"iop\": {\n +\"f\": [0-9.]+,\n +\"x0\": [0-9.e-]+,\n +\"y0\": [0-9.e-]+,\n +\"fy/fx\": 1\\.00[0-9]+,\n +\"k1\": -0\\.1[0-9]+,\n +\"k2\": [0-9.e-]+,\n +\"p1\": [0-9.e-]+,\n +\"p2\": [0-9.e-]+\n +},.*\"parameters\": \\[[^]]*\"fy/fx\",\n +\"k1\",.*\"camera_adjusted\": \\[\n +28[45][0-9.]+,.*\"std_camera_adjusted\": \\[\n +0\\.[0-9]+,\n +0\\.[0-9]+,\n +0\\.[0-9]+,\n +0\\.[0-9]+,\n +0\\.000[0-9]+,\n +0\\.000[0-9]+,\n +[0-9.e-]+,\n +[0-9.e-]+\n +\\],.*\"folds\": false")
+# COLMAP's FOV model self-calibrated (data/camera_fov.txt, make_camera_pixels.py --fov: truth
+# FOV 2000 2010 2001.5 1499.25 0.9, 0.3 px): each parameter within 4.5σ of the truth (σ 0.26
+# 0.26 0.66 0.51 px, 3.6e-4), its omega reported as fov_omega beside the attitude's.
+resection_cli_test(camera_fov EXIT 0 ARGS "${_data}/camera_fov.txt"
+  STDOUT "self-calibration of +f x0 y0 fy/fx fov_omega\n.*Status: converged.*\n +fx += +(1998\\.9|1999\\.|2000\\.|2001\\.0)[0-9]* +± [0-9.]+\n +fy += +(2008\\.9|2009\\.|2010\\.|2011\\.0)[0-9]* +± [0-9.]+\n +cx += +(1998\\.[5-9]|1999\\.|200[0-3]\\.|2004\\.[0-4])[0-9]* +± [0-9.]+\n +cy += +(1496\\.9|149[7-9]\\.|1500\\.|1501\\.[0-5])[0-9]* +± [0-9.]+\n +omega += +0\\.(898[4-9]|899|900|901[0-5])[0-9]* +± [0-9.e-]+\n")
 # Without redundancy (7 points, 14 unknowns: tests/cli/camera_selfcal_r0.txt) the adjusted
 # parameters are shown with their a-priori σ, labelled so, never as "held" or NaN.
 resection_cli_test(camera_selfcal_r0 EXIT 0 ARGS "${_cli}/camera_selfcal_r0.txt"

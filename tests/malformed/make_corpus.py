@@ -98,8 +98,8 @@ case("camera_wrong_count.txt",
 case("camera_distcoeffs_count.txt",
      text(replace(2, b"camera OPENCV_DISTCOEFFS 5833 5840 3000 2000 -0.1 0.02 0 0 0 0", CAM_GOOD)),
      2, "OPENCV_DISTCOEFFS takes 8, 9, 12 or 16 parameters .*, not 10")
-case("camera_fov.txt", text(replace(2, b"camera FOV 5833 5840 3000 2000 0.9", CAM_GOOD)), 2,
-     "the camera model FOV is not supported")
+case("camera_fov.txt", text(replace(2, b"camera FOV 5833 5840 3000 2000 4", CAM_GOOD)), 2,
+     "the field of view omega of FOV must lie within \\(-pi, pi\\) \\[rad\\]")
 case("camera_not_number.txt",
      text(replace(2, b"camera OPENCV 5833 5840 3000 2000 k1 0.02 0 0", CAM_GOOD)), 2,
      "`camera`: the parameter `k1` is not a number")

@@ -13,9 +13,13 @@ folds over 1190 px from the principal point (an equidistant fisheye of this foca
 length would reach the corners at 72°) (theta_d(theta) peaks at theta = 0.63 rad), 40
 noise-free points inside 0.5 rad of the axis, and `estimate cx cy`: the adjusted model cannot
 be inverted at the image corners.
+With --fov it writes data/camera_fov.txt: the calibration field of --selfcal seen by COLMAP's
+FOV camera (fx fy cx cy omega: x = u*atan(2r*tan(omega/2))/(omega*r)), every parameter
+estimated.
 Usage: python3 tests/support/make_camera_pixels.py > data/camera_opencv.txt
        python3 tests/support/make_camera_pixels.py --selfcal > data/camera_selfcal.txt
-       python3 tests/support/make_camera_pixels.py --fold > tests/cli/camera_fold.txt"""
+       python3 tests/support/make_camera_pixels.py --fold > tests/cli/camera_fold.txt
+       python3 tests/support/make_camera_pixels.py --fov > data/camera_fov.txt"""
 import math
 import random
 import sys
@@ -26,7 +30,8 @@ W, H, PS = 4000, 3000, 0.004  # px, px, mm (the pixel size only scales the repor
 CAM = (2850.0, 2862.0, 2003.2, 1497.6, -0.28, 0.11, 8e-4, -5e-4)  # fx fy cx cy k1 k2 p1 p2
 EOP = (512310.4, 7402087.9, 912.6, 3.0, -5.0, 131.0)  # m, degrees
 SIGMA_PX = 0.5
-SELFCAL = "--selfcal" in sys.argv
+FOV = "--fov" in sys.argv
+SELFCAL = "--selfcal" in sys.argv or FOV
 FOLD = "--fold" in sys.argv
 if FOLD:  # COLMAP's OPENCV_FISHEYE: fx fy cx cy k1 k2 k3 k4 of theta^2 ... theta^8
     CAM = (2000.0, 2000.0, 2000.0, 1500.0, 0.1165, -1.821, 10.87, -19.94)
@@ -35,6 +40,8 @@ if SELFCAL:  # a wall of targets 10 m in front of a horizontal camera looking no
     CAM = (2850.0, 2862.0, 2003.2, 1497.6, -0.12, 0.05, 4e-4, -3e-4)
     EOP = (1000.0, 2000.0, 101.5, 90.0, 0.0, 0.0)
     SIGMA_PX = 0.3
+if FOV:
+    CAM = (2000.0, 2010.0, 2001.5, 1499.25, 0.9)
 
 
 def pixel(X):
@@ -43,6 +50,11 @@ def pixel(X):
     Q = [sum(M[r][c] * d[c] for c in range(3)) for r in range(3)]
     xc, yc, zc = Q[0], -Q[1], -Q[2]
     a, b = xc / zc, yc / zc
+    if FOV:
+        fx, fy, cx, cy, w = CAM
+        r = math.hypot(a, b)
+        s = math.atan(2 * r * math.tan(w / 2)) / (w * r) if r > 0 else 2 * math.tan(w / 2) / w
+        return fx * a * s + cx, fy * b * s + cy, zc
     if FOLD:
         fx, fy, cx, cy, k1, k2, k3, k4 = CAM
         r = math.hypot(a, b)
@@ -86,8 +98,10 @@ if FOLD:
     print("# (tests/support/make_camera_pixels.py --fold); truth: camera OPENCV_FISHEYE")
     print("# " + " ".join("%g" % c for c in CAM) + ", the pose %g %g %g m, %g %g %g degrees." % EOP)
 elif SELFCAL:
-    print("# Synthetic image of a calibration field (tests/support/make_camera_pixels.py --selfcal):")
-    print("# COLMAP's OPENCV model, every parameter estimated with the pose. Truth: camera OPENCV")
+    print("# Synthetic image of a calibration field (tests/support/make_camera_pixels.py %s):"
+          % ("--fov" if FOV else "--selfcal"))
+    print("# COLMAP's %s model, every parameter estimated with the pose. Truth: camera %s"
+          % (("FOV",) * 2 if FOV else ("OPENCV",) * 2))
     print("# " + " ".join("%g" % c for c in CAM) + ";")
 else:
     print("# Synthetic image of a camera of computer vision (tests/support/make_camera_pixels.py):")
@@ -105,8 +119,12 @@ if FOLD:
     print("estimate cx cy")
     print("approx %g %g %g %g %g %g" % EOP)
 elif SELFCAL:  # the start: a nominal camera without distortion
-    print("camera OPENCV 2800 2800 2000 1500 0 0 0 0")
-    print("estimate fx fy cx cy k1 k2 p1 p2")
+    if FOV:
+        print("camera FOV 1950 1950 2000 1500 0.5")
+        print("estimate fx fy cx cy omega")
+    else:
+        print("camera OPENCV 2800 2800 2000 1500 0 0 0 0")
+        print("estimate fx fy cx cy k1 k2 p1 p2")
     print("approx %.1f %.1f %.1f %.1f %.1f %.1f" % (EOP[0] + 0.3, EOP[1] - 0.2, EOP[2] + 0.1, 89.0, 1.0, 0.5))
 else:
     print("camera OPENCV " + " ".join("%g" % c for c in CAM))

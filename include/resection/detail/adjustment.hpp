@@ -113,7 +113,7 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 1> general_tolerances(const Problem<Scalar
   const Scalar r = image_radius(problem) + Scalar(1e-3);
   // A forward distortion's coefficients act on the normalised radius ρ = r/f: a unit change
   // of k_j or d_j moves a point by f·ρ^(2j+1), of p1 p2 by 3f·ρ², of s1 s3 by f·ρ², of s2 s4 by
-  // f·ρ⁴, of fy/fx by f·ρ.
+  // f·ρ⁴, of fy/fx by f·ρ, of FOV's ω by about f·ρ³.
   const Scalar f = problem.interior.f, rho = r / f, rho2 = rho * rho;
   const Scalar effect[kNumIop] = {Scalar(1),
                                   Scalar(1),
@@ -138,7 +138,8 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 1> general_tolerances(const Problem<Scalar
                                   f * rho2,
                                   f * rho2 * rho2,
                                   f * rho2,
-                                  f * rho2 * rho2};
+                                  f * rho2 * rho2,
+                                  r * rho2};
   const int u = layout.size();
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> tol(u);
   for (int j = 0; j < u; ++j) {

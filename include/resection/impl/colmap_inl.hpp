@@ -146,8 +146,7 @@ inline std::string read_binary_camera(ByteReader& r, ColmapCamera& cam) {
   const CameraModelInfo* m = find_colmap_model(model_id);
   if (m == nullptr)
     return "camera " + std::to_string(cam.id) + ": COLMAP model id " + std::to_string(model_id) +
-           (model_id == 7 ? " (FOV) is not supported" : " is unknown") +
-           " (supported: " + camera_model_names(true) + ")";
+           " is unknown (supported: " + camera_model_names(true) + ")";
   std::vector<double> params(std::size_t(m->counts[0]));  // one count each
   for (double& p : params)
     if (!r.f64(p)) return "truncated";

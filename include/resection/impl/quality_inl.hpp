@@ -86,9 +86,9 @@ PointAssessor<Scalar>::PointAssessor(const Problem<Scalar>& problem, const Repor
       options_(options),
       valid_(report.usable() && !problem.points.empty() &&
              detail::report_mismatch(problem, report).empty()),
-      origin_(valid_ ? problem.points.front().ground : Vector3<Scalar>::Zero()),
       plain_(valid_ && report.model == ModelKind::plain &&
              report.parameter_index.size() == std::size_t(kNumEop) && report.ground.empty()),
+      origin_(valid_ ? problem.points.front().ground : Vector3<Scalar>::Zero()),
       Q6_(plain_ ? Matrix6<Scalar>(report.parameters.covariance_apriori) : Matrix6<Scalar>::Zero()),
       cam_(
           [&] {

@@ -4,10 +4,10 @@
 /// self-calibration, per-point weight matrices, weighted ground points, priors and fixed
 /// parameters (the plain collinearity model is models/plain_model.hpp).
 ///
-/// Full parameter vector θ (30): X0 − gX, Y0 − gY, Z0 − gZ [m], ω, φ, κ [rad], then the
+/// Full parameter vector θ (31): X0 − gX, Y0 − gY, Z0 − gZ [m], ω, φ, κ [rad], then the
 /// interior orientation f x0 y0 [mm], K1 K2 K3, P1 P2, B1 B2, and a camera model's fy/fx and
-/// forward distortion k1 … k4, d1 … d3, p1 p2, s1 … s4 [1] (IopIndex); g is the centroid of the
-/// ground points. The adjusted vector x holds the free entries of θ in that order
+/// forward distortion k1 … k4, d1 … d3, p1 p2, s1 … s4 [1], FOV's ω [rad] (IopIndex); g is the
+/// centroid of the ground points. The adjusted vector x holds the free entries of θ in that order
 /// (ParameterLayout); the others stay at their start.
 ///
 /// Observations and their weights (σ0 = 1):
@@ -70,7 +70,7 @@ class GeneralModel {
   static constexpr int kNumParams = Eigen::Dynamic;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  /// ∂F/∂θ of one photo point (2×30).
+  /// ∂F/∂θ of one photo point (2×31).
   using Jacobian = Eigen::Matrix<Scalar, 2, kNumTheta>;
   /// ∂F/∂x, the columns of the adjusted parameters (2×u).
   using Row2 = Eigen::Matrix<Scalar, 2, Eigen::Dynamic, 0, 2, kNumTheta>;
@@ -130,12 +130,12 @@ class GeneralModel {
   bool weighted_ground(std::size_t i) const { return local_[i] >= 0; }
 
   /// F_i = (x, y) [mm] of ground point G (reduced) under θ, with the kind of forward distortion
-  /// of `base` (if any; the values are θ's); J = ∂F/∂θ (2×30) when not null, and Qz [m] in
+  /// of `base` (if any; the values are θ's); J = ∂F/∂θ (2×31) when not null, and Qz [m] in
   /// *depth. False when the projection or the distortion fails. With ∂u/∂p (distortion.hpp) and
   /// p the pin-hole point,
   ///   J = [∂u/∂p·∂p/∂(X0 … κ), ∂u/∂p·p/f, e_x, e_y, −∂u/∂p·∂Δ/∂(K1 … B2), 0];
   /// under a forward distortion u = f·(distortion of p/f), so ∂u/∂f = u/f, the K1 … B2 columns
-  /// are 0 and the last 14 are ∂u/∂(fy/fx, k1 … s4) (distort_forward(); left 0 without
+  /// are 0 and the last 15 are ∂u/∂(fy/fx, k1 … s4, ω) (distort_forward(); left 0 without
   /// `coefficient_columns`, when none of them is adjusted).
   static bool project(const InteriorOrientation<Scalar>& base, const VectorTheta<Scalar>& t,
                       const Vector3<Scalar>& G, Vector2<Scalar>& F, Jacobian* J = nullptr,
