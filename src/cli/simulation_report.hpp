@@ -70,7 +70,8 @@ inline void print_simulation(std::ostream& os, const std::string& name,
           ? "  truth: the planned pose (`approx`), X0 Y0 Z0 = %.4f %.4f %.4f m,\n"
             "         omega phi kappa = %.6f %.6f %.6f°; the photo coordinates projected there\n"
           : "  truth: the adjusted orientation of the file, X0 Y0 Z0 = %.4f %.4f %.4f m,\n"
-            "         omega phi kappa = %.6f %.6f %.6f°; its points and camera as given\n",
+            "         omega phi kappa = %.6f %.6f %.6f°; its points as given, its camera as\n"
+            "         given or, for the parameters it estimates, as adjusted\n",
       s.truth.position.x(), s.truth.position.y(), s.truth.position.z(),
       resection::rad_to_deg(s.truth.omega), resection::rad_to_deg(s.truth.phi),
       resection::rad_to_deg(s.truth.kappa));
