@@ -162,7 +162,9 @@ inline nlohmann::ordered_json units_json() {
            "whose centre is (0.5, 0.5)): the *_px keys, col and row, with `image`"},
           {"angles", "degrees"},
           {"covariance", "m, rad (in the order of its parameters)"},
-          {"distortion", "K1 mm^-2, K2 mm^-4, K3 mm^-6, P1 P2 mm^-1, B1 B2 1"}};
+          {"distortion",
+           "K1 mm^-2, K2 mm^-4, K3 mm^-6, P1 P2 mm^-1, B1 B2 1; a camera model's fy/fx and "
+           "coefficients 1, FOV's omega rad"}};
 }
 
 /// The input, the start and the iterations: "status" to "history".
@@ -680,9 +682,12 @@ inline void add_interior_json(nlohmann::ordered_json& j, const resection::Observ
   const bool camera = data.camera && data.pixels && r.has_estimate();
   j["camera_adjusted"] =
       camera ? json(data.camera->with_interior(r.interior, *data.pixels).params) : json(nullptr);
+  j["camera_adjusted_opencv"] =
+      camera ? opencv_camera_json(data.camera->with_interior(r.interior, *data.pixels))
+             : json(nullptr);
   // their σ̂ (a posteriori) and σ (a priori), null where held or not defined
   const auto std_json = [&](const Eigen::MatrixXd& covariance) {
-    if (!camera || !r.usable()) return json(nullptr);
+    if (!camera) return json(nullptr);
     json a = json::array();
     for (const double s :
          data.camera->std_devs(r.parameter_index, covariance, r.interior, *data.pixels))

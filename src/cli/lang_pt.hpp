@@ -229,6 +229,8 @@ inline const char* const kPortuguese[][2] = {
     {"  as the camera model %s (± a-posteriori σ̂; px, the coefficients unitless)\n",
      "  como o modelo de câmera %s (± σ̂ a posteriori; px, os coeficientes sem unidade)\n"},
     {"  held", "  fixo"},
+    {"  %-5s = %16.9g  held (`estimate f`: fx and fy scale together)\n",
+     "  %-5s = %16.9g  fixo (`estimate f`: fx e fy variam juntos)\n"},
     {"  as the camera model %s (± a-priori σ; px, the coefficients unitless)\n",
      "  como o modelo de câmera %s (± σ a priori; px, os coeficientes sem unidade)\n"},
     {"  WARNING: the camera model cannot be inverted at an image corner: its distortion folds "

@@ -159,6 +159,10 @@ inline void print_interior(std::ostream& os, const resection::ObservationFile& d
                   t.significant ? tr("significant") : tr("not significant (could be held at p₀)"));
     os << "\n";
   }
+  const auto& e = pb.estimate;
+  if (data.camera && !data.camera->single_focal() && e[resection::kF] && !e[resection::kAspect])
+    os << fmt(tr("  %-5s = %16.9g  held (`estimate f`: fx and fy scale together)\n"), "fy/fx",
+              v(resection::kAspect));
   if (data.camera && data.pixels) print_camera_adjusted(os, data, r, apriori);
   print_corner_distortion(os, data, r);
   const int u = r.precision.redundancy > 0 ? int(r.parameter_index.size()) : 0;

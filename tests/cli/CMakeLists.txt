@@ -327,6 +327,12 @@ resection_cli_test(camera_selfcal_json EXIT 0 ARGS --json "${_data}/camera_selfc
 # 0.26 0.66 0.51 px, 3.6e-4), its omega reported as fov_omega beside the attitude's.
 resection_cli_test(camera_fov EXIT 0 ARGS "${_data}/camera_fov.txt"
   STDOUT "self-calibration of +f x0 y0 fy/fx fov_omega\n.*Status: converged.*\n +fx += +(1998\\.9|1999\\.|2000\\.|2001\\.0)[0-9]* +± [0-9.]+\n +fy += +(2008\\.9|2009\\.|2010\\.|2011\\.0)[0-9]* +± [0-9.]+\n +cx += +(1998\\.[5-9]|1999\\.|200[0-3]\\.|2004\\.[0-4])[0-9]* +± [0-9.]+\n +cy += +(1496\\.9|149[7-9]\\.|1500\\.|1501\\.[0-5])[0-9]* +± [0-9.]+\n +omega += +0\\.(898[4-9]|899|900|901[0-5])[0-9]* +± [0-9.e-]+\n")
+# `estimate f` beside a model with fx and fy (tests/cli/camera_estimate_f.txt): their common
+# scale, fy/fx held and shown so (2811.789474/2800); fy moves with fx and has a σ.
+resection_cli_test(camera_estimate_f EXIT 0 ARGS "${_cli}/camera_estimate_f.txt"
+  STDOUT "self-calibration of +f x0 y0\n.*  fy/fx = +1\\.0042105[0-9]*  held \\(`estimate f`: fx and fy scale together\\)\n.*\n +fx += +[0-9.]+  ± [0-9.]+\n +fy += +[0-9.]+  ± [0-9.]+\n +cx += +[0-9.]+  ± [0-9.]+\n +cy += +[0-9.]+  ± [0-9.]+\n +k1 += +-0\\.12  held\n")
+resection_cli_test(camera_selfcal_opencv EXIT 0 ARGS --json "${_data}/camera_selfcal.txt"
+  STDOUT "\"camera_adjusted_opencv\": {\n +\"K\": \\[\n +\\[\n +2850\\.[0-9]+,\n +0\\.0,\n +2004\\.38[0-9]+\n +\\],\n +\\[\n +0\\.0,\n +2862\\.[0-9]+,\n +1497\\.18[0-9]+\n +\\],.*\"dist\": \\[\n +-0\\.1200[0-9]+,\n +0\\.0497[0-9]+,")
 # Without redundancy (7 points, 14 unknowns: tests/cli/camera_selfcal_r0.txt) the adjusted
 # parameters are shown with their a-priori σ, labelled so, never as "held" or NaN.
 resection_cli_test(camera_selfcal_r0 EXIT 0 ARGS "${_cli}/camera_selfcal_r0.txt"

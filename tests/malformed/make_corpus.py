@@ -124,6 +124,10 @@ case("camera_narrow_angle.txt",
      "half field of view of 0.354")
 case("camera_estimate_k1.txt", text(insert(5, b"estimate f K1", CAM_GOOD)), 5,
      "`estimate`: `K1` is not a parameter of OPENCV \\(known: f \\(or fx fy\\) cx cy k1 k2 p1 p2")
+case("camera_k1_row.txt", text(insert(5, b"k1 -0.15 0 0 0 0", CAM_GOOD)), 5,
+     "`k1` names a camera parameter in other calibration formats; this format gives it by "
+     "`radial K1 K2 K3` .*, or, with a camera model of computer vision, as a value of `camera "
+     "MODEL PARAMETERS` \\(adjusted by `estimate`\\)")
 case("camera_estimate_fx_alone.txt", text(insert(5, b"estimate fx cx cy", CAM_GOOD)), 5,
      "`estimate`: fx alone: OPENCV adjusts fx and fy together \\(`estimate fx fy`\\), or their "
      "common scale with fy/fx held \\(`estimate f`\\)")

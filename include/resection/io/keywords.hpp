@@ -420,11 +420,17 @@ inline std::string keyword_like_id(std::string_view id) {
     if (same(k.name) || (near > 0 && edit_distance(lower, k.name) <= near))
       return "it looks like the keyword `" + std::string(k.name) + "`";
   for (const ForeignName& n : kForeignNames)
-    if (same(n.name) || (n.prefix && lower.rfind(n.name, 0) == 0))
+    if (same(n.name) || (n.prefix && lower.rfind(n.name, 0) == 0)) {
+      // a camera model's own parameter (k1, fx, cx, ...): a value of `camera`, not a line
+      const bool model = n.instead != kByCamera && n.instead != kByApprox;
       return "`" + std::string(n.name) +
              "` names a camera parameter in other calibration formats; this format gives it "
              "by " +
-             n.instead;
+             n.instead +
+             (model ? ", or, with a camera model of computer vision, as a value of `camera "
+                      "MODEL PARAMETERS` (adjusted by `estimate`)"
+                    : "");
+    }
   return {};
 }
 
