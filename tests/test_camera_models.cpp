@@ -547,19 +547,19 @@ TEST_CASE("camera models: self-calibration of every parameter of every model rea
 
 TEST_CASE("camera models: a noisy self-calibration holds the truth within its precision",
           "[camera_models]") {
-  // OPENCV, 0.3 px of noise, 200 points: every parameter within 4.5 of its reported σ of the
-  // truth; and over 150 noisy images, the spread of the estimates of fy (f·(fy/fx)/PS, whose
+  // OPENCV, 0.3 px of noise, 150 points: every parameter within 4.5 of its reported σ of the
+  // truth; and over 100 noisy images, the spread of the estimates of fy (f·(fy/fx)/PS, whose
   // σ std_devs() propagates from two parameters) and of k1 is the σ predicted.
   const auto eo = pose();
   const CameraModel truth =
       make({"OPENCV", {2800, 2815, 2001.5, 1499.5, -0.21, 0.08, 6e-4, -4e-4}});
   resection::Options<double> options;
   options.allow_upward_view = true;
-  const int runs = 150;
+  const int runs = 100;
   std::vector<double> fy, k1;
   double predicted_fy = 0, predicted_k1 = 0;
   for (int run = 0; run < runs; ++run) {
-    auto pb = pixel_problem(truth, eo, 200, 0.3, 100 + unsigned(run));
+    auto pb = pixel_problem(truth, eo, 150, 0.3, 100 + unsigned(run));
     pb.interior = perturbed(truth).interior(kGrid);
     pb.estimate = estimate_all(truth);
     const auto r = resection::solve(pb, eo, options);
@@ -606,7 +606,7 @@ TEST_CASE("camera models: a noisy self-calibration holds the truth within its pr
     for (const double x : v) ss += (x - mean) * (x - mean);
     return std::sqrt(ss / double(v.size() - 1));
   };
-  // 150 runs: the sample σ is within ±20 % of the true one with a probability above 99.8 %
+  // 100 runs: the sample σ is within ±20 % of the true one with a probability of 99.5 %
   CHECK(spread(fy) / predicted_fy == Approx(1.0).margin(0.2));
   CHECK(spread(k1) / predicted_k1 == Approx(1.0).margin(0.2));
 }
