@@ -137,19 +137,25 @@ struct ForwardDistortion {
     return false;
   }
 
+  /// Takes the kind of `o` (enabled, fisheye, fov, names), not its values.
+  template <typename Other>
+  void set_kind(const ForwardDistortion<Other>& o) {
+    enabled = o.enabled;
+    fisheye = o.fisheye;
+    fov = o.fov;
+    names = o.names;
+  }
+
   /// The same distortion in another scalar type.
   template <typename Other>
   ForwardDistortion<Other> cast() const {
     ForwardDistortion<Other> o;
-    o.enabled = enabled;
-    o.fisheye = fisheye;
+    o.set_kind(*this);
     o.radial = radial.template cast<Other>();
     o.rational = rational.template cast<Other>();
     o.tangential = tangential.template cast<Other>();
     o.prism = prism.template cast<Other>();
     o.aspect = Other(aspect);
-    o.names = names;
-    o.fov = fov;
     o.fov_omega = Other(fov_omega);
     return o;
   }

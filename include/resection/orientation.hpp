@@ -190,10 +190,7 @@ struct InteriorOrientation {
   template <typename Derived>
   InteriorOrientation with_vector(const Eigen::MatrixBase<Derived>& v) const {
     InteriorOrientation io = from_vector(v);
-    io.forward_distortion.enabled = forward_distortion.enabled;
-    io.forward_distortion.fisheye = forward_distortion.fisheye;
-    io.forward_distortion.fov = forward_distortion.fov;
-    io.forward_distortion.names = forward_distortion.names;
+    io.forward_distortion.set_kind(forward_distortion);
     return io;
   }
 
@@ -202,10 +199,7 @@ struct InteriorOrientation {
   InteriorOrientation<Other> cast() const {
     InteriorOrientation<Other> io =
         InteriorOrientation<Other>::from_vector(to_vector().template cast<Other>());
-    io.forward_distortion.enabled = forward_distortion.enabled;
-    io.forward_distortion.fisheye = forward_distortion.fisheye;
-    io.forward_distortion.fov = forward_distortion.fov;
-    io.forward_distortion.names = forward_distortion.names;
+    io.forward_distortion.set_kind(forward_distortion);
     return io;
   }
 

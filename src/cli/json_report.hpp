@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <resection/io.hpp>
 #include <resection/resection.hpp>
 #include <string>
@@ -680,11 +681,10 @@ inline void add_interior_json(nlohmann::ordered_json& j, const resection::Observ
   j["interior_tests"] = tests;
   // the adjusted interior orientation as the file's camera model (px, coefficients unitless)
   const bool camera = data.camera && data.pixels && r.has_estimate();
-  j["camera_adjusted"] =
-      camera ? json(data.camera->with_interior(r.interior, *data.pixels).params) : json(nullptr);
-  j["camera_adjusted_opencv"] =
-      camera ? opencv_camera_json(data.camera->with_interior(r.interior, *data.pixels))
-             : json(nullptr);
+  const auto adjusted =
+      camera ? std::optional(data.camera->with_interior(r.interior, *data.pixels)) : std::nullopt;
+  j["camera_adjusted"] = adjusted ? json(adjusted->params) : json(nullptr);
+  j["camera_adjusted_opencv"] = adjusted ? opencv_camera_json(*adjusted) : json(nullptr);
   // their σ̂ (a posteriori) and σ (a priori), null where held or not defined
   const auto std_json = [&](const Eigen::MatrixXd& covariance) {
     if (!camera) return json(nullptr);

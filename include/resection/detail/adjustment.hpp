@@ -221,8 +221,7 @@ std::string inseparable_cause(const Problem<Scalar>& problem, const Report<Scala
 }
 
 /// Self-calibration singular: the parameter whose pivot failed and its closest partner (by
-/// the correlation of their columns of N) are refused as undetermined_parameters, unless vᵀPv
-/// grew tenfold on the way there: then the start was too far (diverged).
+/// the correlation of their columns of N) are refused as undetermined_parameters.
 template <typename Scalar, class Summary>
 void refuse_singular_self_calibration(const Problem<Scalar>& problem, const Summary& gn,
                                       const ParameterLayout& layout, Report<Scalar>& report) {
@@ -232,15 +231,6 @@ void refuse_singular_self_calibration(const Problem<Scalar>& problem, const Summ
   const Eigen::Index j = gn.failed_parameter;
   const auto& N = gn.normal_matrix;
   if (!(j >= 0 && j < u && N.allFinite())) return;
-  if (gn.history.size() > 1 &&
-      gn.history.back().vtpv_after > Scalar(10) * gn.history.front().vtpv_before) {
-    report.status = Status::diverged;
-    report.message = "vᵀPv grew from " + format_number(double(gn.history.front().vtpv_before)) +
-                     " to " + format_number(double(gn.history.back().vtpv_after)) +
-                     " before the normal matrix became singular: the start (approx, and the "
-                     "interior orientation given) is probably too far from the solution";
-    return;
-  }
   Eigen::Index partner = -1;
   Scalar best(-1);
   for (Eigen::Index k = 0; k < u; ++k) {
@@ -362,7 +352,8 @@ void adjust_general(const Problem<Scalar>& problem, const PointScan<Scalar>& sca
   exterior_precision(report);
   conclude(problem, options, model, gn, report);
   const bool self_calibration = layout.size() > 0 && layout.theta.back() >= kNumEop;
-  if (self_calibration && gn.status == GaussNewtonStatus::singular)
+  if (self_calibration && gn.status == GaussNewtonStatus::singular &&
+      report.status != Status::diverged)  // conclude(): a start too far, not the geometry
     refuse_singular_self_calibration(problem, gn, layout, report);
   else if (self_calibration && report.usable())
     refuse_correlated_self_calibration(problem, layout, options, report);

@@ -119,6 +119,17 @@ void conclude(const Problem<Scalar>& problem, const Options<Scalar>& options, co
           "); the approximation is probably too far from the solution";
       break;
     case GaussNewtonStatus::singular:
+      // vᵀPv grew tenfold on the way: the start was too far, whatever the geometry
+      if (gn.history.size() > 1 &&
+          gn.history.back().vtpv_after > Scalar(10) * gn.history.front().vtpv_before) {
+        report.status = Status::diverged;
+        report.message =
+            "vᵀPv grew from " + format_number(double(gn.history.front().vtpv_before)) + " to " +
+            format_number(double(gn.history.back().vtpv_after)) +
+            " before the normal matrix became singular: the start (approx, and the interior "
+            "orientation given) is probably too far from the solution";
+        break;
+      }
       report.status = Status::singular_normal_matrix;
       report.message =
           "the normal matrix is singular (reciprocal condition number " +
