@@ -563,6 +563,92 @@ void colmap_case(bool quick, std::vector<Row>& rows) {
   }
 }
 
+// The caller's arrays (issue 26): the points of the n1000000 scene (quick: 10⁵) as one array of
+// structs {x, y, X, Y, Z} (40 bytes each), as a caller holds them, and each solver timed from
+// it with its conversion, from the approximation: "resection" reads them in place
+// (Problem::arrays) and runs solve_compact(); "resection_records" first builds the records of
+// a file's Problem from them; the peers first build the vectors they take. "resection_solve"
+// is solve_compact() of records built before the timing: the solve alone, which the in-place
+// call is compared with. Each in its own child process: its peak memory beyond the input,
+// beside that of "nothing" (the same child and timing loop around an empty function).
+struct Observation {
+  double x, y, X, Y, Z;  // [mm], [m]
+};
+
+resection::Problem<double> arrays_problem(const resection::Problem<double>& settings,
+                                          const std::vector<Observation>& obs) {
+  resection::Problem<double> p = settings;
+  p.points.clear();
+  const auto stride = std::ptrdiff_t(sizeof(Observation));
+  p.arrays.image = resection::StridedRows<double, 2>(&obs[0].x, obs.size(), stride);
+  p.arrays.ground = resection::StridedRows<double, 3>(&obs[0].X, obs.size(), stride);
+  return p;
+}
+
+resection::Problem<double> records_problem(const resection::Problem<double>& settings,
+                                           const std::vector<Observation>& obs) {
+  resection::Problem<double> p = settings;
+  p.points.clear();
+  p.points.resize(obs.size());
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    p.points[i].image << obs[i].x, obs[i].y;
+    p.points[i].ground << obs[i].X, obs[i].Y, obs[i].Z;
+  }
+  return p;
+}
+
+void arrays_case(bool quick, std::vector<Row>& rows) {
+  const int n = quick ? 100000 : 1000000;
+  const auto scene = testdata::near_vertical(n, 2024 + unsigned(n), 0.005);
+  const Pose ref = bench::reference_solution(scene.problem, scene.approximation);
+  std::vector<Observation> obs;
+  obs.reserve(std::size_t(n));
+  for (const auto& c : scene.problem.points)
+    obs.push_back({c.image.x(), c.image.y(), c.ground.x(), c.ground.y(), c.ground.z()});
+  resection::Problem<double> settings = scene.problem;
+  settings.points.clear();
+  settings.points.shrink_to_fit();
+  const EO* a = &scene.approximation;
+  std::vector<std::pair<std::string, std::function<Pose()>>> solvers;
+  solvers.emplace_back("resection", [&] {
+    return pose_of(resection::solve_compact(arrays_problem(settings, obs), *a));
+  });
+  solvers.emplace_back("resection_records", [&] {
+    return pose_of(resection::solve_compact(records_problem(settings, obs), *a));
+  });
+#ifdef RESECTION_BENCH_OPENCV
+  solvers.emplace_back("opencv_iterative", [&] {
+    return bench::solve_opencv(bench::prepare(arrays_problem(settings, obs)), a);
+  });
+#endif
+#ifdef RESECTION_BENCH_CERES
+  solvers.emplace_back("ceres_tiny", [&] {
+    return bench::solve_tiny(bench::prepare(arrays_problem(settings, obs)), *a);
+  });
+#endif
+  auto add = [&](const std::string& solver, const std::function<Pose()>& fn) {
+    Row r = in_child([&] {
+      Row c;
+      c.input_rss_mib = current_rss_mib();
+      bench::difference(fn(), ref, c.diff_m, c.diff_deg);
+      c.median_us = median_us([&] { fn(); }, 6.0);
+      return c;
+    });
+    r.case_name = "arrays_n" + std::to_string(n);
+    r.solver = solver;
+    rows.push_back(r);
+    std::fprintf(stderr, "  %-18s %-18s %12.3f us, %+.1f MiB\n", r.case_name.c_str(),
+                 solver.c_str(), r.median_us, r.peak_rss_mib - r.input_rss_mib);
+  };
+  // The floor of the measurement: the child process and the timing loop around nothing.
+  add("nothing", [] { return Pose(); });
+  for (const auto& s : solvers) add(s.first, s.second);
+  {  // the solve alone, from records built before the timing
+    const resection::Problem<double> records = records_problem(settings, obs);
+    add("resection_solve", [&] { return pose_of(resection::solve_compact(records, *a)); });
+  }
+}
+
 // Each speed kernel of the plain model (detail/kernels/) against its reference, A/B in one run:
 // every workload timed with all kernels on and with that one off, in interleaved rounds
 // (interleaved_median_us), so that the machine's changes of speed touch both alike. A kernel
@@ -856,7 +942,7 @@ void print_table(const std::vector<Row>& rows) {
 
 int main(int argc, char** argv) {
   static const char* const kCases[] = {"exercise", "n7",    "n100", "n1000",   "n10000", "n100000",
-                                       "n1000000", "batch", "cli",  "kernels", "colmap"};
+                                       "n1000000", "batch", "cli",  "kernels", "colmap", "arrays"};
   if (argc == 3 && std::strcmp(argv[1], "--child-rss") == 0) return child_rss_main(argv[2]);
   bool json = false, quick = false, pin = true;
   std::vector<std::string> only;  // --case NAME: run these cases alone
@@ -880,7 +966,8 @@ int main(int argc, char** argv) {
                    "  NAME: exercise (with noapprox_exercise), n7, n100, n1000, n10000, n100000,\n"
                    "  n1000000, batch (with batch_parallel), cli, kernels (each speed kernel\n"
                    "  against its reference, A/B; not in the default run), colmap (a COLMAP\n"
-                   "  model of 1000 photos x 2000 matches read, and solved on 2 threads)\n"
+                   "  model of 1000 photos x 2000 matches read, and solved on 2 threads),\n"
+                   "  arrays (10^6 points solved from the caller's arrays, conversion included)\n"
                    "  --no-pin: do not pin the single-thread cases to the fastest CPU\n");
       return 2;
     }
@@ -929,6 +1016,10 @@ int main(int argc, char** argv) {
   if (!only.empty() && wanted("kernels")) {
     pin_to_fastest("before the kernels case");
     kernels_case(quick, rows);
+  }
+  if (wanted("arrays")) {
+    pin_to_fastest("before the arrays case");
+    arrays_case(quick, rows);
   }
   if (wanted("colmap")) {
     pin_to_fastest("before the COLMAP case");

@@ -44,20 +44,24 @@ struct PeerProblem {
 
 inline PeerProblem prepare(const resection::Problem<double>& problem) {
   PeerProblem p;
-  for (const auto& c : problem.points) p.g += c.ground;
-  p.g /= double(problem.points.size());
+  const resection::PointArrays<double> pts = resection::detail::points_of(problem);
+  for (std::size_t i = 0; i < pts.size(); ++i) p.g += pts.ground[i];
+  p.g /= double(pts.size());
   p.f = problem.interior.f;
   p.x0 = problem.interior.x0;
   p.y0 = problem.interior.y0;
   p.sx = problem.image_sigma(0);
   p.sy = problem.image_sigma(1);
-  for (const auto& c : problem.points) {
-    p.ground.push_back(c.ground - p.g);
-    p.image.push_back(c.image);
+  p.ground.reserve(pts.size());
+  p.image.reserve(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector3d ground = pts.ground[i];
+    const Eigen::Vector2d image = pts.image[i];
+    p.ground.push_back(ground - p.g);
+    p.image.push_back(image);
 #ifdef RESECTION_BENCH_OPENCV
-    p.cv_object.emplace_back(c.ground.x() - p.g.x(), c.ground.y() - p.g.y(),
-                             c.ground.z() - p.g.z());
-    p.cv_image.emplace_back(c.image.x(), -c.image.y());
+    p.cv_object.emplace_back(ground.x() - p.g.x(), ground.y() - p.g.y(), ground.z() - p.g.z());
+    p.cv_image.emplace_back(image.x(), -image.y());
 #endif
   }
   return p;

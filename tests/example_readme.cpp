@@ -3,25 +3,21 @@
 #include <resection/resection.hpp>
 
 int main() {
+  // The caller's data: x y [mm] and X Y Z [m] of each control point, one row per point.
+  const double rows[7][5] = {{57.880, 3.726, 3027.941, 4629.186, 920.184},
+                             {76.097, 48.110, 2953.797, 5222.251, 903.042},
+                             {-15.803, 58.601, 1903.811, 4765.178, 905.396},
+                             {-14.876, 86.594, 1730.967, 5061.563, 911.622},
+                             {-53.442, -28.298, 2039.821, 3603.992, 918.265},
+                             {-104.090, 6.251, 1298.400, 3665.744, 935.397},
+                             {17.817, -77.461, 3102.065, 3517.488, 915.447}};
   resection::Problem<double> problem;
   problem.interior.f = 153.010;       // mm
   problem.image_sigma << 0.40, 0.40;  // mm
   problem.sigma_given = true;
-  const double rows[][5] = {{57.880, 3.726, 3027.941, 4629.186, 920.184},
-                            {76.097, 48.110, 2953.797, 5222.251, 903.042},
-                            {-15.803, 58.601, 1903.811, 4765.178, 905.396},
-                            {-14.876, 86.594, 1730.967, 5061.563, 911.622},
-                            {-53.442, -28.298, 2039.821, 3603.992, 918.265},
-                            {-104.090, 6.251, 1298.400, 3665.744, 935.397},
-                            {17.817, -77.461, 3102.065, 3517.488, 915.447}};
-  int id = 1;
-  for (const auto& r : rows) {
-    resection::ControlPoint<double> p;
-    p.id = std::to_string(id++);
-    p.image << r[0], r[1];         // x y [mm]
-    p.ground << r[2], r[3], r[4];  // X Y Z [m]
-    problem.points.push_back(p);
-  }
+  // Read in place, nothing copied: columns 0-1 and 2-4 of 7 rows of sizeof rows[0] bytes.
+  problem.arrays.image = resection::StridedRows<double, 2>(&rows[0][0], 7, sizeof rows[0]);
+  problem.arrays.ground = resection::StridedRows<double, 3>(&rows[0][2], 7, sizeof rows[0]);
   const auto approx =
       resection::ExteriorOrientation<double>::from_degrees(2400, 4200, 2800, 0, 0, 30);
   const auto report = resection::solve(problem, approx);  // never throws on bad data

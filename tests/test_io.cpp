@@ -302,7 +302,7 @@ TEST_CASE("camera and observation keywords", "[io]") {
     CHECK(std::isnan(p.points[2].sigma(0)));
     CHECK(p.check_points[0].id == "2");
     CHECK(p.points[1].ground_sigma == Eigen::Vector3d::Zero());
-    CHECK(resection::image_covariance(p, p.points[2]).isApprox(0.16 * Eigen::Matrix2d::Identity()));
+    CHECK(resection::image_covariance(p, 2).isApprox(0.16 * Eigen::Matrix2d::Identity()));
   }
   SECTION("columns in another order: the id need not come first") {
     // The exercise's rows with the columns X Y Z use x id y: every field where `columns` says.

@@ -60,11 +60,14 @@ resection::Problem<double> tilted_scene(unsigned seed, resection::ExteriorOrient
 
 // The pass of the tilted scene away from the truth (so that the residuals are not 0), with
 // the first n points taken every `step`.
-kernels::PointPass<double, resection::ControlPoint<double>> tilted_pass(
-    const resection::Problem<double>& problem, const resection::ExteriorOrientation<double>& truth,
-    std::size_t step, std::size_t count) {
-  kernels::PointPass<double, resection::ControlPoint<double>> pass;
-  pass.points = problem.points.data();
+kernels::PointPass<double> tilted_pass(const resection::Problem<double>& problem,
+                                       const resection::ExteriorOrientation<double>& truth,
+                                       std::size_t step, std::size_t count) {
+  kernels::PointPass<double> pass;
+  const auto points = resection::detail::points_of(problem);
+  pass.ground = points.ground;
+  pass.image = points.image;
+  pass.weight = points.weight;
   pass.angles = truth.to_vector().tail<3>() + Eigen::Vector3d(0.01, -0.02, 0.015);
   pass.M = resection::rotation_matrix(pass.angles(0), pass.angles(1), pass.angles(2));
   pass.f = problem.interior.f;
@@ -129,6 +132,44 @@ TEST_CASE("the image-frame normal equations equal Σ JᵀPJ of the collinearity 
     }
   }
   kernels::switches() = kernels::Switches();
+}
+
+TEST_CASE("the kernels read column-major arrays as they read the records", "[kernels][arrays]") {
+  resection::ExteriorOrientation<double> truth;
+  const auto records = tilted_scene(6, &truth);
+  const auto n = Eigen::Index(records.points.size());
+  Eigen::MatrixX2d image(n, 2);  // column-major: a column stride of n values
+  Eigen::MatrixX3d ground(n, 3);
+  Eigen::VectorXd weight(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    image.row(i) = records.points[std::size_t(i)].image.transpose();
+    ground.row(i) = records.points[std::size_t(i)].ground.transpose();
+    weight(i) = records.points[std::size_t(i)].weight;
+  }
+  resection::Problem<double> arrays = records;
+  arrays.points.clear();
+  arrays.arrays.image = image;
+  arrays.arrays.ground = ground;
+  arrays.arrays.weight = weight;
+  for (const bool on : {true, false}) {
+    const AllKernels kernels_on(on);
+    for (std::size_t step = 1; step <= 3; ++step)
+      for (std::size_t count : {std::size_t(1), std::size_t(5), std::size_t(8)}) {
+        const auto a = tilted_pass(arrays, truth, step, count);
+        const auto r = tilted_pass(records, truth, step, count);
+        Eigen::Matrix<double, 6, 6> Na, Nr;
+        Eigen::Matrix<double, 6, 1> ga, gr;
+        double ea = 0, er = 0;
+        const double sk = std::sin(a.angles(2)), ck = std::cos(a.angles(2));
+        kernels::normal_equations(a, sk, ck, Na, ga, ea);
+        kernels::normal_equations(r, sk, ck, Nr, gr, er);
+        INFO("kernels " << on << ", step " << step << ", " << count << " points");
+        CHECK(Na == Nr);  // the same values in the same order of operations
+        CHECK(ga == gr);
+        CHECK(ea == er);
+        CHECK(er > 0.0);
+      }
+  }
 }
 
 TEST_CASE("the image-frame sums agree with the reference for every count and step", "[kernels]") {

@@ -94,6 +94,29 @@ TEST_CASE("solve_compact() of the plain model makes no heap allocation at all",
     CHECK(s.status == resection::Status::converged);
     CHECK(s.precision.std_dev.allFinite());
   }
+  // The caller's arrays (an array of structs {x, y, X, Y, Z}) are read in place: no copy.
+  struct Observation {
+    double x, y, X, Y, Z;
+  };
+  std::vector<Observation> obs;
+  for (const auto& c : big.problem.points)
+    obs.push_back({c.image.x(), c.image.y(), c.ground.x(), c.ground.y(), c.ground.z()});
+  resection::Problem<double> arrays = big.problem;
+  arrays.points.clear();
+  const auto stride = std::ptrdiff_t(sizeof(Observation));
+  arrays.arrays.image = resection::StridedRows<double, 2>(&obs[0].x, obs.size(), stride);
+  arrays.arrays.ground = resection::StridedRows<double, 3>(&obs[0].X, obs.size(), stride);
+#ifndef RESECTION_TEST_ASAN
+  allocations = 0;
+#endif
+  Eigen::internal::set_is_malloc_allowed(false);
+  const auto s = resection::solve_compact(arrays, big.approximation);
+  Eigen::internal::set_is_malloc_allowed(true);
+#ifndef RESECTION_TEST_ASAN
+  CHECK(allocations.load() == 0);
+#endif
+  CHECK(s.status == resection::Status::converged);
+  CHECK((s.estimate.position - big.truth.position).norm() < 0.1);
 #ifndef RESECTION_TEST_ASAN
   // The counter is live: solve() (a Report with message, residuals and history) allocates.
   allocations = 0;

@@ -15,6 +15,7 @@
 
 #include "collinearity.hpp"
 #include "orientation.hpp"
+#include "point_arrays.hpp"
 
 namespace resection {
 
@@ -39,11 +40,18 @@ struct ControlPoint {
       Vector3<Scalar>::Constant(std::numeric_limits<Scalar>::quiet_NaN());
 };
 
-/// A space-resection problem.
+/// A space-resection problem. Its control points are either records (`points`: a name, a
+/// line, per-point σ, as a file gives them) or views of the caller's arrays (`arrays`: read in
+/// place, nothing copied), never both.
 template <typename Scalar = double>
 struct Problem {
   InteriorOrientation<Scalar> interior;      ///< f, x0, y0 [mm]
   std::vector<ControlPoint<Scalar>> points;  ///< in input order
+  /// The control points as the caller's arrays (point_arrays.hpp), used when `points` is
+  /// empty; they must outlive every call that reads this problem. The screening
+  /// (outliers.hpp), simulate() and the check points take records: the screening copies the
+  /// arrays into records first.
+  PointArrays<Scalar> arrays;
   /// A-priori standard deviations (σx, σy) [mm] of every photo coordinate; the weight matrix of
   /// a point is P = σ0²·diag(σx², σy²)⁻¹ with σ0 = 1.
   Vector2<Scalar> image_sigma = Vector2<Scalar>::Ones();
@@ -83,12 +91,45 @@ ControlPoint<Other> cast_point(const ControlPoint<Scalar>& p) {
   return o;
 }
 
-/// A problem in another scalar type (every coordinate, σ and setting cast).
+namespace detail {
+/// Point i of the arrays as a record.
+template <typename Scalar>
+ControlPoint<Scalar> record_of(const PointArrays<Scalar>& a, std::size_t i) {
+  ControlPoint<Scalar> p;
+  p.id = a.point_id(i);
+  p.image = a.image[i];
+  p.ground = a.ground[i];
+  if (!a.line.empty()) p.line = a.line(i);
+  if (!a.weight.empty()) p.weight = a.weight(i);
+  if (!a.sigma.empty()) p.sigma = a.sigma[i];
+  if (!a.rho.empty()) p.rho = a.rho(i);
+  if (!a.ground_sigma.empty()) p.ground_sigma = a.ground_sigma[i];
+  return p;
+}
+
+/// The problem with its arrays (Problem::arrays) copied into records (Problem::points): for
+/// the stages that take records (the screening, which removes and reweights points).
+template <typename Scalar>
+Problem<Scalar> as_records(const Problem<Scalar>& problem) {
+  Problem<Scalar> out = problem;
+  out.arrays = PointArrays<Scalar>();
+  if (!problem.points.empty() || problem.arrays.empty()) return out;
+  out.points.reserve(problem.arrays.size());
+  for (std::size_t i = 0; i < problem.arrays.size(); ++i)
+    out.points.push_back(record_of(problem.arrays, i));
+  return out;
+}
+}  // namespace detail
+
+/// A problem in another scalar type (every coordinate, σ and setting cast; the points of
+/// arrays become records).
 template <typename Other, typename Scalar>
 Problem<Other> cast_problem(const Problem<Scalar>& problem) {
   Problem<Other> out;
   out.interior = problem.interior.template cast<Other>();
   for (const auto& p : problem.points) out.points.push_back(cast_point<Other>(p));
+  for (std::size_t i = 0; problem.points.empty() && i < problem.arrays.size(); ++i)
+    out.points.push_back(cast_point<Other>(detail::record_of(problem.arrays, i)));
   for (const auto& p : problem.check_points) out.check_points.push_back(cast_point<Other>(p));
   out.image_sigma = problem.image_sigma.template cast<Other>();
   out.sigma_given = problem.sigma_given;
@@ -100,27 +141,106 @@ Problem<Other> cast_problem(const Problem<Scalar>& problem) {
   return out;
 }
 
-/// Σ of point p's photo coordinates [mm²] (before its weight factor).
+namespace detail {
+
+/// The values of the optional point arrays a problem leaves empty (PointArrays).
 template <typename Scalar>
-Matrix2<Scalar> image_covariance(const Problem<Scalar>& problem, const ControlPoint<Scalar>& p) {
+struct ArrayDefaults {
+  static inline const Scalar nan[3] = {std::numeric_limits<Scalar>::quiet_NaN(),
+                                       std::numeric_limits<Scalar>::quiet_NaN(),
+                                       std::numeric_limits<Scalar>::quiet_NaN()};
+  static inline const Scalar zero = Scalar(0);
+  static inline const Scalar one = Scalar(1);
+  static inline const int no_line = 0;
+};
+
+/// The records as arrays: each field of every ControlPoint read in place, with a row stride of
+/// sizeof(ControlPoint).
+template <typename Scalar>
+PointArrays<Scalar> record_arrays(const std::vector<ControlPoint<Scalar>>& points) {
+  PointArrays<Scalar> a;
+  if (points.empty()) return a;
+  const std::size_t n = points.size();
+  const auto s = std::ptrdiff_t(sizeof(ControlPoint<Scalar>));
+  const ControlPoint<Scalar>& p = points.front();
+  a.image = StridedRows<Scalar, 2>(p.image.data(), n, s);
+  a.ground = StridedRows<Scalar, 3>(p.ground.data(), n, s);
+  a.sigma = StridedRows<Scalar, 2>(p.sigma.data(), n, s);
+  a.rho = StridedRows<Scalar, 1>(&p.rho, n, s);
+  a.weight = StridedRows<Scalar, 1>(&p.weight, n, s);
+  a.ground_sigma = StridedRows<Scalar, 3>(p.ground_sigma.data(), n, s);
+  a.id = StridedRows<std::string, 1>(&p.id, n, s);
+  a.line = StridedRows<int, 1>(&p.line, n, s);
+  return a;
+}
+
+/// The control points of a problem as arrays, every optional array but `id` filled (with its
+/// default where the problem leaves it empty): how the adjustment reads them, records
+/// (Problem::points) and the caller's arrays (Problem::arrays) alike. O(1).
+template <typename Scalar>
+PointArrays<Scalar> points_of(const Problem<Scalar>& problem) {
+  if (!problem.points.empty()) return record_arrays(problem.points);
+  PointArrays<Scalar> a = problem.arrays;
+  const std::size_t n = a.size();
+  using D = ArrayDefaults<Scalar>;
+  if (a.sigma.empty()) a.sigma = StridedRows<Scalar, 2>::repeat(D::nan, n);
+  if (a.rho.empty()) a.rho = StridedRows<Scalar, 1>::repeat(&D::zero, n);
+  if (a.weight.empty()) a.weight = StridedRows<Scalar, 1>::repeat(&D::one, n);
+  if (a.ground_sigma.empty()) a.ground_sigma = StridedRows<Scalar, 3>::repeat(D::nan, n);
+  if (a.line.empty()) a.line = StridedRows<int, 1>::repeat(&D::no_line, n);
+  return a;
+}
+
+/// The number of control points, records or arrays.
+template <typename Scalar>
+std::size_t num_points(const Problem<Scalar>& problem) {
+  return problem.points.empty() ? problem.arrays.size() : problem.points.size();
+}
+
+/// Σ of point i's photo coordinates [mm²] (before its weight factor); pts = points_of(problem).
+template <typename Scalar>
+Matrix2<Scalar> image_covariance(const Problem<Scalar>& problem, const PointArrays<Scalar>& pts,
+                                 std::size_t i) {
   using std::isnan;
-  const Vector2<Scalar> s = isnan(p.sigma(0)) ? problem.image_sigma : p.sigma;
+  const Vector2<Scalar> s = isnan(pts.sigma(i, 0)) ? problem.image_sigma : pts.sigma[i];
+  const Scalar rho = pts.rho(i);
   Matrix2<Scalar> S;
-  S << s(0) * s(0), p.rho * s(0) * s(1), p.rho * s(0) * s(1), s(1) * s(1);
+  S << s(0) * s(0), rho * s(0) * s(1), rho * s(0) * s(1), s(1) * s(1);
   return S;
 }
 
-/// σX, σY, σZ of point p's ground coordinates [m] (0: fixed).
+/// σX, σY, σZ of point i's ground coordinates [m] (0: fixed); pts = points_of(problem).
 template <typename Scalar>
-Vector3<Scalar> ground_sigma(const Problem<Scalar>& problem, const ControlPoint<Scalar>& p) {
+Vector3<Scalar> ground_sigma(const Problem<Scalar>& problem, const PointArrays<Scalar>& pts,
+                             std::size_t i) {
   using std::isnan;
-  return isnan(p.ground_sigma(0)) ? problem.ground_sigma : p.ground_sigma;
+  return isnan(pts.ground_sigma(i, 0)) ? problem.ground_sigma : pts.ground_sigma[i];
 }
 
-/// True when point p's ground coordinates are all fixed.
+/// True when point i's ground coordinates are all fixed; pts = points_of(problem).
 template <typename Scalar>
-bool ground_fixed(const Problem<Scalar>& problem, const ControlPoint<Scalar>& p) {
-  return !(ground_sigma(problem, p).maxCoeff() > Scalar(0));
+bool ground_fixed(const Problem<Scalar>& problem, const PointArrays<Scalar>& pts, std::size_t i) {
+  return !(ground_sigma(problem, pts, i).maxCoeff() > Scalar(0));
+}
+
+}  // namespace detail
+
+/// Σ of point i's photo coordinates [mm²] (before its weight factor).
+template <typename Scalar>
+Matrix2<Scalar> image_covariance(const Problem<Scalar>& problem, std::size_t i) {
+  return detail::image_covariance(problem, detail::points_of(problem), i);
+}
+
+/// σX, σY, σZ of point i's ground coordinates [m] (0: fixed).
+template <typename Scalar>
+Vector3<Scalar> ground_sigma(const Problem<Scalar>& problem, std::size_t i) {
+  return detail::ground_sigma(problem, detail::points_of(problem), i);
+}
+
+/// True when point i's ground coordinates are all fixed.
+template <typename Scalar>
+bool ground_fixed(const Problem<Scalar>& problem, std::size_t i) {
+  return detail::ground_fixed(problem, detail::points_of(problem), i);
 }
 
 /// True when the problem has a prior on parameter j (EopIndex) that is not fixed.
@@ -180,20 +300,24 @@ bool plain_settings(const Problem<Scalar>& problem) {
   return !problem.interior.distorted() && num_priors(problem) == 0;
 }
 
-/// Whether point p allows the plain model: no σ or ρ of its own, fixed ground coordinates.
+namespace detail {
+/// Whether point i allows the plain model: no σ or ρ of its own, fixed ground coordinates
+/// (weight factors it allows); pts = points_of(problem).
 template <typename Scalar>
-bool plain_point(const Problem<Scalar>& problem, const ControlPoint<Scalar>& p) {
+bool plain_point(const Problem<Scalar>& problem, const PointArrays<Scalar>& pts, std::size_t i) {
   using std::isnan;
-  return isnan(p.sigma(0)) && p.rho == Scalar(0) && ground_fixed(problem, p);
+  return isnan(pts.sigma(i, 0)) && pts.rho(i) == Scalar(0) && ground_fixed(problem, pts, i);
 }
+}  // namespace detail
 
 /// The model a problem needs (O(n); the solver finds it in the pass over the points it makes
 /// anyway, with the same two tests).
 template <typename Scalar>
 ModelKind model_kind(const Problem<Scalar>& problem) {
   if (!plain_settings(problem)) return ModelKind::general;
-  for (const auto& p : problem.points)
-    if (!plain_point(problem, p)) return ModelKind::general;
+  const PointArrays<Scalar> pts = detail::points_of(problem);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!detail::plain_point(problem, pts, i)) return ModelKind::general;
   return ModelKind::plain;
 }
 
@@ -230,11 +354,22 @@ struct Validation {
 };
 
 /// "point ID (line L)" or "point ID": how messages name a point.
+inline std::string describe_point(const std::string& id, int line) {
+  std::string s = "point " + id;
+  if (line > 0) s += " (line " + std::to_string(line) + ")";
+  return s;
+}
+
+/// describe_point() of a record.
 template <typename Scalar>
 std::string describe_point(const ControlPoint<Scalar>& p) {
-  std::string s = "point " + p.id;
-  if (p.line > 0) s += " (line " + std::to_string(p.line) + ")";
-  return s;
+  return describe_point(p.id, p.line);
+}
+
+/// describe_point() of point i of the arrays (lines: given, or none).
+template <typename Scalar>
+std::string describe_point(const PointArrays<Scalar>& pts, std::size_t i) {
+  return describe_point(pts.point_id(i), pts.line.empty() ? 0 : pts.line(i));
 }
 
 namespace detail {
@@ -330,42 +465,84 @@ Validation validate_settings(const Problem<Scalar>& problem) {
   const int u = num_unknowns(problem);
   if (u == 0) return fail("every parameter is fixed: there is nothing to adjust", "fix");
   const int m = num_priors(problem);
-  if (problem.points.size() < 3 || 2 * int(problem.points.size()) + m < u)
+  const std::size_t n = num_points(problem);
+  if (n < 3 || 2 * n + std::size_t(m) < std::size_t(u))
     return fail("at least 3 control points are needed, and 2n + priors >= u unknowns (2n = " +
-                    std::to_string(2 * problem.points.size()) + " observations, " +
-                    std::to_string(m) + " priors, " + std::to_string(u) +
-                    " unknowns): the problem is underdetermined",
+                    std::to_string(2 * n) + " observations, " + std::to_string(m) + " priors, " +
+                    std::to_string(u) + " unknowns): the problem is underdetermined",
                 nullptr);
   return v;
+}
+}  // namespace detail
+
+namespace detail {
+/// The shape of Problem::arrays: none with records, `image` and `ground` given, every array
+/// given with one row per point and its number of columns; the message, or empty when fine.
+template <typename Scalar>
+std::string arrays_shape_error(const Problem<Scalar>& problem) {
+  const auto& a = problem.arrays;
+  const bool any = !a.image.empty() || !a.ground.empty() || !a.sigma.empty() || !a.rho.empty() ||
+                   !a.weight.empty() || !a.ground_sigma.empty() || !a.id.empty() || !a.line.empty();
+  if (!problem.points.empty() && any)
+    return "the control points are given both as records (points) and as arrays: give one of "
+           "them";
+  if (a.empty()) return std::string();
+  const std::size_t n = a.image.size();
+  auto check = [n](const auto& rows, const char* name, const char* columns, bool optional) {
+    if (!rows.well_formed())
+      return std::string("the array of ") + name + " needs " + columns + " columns";
+    if (rows.size() == n || (optional && rows.empty())) return std::string();
+    return std::string("the array of ") + name + " has " + std::to_string(rows.size()) +
+           " rows, the photo coordinates " + std::to_string(n) + ": one row per point";
+  };
+  for (const std::string& e :
+       {check(a.image, "photo coordinates", "2 (x, y)", false),
+        check(a.ground, "ground coordinates", "3 (X, Y, Z)", false),
+        check(a.sigma, "photo standard deviations", "2 (sigma x, sigma y)", true),
+        check(a.rho, "correlations", "1", true), check(a.weight, "weight factors", "1", true),
+        check(a.ground_sigma, "ground standard deviations", "3", true),
+        check(a.id, "point names", "1", true), check(a.line, "line numbers", "1", true)})
+    if (!e.empty()) return e;
+  return std::string();
 }
 }  // namespace detail
 
 /// Checks what the solver needs: f > 0 and finite, a finite principal point and distortion,
 /// every σ within [1e-9, 1e9] of its unit (a ground σ may be 0: fixed), at least 3 points and 2n +
 /// priors ≥ u, finite coordinates, a weight factor > 0, σ > 0, |ρ| < 1 and ground σ ≥ 0 for every
-/// point. O(n); does not look for duplicate ids (the file reader does).
+/// point, and the points as records or as arrays of one row per point (not both). O(n); does
+/// not look for duplicate ids (the file reader does).
 template <typename Scalar>
 Validation validate(const Problem<Scalar>& problem) {
-  Validation v = detail::validate_settings(problem);
+  Validation v;
+  v.message = detail::arrays_shape_error(problem);
+  if (!v.message.empty()) {
+    v.ok = false;
+    return v;
+  }
+  v = detail::validate_settings(problem);
   if (!v.ok) return v;
-  for (std::size_t i = 0; i < problem.points.size(); ++i) {
-    const auto& p = problem.points[i];
+  const PointArrays<Scalar> pts = detail::points_of(problem);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    using std::abs;
+    using std::isfinite;
+    using std::isnan;
     const char* why = nullptr;
-    if (!p.image.allFinite() || !p.ground.allFinite())
+    if (!pts.image[i].allFinite() || !pts.ground[i].allFinite())
       why = " has a coordinate that is not a finite number";
-    else if (!std::isfinite(p.weight) || !(p.weight > Scalar(0)))
+    else if (!isfinite(pts.weight(i)) || !(pts.weight(i) > Scalar(0)))
       why = " has a weight factor that is not finite and > 0";
-    else if (!std::isnan(p.sigma(0)) && !detail::sigma_in_range(p.sigma))
+    else if (!isnan(pts.sigma(i, 0)) && !detail::sigma_in_range(pts.sigma[i]))
       why = " has a standard deviation of its photo coordinates that is not within [1e-9, 1e9]";
-    else if (!(std::abs(p.rho) < Scalar(1)))
+    else if (!(abs(pts.rho(i)) < Scalar(1)))
       why = " has a correlation rxy of its photo coordinates that is not in (-1, 1)";
-    else if (!std::isnan(p.ground_sigma(0)) && !detail::ground_sigma_in_range(p.ground_sigma))
+    else if (!isnan(pts.ground_sigma(i, 0)) && !detail::ground_sigma_in_range(pts.ground_sigma[i]))
       why =
           " has a standard deviation of its ground coordinates that is not 0 or within "
           "[1e-9, 1e9]";
     if (why != nullptr) {
       v.ok = false;
-      v.message = describe_point(p) + why;
+      v.message = describe_point(pts, i) + why;
       v.point = i;
       return v;
     }

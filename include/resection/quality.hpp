@@ -231,6 +231,7 @@ class PointAssessor {
   Scalar external_max(const PointQuality<Scalar>& pq) const;
 
   const Problem<Scalar>& problem_;
+  PointArrays<Scalar> points_;  // detail::points_of(problem_)
   const Report<Scalar>& report_;
   QualityOptions<Scalar> options_;
   bool valid_;

@@ -343,7 +343,7 @@ struct Report : Solution<Scalar> {
   /// The adjusted photo coordinates La = Lb + v [mm] of point i of `problem` (the problem that
   /// was solved; needs Options::store_residuals).
   Vector2<Scalar> adjusted_observation(const Problem<Scalar>& problem, std::size_t i) const {
-    return problem.points[i].image + residuals[i];
+    return detail::points_of(problem).image[i] + residuals[i];
   }
 };
 

@@ -61,8 +61,8 @@ inline std::string steps_refusal(const resection::Problem<double>& pb) {
     return resection::num_priors(pb) != 0
                ? tr("the file gives priors")
                : tr("the file fixes or adds parameters (`fix`, `estimate`)");
-  for (const auto& p : pb.points)
-    if (!resection::ground_fixed(pb, p)) return tr("the file weights ground coordinates");
+  for (std::size_t i = 0; i < pb.points.size(); ++i)
+    if (!resection::ground_fixed(pb, i)) return tr("the file weights ground coordinates");
   return {};
 }
 
@@ -87,7 +87,7 @@ inline ParametricSteps parametric_steps(const resection::Problem<double>& pb,
       s.Lb.segment<2>(2 * i) = p.image;
       s.A.middleRows<2>(2 * i) = J;
       // + 0: no −0 where a point has no correlation
-      s.P.push_back(p.weight * resection::image_covariance(pb, p).inverse() +
+      s.P.push_back(p.weight * resection::image_covariance(pb, std::size_t(i)).inverse() +
                     Eigen::Matrix2d::Zero());
       const Eigen::Matrix<double, 6, 2> AtP = J.transpose() * s.P.back();
       s.N += AtP * J;

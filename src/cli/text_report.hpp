@@ -47,9 +47,9 @@ inline void print_model_input(std::ostream& os, const resection::ObservationFile
     os << fmt(tr("  pixel coordinates             image %g × %g px of %g mm; σ and rows in px\n"),
               data.pixels->width, data.pixels->height, data.pixels->pixel_size);
   int own_sigma = 0, weighted_ground = 0;
-  for (const auto& p : pb.points) {
-    own_sigma += !std::isnan(p.sigma(0)) || p.rho != 0;
-    weighted_ground += !resection::ground_fixed(pb, p);
+  for (std::size_t i = 0; i < pb.points.size(); ++i) {
+    own_sigma += !std::isnan(pb.points[i].sigma(0)) || pb.points[i].rho != 0;
+    weighted_ground += !resection::ground_fixed(pb, i);
   }
   if (own_sigma > 0) os << fmt(tr("  own std devs of (x, y)        %d point(s)\n"), own_sigma);
   if (weighted_ground > 0)

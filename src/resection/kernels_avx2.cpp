@@ -60,13 +60,12 @@ bool avx2_usable() {
 // at weight 0 (every term of a point has a factor wx or wy, so the copies add exact zeros).
 // Every Double4 value is built in this function (one returned or passed by value by code
 // compiled without AVX would change the ABI).
-__attribute__((target("avx2,fma"))) void image_frame_sums_avx2(
-    const PointPass<double, ControlPoint<double>>& pass, PointSums<double>& out) {
+__attribute__((target("avx2,fma"))) void image_frame_sums_avx2(const PointPass<double>& pass,
+                                                               PointSums<double>& out) {
   using V = Double4;
-  using Point = ControlPoint<double>;
+  using Point = PassPoint<double>;
   const V zero = {0.0, 0.0, 0.0, 0.0};
   ImageFrameSums<V> S(zero);
-  const Point* points = pass.points;
   const std::size_t n = pass.n, step = pass.step;
   FrameConstants<V> k;
   for (int j = 0; j < 9; ++j) {
@@ -96,14 +95,14 @@ __attribute__((target("avx2,fma"))) void image_frame_sums_avx2(
   };
   std::size_t i = 0;
   for (; i + 3 * step < n; i += 4 * step) {
-    const Point &p0 = points[i], &p1 = points[i + step], &p2 = points[i + 2 * step],
-                &p3 = points[i + 3 * step];
+    const Point p0 = pass.point(i), p1 = pass.point(i + step), p2 = pass.point(i + 2 * step),
+                p3 = pass.point(i + 3 * step);
     add(p0, p1, p2, p3, V{p0.weight, p1.weight, p2.weight, p3.weight});
   }
   if (i < n) {  // 1–3 points left: j1, j2 = the next ones, or copies of the last at weight 0
     const std::size_t j1 = i + step < n ? i + step : i;
     const std::size_t j2 = i + 2 * step < n ? i + 2 * step : j1;
-    const Point &p0 = points[i], &p1 = points[j1], &p2 = points[j2];
+    const Point p0 = pass.point(i), p1 = pass.point(j1), p2 = pass.point(j2);
     add(p0, p1, p2, p2, V{p0.weight, j1 != i ? p1.weight : 0.0, j2 != j1 ? p2.weight : 0.0, 0.0});
   }
   ImageFrameSums<double> R(0.0);

@@ -56,7 +56,7 @@ GaussNewtonSummary<Scalar, kNumEop> adjust_plain(
       Vector3<Scalar>::Constant(options.angle_tolerance);
   GaussNewtonOptions<Scalar> gno = options.gauss_newton;
   gno.record_history = options.store_history && history != nullptr;
-  const std::size_t n = problem.points.size();
+  const std::size_t n = num_points(problem);
   if (options.subsample_min_points > 0 && options.subsample_size > 0 &&
       n >= std::size_t(options.subsample_min_points)) {
     // The subsample's start: only a converged, well-conditioned subsample answer replaces x0
@@ -97,8 +97,10 @@ void adjust_plain(const Problem<Scalar>& problem, const PointScan<Scalar>& scan,
 template <typename Scalar>
 Scalar image_radius(const Problem<Scalar>& problem) {
   Scalar r(0);
-  for (const auto& p : problem.points) {
-    const Scalar d = (p.image - Vector2<Scalar>(problem.interior.x0, problem.interior.y0)).norm();
+  const PointArrays<Scalar> pts = points_of(problem);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Scalar d =
+        (pts.image[i] - Vector2<Scalar>(problem.interior.x0, problem.interior.y0)).norm();
     r = d > r ? d : r;
   }
   return r;
@@ -254,16 +256,16 @@ void refuse_singular_self_calibration(const Problem<Scalar>& problem, const Summ
 /// distortion folds over among them, or a fisheye's 90° is passed): a note naming the first.
 template <typename Scalar>
 void note_points_beyond_fold(const Problem<Scalar>& problem, Report<Scalar>& report) {
-  std::size_t count = 0;
-  const ControlPoint<Scalar>* first = nullptr;
-  for (const auto& p : problem.points) {
-    if (undistort(report.interior, p.image).allFinite()) continue;
-    if (count++ == 0) first = &p;
+  std::size_t count = 0, first = 0;
+  const PointArrays<Scalar> pts = points_of(problem);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (undistort(report.interior, pts.image[i]).allFinite()) continue;
+    if (count++ == 0) first = i;
   }
   if (count == 0) return;
   report.notes.push_back(
       "WARNING: the adjusted camera model cannot be inverted at " + std::to_string(count) +
-      " of the " + std::to_string(problem.points.size()) + " points (first: point " + first->id +
+      " of the " + std::to_string(pts.size()) + " points (first: point " + pts.point_id(first) +
       "): its distortion folds over among the measured points, which no lens does; hold some "
       "coefficients, or start from a calibration's values");
 }
@@ -303,12 +305,13 @@ template <typename Scalar>
 void ground_results(const Problem<Scalar>& problem, const GeneralModel<Scalar>& model,
                     const Vector3<Scalar>& g, Report<Scalar>& report) {
   report.ground.clear();
-  for (std::size_t i = 0; i < problem.points.size(); ++i) {
+  const PointArrays<Scalar> pts = points_of(problem);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!model.weighted_ground(i)) continue;
     GroundResult<Scalar> gr;
     gr.index = i;
     gr.adjusted = model.ground(i) + g;
-    gr.residual = gr.adjusted - problem.points[i].ground;
+    gr.residual = gr.adjusted - pts.ground[i];
     if (report.parameters.covariance_apriori.allFinite()) {
       const auto& K = model.K(i);
       typename GeneralModel<Scalar>::Row3 KQ;
@@ -316,7 +319,7 @@ void ground_results(const Problem<Scalar>& problem, const GeneralModel<Scalar>& 
       Matrix3<Scalar> KQKt;
       multiply(KQ, K.transpose(), KQKt);
       const Matrix3<Scalar> Qgg = model.Ngg_inv(i) + KQKt;
-      const Vector3<Scalar> s = ground_sigma(problem, problem.points[i]);
+      const Vector3<Scalar> s = ground_sigma(problem, pts, i);
       Vector3<Scalar> q = Qgg.diagonal();
       for (int c = 0; c < 3; ++c) q(c) = s(c) > Scalar(0) ? q(c) : Scalar(0);
       gr.std_dev_apriori = q.cwiseSqrt();

@@ -26,8 +26,9 @@ namespace resection::detail {
 template <typename Scalar>
 Scalar scene_scale(const Problem<Scalar>& problem) {
   Scalar s(0);
-  for (const auto& p : problem.points) {
-    const Scalar d = (p.ground - problem.points.front().ground).norm();
+  const PointArrays<Scalar> pts = points_of(problem);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Scalar d = (pts.ground[i] - pts.ground[0]).norm();
     s = d > s ? d : s;
   }
   return s;
@@ -51,8 +52,9 @@ template <typename Scalar>
 Scalar plausibility(const Problem<Scalar>& problem, const ExteriorOrientation<Scalar>& eo) {
   using std::abs;
   const Matrix3<Scalar> M = rotation_matrix(eo.omega, eo.phi, eo.kappa);
-  const auto& P = problem.points;
-  const Vector3<Scalar> normal = (P[1].ground - P[0].ground).cross(P[2].ground - P[0].ground);
+  const PointArrays<Scalar> pts = points_of(problem);
+  const Vector3<Scalar> normal =
+      (pts.ground[1] - pts.ground[0]).cross(Vector3<Scalar>(pts.ground[2] - pts.ground[0]));
   return abs((M * normal.normalized()).z());
 }
 

@@ -47,7 +47,7 @@ void conclude_converged(const Problem<Scalar>& problem, const Options<Scalar>& o
   report.status = converged_status(options, model, gn, &behind);
   if (report.status == Status::point_behind_camera) {
     report.point = behind;
-    report.message = describe_point(problem.points[std::size_t(behind)]) +
+    report.message = describe_point(points_of(problem), std::size_t(behind)) +
                      " is behind the camera at the solution (Qz ≥ 0): check the "
                      "approximation, the sign of f and the point's identification";
   } else if (report.status == Status::ill_conditioned) {
@@ -80,9 +80,9 @@ void conclude_non_finite(const Problem<Scalar>& problem, const Model& model, con
                          Report<Scalar>& report) {
   report.status = Status::numerical_failure;
   const auto b = gn.failed_block >= 0 ? gn.failed_block : model.first_non_finite(gn.x);
-  if (b >= 0 && std::size_t(b) < problem.points.size()) {
+  if (b >= 0 && std::size_t(b) < num_points(problem)) {
     report.point = b;
-    report.message = describe_point(problem.points[std::size_t(b)]) +
+    report.message = describe_point(points_of(problem), std::size_t(b)) +
                      " gives a non-finite photo coordinate after " +
                      count_of(gn.iterations, "iteration") +
                      ": it lies in the plane of the projection centre parallel "
@@ -223,8 +223,9 @@ bool below_control(const Problem<Scalar>& problem, const Options<Scalar>& option
   using std::cos;
   const Scalar elevation_sine = -cos(e.omega) * cos(e.phi);
   if (options.allow_upward_view || !(elevation_sine > Scalar(0))) return false;
-  for (const auto& p : problem.points)
-    if (!(e.position.z() < p.ground.z())) return false;
+  const PointArrays<Scalar> pts = points_of(problem);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!(e.position.z() < pts.ground(i, 2))) return false;
   *steep = elevation_sine > Scalar(0.70710678118654752);  // sin 45°
   const FieldView view = view_of_field(problem, e.position);
   return *steep ? view != FieldView::wall : view == FieldView::from_beneath;
@@ -239,7 +240,9 @@ void mark_camera_below_control(const Problem<Scalar>& problem, const Options<Sca
   bool steep = false;
   if (report.status != Status::converged || !below_control(problem, options, e, &steep)) return;
   Scalar lowest = std::numeric_limits<Scalar>::infinity();
-  for (const auto& p : problem.points) lowest = p.ground.z() < lowest ? p.ground.z() : lowest;
+  const PointArrays<Scalar> pts = points_of(problem);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    lowest = pts.ground(i, 2) < lowest ? pts.ground(i, 2) : lowest;
   report.status = Status::camera_below_control;
   report.message =
       "the adjustment converged to a camera " + format_number(double(lowest - e.position.z())) +

@@ -41,29 +41,30 @@ PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
   using std::isfinite;
   using std::sqrt;
   PointScan<Scalar> out;
-  const Vector3<Scalar> origin = problem.points.front().ground;
-  const Vector2<Scalar> image0 = problem.points.front().image;
+  const PointArrays<Scalar> pts = points_of(problem);
+  const Vector3<Scalar> origin = pts.ground[0];
+  const Vector2<Scalar> image0 = pts.image[0];
   bool weights_positive = true;
   bool plain_points = true;
-  auto visit = [&](const ControlPoint<Scalar>& p) {
+  auto visit = [&](std::size_t i) {
     // isfinite and > 0 (NaN fails the first test, ∞ the second)
-    weights_positive =
-        weights_positive && p.weight > Scalar(0) && p.weight <= std::numeric_limits<Scalar>::max();
+    const Scalar w = pts.weight(i);
+    weights_positive = weights_positive && w > Scalar(0) && w <= std::numeric_limits<Scalar>::max();
     using std::isnan;
-    out.all_own_sigma = out.all_own_sigma && !isnan(p.sigma(0));
-    const bool plain = plain_point(problem, p);
+    out.all_own_sigma = out.all_own_sigma && !isnan(pts.sigma(i, 0));
+    const bool plain = plain_point(problem, pts, i);
     plain_points = plain_points && plain;
-    if (!plain && !ground_fixed(problem, p))
-      out.weighted_ground += int((ground_sigma(problem, p).array() > Scalar(0)).count());
+    if (!plain && !ground_fixed(problem, pts, i))
+      out.weighted_ground += int((ground_sigma(problem, pts, i).array() > Scalar(0)).count());
   };
   // Σd and Σd·dᵀ (d = X − origin) and the largest |(x, y) − image0|² (a NaN kept: the
   // problem is then validated point by point, which names the point).
   Vector3<Scalar> sum_d = Vector3<Scalar>::Zero();
   Matrix3<Scalar> sum_dd = Matrix3<Scalar>::Zero();
   Scalar extent2(0);
-  for (const auto& p : problem.points) {
-    const Vector3<Scalar> d = p.ground - origin;
-    const Vector2<Scalar> e = p.image - image0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vector3<Scalar> d = pts.ground[i] - origin;
+    const Vector2<Scalar> e = pts.image[i] - image0;
     for (int j = 0; j < 3; ++j) {
       sum_d(j) += d(j);
       for (int i = 0; i < 3; ++i) sum_dd(i, j) += d(i) * d(j);
@@ -71,11 +72,11 @@ PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
     const Scalar e2 = e(0) * e(0) + e(1) * e(1);
     using std::isnan;
     extent2 = extent2 < e2 || isnan(e2) ? e2 : extent2;
-    visit(p);
+    visit(i);
   }
   out.model = plain_points && plain_settings(problem) ? ModelKind::plain : ModelKind::general;
   // S = Σd·dᵀ − n·m·mᵀ with m = Σd/n the centroid relative to the origin
-  const Scalar nn = Scalar(problem.points.size());
+  const Scalar nn = Scalar(pts.size());
   Vector3<Scalar> m;
   for (int i = 0; i < 3; ++i) m(i) = sum_d(i) / nn;
   out.centroid = origin + m;
@@ -107,7 +108,7 @@ void describe_problem(const Problem<Scalar>& problem, const PointScan<Scalar>& s
   out.model = scan.model;
   // Relative: some photo coordinates have unit weights (neither `sigma` nor their own σ).
   out.relative_precision = !problem.sigma_given && !scan.all_own_sigma;
-  out.num_points = static_cast<int>(problem.points.size());
+  out.num_points = static_cast<int>(num_points(problem));
   out.num_observations = 2 * out.num_points + num_priors(problem) + scan.weighted_ground;
   out.num_parameters = num_unknowns(problem) + scan.weighted_ground;
   out.precision.redundancy = out.num_observations - out.num_parameters;
@@ -163,11 +164,13 @@ template <typename Scalar>
 ProblemCheck check_problem(const Problem<Scalar>& problem, const Options<Scalar>& options,
                            PointScan<Scalar>* scan) {
   ProblemCheck c;
+  const std::string shape = arrays_shape_error(problem);
+  if (!shape.empty()) return failed_check(Status::invalid_input, shape);
   Validation settings = validate_settings(problem);
   if (!settings.ok) {
+    const std::size_t n = num_points(problem);
     const bool too_few =
-        problem.points.size() < 3 || 2 * problem.points.size() + std::size_t(num_priors(problem)) <
-                                         std::size_t(num_unknowns(problem));
+        n < 3 || 2 * n + std::size_t(num_priors(problem)) < std::size_t(num_unknowns(problem));
     c.status = too_few ? Status::too_few_points : Status::invalid_input;
     c.validation = std::move(settings);
     return c;

@@ -105,13 +105,14 @@ void spread_of(const Matrix3<Scalar>& S, GeometryFigures<Scalar>& out) {
 /// centroid, so that UTM-sized coordinates lose no digits).
 template <typename Scalar>
 void measure_spread(const Problem<Scalar>& problem, GeometryFigures<Scalar>& out) {
-  const Vector3<Scalar> origin = problem.points.front().ground;
+  const PointArrays<Scalar> pts = points_of(problem);
+  const Vector3<Scalar> origin = pts.ground[0];
   Vector3<Scalar> mean = Vector3<Scalar>::Zero();
-  for (const auto& p : problem.points) mean += p.ground - origin;
-  mean /= Scalar(problem.points.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) mean += pts.ground[i] - origin;
+  mean /= Scalar(pts.size());
   Matrix3<Scalar> S = Matrix3<Scalar>::Zero();
-  for (const auto& p : problem.points) {
-    const Vector3<Scalar> d = p.ground - origin - mean;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vector3<Scalar> d = pts.ground[i] - origin - mean;
     S += d * d.transpose();
   }
   spread_of(S, out);
@@ -124,9 +125,10 @@ template <typename Scalar>
 void measure_cylinder(const Problem<Scalar>& problem, const Vector3<Scalar>& camera,
                       GeometryFigures<Scalar>& out) {
   using std::sqrt;
-  const Vector3<Scalar> a = problem.points[0].ground;
-  const Vector3<Scalar> ab = problem.points[1].ground - a;
-  const Vector3<Scalar> ac = problem.points[2].ground - a;
+  const PointArrays<Scalar> pts = points_of(problem);
+  const Vector3<Scalar> a = pts.ground[0];
+  const Vector3<Scalar> ab = pts.ground[1] - a;
+  const Vector3<Scalar> ac = pts.ground[2] - a;
   const Vector3<Scalar> n = ab.cross(ac);
   const Scalar n2 = n.squaredNorm();
   if (!(n2 > Scalar(0))) return;
@@ -144,15 +146,16 @@ void measure_cylinder(const Problem<Scalar>& problem, const Vector3<Scalar>& cam
 template <typename Scalar>
 Scalar bundle_half_angle(const Problem<Scalar>& problem, const InteriorOrientation<Scalar>& io) {
   using std::acos;
-  auto ray = [&](const ControlPoint<Scalar>& p) {
-    return Vector3<Scalar>(p.image(0) - io.x0, p.image(1) - io.y0, -io.f).normalized();
+  const PointArrays<Scalar> pts = points_of(problem);
+  auto ray = [&](std::size_t i) {
+    return Vector3<Scalar>(pts.image(i, 0) - io.x0, pts.image(i, 1) - io.y0, -io.f).normalized();
   };
   Vector3<Scalar> mean = Vector3<Scalar>::Zero();
-  for (const auto& p : problem.points) mean += ray(p);
+  for (std::size_t i = 0; i < pts.size(); ++i) mean += ray(i);
   mean.normalize();
   Scalar worst(0);
-  for (const auto& p : problem.points) {
-    const Scalar c = ray(p).dot(mean);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Scalar c = ray(i).dot(mean);
     const Scalar a = acos(c < Scalar(1) ? c : Scalar(1));
     worst = a > worst ? a : worst;
   }
@@ -174,10 +177,11 @@ std::string weak_geometry_cause(const Problem<Scalar>& problem,
   using std::abs;
   std::string out;
   auto add = [&out](const std::string& clause) { out += (out.empty() ? "" : "; ") + clause; };
-  if (problem.points.size() < 3) return out;
+  const std::size_t n = num_points(problem);
+  if (n < 3) return out;
   GeometryFigures<Scalar> g;
   measure_spread(problem, g);
-  const bool three = problem.points.size() == 3;
+  const bool three = n == 3;
   if (three) measure_cylinder(problem, eo.position, g);
   if (g.width < Scalar(kNearLine))
     add("the control points lie nearly on a line (their width across it is " +
@@ -196,7 +200,7 @@ std::string weak_geometry_cause(const Problem<Scalar>& problem,
   int k = 0;
   for (bool e : problem.estimate) k += e ? 1 : 0;
   if (k > 0 && redundancy < 2 * k)
-    add("too few points for the self-calibration: " + std::to_string(problem.points.size()) +
+    add("too few points for the self-calibration: " + std::to_string(n) +
         " points leave a redundancy of " + std::to_string(redundancy) + " for " +
         std::to_string(k) + " interior parameters (fewer than twice as many): add control " +
         "points over the whole image, or estimate fewer parameters");

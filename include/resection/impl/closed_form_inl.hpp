@@ -47,16 +47,14 @@ template <typename Scalar>
 class ClosedFormSearch {
  public:
   ClosedFormSearch(const Problem<Scalar>& problem, const ClosedFormOptions& options)
-      : problem_(problem), options_(options), n_(problem.points.size()) {
+      : problem_(problem), options_(options), pts_(points_of(problem)), n_(pts_.size()) {
     const auto& io = problem.interior;
     sigma_ = problem.sigma_given ? problem.image_sigma.maxCoeff() : 1.0;
     const double floor_mm = options.min_threshold_mm * io.f / 150.0;
     T_ = std::max(options.inlier_threshold, floor_mm / sigma_);  // in σ
     T2_ = T_ * T_;
-    f_.resize(n_);
-    for (std::size_t i = 0; i < n_; ++i) f_[i] = bearing(io, problem.points[i].image);
-    for (const auto& p : problem.points)  // the scale of the scene, for comparing poses
-      scale_ = std::max(scale_, (p.ground - problem.points[0].ground).norm());
+    for (std::size_t i = 0; i < n_; ++i)  // the scale of the scene, for comparing poses
+      scale_ = std::max(scale_, (pts_.ground[i] - pts_.ground[0]).norm());
     // Hypotheses are scored on at most score_points points (spread evenly over the input), so
     // that the loop's cost does not grow with n; the best is counted on all of them at the end.
     const std::size_t m = std::min<std::size_t>(n_, std::size_t(std::max(options.score_points, 8)));
@@ -84,12 +82,12 @@ class ClosedFormSearch {
     h.cost = 0;
     h.inliers = 0;
     for (const std::size_t i : scored_) {
-      const auto& p = problem_.points[i];
-      const Eigen::Vector3d Q = cam.image_frame(p.ground);
+      const Eigen::Vector3d Q = cam.image_frame(pts_.ground[i]);
       double e2 = T2_;
       if (Q(2) < 0) {
         const double s = -io.f / Q(2);
-        const Eigen::Vector2d v(io.x0 + s * Q(0) - p.image(0), io.y0 + s * Q(1) - p.image(1));
+        const Eigen::Vector2d v(io.x0 + s * Q(0) - pts_.image(i, 0),
+                                io.y0 + s * Q(1) - pts_.image(i, 1));
         e2 = std::min(T2_, v.squaredNorm() / (sigma_ * sigma_));
         h.inliers += e2 < T2_;
       }
@@ -113,8 +111,10 @@ class ClosedFormSearch {
   /// The P3P solutions of points i, j, k, each scored and considered.
   void try_triple(std::size_t i, std::size_t j, std::size_t k) {
     std::array<ExteriorOrientation<double>, 4> sols;
-    const auto& P = problem_.points;
-    const int m = p3p<double>({f_[i], f_[j], f_[k]}, {P[i].ground, P[j].ground, P[k].ground}, sols);
+    const auto& io = problem_.interior;
+    const int m = p3p<double>(
+        {bearing(io, pts_.image[i]), bearing(io, pts_.image[j]), bearing(io, pts_.image[k])},
+        {pts_.ground[i], pts_.ground[j], pts_.ground[k]}, sols);
     for (int s = 0; s < m; ++s) {
       Hypothesis h;
       score(sols[std::size_t(s)], h);
@@ -163,17 +163,16 @@ class ClosedFormSearch {
     out_.inlier.resize(n_);
     const Collinearity<double> cam(out_.best.pose, problem_.interior);
     for (std::size_t i = 0; i < n_; ++i) {
-      const auto& p = problem_.points[i];
-      out_.inlier[i] =
-          cam.image_frame(p.ground)(2) < 0 && (cam(p.ground) - p.image).norm() <= T_ * sigma_;
+      const Eigen::Vector3d X = pts_.ground[i];
+      out_.inlier[i] = cam.image_frame(X)(2) < 0 && (cam(X) - pts_.image[i]).norm() <= T_ * sigma_;
     }
   }
 
   const Problem<Scalar>& problem_;
   const ClosedFormOptions& options_;
+  PointArrays<Scalar> pts_;
   std::size_t n_;
   double sigma_ = 1, T_ = 0, T2_ = 0, scale_ = 0;
-  std::vector<Eigen::Vector3d> f_;   // the unit bearings of the photo points
   std::vector<std::size_t> scored_;  // the points hypotheses are scored on
   ClosedFormResult out_;
 };
@@ -188,10 +187,10 @@ ClosedFormResult closed_form_start(const Problem<Scalar>& problem,
   if constexpr (!std::is_same<Scalar, double>::value) {
     return closed_form_start(cast_problem<double>(problem), options);
   } else {
-    if (problem.points.size() < 3) return ClosedFormResult();
+    if (detail::num_points(problem) < 3) return ClosedFormResult();
     const auto& io = problem.interior;
     if (io.distorted()) {  // the start is computed on the ideal (undistorted) photo points
-      Problem<double> pinhole = problem;
+      Problem<double> pinhole = detail::as_records(problem);
       pinhole.check_points.clear();
       const Eigen::Vector2d pp(io.x0, io.y0);
       for (auto& p : pinhole.points) {

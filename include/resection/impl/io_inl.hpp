@@ -63,8 +63,9 @@ inline std::string mixed_weights(const Problem<double>& problem, int line_prior,
   // would depend on the σ = 1 (mm or px) that the missing `sigma` implies.
   if (without != nullptr) {
     std::string what;
-    for (const auto& p : problem.points)
-      if ((ground_sigma(problem, p).array() > 0).any()) {
+    for (std::size_t i = 0; i < problem.points.size(); ++i)
+      if ((ground_sigma(problem, i).array() > 0).any()) {
+        const auto& p = problem.points[i];
         what = "weighted ground points (`sigma_ground` or sX sY sZ; point " + p.id + " first)";
         *line = p.line;
         break;

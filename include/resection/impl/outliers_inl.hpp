@@ -233,7 +233,7 @@ bool within_screening_limits(Screening<Scalar>& s, const QualityOptions<Scalar>&
 /// σx, σy of point i of a problem (its own, or the problem's).
 template <typename Scalar>
 Vector2<Scalar> point_sigma(const Problem<Scalar>& problem, std::size_t i) {
-  return image_covariance(problem, problem.points[i]).diagonal().cwiseSqrt();
+  return image_covariance(problem, i).diagonal().cwiseSqrt();
 }
 
 /// Σ|v|² over the points flagged in `inlier`, at `pose` [mm²].
@@ -638,7 +638,7 @@ Vector2<Scalar> misclosure(const Problem<Scalar>& problem, const Report<Scalar>&
   for (std::size_t a = 0; a < idx.size(); ++a) B.col(Eigen::Index(a)) = J.col(idx[a]);
   const Scalar scale2 = report.relative_precision ? report.precision.sigma0_squared : Scalar(1);
   *variance =
-      (image_covariance(problem, pt).diagonal() + (B * Q * B.transpose()).diagonal()) * scale2;
+      (image_covariance(problem, i).diagonal() + (B * Q * B.transpose()).diagonal()) * scale2;
   return F - pt.image;
 }
 
@@ -811,6 +811,8 @@ template <typename Scalar>
 bool reject_spoilt_fit(const Problem<Scalar>& problem, const Options<Scalar>& options,
                        const QualityOptions<Scalar>& qoptions, Report<Scalar>& report) {
   if (!report.usable()) return false;
+  if (!problem.arrays.empty())
+    return reject_spoilt_fit(detail::as_records(problem), options, qoptions, report);
   // With σ a fit far worse than σ says; without one only a dragged fit can be seen.
   if (!report.relative_precision && !detail::poor_fit(options, report)) return false;
   const bool coarse = detail::implausibly_coarse(problem, options, report);
@@ -827,6 +829,8 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
                                 const ExteriorOrientation<Scalar>& approximation,
                                 const Options<Scalar>& options,
                                 const QualityOptions<Scalar>& qoptions) {
+  if (!problem.arrays.empty())  // the screening removes points: records
+    return data_snooping(detail::as_records(problem), approximation, options, qoptions);
   return detail::check_final_fit(detail::data_snooping(problem, &approximation, options, qoptions),
                                  options);
 }
@@ -834,6 +838,7 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
 template <typename Scalar>
 Screening<Scalar> data_snooping(const Problem<Scalar>& problem, const Options<Scalar>& options,
                                 const QualityOptions<Scalar>& qoptions) {
+  if (!problem.arrays.empty()) return data_snooping(detail::as_records(problem), options, qoptions);
   return detail::check_final_fit(detail::data_snooping<Scalar>(problem, nullptr, options, qoptions),
                                  options);
 }
@@ -844,6 +849,8 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
                                     const Options<Scalar>& options,
                                     const QualityOptions<Scalar>& qoptions,
                                     const RobustOptions<Scalar>& robust) {
+  if (!problem.arrays.empty())
+    return robust_adjustment(detail::as_records(problem), approximation, options, qoptions, robust);
   return detail::check_final_fit(
       detail::robust_adjustment(problem, &approximation, options, qoptions, robust), options);
 }
@@ -852,6 +859,8 @@ template <typename Scalar>
 Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem, const Options<Scalar>& options,
                                     const QualityOptions<Scalar>& qoptions,
                                     const RobustOptions<Scalar>& robust) {
+  if (!problem.arrays.empty())
+    return robust_adjustment(detail::as_records(problem), options, qoptions, robust);
   return detail::check_final_fit(
       detail::robust_adjustment<Scalar>(problem, nullptr, options, qoptions, robust), options);
 }

@@ -57,12 +57,12 @@ bool uses_tau(const QualityOptions<Scalar>& options, const Report<Scalar>& repor
 /// problem with another's report would read out of bounds.
 template <typename Scalar>
 std::string report_mismatch(const Problem<Scalar>& problem, const Report<Scalar>& report) {
-  if (report.residuals.size() != problem.points.size())
+  const std::size_t n = num_points(problem);
+  if (report.residuals.size() != n)
     return report.residuals.empty()
                ? "the residuals were not stored (Options::store_residuals)"
                : "the report has " + std::to_string(report.residuals.size()) + " residuals for " +
-                     std::to_string(problem.points.size()) +
-                     " control points: it is the adjustment of another problem";
+                     std::to_string(n) + " control points: it is the adjustment of another problem";
   if (parameter_layout(problem).theta != report.parameter_index)
     return "the report's parameters are not this problem's (another `fix` or `estimate`): it "
            "is the adjustment of another problem";
@@ -70,7 +70,7 @@ std::string report_mismatch(const Problem<Scalar>& problem, const Report<Scalar>
   const auto& Q = report.parameters.covariance_apriori;
   if (Q.rows() != u || Q.cols() != u) return "the report's covariance is not of its parameters";
   for (const auto& g : report.ground)
-    if (g.index >= problem.points.size())
+    if (g.index >= n)
       return "the report adjusts ground point " + std::to_string(g.index) +
              ", which this problem does not have: it is the adjustment of another problem";
   return {};
@@ -82,13 +82,14 @@ template <typename Scalar>
 PointAssessor<Scalar>::PointAssessor(const Problem<Scalar>& problem, const Report<Scalar>& report,
                                      const QualityOptions<Scalar>& options)
     : problem_(problem),
+      points_(detail::points_of(problem)),
       report_(report),
       options_(options),
-      valid_(report.usable() && !problem.points.empty() &&
+      valid_(report.usable() && points_.size() > 0 && detail::arrays_shape_error(problem).empty() &&
              detail::report_mismatch(problem, report).empty()),
       plain_(valid_ && report.model == ModelKind::plain &&
              report.parameter_index.size() == std::size_t(kNumEop) && report.ground.empty()),
-      origin_(valid_ ? problem.points.front().ground : Vector3<Scalar>::Zero()),
+      origin_(valid_ ? Vector3<Scalar>(points_.ground[0]) : Vector3<Scalar>::Zero()),
       Q6_(plain_ ? Matrix6<Scalar>(report.parameters.covariance_apriori) : Matrix6<Scalar>::Zero()),
       cam_(
           [&] {
@@ -210,14 +211,14 @@ PointQuality<Scalar> PointAssessor<Scalar>::compute(std::size_t i) const {
 template <typename Scalar>
 template <bool kReliability>
 PointQuality<Scalar> PointAssessor<Scalar>::compute_plain(std::size_t i) const {
-  const auto& pt = problem_.points[i];
   Matrix26<Scalar> J;
-  cam_.project(pt.ground - origin_, J);
+  cam_.project(Vector3<Scalar>(points_.ground[i] - origin_), J);
+  const Scalar weight = points_.weight(i);
   const Eigen::Matrix<Scalar, 6, 2> QJt = Q6_.lazyProduct(J.transpose());  // Q·Jᵀ
   const Vector2<Scalar>& v = report_.residuals[i];
   PointQuality<Scalar> pq;
   for (int k = 0; k < 2; ++k) {
-    const Scalar sigma2 = var_(k) / pt.weight, p = pt.weight / var_(k);
+    const Scalar sigma2 = var_(k) / weight, p = weight / var_(k);
     const Scalar qvv_kk = sigma2 - J.row(k).dot(QJt.col(k));
     coordinate<kReliability>(k, qvv_kk * p, qvv_kk, v(k), sigma2, pq);
     if constexpr (kReliability)
@@ -260,9 +261,10 @@ void assess_points(const Problem<Scalar>& problem, const Report<Scalar>& report,
   q.critical = assessor.critical();
   // Each point's record is filled on the stack and appended: the big vector is written once
   // (resize() would first write every record with its NaN defaults).
-  if (options.store_points) q.points.reserve(problem.points.size());
+  const std::size_t n = num_points(problem);
+  if (options.store_points) q.points.reserve(n);
   Scalar worst = Scalar(-1);
-  for (std::size_t i = 0; i < problem.points.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const PointQuality<Scalar> pq = options.store_points ? assessor.point(i) : assessor.tests(i);
     for (int k = 0; k < 2; ++k) {
       const Scalar t = abs(assessor.tau_test() ? pq.tau(k) : pq.w(k));

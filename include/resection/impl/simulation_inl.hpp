@@ -52,14 +52,15 @@ void simulation_run(const Problem<Scalar>& exact, const ExteriorOrientation<Scal
   std::normal_distribution<double> gauss(0.0, 1.0);
   auto g = [&] { return Scalar(gauss(rng)); };
   Problem<Scalar> noisy = exact;
-  for (auto& p : noisy.points) {
+  for (std::size_t i = 0; i < noisy.points.size(); ++i) {
+    auto& p = noisy.points[i];
     // e = L·z with L the Cholesky factor of Σ_i.
-    const Matrix2<Scalar> S = image_covariance(exact, p);
+    const Matrix2<Scalar> S = image_covariance(exact, i);
     const Scalar l00 = sqrt(S(0, 0)), l10 = S(1, 0) / l00;
     const Scalar l11 = sqrt(S(1, 1) - l10 * l10);
     const Scalar z0 = g(), z1 = g();
     p.image += Vector2<Scalar>(l00 * z0, l10 * z0 + l11 * z1);
-    const Vector3<Scalar> sg = ground_sigma(exact, p);
+    const Vector3<Scalar> sg = ground_sigma(exact, i);
     for (int c = 0; c < 3; ++c)
       if (sg(c) > Scalar(0)) p.ground(c) += sg(c) * g();
   }
@@ -122,7 +123,7 @@ void summarise_runs(const std::vector<SimulationRun<Scalar>>& runs, int u,
 template <typename Scalar>
 Problem<Scalar> noise_free_problem(const Problem<Scalar>& problem,
                                    const ExteriorOrientation<Scalar>& truth) {
-  Problem<Scalar> exact = problem;
+  Problem<Scalar> exact = detail::as_records(problem);
   for (auto& p : exact.points) p.image = project(truth, problem.interior, p.ground);
   for (int j = 0; j < kNumEop; ++j)
     if (has_prior(problem, j)) exact.prior(j) = truth.to_vector()(j);

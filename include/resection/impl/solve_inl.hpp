@@ -153,7 +153,8 @@ Report<Scalar> solve(const Problem<Scalar>& problem, const Options<Scalar>& opti
     return report;
   }
   detail::adjust_from(problem, scan, cf.best.pose.template cast<Scalar>(), options, report);
-  if (int(problem.points.size()) <= options.alternatives_max_points || !report.usable())
+  if (detail::num_points(problem) <= std::size_t(options.alternatives_max_points) ||
+      !report.usable())
     detail::search_alternatives(problem, scan, cf, options, report,
                                 static_cast<const ExteriorOrientation<Scalar>*>(nullptr));
   detail::compare_minima(problem, scan, options, report);

@@ -85,18 +85,18 @@ class GeneralModel {
   GeneralModel(const Problem<Scalar>& problem, const Vector3<Scalar>& centroid,
                const VectorTheta<Scalar>& theta0, Scalar ground_tolerance)
       : problem_(problem),
+        points_(points_of(problem)),
         centroid_(centroid),
         layout_(parameter_layout(problem)),
         theta0_(theta0),
         ground_tolerance_(ground_tolerance) {
     for (int k = kAspect; k < kNumIop; ++k)
       coefficients_ = coefficients_ || problem.estimate[std::size_t(k)];
-    local_.assign(problem.points.size(), -1);
-    for (std::size_t i = 0; i < problem.points.size(); ++i) {
-      const auto& p = problem.points[i];
-      if (ground_fixed(problem, p)) continue;
+    local_.assign(points_.size(), -1);
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (ground_fixed(problem, points_, i)) continue;
       local_[i] = int(ground_.size());
-      ground_.push_back(p.ground - centroid);
+      ground_.push_back(points_.ground[i] - centroid);
     }
     eliminated_.resize(ground_.size());
   }
@@ -120,7 +120,7 @@ class GeneralModel {
 
   /// The current (reduced) ground point of point i: adjusted when weighted, else observed.
   Vector3<Scalar> ground(std::size_t i) const {
-    return local_[i] < 0 ? Vector3<Scalar>(problem_.points[i].ground - centroid_)
+    return local_[i] < 0 ? Vector3<Scalar>(points_.ground[i] - centroid_)
                          : ground_[std::size_t(local_[i])];
   }
   /// Sets the current adjusted ground point of a weighted point i (reduced) [m].
@@ -197,23 +197,22 @@ class GeneralModel {
   };
 
   PointBlock block(const VectorTheta<Scalar>& t, std::size_t i) const {
-    const auto& pt = problem_.points[i];
     PointBlock b;
     Jacobian J;
     Vector2<Scalar> F;
     const Vector3<Scalar> G = ground(i);
     b.ok = project(problem_.interior, t, G, F, &J, &b.depth, coefficients_);
-    b.r = F - pt.image;
-    b.P = image_covariance(problem_, pt).inverse() * pt.weight;
+    b.r = F - points_.image[i];
+    b.P = image_covariance(problem_, points_, i).inverse() * points_.weight(i);
     b.Jx.resize(2, layout_.size());
     for (int j = 0; j < layout_.size(); ++j) b.Jx.col(j) = J.col(layout_.theta[std::size_t(j)]);
     b.Jg = -J.template leftCols<3>();
     if (local_[i] >= 0) {
-      const Vector3<Scalar> s = ground_sigma(problem_, pt);
+      const Vector3<Scalar> s = ground_sigma(problem_, points_, i);
       for (int c = 0; c < 3; ++c) {
         if (s(c) > Scalar(0)) {
           b.pg(c) = Scalar(1) / (s(c) * s(c));
-          b.rg(c) = G(c) - (pt.ground(c) - centroid_(c));
+          b.rg(c) = G(c) - (points_.ground(i, c) - centroid_(c));
         } else {
           b.Jg.col(c).setZero();
         }
@@ -270,7 +269,7 @@ class GeneralModel {
   template <class Acc>
   Eigen::Index linearize(const Vector& x, Acc& acc) const {
     const VectorTheta<Scalar> t = theta(x);
-    for (std::size_t i = 0; i < problem_.points.size(); ++i) {
+    for (std::size_t i = 0; i < points_.size(); ++i) {
       const PointBlock b = block(t, i);
       if (!b.ok) return Eigen::Index(i);
       if (local_[i] < 0) {
@@ -305,25 +304,24 @@ class GeneralModel {
   Scalar vtpv(const Vector& x) const {
     const VectorTheta<Scalar> t = theta(x);
     std::vector<Vector2<Scalar>>* out = residuals_;
-    if (out != nullptr) out->resize(problem_.points.size());
+    if (out != nullptr) out->resize(points_.size());
     first_behind_ = -1;
     Scalar sum(0);
     Vector2<Scalar> F;
-    for (std::size_t i = 0; i < problem_.points.size(); ++i) {
-      const auto& pt = problem_.points[i];
+    for (std::size_t i = 0; i < points_.size(); ++i) {
       Scalar depth(0);
       const Vector3<Scalar> G = ground(i);
       if (!project(problem_.interior, t, G, F, nullptr, &depth))
         return std::numeric_limits<Scalar>::quiet_NaN();
-      const Vector2<Scalar> v = F - pt.image;
+      const Vector2<Scalar> v = F - points_.image[i];
       Vector2<Scalar> Wv;  // Σ⁻¹·v
-      multiply(Matrix2<Scalar>(image_covariance(problem_, pt).inverse()), v, Wv);
-      sum += pt.weight * v.dot(Wv);
+      multiply(Matrix2<Scalar>(image_covariance(problem_, points_, i).inverse()), v, Wv);
+      sum += points_.weight(i) * v.dot(Wv);
       if (local_[i] >= 0) {
-        const Vector3<Scalar> s = ground_sigma(problem_, pt);
+        const Vector3<Scalar> s = ground_sigma(problem_, points_, i);
         for (int c = 0; c < 3; ++c)
           if (s(c) > Scalar(0)) {
-            const Scalar e = G(c) - (pt.ground(c) - centroid_(c));
+            const Scalar e = G(c) - (points_.ground(i, c) - centroid_(c));
             sum += e * e / (s(c) * s(c));
           }
       }
@@ -362,13 +360,14 @@ class GeneralModel {
   std::ptrdiff_t first_behind() const { return first_behind_; }
   std::ptrdiff_t first_non_finite(const Vector& x) const {
     const VectorTheta<Scalar> t = theta(x);
-    for (std::size_t i = 0; i < problem_.points.size(); ++i)
+    for (std::size_t i = 0; i < points_.size(); ++i)
       if (!block(t, i).ok) return std::ptrdiff_t(i);
     return -1;
   }
 
  private:
   const Problem<Scalar>& problem_;
+  PointArrays<Scalar> points_;  // points_of(problem_)
   Vector3<Scalar> centroid_;
   ParameterLayout layout_;
   VectorTheta<Scalar> theta0_;

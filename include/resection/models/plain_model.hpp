@@ -41,6 +41,7 @@ class PlainModel {
   /// 2·step, …).
   PlainModel(const Problem<Scalar>& problem, const Vector3<Scalar>& centroid, std::size_t step = 1)
       : problem_(problem),
+        points_(points_of(problem)),
         centroid_(centroid),
         w_(problem.image_sigma.cwiseAbs2().cwiseInverse()),
         step_(step > 0 ? step : 1) {}
@@ -72,7 +73,7 @@ class PlainModel {
     first_behind_ = -1;
     Scalar sum(0);
     for (std::size_t i = 0; i < pass.n; i += pass.step) {
-      const auto& p = problem_.points[i];
+      const auto p = pass.point(i);
       const Vector3<Scalar> Q = pass.M * (p.ground - pass.g0 - pass.c);
       const Scalar s = -pass.f / Q(2);
       const Vector2<Scalar> v(pass.x0 + s * Q(0) - p.image(0), pass.y0 + s * Q(1) - p.image(1));
@@ -92,8 +93,8 @@ class PlainModel {
   std::ptrdiff_t first_non_finite(const Vector& x) const {
     const Collinearity<Scalar> cam(ExteriorOrientation<Scalar>::from_vector(x), problem_.interior);
     Matrix26<Scalar> J;
-    for (std::size_t i = 0; i < problem_.points.size(); ++i) {
-      const auto F = cam.project(problem_.points[i].ground - centroid_, J);
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const auto F = cam.project(Vector3<Scalar>(points_.ground[i] - centroid_), J);
       if (!F.allFinite() || !J.allFinite()) return static_cast<std::ptrdiff_t>(i);
     }
     return -1;
@@ -101,10 +102,12 @@ class PlainModel {
 
  private:
   /// The pass over the points at x.
-  kernels::PointPass<Scalar, ControlPoint<Scalar>> pass_at(const Vector& x) const {
-    kernels::PointPass<Scalar, ControlPoint<Scalar>> pass;
-    pass.points = problem_.points.data();
-    pass.n = problem_.points.size();
+  kernels::PointPass<Scalar> pass_at(const Vector& x) const {
+    kernels::PointPass<Scalar> pass;
+    pass.ground = points_.ground;
+    pass.image = points_.image;
+    pass.weight = points_.weight;
+    pass.n = points_.size();
     pass.step = step_;
     pass.angles = x.template tail<3>();
     pass.M = rotation_matrix(x(kOmega), x(kPhi), x(kKappa));
@@ -119,6 +122,7 @@ class PlainModel {
   }
 
   const Problem<Scalar>& problem_;
+  PointArrays<Scalar> points_;  // points_of(problem_)
   Vector3<Scalar> centroid_;
   Vector2<Scalar> w_;     // diagonal of P = diag(1/σx², 1/σy²)
   std::size_t step_ = 1;  // every step_-th point (a subsample when > 1)

@@ -48,8 +48,7 @@ constexpr bool avx2_usable() {
 
 /// image_frame_sums() four points at a time, compiled for AVX2 and FMA: call only where
 /// kAvx2 and avx2_usable().
-void image_frame_sums_avx2(const PointPass<double, ControlPoint<double>>& pass,
-                           PointSums<double>& out);
+void image_frame_sums_avx2(const PointPass<double>& pass, PointSums<double>& out);
 
 /// gauss_newton() of the plain model compiled for AVX2 and FMA, everything it calls inlined:
 /// call only where kAvx2 and avx2_usable().

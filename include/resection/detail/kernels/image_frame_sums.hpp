@@ -250,8 +250,8 @@ void to_parameters(const Eigen::Matrix<Scalar, 3, 3>& M, const Scalar& sk, const
 }
 
 /// Adds point p of a pass to S (one point: T = Scalar).
-template <typename Scalar, typename Point>
-void accumulate_one(const PointPass<Scalar, Point>& pass, const Point& p,
+template <typename Scalar>
+void accumulate_one(const PointPass<Scalar>& pass, const PassPoint<Scalar>& p,
                     ImageFrameSums<Scalar>& S) {
   const Eigen::Matrix<Scalar, 3, 1> d = p.ground - pass.g0 - pass.c;
   accumulate(FrameConstants<Scalar>(pass.M, pass.f, pass.x0, pass.y0), d(0), d(1), d(2), p.image(0),
@@ -259,10 +259,10 @@ void accumulate_one(const PointPass<Scalar, Point>& pass, const Point& p,
 }
 
 /// Σ HᵀPH, Σ HᵀPr and vᵀPv of the points of a pass, one point at a time.
-template <typename Scalar, typename Point>
-void image_frame_sums_one_by_one(const PointPass<Scalar, Point>& pass, PointSums<Scalar>& out) {
+template <typename Scalar>
+void image_frame_sums_one_by_one(const PointPass<Scalar>& pass, PointSums<Scalar>& out) {
   ImageFrameSums<Scalar> single(Scalar(0));
-  for (std::size_t i = 0; i < pass.n; i += pass.step) accumulate_one(pass, pass.points[i], single);
+  for (std::size_t i = 0; i < pass.n; i += pass.step) accumulate_one(pass, pass.point(i), single);
   const ImageFrameSums<Scalar> none(Scalar(0));
   finish_sums(
       single, none, [](const Scalar& x) { return x; }, out);
@@ -271,11 +271,9 @@ void image_frame_sums_one_by_one(const PointPass<Scalar, Point>& pass, PointSums
 #if RESECTION_HAVE_LANES
 /// image_frame_sums() in double two points at a time (Lanes), the last one of an odd count
 /// alone.
-template <typename Point>
-void image_frame_sums_lanes(const PointPass<double, Point>& pass, PointSums<double>& out) {
+inline void image_frame_sums_lanes(const PointPass<double>& pass, PointSums<double>& out) {
   ImageFrameSums<double> single(0.0);
   ImageFrameSums<Lanes> pairs(splat(0.0));
-  const Point* points = pass.points;
   const std::size_t n = pass.n, step = pass.step;
   std::size_t i = 0;
   if (step < n) {  // at least two points
@@ -284,8 +282,8 @@ void image_frame_sums_lanes(const PointPass<double, Point>& pass, PointSums<doub
     const Lanes cX = splat(pass.c(0)), cY = splat(pass.c(1)), cZ = splat(pass.c(2));
     const Lanes w0 = splat(pass.wx), w1 = splat(pass.wy);
     for (; i + step < n; i += 2 * step) {
-      const auto& p = points[i];
-      const auto& q = points[i + step];
+      const PassPoint<double> p = pass.point(i);
+      const PassPoint<double> q = pass.point(i + step);
       const Lanes weight{p.weight, q.weight};
       const Lanes dX = (Lanes{p.ground(0), q.ground(0)} - gX) - cX;
       const Lanes dY = (Lanes{p.ground(1), q.ground(1)} - gY) - cY;
@@ -294,7 +292,7 @@ void image_frame_sums_lanes(const PointPass<double, Point>& pass, PointSums<doub
                  Lanes(w0 * weight), Lanes(w1 * weight), pairs);
     }
   }
-  if (i < n) accumulate_one(pass, points[i], single);
+  if (i < n) accumulate_one(pass, pass.point(i), single);
   finish_sums(
       pairs, single, [](const Lanes& x) { return lane_sum(x); }, out);
 }
@@ -302,8 +300,8 @@ void image_frame_sums_lanes(const PointPass<double, Point>& pass, PointSums<doub
 
 /// Σ HᵀPH, Σ HᵀPr and vᵀPv of the points of a pass: in double two points at a time
 /// (image_frame_sums_lanes(), unless switched off), other scalars one point at a time.
-template <typename Scalar, typename Point>
-void image_frame_sums(const PointPass<Scalar, Point>& pass, PointSums<Scalar>& out) {
+template <typename Scalar>
+void image_frame_sums(const PointPass<Scalar>& pass, PointSums<Scalar>& out) {
 #if RESECTION_HAVE_LANES
   if constexpr (std::is_same<Scalar, double>::value) {
     if (!kSwitchable || switches().lanes) {
@@ -319,17 +317,16 @@ void image_frame_sums(const PointPass<Scalar, Point>& pass, PointSums<Scalar>& o
 /// J = ∂(x, y)/∂(X0, Y0, Z0, ω, φ, κ) the collinearity Jacobian of each point
 /// (collinearity.hpp, from the pass's angles), r = F − (x, y) its residual and
 /// P = weight·diag(wx, wy).
-template <typename Scalar, typename Point>
-void normal_equations_reference(const PointPass<Scalar, Point>& pass,
-                                Eigen::Matrix<Scalar, 6, 6>& N, Eigen::Matrix<Scalar, 6, 1>& g,
-                                Scalar& vtpv) {
+template <typename Scalar>
+void normal_equations_reference(const PointPass<Scalar>& pass, Eigen::Matrix<Scalar, 6, 6>& N,
+                                Eigen::Matrix<Scalar, 6, 1>& g, Scalar& vtpv) {
   const Collinearity<Scalar> camera = pass_camera(pass);
   N.setZero();
   g.setZero();
   vtpv = Scalar(0);
   Eigen::Matrix<Scalar, 2, 6> J;
   for (std::size_t i = 0; i < pass.n; i += pass.step) {
-    const Point& p = pass.points[i];
+    const PassPoint<Scalar> p = pass.point(i);
     const Eigen::Matrix<Scalar, 2, 1> r = camera.project(p.ground - pass.g0, J) - p.image;
     const Eigen::Matrix<Scalar, 2, 1> w(pass.wx * p.weight, pass.wy * p.weight);
     N.noalias() += J.transpose() * w.asDiagonal() * J;
@@ -341,8 +338,8 @@ void normal_equations_reference(const PointPass<Scalar, Point>& pass,
 /// The normal equations of a pass: N = AᵀPA (6×6, both triangles), g = AᵀPr and vᵀPv, by the
 /// kernel (image-frame sums; for double in the AVX2 copy where avx2_usable()) or, with the
 /// kernel switched off, by the reference. sk, ck: sin κ and cos κ of M.
-template <typename Scalar, typename Point>
-void normal_equations(const PointPass<Scalar, Point>& pass, const Scalar& sk, const Scalar& ck,
+template <typename Scalar>
+void normal_equations(const PointPass<Scalar>& pass, const Scalar& sk, const Scalar& ck,
                       Eigen::Matrix<Scalar, 6, 6>& N, Eigen::Matrix<Scalar, 6, 1>& g,
                       Scalar& vtpv) {
   if constexpr (kSwitchable) {
