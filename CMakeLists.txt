@@ -24,6 +24,8 @@ option(RESECTION_BUILD_TESTS "Build the tests" ${RESECTION_TOP_LEVEL})
 option(RESECTION_BUILD_BENCH "Build the benchmark programs" ${RESECTION_TOP_LEVEL})
 option(RESECTION_BENCH_PEERS "Benchmark against OpenCV and Ceres when they are found" ON)
 option(RESECTION_INSTALL "Generate the install target" ${RESECTION_TOP_LEVEL})
+option(RESECTION_BUILD_PYTHON
+  "Build the Python module when Python 3, numpy and pybind11 are found" ${RESECTION_TOP_LEVEL})
 # The tests that exist to compile the library header-only (the README example built that way,
 # the heap-allocation count, which needs the library compiled with EIGEN_RUNTIME_NO_MALLOC, and
 # solve() for float).
@@ -105,6 +107,11 @@ endif()
 
 if(RESECTION_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# After the tests: its pytest run is registered with them.
+if(RESECTION_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(RESECTION_INSTALL)
