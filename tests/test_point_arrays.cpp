@@ -6,9 +6,12 @@
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <resection/batch.hpp>
+#include <resection/closed_form.hpp>
 #include <resection/outliers.hpp>
 #include <resection/quality.hpp>
+#include <resection/simulation.hpp>
 #include <resection/solve.hpp>
 #include <string>
 #include <vector>
@@ -285,5 +288,68 @@ TEST_CASE("malformed arrays are refused with invalid_input, never read", "[array
     p.arrays.ground = ground.topRows(2);
     const auto r = resection::solve(p, scene.approximation);
     CHECK(r.status == Status::too_few_points);
+  }
+}
+
+TEST_CASE("every entry point refuses unreadable arrays without reading them", "[arrays]") {
+  const auto scene = testdata::near_vertical(12, 17, 0.004);
+  const RowArrays arrays(scene.problem);
+  const RowMajor3 five = arrays.ground.topRows(5);  // 5 ground rows for 12 photo rows
+  Problem<double> good = settings_of(scene.problem);
+  arrays.view_in(good);
+  const auto report = resection::solve(good, scene.approximation);
+  REQUIRE(report.usable());
+  std::vector<Problem<double>> bad(4, good);
+  bad[0].arrays.ground = five;
+  bad[1].points = scene.problem.points;  // records and arrays at once
+  const std::vector<std::string> three_ids = {"a", "b", "c"};
+  bad[2].arrays.id = three_ids;
+  bad[3].arrays.image = Eigen::Map<const RowMajor2>(nullptr, 12, 2);
+  for (const auto& p : bad) {
+    CHECK_FALSE(resection::validate(p).ok);
+    CHECK(resection::solve(p).status == Status::invalid_input);
+    CHECK(resection::data_snooping(p, scene.approximation).report.status == Status::invalid_input);
+    CHECK(resection::data_snooping(p).report.status == Status::invalid_input);
+    CHECK(resection::robust_adjustment(p).report.status == Status::invalid_input);
+    auto r = report;
+    CHECK_FALSE(resection::reject_spoilt_fit(p, {}, {}, r));
+    CHECK_FALSE(resection::simulate(p, scene.truth).ok());
+    CHECK_FALSE(resection::closed_form_start(p).ok);
+    CHECK(resection::cast_problem<float>(p).points.empty());
+    const auto q = resection::assess(p, report);
+    CHECK_FALSE(q.computed);
+    CHECK_FALSE(q.message.empty());
+    CHECK_FALSE(report.adjusted_observation(p, 0).allFinite());
+  }
+  CHECK_THAT(resection::validate(bad[3]).message,
+             Catch::Contains("the array of photo coordinates has 12 rows but no data"));
+  CHECK_THAT(resection::data_snooping(bad[1]).message, Catch::Contains("both as records"));
+  CHECK(report.adjusted_observation(good, 11).allFinite());
+  CHECK_FALSE(report.adjusted_observation(good, 12).allFinite());  // no point 12
+}
+
+TEST_CASE("a point's own sigma counts when any entry is given, and is validated", "[arrays]") {
+  auto scene = testdata::near_vertical(12, 18, 0.004);
+  auto refused = [&](const Problem<double>& p, const char* why) {
+    const auto r = resection::solve(p, scene.approximation);
+    CHECK(r.status == Status::invalid_input);
+    CHECK_THAT(r.message, Catch::Contains(why));
+    CHECK(resection::solve_compact(p, scene.approximation).status == Status::invalid_input);
+    CHECK(resection::data_snooping(p, scene.approximation).report.status == Status::invalid_input);
+  };
+  SECTION("a negative ground sigma, which the plain model would have taken as fixed") {
+    scene.problem.points[4].ground_sigma << -1, -1, -1;
+    refused(scene.problem, "point P5 has a standard deviation of its ground coordinates");
+  }
+  SECTION("a NaN beside a negative photo sigma") {
+    scene.problem.points[2].sigma << std::nan(""), -5;
+    refused(scene.problem, "point P3 has a standard deviation of its photo coordinates");
+  }
+  SECTION("a bad weight or an infinite coordinate before the screening resets the weights") {
+    scene.problem.points[6].weight = -2;
+    refused(scene.problem, "point P7 has a weight factor");
+    scene.problem.points[6].weight = 1;
+    scene.problem.points[6].image.x() = std::numeric_limits<double>::infinity();
+    refused(scene.problem, "point P7 has a coordinate that is not a finite number");
   }
 }

@@ -92,56 +92,6 @@ ControlPoint<Other> cast_point(const ControlPoint<Scalar>& p) {
 }
 
 namespace detail {
-/// Point i of the arrays as a record.
-template <typename Scalar>
-ControlPoint<Scalar> record_of(const PointArrays<Scalar>& a, std::size_t i) {
-  ControlPoint<Scalar> p;
-  p.id = a.point_id(i);
-  p.image = a.image[i];
-  p.ground = a.ground[i];
-  if (!a.line.empty()) p.line = a.line(i);
-  if (!a.weight.empty()) p.weight = a.weight(i);
-  if (!a.sigma.empty()) p.sigma = a.sigma[i];
-  if (!a.rho.empty()) p.rho = a.rho(i);
-  if (!a.ground_sigma.empty()) p.ground_sigma = a.ground_sigma[i];
-  return p;
-}
-
-/// The problem with its arrays (Problem::arrays) copied into records (Problem::points): for
-/// the stages that take records (the screening, which removes and reweights points).
-template <typename Scalar>
-Problem<Scalar> as_records(const Problem<Scalar>& problem) {
-  Problem<Scalar> out = problem;
-  out.arrays = PointArrays<Scalar>();
-  if (!problem.points.empty() || problem.arrays.empty()) return out;
-  out.points.reserve(problem.arrays.size());
-  for (std::size_t i = 0; i < problem.arrays.size(); ++i)
-    out.points.push_back(record_of(problem.arrays, i));
-  return out;
-}
-}  // namespace detail
-
-/// A problem in another scalar type (every coordinate, σ and setting cast; the points of
-/// arrays become records).
-template <typename Other, typename Scalar>
-Problem<Other> cast_problem(const Problem<Scalar>& problem) {
-  Problem<Other> out;
-  out.interior = problem.interior.template cast<Other>();
-  for (const auto& p : problem.points) out.points.push_back(cast_point<Other>(p));
-  for (std::size_t i = 0; problem.points.empty() && i < problem.arrays.size(); ++i)
-    out.points.push_back(cast_point<Other>(detail::record_of(problem.arrays, i)));
-  for (const auto& p : problem.check_points) out.check_points.push_back(cast_point<Other>(p));
-  out.image_sigma = problem.image_sigma.template cast<Other>();
-  out.sigma_given = problem.sigma_given;
-  out.ground_sigma = problem.ground_sigma.template cast<Other>();
-  out.prior = problem.prior.template cast<Other>();
-  out.prior_sigma = problem.prior_sigma.template cast<Other>();
-  out.fixed = problem.fixed;
-  out.estimate = problem.estimate;
-  return out;
-}
-
-namespace detail {
 
 /// The values of the optional point arrays a problem leaves empty (PointArrays).
 template <typename Scalar>
@@ -174,11 +124,32 @@ PointArrays<Scalar> record_arrays(const std::vector<ControlPoint<Scalar>>& point
   return a;
 }
 
+/// True when Problem::arrays can be read: none beside records; else `image` and `ground` given
+/// and every array given with one row per point and its columns (arrays_shape_error() says
+/// what is wrong otherwise). O(1).
+template <typename Scalar>
+bool arrays_ok(const Problem<Scalar>& problem) {
+  const auto& a = problem.arrays;
+  const bool any = !a.image.empty() || !a.ground.empty() || !a.sigma.empty() || !a.rho.empty() ||
+                   !a.weight.empty() || !a.ground_sigma.empty() || !a.id.empty() ||
+                   !a.line.empty() || !a.image.well_formed() || !a.ground.well_formed();
+  if (!problem.points.empty()) return !any;
+  const std::size_t n = a.image.size();
+  auto fits = [n](const auto& rows, bool optional) {
+    return rows.well_formed() && (rows.size() == n || (optional && rows.empty()));
+  };
+  return !any || (n > 0 && fits(a.image, false) && fits(a.ground, false) && fits(a.sigma, true) &&
+                  fits(a.rho, true) && fits(a.weight, true) && fits(a.ground_sigma, true) &&
+                  fits(a.id, true) && fits(a.line, true));
+}
+
 /// The control points of a problem as arrays, every optional array but `id` filled (with its
 /// default where the problem leaves it empty): how the adjustment reads them, records
-/// (Problem::points) and the caller's arrays (Problem::arrays) alike. O(1).
+/// (Problem::points) and the caller's arrays (Problem::arrays) alike; no points when the
+/// arrays cannot be read (arrays_ok()), so that nothing reads beyond them. O(1).
 template <typename Scalar>
 PointArrays<Scalar> points_of(const Problem<Scalar>& problem) {
+  if (!arrays_ok(problem)) return PointArrays<Scalar>();
   if (!problem.points.empty()) return record_arrays(problem.points);
   PointArrays<Scalar> a = problem.arrays;
   const std::size_t n = a.size();
@@ -191,18 +162,30 @@ PointArrays<Scalar> points_of(const Problem<Scalar>& problem) {
   return a;
 }
 
-/// The number of control points, records or arrays.
+/// The number of control points, records or arrays (0 when the arrays cannot be read).
 template <typename Scalar>
 std::size_t num_points(const Problem<Scalar>& problem) {
+  if (!arrays_ok(problem)) return 0;  // as points_of()
   return problem.points.empty() ? problem.arrays.size() : problem.points.size();
+}
+
+/// True when a point's own σ (a row of PointArrays::sigma or ground_sigma) is given: any entry
+/// that is not NaN (then validate() checks them all); all NaN: the problem's.
+template <typename Derived>
+bool own_sigma(const Eigen::MatrixBase<Derived>& s) {
+  for (Eigen::Index k = 0; k < s.size(); ++k) {
+    using std::isnan;
+    if (!isnan(s(k))) return true;
+  }
+  return false;
 }
 
 /// Σ of point i's photo coordinates [mm²] (before its weight factor); pts = points_of(problem).
 template <typename Scalar>
 Matrix2<Scalar> image_covariance(const Problem<Scalar>& problem, const PointArrays<Scalar>& pts,
                                  std::size_t i) {
-  using std::isnan;
-  const Vector2<Scalar> s = isnan(pts.sigma(i, 0)) ? problem.image_sigma : pts.sigma[i];
+  const Vector2<Scalar> own = pts.sigma[i];
+  const Vector2<Scalar> s = own_sigma(own) ? own : problem.image_sigma;
   const Scalar rho = pts.rho(i);
   Matrix2<Scalar> S;
   S << s(0) * s(0), rho * s(0) * s(1), rho * s(0) * s(1), s(1) * s(1);
@@ -213,8 +196,8 @@ Matrix2<Scalar> image_covariance(const Problem<Scalar>& problem, const PointArra
 template <typename Scalar>
 Vector3<Scalar> ground_sigma(const Problem<Scalar>& problem, const PointArrays<Scalar>& pts,
                              std::size_t i) {
-  using std::isnan;
-  return isnan(pts.ground_sigma(i, 0)) ? problem.ground_sigma : pts.ground_sigma[i];
+  const Vector3<Scalar> own = pts.ground_sigma[i];
+  return own_sigma(own) ? own : problem.ground_sigma;
 }
 
 /// True when point i's ground coordinates are all fixed; pts = points_of(problem).
@@ -224,6 +207,62 @@ bool ground_fixed(const Problem<Scalar>& problem, const PointArrays<Scalar>& pts
 }
 
 }  // namespace detail
+
+namespace detail {
+/// Point i of the arrays as a record.
+template <typename Scalar>
+ControlPoint<Scalar> record_of(const PointArrays<Scalar>& a, std::size_t i) {
+  ControlPoint<Scalar> p;
+  p.id = a.point_id(i);
+  p.image = a.image[i];
+  p.ground = a.ground[i];
+  if (!a.line.empty()) p.line = a.line(i);
+  if (!a.weight.empty()) p.weight = a.weight(i);
+  if (!a.sigma.empty()) p.sigma = a.sigma[i];
+  if (!a.rho.empty()) p.rho = a.rho(i);
+  if (!a.ground_sigma.empty()) p.ground_sigma = a.ground_sigma[i];
+  return p;
+}
+
+/// The problem with its arrays (Problem::arrays) copied into records (Problem::points): for
+/// the stages that take records (the screening, which removes and reweights points). Arrays
+/// that cannot be read (arrays_ok()) give no points; check first where that matters.
+template <typename Scalar>
+Problem<Scalar> as_records(const Problem<Scalar>& problem) {
+  Problem<Scalar> out = problem;
+  out.arrays = PointArrays<Scalar>();
+  if (!problem.points.empty() || problem.arrays.empty()) return out;
+  const PointArrays<Scalar> pts = points_of(problem);
+  out.points.reserve(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) out.points.push_back(record_of(pts, i));
+  return out;
+}
+}  // namespace detail
+
+/// A problem in another scalar type (every coordinate, σ and setting cast; the points of
+/// arrays become records; no points when the arrays cannot be read, detail::arrays_ok()).
+template <typename Other, typename Scalar>
+Problem<Other> cast_problem(const Problem<Scalar>& problem) {
+  Problem<Other> out;
+  out.interior = problem.interior.template cast<Other>();
+  const bool readable = detail::arrays_ok(problem);  // else no points: nothing to solve
+  for (std::size_t i = 0; readable && i < problem.points.size(); ++i)
+    out.points.push_back(cast_point<Other>(problem.points[i]));
+  if (problem.points.empty()) {
+    const PointArrays<Scalar> pts = detail::points_of(problem);  // none if unreadable
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      out.points.push_back(cast_point<Other>(detail::record_of(pts, i)));
+  }
+  for (const auto& p : problem.check_points) out.check_points.push_back(cast_point<Other>(p));
+  out.image_sigma = problem.image_sigma.template cast<Other>();
+  out.sigma_given = problem.sigma_given;
+  out.ground_sigma = problem.ground_sigma.template cast<Other>();
+  out.prior = problem.prior.template cast<Other>();
+  out.prior_sigma = problem.prior_sigma.template cast<Other>();
+  out.fixed = problem.fixed;
+  out.estimate = problem.estimate;
+  return out;
+}
 
 /// Σ of point i's photo coordinates [mm²] (before its weight factor).
 template <typename Scalar>
@@ -306,7 +345,14 @@ namespace detail {
 template <typename Scalar>
 bool plain_point(const Problem<Scalar>& problem, const PointArrays<Scalar>& pts, std::size_t i) {
   using std::isnan;
-  return isnan(pts.sigma(i, 0)) && pts.rho(i) == Scalar(0) && ground_fixed(problem, pts, i);
+  if (!(isnan(pts.sigma(i, 0)) && isnan(pts.sigma(i, 1))) || !(pts.rho(i) == Scalar(0)))
+    return false;
+  const Scalar g0 = pts.ground_sigma(i, 0), g1 = pts.ground_sigma(i, 1),
+               g2 = pts.ground_sigma(i, 2);
+  if (isnan(g0) && isnan(g1) && isnan(g2)) return !(problem.ground_sigma.maxCoeff() > Scalar(0));
+  // An own ground σ other than 0 0 0 (even a negative one, which validate() refuses) makes
+  // the point the general model's, which validates every point.
+  return g0 == Scalar(0) && g1 == Scalar(0) && g2 == Scalar(0);
 }
 }  // namespace detail
 
@@ -489,6 +535,9 @@ std::string arrays_shape_error(const Problem<Scalar>& problem) {
   if (a.empty()) return std::string();
   const std::size_t n = a.image.size();
   auto check = [n](const auto& rows, const char* name, const char* columns, bool optional) {
+    if (rows.null_data())
+      return std::string("the array of ") + name + " has " + std::to_string(rows.size()) +
+             " rows but no data (a null pointer)";
     if (!rows.well_formed())
       return std::string("the array of ") + name + " needs " + columns + " columns";
     if (rows.size() == n || (optional && rows.empty())) return std::string();
@@ -532,11 +581,13 @@ Validation validate(const Problem<Scalar>& problem) {
       why = " has a coordinate that is not a finite number";
     else if (!isfinite(pts.weight(i)) || !(pts.weight(i) > Scalar(0)))
       why = " has a weight factor that is not finite and > 0";
-    else if (!isnan(pts.sigma(i, 0)) && !detail::sigma_in_range(pts.sigma[i]))
+    else if (detail::own_sigma(Vector2<Scalar>(pts.sigma[i])) &&
+             !detail::sigma_in_range(pts.sigma[i]))
       why = " has a standard deviation of its photo coordinates that is not within [1e-9, 1e9]";
     else if (!(abs(pts.rho(i)) < Scalar(1)))
       why = " has a correlation rxy of its photo coordinates that is not in (-1, 1)";
-    else if (!isnan(pts.ground_sigma(i, 0)) && !detail::ground_sigma_in_range(pts.ground_sigma[i]))
+    else if (detail::own_sigma(Vector3<Scalar>(pts.ground_sigma[i])) &&
+             !detail::ground_sigma_in_range(pts.ground_sigma[i]))
       why =
           " has a standard deviation of its ground coordinates that is not 0 or within "
           "[1e-9, 1e9]";

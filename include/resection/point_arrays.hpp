@@ -31,30 +31,42 @@ class StridedRows {
   StridedRows() = default;
 
   /// `rows` rows from `data`, strides in bytes (default: K contiguous values per row, rows one
-  /// after another).
+  /// after another). A null `data` with rows > 0 is not well_formed().
   StridedRows(const T* data, std::size_t rows,
               std::ptrdiff_t row_stride = std::ptrdiff_t(K * sizeof(T)),
               std::ptrdiff_t col_stride = std::ptrdiff_t(sizeof(T)))
-      : rows_(data != nullptr ? rows : 0), row_stride_(row_stride) {
+      : rows_(rows), row_stride_(row_stride), null_(data == nullptr && rows > 0) {
     set_columns(data, col_stride);
   }
 
   /// An Eigen matrix, Map, Ref or block of n rows and K columns with direct access to its
-  /// coefficients, of either storage order (other column counts: not well_formed(), which
-  /// validate() reports).
+  /// coefficients, of either storage order (other column counts, or a null Map: not
+  /// well_formed(), which validate() reports). It views the matrix's memory: a block or a Ref
+  /// of a temporary would dangle (those of a temporary matrix itself are refused here).
   template <class Derived>
   StridedRows(const Eigen::DenseBase<Derived>& m)  // NOLINT(google-explicit-constructor)
       : rows_(std::size_t(m.rows())),
         row_stride_(std::ptrdiff_t(m.derived().rowStride() * Eigen::Index(sizeof(T)))),
-        columns_(m.cols()) {
+        columns_(m.cols()),
+        null_(m.derived().data() == nullptr && m.size() > 0) {
     static_assert(std::is_same<typename Derived::Scalar, T>::value,
                   "the matrix's scalar type must be the problem's");
+    static_assert((Eigen::internal::traits<Derived>::Flags & Eigen::DirectAccessBit) != 0,
+                  "a view needs a matrix with direct access to its coefficients (a Matrix, "
+                  "Map, Ref or block); evaluate an expression into a named matrix first");
     set_columns(m.derived().data(),
                 std::ptrdiff_t(m.derived().colStride() * Eigen::Index(sizeof(T))));
   }
-  /// Not from a temporary matrix, which would be gone before the problem is solved.
+  /// Not from a temporary matrix (`make()`, `(a * b).eval()`) or a temporary Ref (which may
+  /// hold a copy): either would be gone before the problem is solved.
   template <class Derived>
   StridedRows(Eigen::PlainObjectBase<Derived>&&) = delete;
+  template <class Derived>
+  StridedRows(const Eigen::PlainObjectBase<Derived>&&) = delete;
+  template <class P, int O, class S>
+  StridedRows(Eigen::Ref<P, O, S>&&) = delete;
+  template <class P, int O, class S>
+  StridedRows(const Eigen::Ref<P, O, S>&&) = delete;
 
   /// A std::vector of K-vectors (std::vector<Eigen::Vector3d>), or of values for K = 1.
   StridedRows(const std::vector<Row>& v)  // NOLINT(google-explicit-constructor)
@@ -63,6 +75,7 @@ class StridedRows {
     static_assert(sizeof(Row) == K * sizeof(T), "a row must be K contiguous values");
   }
   StridedRows(std::vector<Row>&&) = delete;
+  StridedRows(const std::vector<Row>&&) = delete;
 
   /// One row of K contiguous values at `value`, repeated `rows` times (row stride 0).
   static StridedRows repeat(const T* value, std::size_t rows) {
@@ -71,8 +84,11 @@ class StridedRows {
 
   std::size_t size() const { return rows_; }
   bool empty() const { return rows_ == 0; }
-  /// False when it was made from an Eigen matrix without K columns.
-  bool well_formed() const { return columns_ == K; }
+  /// False when it was made from an Eigen matrix without K columns, or from null data with
+  /// rows > 0.
+  bool well_formed() const { return columns_ == K && !null_; }
+  /// True when it was made from null data with rows > 0.
+  bool null_data() const { return null_; }
 
   /// Value k of row i.
   const T& operator()(std::size_t i, int k = 0) const {
@@ -94,6 +110,7 @@ class StridedRows {
   /// base + i·row_stride whatever the layout (the loops of the adjustment keep the K bases in
   /// registers and step one offset).
   void set_columns(const T* data, std::ptrdiff_t col_stride) {
+    if (data == nullptr) return;  // no columns (null_ says whether rows were claimed)
     const auto* first = reinterpret_cast<const unsigned char*>(data);
     for (int k = 0; k < K; ++k) column_[k] = first + std::ptrdiff_t(k) * col_stride;
   }
@@ -102,6 +119,7 @@ class StridedRows {
   std::size_t rows_ = 0;
   std::ptrdiff_t row_stride_ = 0;
   Eigen::Index columns_ = K;
+  bool null_ = false;
 };
 
 /// The control points of a problem as the caller's arrays, one row per point (see the file
@@ -126,7 +144,7 @@ struct PointArrays {
 
   /// The number of points: the rows of `image`.
   std::size_t size() const { return image.size(); }
-  /// True when no array is given.
+  /// True when neither `image` nor `ground` is given (the optional arrays are not looked at).
   bool empty() const { return image.empty() && ground.empty(); }
   /// The name of point i: its id, or "#i".
   std::string point_id(std::size_t i) const { return id.empty() ? "#" + std::to_string(i) : id(i); }

@@ -341,9 +341,12 @@ struct Report : Solution<Scalar> {
   Vector6<Scalar> prior_residuals = Vector6<Scalar>::Constant(nan());
 
   /// The adjusted photo coordinates La = Lb + v [mm] of point i of `problem` (the problem that
-  /// was solved; needs Options::store_residuals).
+  /// was solved; needs Options::store_residuals); NaN when the report has no residual i or the
+  /// problem no point i.
   Vector2<Scalar> adjusted_observation(const Problem<Scalar>& problem, std::size_t i) const {
-    return detail::points_of(problem).image[i] + residuals[i];
+    const auto pts = detail::points_of(problem);
+    if (i >= residuals.size() || i >= pts.size()) return Vector2<Scalar>::Constant(nan());
+    return pts.image[i] + residuals[i];
   }
 };
 

@@ -51,7 +51,7 @@ PointScan<Scalar> scan_points(const Problem<Scalar>& problem) {
     const Scalar w = pts.weight(i);
     weights_positive = weights_positive && w > Scalar(0) && w <= std::numeric_limits<Scalar>::max();
     using std::isnan;
-    out.all_own_sigma = out.all_own_sigma && !isnan(pts.sigma(i, 0));
+    out.all_own_sigma = out.all_own_sigma && !(isnan(pts.sigma(i, 0)) && isnan(pts.sigma(i, 1)));
     const bool plain = plain_point(problem, pts, i);
     plain_points = plain_points && plain;
     if (!plain && !ground_fixed(problem, pts, i))

@@ -805,12 +805,30 @@ Screening<Scalar> check_final_fit(Screening<Scalar> s, const Options<Scalar>& op
   return s;
 }
 
+/// A screening refused before it starts: the problem fails validate() (the screening resets the
+/// weight factors and removes points, so it must not meet a bad point unseen), invalid_input or
+/// too_few_points as solve() says; empty when the problem is valid.
+template <typename Scalar>
+std::optional<Screening<Scalar>> refused_input(const Problem<Scalar>& problem) {
+  const Validation v = validate(problem);
+  if (v.ok) return std::nullopt;
+  Screening<Scalar> s;
+  const std::size_t n = num_points(problem);  // as check_problem() tells the two apart
+  const bool too_few = arrays_ok(problem) && (n < 3 || 2 * n + std::size_t(num_priors(problem)) <
+                                                           std::size_t(num_unknowns(problem)));
+  s.report.status = too_few ? Status::too_few_points : Status::invalid_input;
+  s.report.message = v.message;
+  s.report.point = v.point == static_cast<std::size_t>(-1) ? -1 : std::ptrdiff_t(v.point);
+  s.message = v.message;
+  return s;
+}
+
 }  // namespace detail
 
 template <typename Scalar>
 bool reject_spoilt_fit(const Problem<Scalar>& problem, const Options<Scalar>& options,
                        const QualityOptions<Scalar>& qoptions, Report<Scalar>& report) {
-  if (!report.usable()) return false;
+  if (!report.usable() || !detail::arrays_ok(problem)) return false;
   if (!problem.arrays.empty())
     return reject_spoilt_fit(detail::as_records(problem), options, qoptions, report);
   // With σ a fit far worse than σ says; without one only a dragged fit can be seen.
@@ -829,6 +847,7 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
                                 const ExteriorOrientation<Scalar>& approximation,
                                 const Options<Scalar>& options,
                                 const QualityOptions<Scalar>& qoptions) {
+  if (auto refused = detail::refused_input(problem)) return *refused;
   if (!problem.arrays.empty())  // the screening removes points: records
     return data_snooping(detail::as_records(problem), approximation, options, qoptions);
   return detail::check_final_fit(detail::data_snooping(problem, &approximation, options, qoptions),
@@ -838,6 +857,7 @@ Screening<Scalar> data_snooping(const Problem<Scalar>& problem,
 template <typename Scalar>
 Screening<Scalar> data_snooping(const Problem<Scalar>& problem, const Options<Scalar>& options,
                                 const QualityOptions<Scalar>& qoptions) {
+  if (auto refused = detail::refused_input(problem)) return *refused;
   if (!problem.arrays.empty()) return data_snooping(detail::as_records(problem), options, qoptions);
   return detail::check_final_fit(detail::data_snooping<Scalar>(problem, nullptr, options, qoptions),
                                  options);
@@ -849,6 +869,7 @@ Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem,
                                     const Options<Scalar>& options,
                                     const QualityOptions<Scalar>& qoptions,
                                     const RobustOptions<Scalar>& robust) {
+  if (auto refused = detail::refused_input(problem)) return *refused;
   if (!problem.arrays.empty())
     return robust_adjustment(detail::as_records(problem), approximation, options, qoptions, robust);
   return detail::check_final_fit(
@@ -859,6 +880,7 @@ template <typename Scalar>
 Screening<Scalar> robust_adjustment(const Problem<Scalar>& problem, const Options<Scalar>& options,
                                     const QualityOptions<Scalar>& qoptions,
                                     const RobustOptions<Scalar>& robust) {
+  if (auto refused = detail::refused_input(problem)) return *refused;
   if (!problem.arrays.empty())
     return robust_adjustment(detail::as_records(problem), options, qoptions, robust);
   return detail::check_final_fit(

@@ -376,7 +376,8 @@ Quality<Scalar> assess(const Problem<Scalar>& problem, const Report<Scalar>& rep
     q.message = "the adjustment is not usable: " + report.message;
     return q;
   }
-  q.message = detail::report_mismatch(problem, report);
+  q.message = detail::arrays_shape_error(problem);
+  if (q.message.empty()) q.message = detail::report_mismatch(problem, report);
   if (!q.message.empty()) return q;
   q.global = detail::global_test(report.precision, options.alpha, report.relative_precision);
   detail::assess_points(problem, report, options, q);

@@ -144,6 +144,10 @@ SimulationReport<Scalar> simulate(const Problem<Scalar>& problem,
     out.message = "at least 2 runs are needed";
     return out;
   }
+  if (!detail::arrays_ok(problem)) {  // unreadable arrays: no noise-free problem to make
+    out.message = detail::arrays_shape_error(problem);
+    return out;
+  }
   Options<Scalar> so = solve_options;
   so.store_history = false;
   so.closed_form_fallback = false;  // every run starts at the truth: a fallback is not needed
