@@ -5,6 +5,7 @@ corner of the top-left pixel) with ``image=(W, H, pixel_size)``; ground coordina
 angles in degrees; covariances of the exterior orientation in m and degrees (m², m·°, °²).
 """
 
+import os
 from typing import Any, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -46,8 +47,14 @@ class Problem:
     sigma: σ of the photo coordinates [mm, or px with image]: a number, (sx, sy), or (n, 2)
         per point; None: unit weights, relative precision (only σ̂0²·N⁻¹ is meaningful);
     approx: (X0, Y0, Z0 [m], omega, phi, kappa [degrees]); None: the closed-form start;
-    image: (width, height, pixel_size) [px, px, mm]: image_xy are pixels;
-    ids: the points' names (default "#i", i the row from 0).
+    image: (width, height, pixel_size) [px, px, mm]: image_xy are pixels (column, row);
+    ids: the points' names (default "#i", i the row from 0);
+    camera: a camera model of COLMAP or OpenCV instead of f and pp, exactly, as
+        (MODEL, params) in pixels, e.g. ("OPENCV", [fx, fy, cx, cy, k1, k2, p1, p2]) (COLMAP's
+        pixel convention, the centre of the top-left pixel at (0.5, 0.5)) or
+        ("OPENCV_DISTCOEFFS", [fx, fy, cx, cy, *distCoeffs]) (cv2's camera matrix and
+        distCoeffs, the centre at (0, 0)); image_xy are then pixels of that model and image
+        =(width, height) (a pixel size may follow: it scales only the mm of the reports).
 
     Raises ValueError on wrong shapes or values. Or from resection.read(path)."""
 
@@ -62,6 +69,7 @@ class Problem:
         approx: Optional[Sequence[float]] = None,
         image: Optional[Tuple[float, float, float]] = None,
         ids: Optional[Sequence[str]] = None,
+    camera: Optional[Tuple[str, Sequence[float]]] = None,
     ) -> None: ...
     @property
     def name(self) -> str: ...  # the image's name in its file
@@ -189,9 +197,13 @@ class Batch:
     @property
     def std(self) -> npt.NDArray[np.float64]: ...  # (m, 6) a posteriori [m, degrees]
     @property
+    def std_apriori(self) -> npt.NDArray[np.float64]: ...  # (m, 6) a priori [m, degrees]
+    @property
     def sigma0_squared(self) -> npt.NDArray[np.float64]: ...
     @property
     def iterations(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def redundancy(self) -> npt.NDArray[np.int32]: ...
 
 def solve(
     image_xy: Union[Problem, ArrayLike],
@@ -203,6 +215,7 @@ def solve(
     approx: Optional[Sequence[float]] = None,
     image: Optional[Tuple[float, float, float]] = None,
     ids: Optional[Sequence[str]] = None,
+    camera: Optional[Tuple[str, Sequence[float]]] = None,
     **options: Any,
 ) -> Result:
     """Space resection of one image: ``solve(problem)`` or ``solve(image_xy, ground_xyz,
@@ -221,6 +234,7 @@ def snooping(
     approx: Optional[Sequence[float]] = None,
     image: Optional[Tuple[float, float, float]] = None,
     ids: Optional[Sequence[str]] = None,
+    camera: Optional[Tuple[str, Sequence[float]]] = None,
     **options: Any,
 ) -> Screening:
     """Baarda's data snooping (docs/quality.md): the point with the largest |w| (or |tau|)
@@ -237,6 +251,7 @@ def robust(
     approx: Optional[Sequence[float]] = None,
     image: Optional[Tuple[float, float, float]] = None,
     ids: Optional[Sequence[str]] = None,
+    camera: Optional[Tuple[str, Sequence[float]]] = None,
     function: str = "danish",
     **options: Any,
 ) -> Screening:
@@ -248,6 +263,19 @@ def solve_batch(problems: Sequence[Problem], *, threads: int = 0, **options: Any
     """Every problem solved on the library's thread pool (threads=0: all cores), the GIL
     released; from each problem's approx when it has one (else the closed-form start)."""
 
-def read(path: str) -> List[Problem]:
+def read(path: Union[str, "os.PathLike[str]"]) -> List[Problem]:
     """The images of an observation file (docs/file-format.md), one Problem each; raises
     InputError naming the file, line and message of the first error."""
+
+def read_colmap(path: Union[str, "os.PathLike[str]"], *, sigma_px: float = 1.0) -> List[Problem]:
+    """Every image of a COLMAP model (a sparse/0 directory, text or binary), one Problem each:
+    its camera model exactly, each 2D point that sees a 3D point a control point named by the
+    3D point's id, σ = sigma_px, the stored pose its approx; raises InputError."""
+
+def simulate(problem: Problem, *, truth: Optional[Sequence[float]] = None, runs: int = 1000,
+             seed: int = 1, threads: int = 0, **options: Any) -> dict:
+    """The precision the problem's geometry predicts at the true pose (truth, or the problem's
+    approx) beside that of `runs` seeded noisy realisations, each adjusted: a dict of status,
+    message, parameters (names), runs, usable_runs, redundancy, predicted_std, empirical_std,
+    mean_error (m and degrees), predicted_correlation, empirical_correlation,
+    mean_sigma0_squared (→ 1), rejection_rate (of the global test, → alpha), alpha."""

@@ -11,16 +11,19 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <resection/batch.hpp>
+#include <resection/colmap.hpp>
 #include <resection/conventions.hpp>
 #include <resection/io.hpp>
 #include <resection/outliers.hpp>
 #include <resection/parallel.hpp>
 #include <resection/quality.hpp>
+#include <resection/simulation.hpp>
 #include <resection/solve.hpp>
 #include <resection/version.hpp>
 #include <string>
@@ -46,9 +49,59 @@ PyObject* input_error = nullptr;  // resection.InputError (a ValueError)
   throw py::error_already_set();
 }
 
+/// ValueError unless `obj` holds real numbers: an array (or array-like) of floating-point or
+/// integer dtype; booleans, complex numbers, dates and strings are refused, not converted.
+void check_real(const py::handle& obj, const char* name) {
+  const py::array a = py::array::ensure(obj);
+  if (!a) {
+    PyErr_Clear();
+    throw py::value_error(std::string(name) + " must be an array of numbers");
+  }
+  const char kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw py::value_error(std::string(name) + " must hold real numbers (float or int), not dtype " +
+                          std::string(py::str(a.dtype())));
+}
+
+/// A float number from a Python argument (bool refused), or ValueError naming it.
+double number(const py::handle& obj, const char* name) {
+  if (py::isinstance<py::bool_>(obj) ||
+      !(py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj) ||
+        py::hasattr(obj, "__float__")) ||
+      PyComplex_Check(obj.ptr()))
+    throw py::type_error(std::string(name) + " must be a real number");
+  const double v = PyFloat_AsDouble(obj.ptr());
+  if (PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::value_error(std::string(name) + " must be a real number of a double's range");
+  }
+  return v;
+}
+
+/// An int from a Python argument (bool and float refused), or TypeError naming it.
+int integer(const py::handle& obj, const char* name) {
+  if (py::isinstance<py::bool_>(obj) || !py::isinstance<py::int_>(obj))
+    throw py::type_error(std::string(name) + " must be an int");
+  const long long v = PyLong_AsLongLong(obj.ptr());
+  if (PyErr_Occurred() || v < -1000000000LL || v > 1000000000LL) {
+    PyErr_Clear();
+    throw py::value_error(std::string(name) + " is out of range");
+  }
+  return int(v);
+}
+
+/// A bool from a Python argument, or TypeError naming it.
+bool boolean(const py::handle& obj, const char* name) {
+  if (!py::isinstance<py::bool_>(obj))
+    throw py::type_error(std::string(name) + " must be True or False");
+  return obj.cast<bool>();
+}
+
 /// A float64 array of shape (n, cols) from any array-like: itself when it is float64 (any
 /// strides: not copied), else converted once. ValueError on another shape.
 Array rows_array(const py::handle& obj, py::ssize_t cols, const char* name) {
+  if (obj.is_none()) throw py::type_error(std::string(name) + " is required");
+  check_real(obj, name);
   Array a = Array::ensure(obj);
   if (!a) {
     PyErr_Clear();
@@ -79,11 +132,13 @@ struct PyProblem {
   std::string name;
   Array image, ground, sigma;  // the arrays problem.arrays reads (kept alive)
   std::vector<std::string> ids;
+  std::optional<resection::CameraModel> camera;  // the model the pixels are of, if any
   bool allow_upward_view = false;
 };
 
 /// σ [mm or px] of all photo coordinates: one number or (σx, σy).
 Eigen::Vector2d sigma_pair(const py::handle& sigma) {
+  check_real(sigma, "sigma");
   const Array a = Array::ensure(sigma);
   if (!a || a.size() < 1 || a.size() > 2 || a.ndim() > 1)
     throw py::value_error("sigma must be a number, a pair (sx, sy) or an array (n, 2)");
@@ -93,6 +148,7 @@ Eigen::Vector2d sigma_pair(const py::handle& sigma) {
 
 /// The approximation (X0, Y0, Z0 [m], omega, phi, kappa [degrees]).
 EO approximation_of(const py::handle& approx) {
+  check_real(approx, "approx");
   const Array a = Array::ensure(approx);
   if (!a || a.size() != 6)
     throw py::value_error("approx must be (X0, Y0, Z0, omega, phi, kappa) in m and degrees");
@@ -100,14 +156,17 @@ EO approximation_of(const py::handle& approx) {
   return EO::from_degrees(v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
-/// Photo coordinates in pixels (column, row) converted once into mm (an (n, 2) array).
-Array pixels_to_mm(const Array& px, const resection::PixelGrid& grid) {
+/// Photo coordinates in pixels converted once into mm (an (n, 2) array): (column, row) of the
+/// grid, or of a camera model's convention.
+Array pixels_to_mm(const Array& px, const resection::PixelGrid& grid,
+                   const resection::CameraModel* camera) {
   const auto n = px.shape(0);
   Array mm({n, py::ssize_t(2)});
   auto in = px.unchecked<2>();
   auto out = mm.mutable_unchecked<2>();
   for (py::ssize_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d p = grid.photo(Eigen::Vector2d(in(i, 0), in(i, 1)));
+    const Eigen::Vector2d uv(in(i, 0), in(i, 1));
+    const Eigen::Vector2d p = camera != nullptr ? camera->photo(grid, uv) : grid.photo(uv);
     out(i, 0) = p(0), out(i, 1) = p(1);
   }
   return mm;
@@ -123,59 +182,130 @@ Array scaled(const Array& a, double factor) {
   return out;
 }
 
-/// The pixel grid of `image=(W, H, pixel_size)` [px, px, mm].
-resection::PixelGrid grid_of(const py::handle& image) {
+/// The pixel grid of `image=(W, H, pixel_size)` [px, px, mm]; with a camera model the pixel
+/// size may be left out (`default_ps`: a nominal 0.001 mm, which scales only the mm).
+resection::PixelGrid grid_of(const py::handle& image, double default_ps) {
+  check_real(image, "image");
   const Array a = Array::ensure(image);
-  if (!a || a.size() != 3)
-    throw py::value_error("image must be (width, height, pixel_size) in px, px and mm");
+  const bool two = a && a.size() == 2 && default_ps > 0;
+  if (!a || !(a.size() == 3 || two))
+    throw py::value_error(default_ps > 0
+                              ? "image must be (width, height) [px] or (width, height, "
+                                "pixel_size) [px, px, mm]"
+                              : "image must be (width, height, pixel_size) in px, px and mm");
   resection::PixelGrid g;
-  g.width = a.data()[0], g.height = a.data()[1], g.pixel_size = a.data()[2];
-  if (!(g.width > 0 && g.height > 0 && g.pixel_size > 0 && std::isfinite(g.pixel_size)))
-    throw py::value_error("image must be (width, height, pixel_size) > 0");
+  g.width = a.data()[0], g.height = a.data()[1], g.pixel_size = two ? default_ps : a.data()[2];
+  if (!(g.width > 0 && g.height > 0 && g.pixel_size > 0 && std::isfinite(g.width) &&
+        std::isfinite(g.height) && std::isfinite(g.pixel_size)))
+    throw py::value_error("image must be (width, height, pixel_size), finite and > 0");
   return g;
 }
 
+/// The arguments that describe a problem: of Problem(), and of solve(), snooping() and
+/// robust() without a Problem (resection/__init__.pyi).
+struct ProblemArgs {
+  py::object image_xy, ground_xyz, f, pp, sigma, approx, image, ids, camera;
+};
+
+/// The camera model of `camera=(MODEL, params)` (camera_models.hpp), or ValueError.
+resection::CameraModel camera_of(const py::handle& camera) {
+  if (!py::isinstance<py::tuple>(camera) && !py::isinstance<py::list>(camera))
+    throw py::value_error(
+        "camera must be (MODEL, params), e.g. ('OPENCV', [fx, fy, cx, cy, k1, "
+        "k2, p1, p2]) [px]");
+  const auto seq = camera.cast<py::sequence>();
+  if (seq.size() != 2) throw py::value_error("camera must be (MODEL, params)");
+  const Array params = Array::ensure(seq[1]);
+  if (!params || params.ndim() != 1) throw py::value_error("camera params must be numbers");
+  resection::CameraModel m;
+  const std::string e = resection::make_camera_model(
+      seq[0].cast<std::string>(), std::vector<double>(params.data(), params.data() + params.size()),
+      m);
+  if (!e.empty()) throw py::value_error(e);
+  return m;
+}
+
+/// The interior orientation and the photo coordinates [mm]: f and pp, or a camera model, and
+/// pixels converted (`image`). Returns the factor of σ from the input's unit to mm.
+double set_camera(PyProblem& p, const ProblemArgs& a) {
+  auto& io = p.problem.interior;
+  std::optional<resection::CameraModel> camera;
+  if (!a.camera.is_none()) {
+    if (!a.f.is_none()) throw py::value_error("give f or a camera model, not both");
+    if (a.image.is_none())
+      throw py::value_error("a camera model needs image=(width, height) of its pixels");
+    camera = camera_of(a.camera);
+  } else if (a.f.is_none()) {
+    throw py::type_error("f, the principal distance [mm], is required (or a camera model)");
+  }
+  if (!a.image.is_none()) {
+    p.pixels = grid_of(a.image, camera ? 0.001 : 0.0);
+    p.image = pixels_to_mm(p.image, *p.pixels, camera ? &*camera : nullptr);
+  }
+  if (camera) {
+    io = camera->interior(*p.pixels);
+    p.camera = camera;
+    return p.pixels->pixel_size;
+  }
+  io.f = number(a.f, "f");
+  if (!(io.f > 0) || !std::isfinite(io.f))
+    throw py::value_error("f must be a finite number > 0 [mm]");
+  if (!a.pp.is_none()) {
+    check_real(a.pp, "pp");
+    const Array pp = Array::ensure(a.pp);
+    if (!pp || pp.size() != 2) throw py::value_error("pp must be (x0, y0) [mm]");
+    io.x0 = pp.data()[0], io.y0 = pp.data()[1];
+  }
+  return p.pixels ? p.pixels->pixel_size : 1.0;
+}
+
+/// The points' names: a sequence of distinct str (not one str), or ValueError/TypeError.
+std::vector<std::string> ids_of(const py::handle& ids) {
+  if (py::isinstance<py::str>(ids) || !py::isinstance<py::sequence>(ids))
+    throw py::type_error("ids must be a sequence of str, one per point");
+  std::vector<std::string> out;
+  for (const py::handle item : ids.cast<py::sequence>()) {
+    if (!py::isinstance<py::str>(item))
+      throw py::type_error("ids must be str, not " + std::string(py::str(py::type::of(item))));
+    out.push_back(item.cast<std::string>());
+  }
+  std::vector<std::string> sorted = out;
+  std::sort(sorted.begin(), sorted.end());
+  const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+  if (dup != sorted.end()) throw py::value_error("the point id " + *dup + " is given twice");
+  return out;
+}
+
 /// resection.Problem(image_xy, ground_xyz, f=..., ...): see the stub (resection/__init__.pyi).
-std::shared_ptr<PyProblem> make_problem(const py::handle& image_xy, const py::handle& ground_xyz,
-                                        double f, const py::handle& pp, const py::handle& sigma,
-                                        const py::handle& approx, const py::handle& image,
-                                        const py::handle& ids) {
+std::shared_ptr<PyProblem> make_problem(const ProblemArgs& a) {
   auto p = std::make_shared<PyProblem>();
   auto& pb = p->problem;
-  p->image = rows_array(image_xy, 2, "image_xy");
-  p->ground = rows_array(ground_xyz, 3, "ground_xyz");
+  p->image = rows_array(a.image_xy, 2, "image_xy");
+  p->ground = rows_array(a.ground_xyz, 3, "ground_xyz");
   if (p->image.shape(0) != p->ground.shape(0))
     throw py::value_error("image_xy has " + std::to_string(p->image.shape(0)) +
                           " rows and ground_xyz " + std::to_string(p->ground.shape(0)) +
                           ": one row per point");
-  if (!(f > 0) || !std::isfinite(f)) throw py::value_error("f must be a finite number > 0 [mm]");
-  double scale = 1;  // σ in px → mm
-  if (!image.is_none()) {
-    p->pixels = grid_of(image);
-    p->image = pixels_to_mm(p->image, *p->pixels);
-    scale = p->pixels->pixel_size;
-  }
-  pb.interior.f = f;
-  if (!pp.is_none()) {
-    const Array a = Array::ensure(pp);
-    if (!a || a.size() != 2) throw py::value_error("pp must be (x0, y0) [mm]");
-    pb.interior.x0 = a.data()[0], pb.interior.y0 = a.data()[1];
-  }
-  if (!sigma.is_none()) {
-    const Array s = Array::ensure(sigma);
+  const double scale = set_camera(*p, a);  // σ [input unit] → mm
+  if (!a.sigma.is_none()) {
+    const Array s = Array::ensure(a.sigma);
     if (s && s.ndim() == 2) {
-      p->sigma = rows_array(sigma, 2, "sigma");
-      if (p->pixels) p->sigma = scaled(p->sigma, scale);
+      p->sigma = rows_array(a.sigma, 2, "sigma");
+      const auto sv = p->sigma.unchecked<2>();
+      for (py::ssize_t i = 0; i < sv.shape(0); ++i)
+        if (!std::isfinite(sv(i, 0)) || !std::isfinite(sv(i, 1)))
+          throw py::value_error("sigma of point #" + std::to_string(i) +
+                                " is not a finite number (give every point its sigma)");
+      if (scale != 1.0) p->sigma = scaled(p->sigma, scale);
       pb.arrays.sigma = view<2>(p->sigma);
-      pb.sigma_given = true;
     } else {
-      pb.image_sigma = sigma_pair(sigma) * scale;
-      pb.sigma_given = true;
+      pb.image_sigma = sigma_pair(a.sigma) * scale;
     }
+    pb.sigma_given = true;
   }
-  if (!approx.is_none()) p->approximation = approximation_of(approx);
-  if (!ids.is_none()) {
-    p->ids = ids.cast<std::vector<std::string>>();
+  if (!a.approx.is_none()) p->approximation = approximation_of(a.approx);
+  if (!a.ids.is_none()) {
+    p->ids = ids_of(a.ids);
     pb.arrays.id = resection::StridedRows<std::string, 1>(p->ids);
   }
   pb.arrays.image = view<2>(p->image);
@@ -201,30 +331,41 @@ struct SolveSettings {
   resection::QualityOptions<double> quality;
 };
 
-SolveSettings settings_of(const py::kwargs& kw, bool allow_upward_view) {
+SolveSettings settings_of(const py::kwargs& kw, bool allow_upward_view, const char* function) {
   SolveSettings s;
   s.options.allow_upward_view = allow_upward_view;
+  auto positive = [](double v, const std::string& key, double upper) {
+    if (!(v > 0 && v < upper) || !std::isfinite(v))
+      throw py::value_error(key + " must be a finite number in (0, " + (upper < 2 ? "1)" : "inf)"));
+    return v;
+  };
   for (const auto& item : kw) {
     const std::string key = py::str(item.first);
     const py::handle v = item.second;
-    if (key == "max_iterations")
-      s.options.gauss_newton.max_iterations = v.cast<int>();
-    else if (key == "position_tolerance")
-      s.options.position_tolerance = v.cast<double>();
-    else if (key == "angle_tolerance")
-      s.options.angle_tolerance = resection::deg_to_rad(v.cast<double>());
-    else if (key == "allow_upward_view")
-      s.options.allow_upward_view = v.cast<bool>();
-    else if (key == "store_residuals")
-      s.options.store_residuals = v.cast<bool>();
-    else if (key == "alpha0")
-      s.quality.alpha0 = v.cast<double>();
-    else if (key == "beta")
-      s.quality.beta = v.cast<double>();
-    else if (key == "tau_test")
-      s.quality.tau_test = v.cast<bool>();
-    else
-      throw py::type_error("solve() got an unexpected keyword argument '" + key + "'");
+    const char* k = key.c_str();
+    if (key == "max_iterations") {
+      s.options.gauss_newton.max_iterations = integer(v, k);
+      if (s.options.gauss_newton.max_iterations < 0)
+        throw py::value_error("max_iterations must be >= 0");
+    } else if (key == "position_tolerance") {
+      s.options.position_tolerance = positive(number(v, k), key, HUGE_VAL);
+    } else if (key == "angle_tolerance") {
+      s.options.angle_tolerance = resection::deg_to_rad(positive(number(v, k), key, HUGE_VAL));
+    } else if (key == "allow_upward_view") {
+      s.options.allow_upward_view = boolean(v, k);
+    } else if (key == "store_residuals") {
+      s.options.store_residuals = boolean(v, k);
+    } else if (key == "alpha0") {  // below 1e-12 the normal quantile is not computed
+      s.quality.alpha0 = positive(number(v, k), key, 1.0);
+      if (s.quality.alpha0 < 1e-12) throw py::value_error("alpha0 must be at least 1e-12");
+    } else if (key == "beta") {
+      s.quality.beta = positive(number(v, k), key, 1.0);
+    } else if (key == "tau_test") {
+      s.quality.tau_test = boolean(v, k);
+    } else {
+      throw py::type_error(std::string(function) + "() got an unexpected keyword argument '" + key +
+                           "'");
+    }
   }
   return s;
 }
@@ -271,7 +412,7 @@ struct PyResult {
 
 /// resection.solve(): the problem's adjustment, the GIL released while it runs.
 PyResult solve_problem(const std::shared_ptr<PyProblem>& p, const py::kwargs& kw) {
-  const SolveSettings s = settings_of(kw, p->allow_upward_view);
+  const SolveSettings s = settings_of(kw, p->allow_upward_view, "solve");
   PyResult r;
   r.problem = p;
   r.qoptions = s.quality;
@@ -319,18 +460,17 @@ py::array_t<double> per_point(const resection::Quality<double>& q, Get get) {
 
 /// The problem of solve(), snooping() and robust(): a Problem given as the first argument, or
 /// one made of the arrays and keywords.
-std::shared_ptr<PyProblem> problem_from_args(const py::object& image_xy,
-                                             const py::object& ground_xyz, const py::object& f,
-                                             const py::object& pp, const py::object& sigma,
-                                             const py::object& approx, const py::object& image,
-                                             const py::object& ids) {
-  if (py::isinstance<PyProblem>(image_xy)) {
-    if (!ground_xyz.is_none() || !f.is_none())
-      throw py::type_error("a Problem holds its own data: give no ground_xyz or f with it");
-    return image_xy.cast<std::shared_ptr<PyProblem>>();
+std::shared_ptr<PyProblem> problem_from_args(const ProblemArgs& a) {
+  if (py::isinstance<PyProblem>(a.image_xy)) {
+    for (const py::object* o :
+         {&a.ground_xyz, &a.f, &a.pp, &a.sigma, &a.approx, &a.image, &a.ids, &a.camera})
+      if (!o->is_none())
+        throw py::type_error(
+            "a Problem holds its own data: give no ground_xyz, f, pp, sigma, approx, image, ids "
+            "or camera with it");
+    return a.image_xy.cast<std::shared_ptr<PyProblem>>();
   }
-  if (f.is_none()) throw py::type_error("f, the principal distance [mm], is required");
-  return make_problem(image_xy, ground_xyz, f.cast<double>(), pp, sigma, approx, image, ids);
+  return make_problem(a);
 }
 
 /// The result of snooping() or robust(): the library's Screening, its final adjustment as a
@@ -343,7 +483,8 @@ struct PyScreening {
 /// Data snooping, or robust estimation with `function` ("huber", "danish"), the GIL released.
 PyScreening screen(const std::shared_ptr<PyProblem>& p, const char* function,
                    const py::kwargs& kw) {
-  const SolveSettings s = settings_of(kw, p->allow_upward_view);
+  const SolveSettings s =
+      settings_of(kw, p->allow_upward_view, function == nullptr ? "snooping" : "robust");
   resection::RobustOptions<double> ro;
   if (function != nullptr) {
     if (std::string(function) == "huber")
@@ -417,7 +558,11 @@ struct BatchRows {
 /// one) on the library's thread pool, the GIL released.
 PyBatch solve_batch(const std::vector<std::shared_ptr<PyProblem>>& problems, int threads,
                     const py::kwargs& kw) {
-  const SolveSettings s = settings_of(kw, false);
+  const SolveSettings s = settings_of(kw, false, "solve_batch");
+  if (threads < 0 || threads > 4096) throw py::value_error("threads must be 0 (all cores) to 4096");
+  for (std::size_t k = 0; k < problems.size(); ++k)
+    if (!problems[k])
+      throw py::type_error("problems[" + std::to_string(k) + "] is None, not a Problem");
   const auto n = py::ssize_t(problems.size());
   PyBatch b{py::array_t<double>({n, py::ssize_t(6)}),
             py::array_t<double>({n, py::ssize_t(6)}),
@@ -440,26 +585,115 @@ PyBatch solve_batch(const std::vector<std::shared_ptr<PyProblem>>& problems, int
   return b;
 }
 
-/// resection.read(path): the problems of an observation file (records, in mm).
-std::vector<std::shared_ptr<PyProblem>> read_file(const std::string& path) {
-  resection::ImagesResult r;
-  {
-    py::gil_scoped_release release;
-    r = resection::read_image_file(path);
-  }
+/// The problems of the images of a file or a COLMAP model (records, in mm); InputError at the
+/// first error.
+std::vector<std::shared_ptr<PyProblem>> problems_of(resection::ImagesResult& r) {
   if (!r.ok()) raise_input_error(r.error);
   std::vector<std::shared_ptr<PyProblem>> out;
   for (auto& block : r.images) {
     if (!block.read.ok()) raise_input_error(block.read.error);
     auto p = std::make_shared<PyProblem>();
-    p->problem = std::move(block.read.data.problem);
-    p->approximation = block.read.data.approximation;
-    p->pixels = block.read.data.pixels;
-    p->allow_upward_view = block.read.data.allow_upward_view;
+    auto& d = block.read.data;
+    p->problem = std::move(d.problem);
+    p->approximation = d.approximation;
+    p->pixels = d.pixels;
+    p->camera = d.camera;
+    p->allow_upward_view = d.allow_upward_view;
     p->name = block.name;
     out.push_back(std::move(p));
   }
   return out;
+}
+
+/// resection.read(path): the problems of an observation file.
+/// A path argument: str or os.PathLike (os.fspath()).
+std::string path_of(const py::object& path) {
+  const py::object p = py::module_::import("os").attr("fspath")(path);
+  if (!py::isinstance<py::str>(p))
+    throw py::type_error("the path must be a str or os.PathLike of str");
+  return p.cast<std::string>();
+}
+
+std::vector<std::shared_ptr<PyProblem>> read_file(const py::object& file) {
+  const std::string path = path_of(file);
+  resection::ImagesResult r;
+  {
+    py::gil_scoped_release release;
+    r = resection::read_image_file(path);
+  }
+  return problems_of(r);
+}
+
+/// resection.read_colmap(dir, sigma_px): every image of a COLMAP model (text or binary), its
+/// stored pose the approximation (colmap.hpp: colmap_images()).
+std::vector<std::shared_ptr<PyProblem>> read_colmap(const py::object& path, double sigma_px) {
+  const std::string dir = path_of(path);
+  if (!(sigma_px > 0) || !std::isfinite(sigma_px))
+    throw py::value_error("sigma_px must be a finite number > 0 [px]");
+  resection::ImagesResult r;
+  {
+    py::gil_scoped_release release;
+    const resection::ColmapRead model = resection::read_colmap(dir);
+    if (!model.ok()) {
+      r.error = model.error;
+    } else {
+      resection::ColmapProblemOptions o;
+      o.sigma_px = sigma_px;
+      r = resection::colmap_images(model.model, o);
+    }
+  }
+  return problems_of(r);
+}
+
+/// resection.simulate(problem, truth, runs, seed, threads): the predicted precision at the true
+/// pose beside that of `runs` noisy realisations, as a dict (m and degrees).
+py::dict simulate(const std::shared_ptr<PyProblem>& p, const py::object& truth, int runs,
+                  std::uint64_t seed, int threads, const py::kwargs& kw) {
+  const SolveSettings s = settings_of(kw, p->allow_upward_view, "simulate");
+  if (runs < 2 || threads < 0) throw py::value_error("simulate() needs runs >= 2 and threads >= 0");
+  if (truth.is_none() && !p->approximation)
+    throw py::value_error("simulate() needs the true pose: truth=(X0, Y0, Z0, omega, phi, kappa)");
+  const EO t = truth.is_none() ? *p->approximation : approximation_of(truth);
+  resection::SimulationOptions<double> so;
+  so.runs = runs, so.seed = seed, so.threads = threads;
+  resection::SimulationReport<double> r;
+  {
+    py::gil_scoped_release release;
+    r = resection::simulate(p->problem, t, so, s.options);
+  }
+  if (r.status == resection::Status::invalid_input) throw py::value_error(r.message);
+  auto in_units = [&](const Eigen::VectorXd& v) {
+    py::array_t<double> out(py::ssize_t(v.size()));
+    for (Eigen::Index a = 0; a < v.size(); ++a)
+      out.mutable_data()[a] =
+          v(a) * (r.parameter_index[std::size_t(a)] >= 3 && r.parameter_index[std::size_t(a)] < 6
+                      ? resection::rad_to_deg(1.0)
+                      : 1.0);
+    return out;
+  };
+  auto matrix = [](const Eigen::MatrixXd& m) {
+    py::array_t<double> out({py::ssize_t(m.rows()), py::ssize_t(m.cols())});
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      for (Eigen::Index j = 0; j < m.cols(); ++j) out.mutable_at(i, j) = m(i, j);
+    return out;
+  };
+  py::dict d;
+  d["status"] = resection::to_string(r.status);
+  d["message"] = r.message;
+  py::list names;
+  for (const int k : r.parameter_index) names.append(resection::theta_name(k, r.interior));
+  d["parameters"] = names;
+  d["runs"] = r.runs, d["usable_runs"] = r.usable_runs, d["redundancy"] = r.redundancy;
+  if (!r.ok()) return d;
+  d["predicted_std"] = in_units(r.predicted_std_dev);
+  d["empirical_std"] = in_units(r.empirical_std_dev);
+  d["mean_error"] = in_units(r.mean_error);
+  d["predicted_correlation"] = matrix(r.predicted_correlation);
+  d["empirical_correlation"] = matrix(r.empirical_correlation);
+  d["mean_sigma0_squared"] = r.mean_sigma0_squared;
+  d["rejection_rate"] = r.rejection_rate;
+  d["alpha"] = r.alpha;
+  return d;
 }
 
 void bind_problem(py::module_& m);
@@ -469,6 +703,13 @@ void bind_screening(py::module_& m);
 void bind_batch(py::module_& m);
 
 }  // namespace
+
+// The keywords of ProblemArgs, in its order (a macro: pybind11 takes them as arguments of def()).
+#define PROBLEM_ARGS                                                                             \
+  py::arg("image_xy"),                                                                           \
+      py::arg("ground_xyz") = py::none(), py::kw_only(), py::arg("f") = py::none(),              \
+      py::arg("pp") = py::none(), py::arg("sigma") = py::none(), py::arg("approx") = py::none(), \
+      py::arg("image") = py::none(), py::arg("ids") = py::none(), py::arg("camera") = py::none()
 
 PYBIND11_MODULE(_resection, m) {
   m.doc() =
@@ -486,43 +727,54 @@ PYBIND11_MODULE(_resection, m) {
   bind_screening(m);
   bind_batch(m);
 
+  // solve(), snooping() and robust() take a Problem, or the arguments of one (ProblemArgs).
+  using O = const py::object&;
   m.def(
       "solve",
-      [](const py::object& image_xy, const py::object& ground_xyz, const py::object& f,
-         const py::object& pp, const py::object& sigma, const py::object& approx,
-         const py::object& image, const py::object& ids, const py::kwargs& kw) {
-        return solve_problem(
-            problem_from_args(image_xy, ground_xyz, f, pp, sigma, approx, image, ids), kw);
+      [](O xy, O xyz, O f, O pp, O sigma, O approx, O image, O ids, O camera,
+         const py::kwargs& kw) {
+        return solve_problem(problem_from_args({xy, xyz, f, pp, sigma, approx, image, ids, camera}),
+                             kw);
       },
-      py::arg("image_xy"), py::arg("ground_xyz") = py::none(), py::kw_only(),
-      py::arg("f") = py::none(), py::arg("pp") = py::none(), py::arg("sigma") = py::none(),
-      py::arg("approx") = py::none(), py::arg("image") = py::none(), py::arg("ids") = py::none());
+      "solve(problem, **options) or solve(image_xy, ground_xyz, *, f=None, pp=None, sigma=None, "
+      "approx=None, image=None, ids=None, camera=None, **options) -> Result: the space "
+      "resection of one image (mm, m, degrees; see the stub __init__.pyi and docs/python.md).",
+      PROBLEM_ARGS);
   m.def(
       "snooping",
-      [](const py::object& image_xy, const py::object& ground_xyz, const py::object& f,
-         const py::object& pp, const py::object& sigma, const py::object& approx,
-         const py::object& image, const py::object& ids, const py::kwargs& kw) {
-        return screen(problem_from_args(image_xy, ground_xyz, f, pp, sigma, approx, image, ids),
+      [](O xy, O xyz, O f, O pp, O sigma, O approx, O image, O ids, O camera,
+         const py::kwargs& kw) {
+        return screen(problem_from_args({xy, xyz, f, pp, sigma, approx, image, ids, camera}),
                       nullptr, kw);
       },
-      py::arg("image_xy"), py::arg("ground_xyz") = py::none(), py::kw_only(),
-      py::arg("f") = py::none(), py::arg("pp") = py::none(), py::arg("sigma") = py::none(),
-      py::arg("approx") = py::none(), py::arg("image") = py::none(), py::arg("ids") = py::none());
+      "snooping(problem or the arguments of solve(), **options) -> Screening: Baarda's data "
+      "snooping, one point removed at a time.",
+      PROBLEM_ARGS);
   m.def(
       "robust",
-      [](const py::object& image_xy, const py::object& ground_xyz, const py::object& f,
-         const py::object& pp, const py::object& sigma, const py::object& approx,
-         const py::object& image, const py::object& ids, const std::string& function,
-         const py::kwargs& kw) {
-        return screen(problem_from_args(image_xy, ground_xyz, f, pp, sigma, approx, image, ids),
+      [](O xy, O xyz, O f, O pp, O sigma, O approx, O image, O ids, O camera,
+         const std::string& function, const py::kwargs& kw) {
+        return screen(problem_from_args({xy, xyz, f, pp, sigma, approx, image, ids, camera}),
                       function.c_str(), kw);
       },
-      py::arg("image_xy"), py::arg("ground_xyz") = py::none(), py::kw_only(),
-      py::arg("f") = py::none(), py::arg("pp") = py::none(), py::arg("sigma") = py::none(),
-      py::arg("approx") = py::none(), py::arg("image") = py::none(), py::arg("ids") = py::none(),
-      py::arg("function") = "danish");
-  m.def("read", &read_file, py::arg("path"));
-  m.def("solve_batch", &solve_batch, py::arg("problems"), py::kw_only(), py::arg("threads") = 0);
+      "robust(problem or the arguments of solve(), function='danish', **options) -> Screening: "
+      "robust estimation (IRLS), the rejected points tested again.",
+      PROBLEM_ARGS, py::arg("function") = "danish");
+  m.def("read", &read_file,
+        "read(path) -> list[Problem]: the images of an observation file; InputError on an error.",
+        py::arg("path"));
+  m.def("read_colmap", &read_colmap,
+        "read_colmap(path, *, sigma_px=1.0) -> list[Problem]: every image of a COLMAP model.",
+        py::arg("path"), py::kw_only(), py::arg("sigma_px") = 1.0);
+  m.def("simulate", &simulate,
+        "simulate(problem, *, truth=None, runs=1000, seed=1, threads=0, **options) -> dict: "
+        "the predicted precision beside that of noisy realisations.",
+        py::arg("problem"), py::kw_only(), py::arg("truth") = py::none(), py::arg("runs") = 1000,
+        py::arg("seed") = 1, py::arg("threads") = 0);
+  m.def("solve_batch", &solve_batch,
+        "solve_batch(problems, *, threads=0, **options) -> Batch: every problem on the "
+        "library's thread pool, the GIL released.",
+        py::arg("problems"), py::kw_only(), py::arg("threads") = 0);
 }
 
 namespace {
@@ -554,10 +806,13 @@ void bind_problem(py::module_& m) {
       });
 
   py::class_<PyProblem, std::shared_ptr<PyProblem>>(m, "Problem")
-      .def(py::init(&make_problem), py::arg("image_xy"), py::arg("ground_xyz"), py::kw_only(),
-           py::arg("f"), py::arg("pp") = py::none(), py::arg("sigma") = py::none(),
-           py::arg("approx") = py::none(), py::arg("image") = py::none(),
-           py::arg("ids") = py::none())
+      .def(py::init([](const py::object& xy, const py::object& xyz, const py::object& f,
+                       const py::object& pp, const py::object& sigma, const py::object& approx,
+                       const py::object& image, const py::object& ids, const py::object& camera) {
+             if (xyz.is_none()) throw py::type_error("Problem() needs ground_xyz");
+             return make_problem({xy, xyz, f, pp, sigma, approx, image, ids, camera});
+           }),
+           PROBLEM_ARGS)
       .def_readonly("name", &PyProblem::name)
       .def_property_readonly(
           "num_points", [](const PyProblem& p) { return resection::detail::num_points(p.problem); })

@@ -227,7 +227,7 @@ def test_bad_arguments_raise_value_error():
         resection.solve(xy, xy, f=153.0)
     with pytest.raises(ValueError, match="one row per point"):
         resection.solve(xy, XYZ[:6], f=153.0)
-    with pytest.raises(ValueError, match="array of numbers"):
+    with pytest.raises(ValueError, match="must hold real numbers"):
         resection.solve([["a", "b"]] * 7, XYZ, f=153.0)
     with pytest.raises(ValueError, match="f must be"):
         resection.solve(xy, XYZ, f=-153.0)
@@ -247,6 +247,54 @@ def test_bad_arguments_raise_value_error():
         resection.solve(xy, XYZ, f=153.0, max_iteration=3)
     with pytest.raises(TypeError, match="f, the principal distance"):
         resection.solve(xy, XYZ)
+
+
+def test_arguments_of_the_wrong_kind_are_refused():
+    xy, XYZ = EXERCISE[:, :2], EXERCISE[:, 2:]
+    p = resection.Problem(xy, XYZ, f=153.010, sigma=0.40)
+    for bad in (xy.astype(complex), xy > 0, xy.astype("datetime64[s]"), xy.astype(str)):
+        with pytest.raises(ValueError, match="image_xy must hold real numbers"):
+            resection.solve(bad, XYZ, f=153.0)
+    with pytest.raises(ValueError, match="sigma of point #3 is not a finite number"):
+        s = np.full((7, 2), 0.4)
+        s[3] = np.nan
+        resection.solve(xy, XYZ, f=153.0, sigma=s)
+    for kw in ({"sigma": -5}, {"approx": APPROX}, {"pp": (5, 5)}, {"image": (1, 1, 1)}, {"ids": ["x"] * 7}):
+        with pytest.raises(TypeError, match="a Problem holds its own data"):
+            resection.solve(p, **kw)
+    for key, value in (("alpha0", np.nan), ("alpha0", 0.0), ("alpha0", 2.0), ("alpha0", 1e-300),
+                       ("beta", 1.0), ("position_tolerance", -1.0), ("angle_tolerance", np.nan),
+                       ("max_iterations", -1)):
+        with pytest.raises(ValueError):
+            resection.snooping(p, **{key: value})
+    for key, value in (("max_iterations", 1.5), ("max_iterations", "3"), ("tau_test", "yes"),
+                       ("allow_upward_view", 1)):
+        with pytest.raises(TypeError):
+            resection.solve(p, **{key: value})
+    with pytest.raises(TypeError, match="f must be a real number"):
+        resection.solve(xy, XYZ, f="153")
+    with pytest.raises(TypeError, match="f must be a real number"):
+        resection.solve(xy, XYZ, f=True)
+    with pytest.raises(TypeError, match="ids must be str"):
+        resection.solve(xy, XYZ, f=153.0, ids=list(range(7)))
+    with pytest.raises(TypeError, match="ids must be a sequence of str"):
+        resection.solve(xy, XYZ, f=153.0, ids="abcdefg")
+    with pytest.raises(ValueError, match="the point id a is given twice"):
+        resection.solve(xy, XYZ, f=153.0, ids=["a"] * 7)
+    with pytest.raises(TypeError, match="snooping\\(\\) got an unexpected keyword argument 'alpha'"):
+        resection.snooping(p, alpha=0.05)
+    with pytest.raises(TypeError, match="image_xy is required"):
+        resection.solve(None)
+    with pytest.raises(TypeError, match=r"problems\[1\] is None"):
+        resection.solve_batch([p, None])
+    with pytest.raises(ValueError, match="threads"):
+        resection.solve_batch([p], threads=-1)
+
+
+def test_read_takes_path_objects(tmp_path):
+    import pathlib
+    problems = resection.read(pathlib.Path(DATA) / "exercise.txt")
+    check_exercise(resection.solve(problems[0]))
 
 
 def test_solver_failures_are_statuses():
@@ -336,3 +384,51 @@ def test_the_docs_example_plot(tmp_path):
     subprocess.run([sys.executable, script, str(out)], check=True, env=dict(os.environ, RESECTION_DATA_DIR=DATA))
     text = out.read_text()
     assert text.startswith("<?xml") and "residuals × 100" in text
+
+
+def test_a_camera_model_of_opencv_exactly():
+    cv2 = pytest.importorskip("cv2")
+    rng = np.random.default_rng(21)
+    K = np.array([[1500.0, 0, 960.3], [0, 1502.0, 541.7], [0, 0, 1]])
+    dist = np.array([-0.12, 0.05, 0.0007, -0.0004, 0.0])
+    W, H = 1920, 1080
+    ground = np.column_stack([rng.uniform(-8, 8, 60), rng.uniform(-5, 5, 60), rng.uniform(18, 26, 60)])
+    rvec0, tvec0 = np.array([0.05, -0.1, 0.02]), np.array([0.3, -0.2, 1.0])
+    px = cv2.projectPoints(ground, rvec0, tvec0, K, dist)[0].reshape(-1, 2)
+    camera = ("OPENCV_DISTCOEFFS", [K[0, 0], K[1, 1], K[0, 2], K[1, 2], *dist])
+    r = resection.solve(px, ground, camera=camera, image=(W, H), sigma=0.5, allow_upward_view=True)
+    assert r.usable, r.message
+    rvec, tvec = r.to_opencv()
+    assert np.allclose(rvec, rvec0, atol=1e-9) and np.allclose(tvec, tvec0, atol=1e-8)
+    assert np.abs(r.residuals_px).max() < 1e-6  # noise-free: exact
+    with pytest.raises(ValueError, match="unknown camera model `OPENCV5`"):
+        resection.solve(px, ground, camera=("OPENCV5", [1, 2]), image=(W, H))
+    with pytest.raises(ValueError, match="takes"):
+        resection.solve(px, ground, camera=("OPENCV", [1500, 1500, 960]), image=(W, H))
+    with pytest.raises(ValueError, match="needs image"):
+        resection.solve(px, ground, camera=camera)
+    with pytest.raises(ValueError, match="not both"):
+        resection.solve(px, ground, camera=camera, image=(W, H), f=4.0)
+
+
+def test_read_a_colmap_model():
+    problems = resection.read_colmap(os.path.join(DATA, "colmap_model"), sigma_px=0.5)
+    assert len(problems) == 5
+    assert problems[0].name == "IMG_0101.JPG"
+    results = [resection.solve(p) for p in problems]
+    assert [r.status for r in results].count("converged") == 4  # resect --colmap: 4 usable
+    assert results[4].status == "too_few_points"
+    with pytest.raises(resection.InputError):
+        resection.read_colmap(os.path.join(DATA, "no_such_model"))
+
+
+def test_simulate_predicts_the_precision():
+    image, ground, truth = scene(np.random.default_rng(8), 15, noise=0.0)  # exact photo points
+    p = resection.Problem(image, ground, f=152.0, sigma=0.004, approx=truth)
+    sim = resection.simulate(p, runs=2000, seed=3, threads=2)
+    assert sim["status"] == "converged" and sim["usable_runs"] == 2000
+    assert sim["parameters"] == ["X0", "Y0", "Z0", "omega", "phi", "kappa"]
+    # the prediction is the a-priori precision of the noise-free adjustment at the truth
+    assert np.allclose(sim["predicted_std"], resection.solve(p).std_apriori, rtol=1e-6)
+    assert np.allclose(sim["empirical_std"], sim["predicted_std"], rtol=0.08)  # 2000 runs: ±3 %
+    assert sim["mean_sigma0_squared"] == pytest.approx(1.0, abs=0.05)
