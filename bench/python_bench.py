@@ -8,7 +8,8 @@
    what Python adds to one call.
 2. resection.solve_batch() of 10^5 near-vertical problems of 7-20 points given as numpy arrays
    (seeded here, the C++ case's sizes and geometry), one thread, against resection-bench's
-   "batch" case: the share of the C++ rate the module keeps.
+   "batch" case: the share of the C++ rate the module keeps; as a list of Problems, and as
+   stacked arrays (counts=...).
 Medians of 5 repetitions (min for the single call, as timeit advises).
 """
 import json
@@ -74,16 +75,31 @@ def main():
         b = resection.solve_batch(problems, threads=1)
         times.append((time.perf_counter() - t0) / len(problems) * 1e6)
     batch = float(np.median(times))
+    # the same problems stacked: one (N, 2) and one (N, 3) array, counts and approx (m, 6)
+    image = np.concatenate([q.image_xy for q in problems])
+    ground = np.concatenate([q.ground_xyz for q in problems])
+    counts = np.array([q.num_points for q in problems])
+    approx = np.array([q.approx.as_array() for q in problems])
+    stacked_times = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        s = resection.solve_batch(image, ground, counts=counts, f=152.0, pp=(0.012, -0.021),
+                                  sigma=0.005, approx=approx, threads=1)
+        stacked_times.append((time.perf_counter() - t0) / len(problems) * 1e6)
+    stacked = float(np.median(stacked_times))
     print(f"resection {resection.__version__}, Python module")
     print(f"exercise, solve(problem)              {one:8.2f} us")
     print(f"exercise, solve(arrays, f=..., ...)   {arrays:8.2f} us")
     print(f"batch of 10^5 (7-20 points), 1 thread {batch:8.2f} us per problem "
-          f"({b.usable.sum()} usable)")
+          f"({b.usable.sum()} usable), a list of Problems")
+    print(f"the same, stacked arrays, 1 thread    {stacked:8.2f} us per problem "
+          f"({s.usable.sum()} usable)")
     if bench:
         ex, bt = cpp_case(bench, "exercise"), cpp_case(bench, "batch")
         print(f"C++ (resection-bench): exercise {ex:.2f} us, batch {bt:.2f} us per problem")
         print(f"Python adds {one - ex:.2f} us to solve(problem), {arrays - ex:.2f} us from arrays; "
-              f"solve_batch runs at {100 * bt / batch:.0f} % of the C++ batch rate")
+              f"solve_batch runs at {100 * bt / batch:.0f} % of the C++ batch rate from Problems, "
+              f"{100 * bt / stacked:.0f} % from stacked arrays")
 
 
 if __name__ == "__main__":

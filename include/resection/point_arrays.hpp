@@ -129,12 +129,12 @@ template <typename Scalar = double>
 struct PointArrays {
   StridedRows<Scalar, 2> image;   ///< observed x, y [mm], image frame
   StridedRows<Scalar, 3> ground;  ///< X, Y, Z [m], ground frame
-  /// σx, σy [mm] of each point's photo coordinates; empty (or NaN in a row):
+  /// σx, σy [mm] of each point's photo coordinates; empty (or a row of NaN):
   /// Problem::image_sigma.
   StridedRows<Scalar, 2> sigma;
   StridedRows<Scalar, 1> rho;     ///< correlation ρxy, |ρ| < 1; empty: 0
   StridedRows<Scalar, 1> weight;  ///< factor on the weight matrix, > 0; empty: 1
-  /// σX, σY, σZ [m] of each point's ground coordinates (0: fixed); empty (or NaN in a row):
+  /// σX, σY, σZ [m] of each point's ground coordinates (0: fixed); empty (or a row of NaN):
   /// Problem::ground_sigma.
   StridedRows<Scalar, 3> ground_sigma;
   /// The points' names (e.g. a std::vector<std::string>); empty: "#i", i the row counted from 0.

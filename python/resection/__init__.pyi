@@ -6,7 +6,7 @@ angles in degrees; covariances of the exterior orientation in m and degrees (m²
 """
 
 import os
-from typing import Any, List, Optional, Sequence, Tuple, Union
+from typing import Any, List, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -259,9 +259,28 @@ def robust(
     "huber"), the rejected points tested again as check points. The arguments and options of
     solve()."""
 
+@overload
 def solve_batch(problems: Sequence[Problem], *, threads: int = 0, **options: Any) -> Batch:
     """Every problem solved on the library's thread pool (threads=0: all cores), the GIL
     released; from each problem's approx when it has one (else the closed-form start)."""
+
+@overload
+def solve_batch(
+    image_xy: ArrayLike,
+    ground_xyz: ArrayLike,
+    *,
+    counts: ArrayLike,
+    f: float,
+    pp: Optional[Tuple[float, float]] = None,
+    sigma: Union[None, float, Tuple[float, float]] = None,
+    approx: Optional[ArrayLike] = None,
+    threads: int = 0,
+    **options: Any,
+) -> Batch:
+    """m problems of one camera stacked in numpy arrays: image_xy (N, 2) [mm], ground_xyz
+    (N, 3) [m], problem k the counts[k] rows after those of the problems before it (sum(counts)
+    = N); approx (m, 6) [m, degrees], a row of NaN (or no approx) for the closed-form start.
+    No Python object per problem: the fastest way to solve many."""
 
 def read(path: Union[str, "os.PathLike[str]"]) -> List[Problem]:
     """The images of an observation file (docs/file-format.md), one Problem each; raises

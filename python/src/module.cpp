@@ -522,6 +522,17 @@ struct PyBatch {
   py::array_t<double> eop, std, std_apriori, sigma0_squared;
   py::array_t<int> iterations, redundancy;
   py::array_t<std::int8_t> status;  // Status codes
+
+  /// The arrays of m problems, not yet written (the GIL held).
+  static PyBatch of_size(py::ssize_t m) {
+    return {py::array_t<double>({m, py::ssize_t(6)}),
+            py::array_t<double>({m, py::ssize_t(6)}),
+            py::array_t<double>({m, py::ssize_t(6)}),
+            py::array_t<double>(m),
+            py::array_t<int>(m),
+            py::array_t<int>(m),
+            py::array_t<std::int8_t>(m)};
+  }
 };
 
 /// Where the threads write the batch's rows: the arrays' data, taken with the GIL held.
@@ -564,13 +575,7 @@ PyBatch solve_batch(const std::vector<std::shared_ptr<PyProblem>>& problems, int
     if (!problems[k])
       throw py::type_error("problems[" + std::to_string(k) + "] is None, not a Problem");
   const auto n = py::ssize_t(problems.size());
-  PyBatch b{py::array_t<double>({n, py::ssize_t(6)}),
-            py::array_t<double>({n, py::ssize_t(6)}),
-            py::array_t<double>({n, py::ssize_t(6)}),
-            py::array_t<double>(n),
-            py::array_t<int>(n),
-            py::array_t<int>(n),
-            py::array_t<std::int8_t>(n)};
+  PyBatch b = PyBatch::of_size(n);
   const BatchRows rows(b);
   resection::Options<double> upward = s.options;
   upward.allow_upward_view = true;
@@ -580,6 +585,84 @@ PyBatch solve_batch(const std::vector<std::shared_ptr<PyProblem>>& problems, int
     const auto& o = p.allow_upward_view ? upward : s.options;
     rows.store(p.approximation ? resection::solve_compact(p.problem, *p.approximation, o)
                                : resection::Solution<double>(resection::solve(p.problem, o)),
+               k);
+  });
+  return b;
+}
+
+/// The offsets of the problems of a stacked batch: counts (m,) of non-negative ints summing to
+/// the rows n of its point arrays; offsets[k] is the first row of problem k.
+std::vector<std::size_t> batch_offsets(const py::handle& counts, py::ssize_t n) {
+  const py::array c = py::array::ensure(counts);
+  if (!c || c.ndim() != 1 || (c.dtype().kind() != 'i' && c.dtype().kind() != 'u'))
+    throw py::value_error("counts must be a 1-d array of ints: the points of each problem");
+  const auto ints = py::array_t<long long, py::array::forcecast>::ensure(c);
+  std::vector<std::size_t> offsets(std::size_t(ints.size()) + 1, 0);
+  for (py::ssize_t k = 0; k < ints.size(); ++k) {
+    const long long m = ints.data()[k];
+    if (m < 0) throw py::value_error("counts[" + std::to_string(k) + "] is negative");
+    offsets[std::size_t(k) + 1] = offsets[std::size_t(k)] + std::size_t(m);
+  }
+  if (offsets.back() != std::size_t(n))
+    throw py::value_error("counts sum to " + std::to_string(offsets.back()) +
+                          ", the point arrays have " + std::to_string(n) + " rows");
+  return offsets;
+}
+
+/// resection.solve_batch(image_xy, ground_xyz, counts=..., f=..., ...): m problems of one camera
+/// given as stacked numpy arrays, problem k the counts[k] rows after those of the problems
+/// before it, each solved from approx[k] (a row of NaN or no approx: the closed-form start).
+/// Each problem's views are made on its thread: no Python object per problem.
+PyBatch solve_batch_arrays(const py::object& image_xy, const py::object& ground_xyz,
+                           const py::object& counts, const py::object& f, const py::object& pp,
+                           const py::object& sigma, const py::object& approx, int threads,
+                           const py::kwargs& kw) {
+  const SolveSettings s = settings_of(kw, false, "solve_batch");
+  if (threads < 0 || threads > 4096) throw py::value_error("threads must be 0 (all cores) to 4096");
+  if (!sigma.is_none() && py::array::ensure(sigma) && py::array::ensure(sigma).ndim() == 2)
+    throw py::value_error("solve_batch() takes one sigma (sx, sy) for all problems");
+  // the problem of every batch member but its points: camera and weights (checked here)
+  const auto base = make_problem(
+      {image_xy, ground_xyz, f, pp, sigma, py::none(), py::none(), py::none(), py::none()});
+  const std::vector<std::size_t> offsets = batch_offsets(counts, base->image.shape(0));
+  const auto m = py::ssize_t(offsets.size() - 1);
+  Array starts;
+  if (!approx.is_none()) {
+    starts = rows_array(approx, 6, "approx");
+    if (starts.shape(0) != m)
+      throw py::value_error("approx has " + std::to_string(starts.shape(0)) + " rows for " +
+                            std::to_string(m) + " problems");
+  }
+  PyBatch b = PyBatch::of_size(m);
+  const BatchRows rows(b);
+  const Array& image = base->image;  // in mm
+  const Array& ground = base->ground;
+  const bool have_starts = !approx.is_none();
+  const auto start = [&](std::size_t k) {
+    const auto* row =
+        reinterpret_cast<const char*>(starts.data()) + starts.strides(0) * py::ssize_t(k);
+    double v[6];
+    for (int j = 0; j < 6; ++j)
+      v[j] = *reinterpret_cast<const double*>(row + starts.strides(1) * j);
+    return EO::from_degrees(v[0], v[1], v[2], v[3], v[4], v[5]);
+  };
+  py::gil_scoped_release release;
+  resection::parallel_for(std::size_t(m), threads, [&](std::size_t k) {
+    resection::Problem<double> p = base->problem;
+    const std::size_t first = offsets[k], count = offsets[k + 1] - first;
+    const auto at = [first](const Array& a) {
+      return reinterpret_cast<const double*>(reinterpret_cast<const char*>(a.data()) +
+                                             a.strides(0) * py::ssize_t(first));
+    };
+    p.arrays.image = resection::StridedRows<double, 2>(count > 0 ? at(image) : nullptr, count,
+                                                       image.strides(0), image.strides(1));
+    p.arrays.ground = resection::StridedRows<double, 3>(count > 0 ? at(ground) : nullptr, count,
+                                                        ground.strides(0), ground.strides(1));
+    const EO a =
+        have_starts ? start(k) : EO::from_vector(resection::Vector6<double>::Constant(NAN));
+    rows.store(a.to_vector().allFinite()
+                   ? resection::solve_compact(p, a, s.options)
+                   : resection::Solution<double>(resection::solve(p, s.options)),
                k);
   });
   return b;
@@ -771,6 +854,13 @@ PYBIND11_MODULE(_resection, m) {
         "the predicted precision beside that of noisy realisations.",
         py::arg("problem"), py::kw_only(), py::arg("truth") = py::none(), py::arg("runs") = 1000,
         py::arg("seed") = 1, py::arg("threads") = 0);
+  m.def("solve_batch", &solve_batch_arrays,
+        "solve_batch(image_xy, ground_xyz, *, counts, f, pp=None, sigma=None, approx=None, "
+        "threads=0, **options) -> Batch: problems of one camera stacked in numpy arrays, "
+        "problem k the counts[k] rows after the problems before it.",
+        py::arg("image_xy"), py::arg("ground_xyz"), py::kw_only(), py::arg("counts"), py::arg("f"),
+        py::arg("pp") = py::none(), py::arg("sigma") = py::none(), py::arg("approx") = py::none(),
+        py::arg("threads") = 0);
   m.def("solve_batch", &solve_batch,
         "solve_batch(problems, *, threads=0, **options) -> Batch: every problem on the "
         "library's thread pool, the GIL released.",

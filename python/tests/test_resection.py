@@ -336,6 +336,31 @@ def test_solve_batch_agrees_with_solve_and_releases_the_gil():
     assert b.std.shape == (40, 6) and np.all(b.std > 0)
 
 
+def test_solve_batch_of_stacked_arrays():
+    rng = np.random.default_rng(12)
+    scenes = [scene(rng, int(rng.integers(7, 20))) for _ in range(30)]
+    image = np.concatenate([sc[0] for sc in scenes])
+    ground = np.concatenate([sc[1] for sc in scenes])
+    counts = np.array([len(sc[0]) for sc in scenes])
+    approx = np.array([sc[2] + (10, -10, 15, 0.5, 0.5, 0.5) for sc in scenes])
+    approx[4] = np.nan  # this one from the closed-form start
+    b = resection.solve_batch(image, ground, counts=counts, f=152.0, sigma=0.004, approx=approx, threads=2)
+    assert len(b) == 30 and b.usable.all()
+    for k, sc in enumerate(scenes):
+        one = resection.solve(sc[0], sc[1], f=152.0, sigma=0.004,
+                              approx=None if k == 4 else approx[k])
+        assert np.allclose(b.eop[k], one.eop.as_array(), rtol=0, atol=1e-9)
+        assert np.allclose(b.std[k], one.std, rtol=1e-9)
+    without = resection.solve_batch(image, ground, counts=counts, f=152.0, sigma=0.004)
+    assert np.allclose(without.eop, b.eop, atol=1e-6)
+    with pytest.raises(ValueError, match="counts sum to"):
+        resection.solve_batch(image, ground, counts=counts[:-1], f=152.0)
+    with pytest.raises(ValueError, match="counts.* is negative"):
+        resection.solve_batch(image, ground, counts=np.r_[-1, counts[1:], 1 + counts[0]], f=152.0)
+    with pytest.raises(ValueError, match="approx has 29 rows for 30 problems"):
+        resection.solve_batch(image, ground, counts=counts, f=152.0, approx=approx[1:])
+
+
 def test_many_solves_from_several_threads():
     expected = solve_exercise().eop.as_array()
     errors = []
