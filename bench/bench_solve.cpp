@@ -569,8 +569,9 @@ void colmap_case(bool quick, std::vector<Row>& rows) {
 // (Problem::arrays) and runs solve_compact(); "resection_records" first builds the records of
 // a file's Problem from them; the peers first build the vectors they take. "resection_solve"
 // is solve_compact() of records built before the timing: the solve alone, which the in-place
-// call is compared with. Each in its own child process: its peak memory beyond the input,
-// beside that of "nothing" (the same child and timing loop around an empty function).
+// call is compared with. Each in its own child process: its peak memory beyond the input (the
+// resident memory after a first call, which faults in the code it runs), beside that of
+// "nothing" (the same child and timing loop around an empty function).
 struct Observation {
   double x, y, X, Y, Z;  // [mm], [m]
 };
@@ -629,8 +630,10 @@ void arrays_case(bool quick, std::vector<Row>& rows) {
   auto add = [&](const std::string& solver, const std::function<Pose()>& fn) {
     Row r = in_child([&] {
       Row c;
-      c.input_rss_mib = current_rss_mib();
+      // The first call faults in the code it runs (resident pages of the program, counted in
+      // RSS): the input is measured after it, and the peak still holds what any call needed.
       bench::difference(fn(), ref, c.diff_m, c.diff_deg);
+      c.input_rss_mib = current_rss_mib();
       c.median_us = median_us([&] { fn(); }, 6.0);
       return c;
     });
