@@ -206,9 +206,6 @@ bool ground_fixed(const Problem<Scalar>& problem, const PointArrays<Scalar>& pts
   return !(ground_sigma(problem, pts, i).maxCoeff() > Scalar(0));
 }
 
-}  // namespace detail
-
-namespace detail {
 /// Point i of the arrays as a record.
 template <typename Scalar>
 ControlPoint<Scalar> record_of(const PointArrays<Scalar>& a, std::size_t i) {
@@ -519,9 +516,7 @@ Validation validate_settings(const Problem<Scalar>& problem) {
                 nullptr);
   return v;
 }
-}  // namespace detail
 
-namespace detail {
 /// The shape of Problem::arrays: none with records, `image` and `ground` given, every array
 /// given with one row per point and its number of columns; the message, or empty when fine.
 template <typename Scalar>
