@@ -344,9 +344,12 @@ struct Report : Solution<Scalar> {
   /// was solved; needs Options::store_residuals); NaN when the report has no residual i or the
   /// problem no point i.
   Vector2<Scalar> adjusted_observation(const Problem<Scalar>& problem, std::size_t i) const {
-    const auto pts = detail::points_of(problem);
-    if (i >= residuals.size() || i >= pts.size()) return Vector2<Scalar>::Constant(nan());
-    return pts.image[i] + residuals[i];
+    // (records read directly: report writers call this for every point)
+    if (i >= residuals.size() || i >= detail::num_points(problem))
+      return Vector2<Scalar>::Constant(nan());
+    const Vector2<Scalar> observed =
+        problem.points.empty() ? Vector2<Scalar>(problem.arrays.image[i]) : problem.points[i].image;
+    return observed + residuals[i];
   }
 };
 

@@ -51,7 +51,9 @@ PyObject* input_error = nullptr;  // resection.InputError (a ValueError)
 
 /// ValueError unless `obj` holds real numbers: an array (or array-like) of floating-point or
 /// integer dtype; booleans, complex numbers, dates and strings are refused, not converted.
-void check_real(const py::handle& obj, const char* name) {
+/// Returns it as a float64 array: itself when it is one (any strides, not copied), else
+/// converted once.
+Array check_real(const py::handle& obj, const char* name) {
   const py::array a = py::array::ensure(obj);
   if (!a) {
     PyErr_Clear();
@@ -61,6 +63,7 @@ void check_real(const py::handle& obj, const char* name) {
   if (kind != 'f' && kind != 'i' && kind != 'u')
     throw py::value_error(std::string(name) + " must hold real numbers (float or int), not dtype " +
                           std::string(py::str(a.dtype())));
+  return Array::ensure(a);
 }
 
 /// A float number from a Python argument (bool refused), or ValueError naming it.
@@ -101,12 +104,7 @@ bool boolean(const py::handle& obj, const char* name) {
 /// strides: not copied), else converted once. ValueError on another shape.
 Array rows_array(const py::handle& obj, py::ssize_t cols, const char* name) {
   if (obj.is_none()) throw py::type_error(std::string(name) + " is required");
-  check_real(obj, name);
-  Array a = Array::ensure(obj);
-  if (!a) {
-    PyErr_Clear();
-    throw py::value_error(std::string(name) + " must be an array of numbers");
-  }
+  Array a = check_real(obj, name);
   if (cols == 1 && a.ndim() == 1) return a;
   if (a.ndim() != 2 || a.shape(1) != cols)
     throw py::value_error(
@@ -138,8 +136,7 @@ struct PyProblem {
 
 /// σ [mm or px] of all photo coordinates: one number or (σx, σy).
 Eigen::Vector2d sigma_pair(const py::handle& sigma) {
-  check_real(sigma, "sigma");
-  const Array a = Array::ensure(sigma);
+  const Array a = check_real(sigma, "sigma");
   if (!a || a.size() < 1 || a.size() > 2 || a.ndim() > 1)
     throw py::value_error("sigma must be a number, a pair (sx, sy) or an array (n, 2)");
   const double* v = a.data();
@@ -148,8 +145,7 @@ Eigen::Vector2d sigma_pair(const py::handle& sigma) {
 
 /// The approximation (X0, Y0, Z0 [m], omega, phi, kappa [degrees]).
 EO approximation_of(const py::handle& approx) {
-  check_real(approx, "approx");
-  const Array a = Array::ensure(approx);
+  const Array a = check_real(approx, "approx");
   if (!a || a.size() != 6)
     throw py::value_error("approx must be (X0, Y0, Z0, omega, phi, kappa) in m and degrees");
   const double* v = a.data();
@@ -185,8 +181,7 @@ Array scaled(const Array& a, double factor) {
 /// The pixel grid of `image=(W, H, pixel_size)` [px, px, mm]; with a camera model the pixel
 /// size may be left out (`default_ps`: a nominal 0.001 mm, which scales only the mm).
 resection::PixelGrid grid_of(const py::handle& image, double default_ps) {
-  check_real(image, "image");
-  const Array a = Array::ensure(image);
+  const Array a = check_real(image, "image");
   const bool two = a && a.size() == 2 && default_ps > 0;
   if (!a || !(a.size() == 3 || two))
     throw py::value_error(default_ps > 0
@@ -215,7 +210,7 @@ resection::CameraModel camera_of(const py::handle& camera) {
         "k2, p1, p2]) [px]");
   const auto seq = camera.cast<py::sequence>();
   if (seq.size() != 2) throw py::value_error("camera must be (MODEL, params)");
-  const Array params = Array::ensure(seq[1]);
+  const Array params = check_real(seq[1], "camera params");
   if (!params || params.ndim() != 1) throw py::value_error("camera params must be numbers");
   resection::CameraModel m;
   const std::string e = resection::make_camera_model(
@@ -251,8 +246,7 @@ double set_camera(PyProblem& p, const ProblemArgs& a) {
   if (!(io.f > 0) || !std::isfinite(io.f))
     throw py::value_error("f must be a finite number > 0 [mm]");
   if (!a.pp.is_none()) {
-    check_real(a.pp, "pp");
-    const Array pp = Array::ensure(a.pp);
+    const Array pp = check_real(a.pp, "pp");
     if (!pp || pp.size() != 2) throw py::value_error("pp must be (x0, y0) [mm]");
     io.x0 = pp.data()[0], io.y0 = pp.data()[1];
   }

@@ -168,10 +168,7 @@ ProblemCheck check_problem(const Problem<Scalar>& problem, const Options<Scalar>
   if (!shape.empty()) return failed_check(Status::invalid_input, shape);
   Validation settings = validate_settings(problem);
   if (!settings.ok) {
-    const std::size_t n = num_points(problem);
-    const bool too_few =
-        n < 3 || 2 * n + std::size_t(num_priors(problem)) < std::size_t(num_unknowns(problem));
-    c.status = too_few ? Status::too_few_points : Status::invalid_input;
+    c.status = settings.too_few_points ? Status::too_few_points : Status::invalid_input;
     c.validation = std::move(settings);
     return c;
   }

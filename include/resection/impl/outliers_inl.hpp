@@ -813,10 +813,7 @@ std::optional<Screening<Scalar>> refused_input(const Problem<Scalar>& problem) {
   const Validation v = validate(problem);
   if (v.ok) return std::nullopt;
   Screening<Scalar> s;
-  const std::size_t n = num_points(problem);  // as check_problem() tells the two apart
-  const bool too_few = arrays_ok(problem) && (n < 3 || 2 * n + std::size_t(num_priors(problem)) <
-                                                           std::size_t(num_unknowns(problem)));
-  s.report.status = too_few ? Status::too_few_points : Status::invalid_input;
+  s.report.status = v.too_few_points ? Status::too_few_points : Status::invalid_input;
   s.report.message = v.message;
   s.report.point = v.point == static_cast<std::size_t>(-1) ? -1 : std::ptrdiff_t(v.point);
   s.message = v.message;
