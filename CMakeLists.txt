@@ -60,6 +60,29 @@ target_include_directories(resection ${_resection_scope}
 target_link_libraries(resection ${_resection_scope} Eigen3::Eigen Threads::Threads)
 target_compile_features(resection ${_resection_scope} cxx_std_17)
 
+# resection::geodesy: ground control in a coordinate reference system, through PROJ
+# (include/resection/geodesy.hpp). Optional: the core library does not need PROJ; without it
+# resect refuses a `crs` line.
+option(RESECTION_WITH_PROJ "Build resection::geodesy (CRS support) when PROJ >= 8.1 is found" ON)
+set(RESECTION_HAVE_PROJ OFF)
+if(RESECTION_WITH_PROJ)
+  find_package(PROJ CONFIG QUIET)
+  if(PROJ_FOUND AND PROJ_VERSION VERSION_GREATER_EQUAL 8.1)
+    set(RESECTION_HAVE_PROJ ON)
+  elseif(PROJ_FOUND)
+    message(STATUS "resection: PROJ ${PROJ_VERSION} is older than 8.1: no resection::geodesy")
+  else()
+    message(STATUS "resection: PROJ not found (libproj-dev): no resection::geodesy, no `crs`")
+  endif()
+endif()
+if(RESECTION_HAVE_PROJ)
+  add_library(resection_geodesy INTERFACE)
+  add_library(resection::geodesy ALIAS resection_geodesy)
+  set_target_properties(resection_geodesy PROPERTIES EXPORT_NAME geodesy)
+  target_link_libraries(resection_geodesy INTERFACE resection PROJ::proj)
+  target_compile_definitions(resection_geodesy INTERFACE RESECTION_HAVE_GEODESY)
+endif()
+
 # Warnings for the project's own executables only (never for the library's users).
 function(resection_warnings target)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -120,6 +143,9 @@ if(RESECTION_INSTALL)
   set(RESECTION_CMAKE_DIR "${CMAKE_INSTALL_DATADIR}/cmake/resection")
   install(TARGETS resection EXPORT resectionTargets
     ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+  if(RESECTION_HAVE_PROJ)
+    install(TARGETS resection_geodesy EXPORT resectionTargets)
+  endif()
   install(DIRECTORY include/resection DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
   install(EXPORT resectionTargets NAMESPACE resection:: DESTINATION "${RESECTION_CMAKE_DIR}")
   configure_package_config_file(cmake/resectionConfig.cmake.in

@@ -27,3 +27,11 @@ if(TARGET resect)
   target_compile_definitions(resection-bench PRIVATE RESECTION_BENCH_RESECT="$<TARGET_FILE:resect>")
   add_dependencies(resection-bench resect)
 endif()
+
+# crs-effect: UTM taken as Cartesian against the rigorous `crs` (the table of docs/geodesy.md).
+if(TARGET resection::geodesy)
+  add_executable(crs-effect crs_effect.cpp)
+  target_link_libraries(crs-effect PRIVATE resection::geodesy)
+  target_include_directories(crs-effect PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+  resection_warnings(crs-effect)
+endif()

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 #include <resection/io.hpp>
+#include <resection/io/lexer.hpp>
 #include <resection/outliers.hpp>
 #include <resection/solve.hpp>
 #include <sstream>
@@ -622,4 +623,32 @@ TEST_CASE("a user's mistake of units or columns never ends in a usable answer",
   }
   // the same scenes without the mistake are answered
   CHECK(clean_ok >= scenes * 98 / 100);
+}
+
+TEST_CASE("d:m:s in its forms, and what is not one") {
+  double deg = 0;
+  std::string why;
+  using resection::detail::parse_dms;
+  CHECK((parse_dms("23:01:37.5S", deg, &why) && deg == Approx(-(23 + 1 / 60.0 + 37.5 / 3600))));
+  CHECK((parse_dms("23\xC2\xB0"
+                   "01\xE2\x80\xB2"
+                   "37.5\xE2\x80\xB3S",
+                   deg, &why) &&
+         deg == Approx(-(23 + 1 / 60.0 + 37.5 / 3600))));
+  CHECK((parse_dms("23\xC2\xB0"
+                   "01'37.5\"W",
+                   deg, &why) &&
+         deg < -23));
+  CHECK((parse_dms("-0:30:00", deg, &why) && deg == Approx(-0.5)));
+  CHECK((parse_dms("45:30:00E", deg, &why) && deg == Approx(45.5)));
+  CHECK((parse_dms("+45:30:00", deg, &why) && deg == Approx(45.5)));
+  for (const char* bad :
+       {"23:60:00", "23:00:60", "23.5:00:00", "23:01", "-23:00:00S", ":01:02", "23:01:02X"}) {
+    why.clear();
+    CHECK_FALSE(parse_dms(bad, deg, &why));
+    CHECK_FALSE(why.empty());
+  }
+  why.clear();
+  CHECK_FALSE(parse_dms("23.5", deg, &why));  // a number, not a d:m:s
+  CHECK(why.empty());
 }

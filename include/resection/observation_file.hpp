@@ -36,6 +36,40 @@ struct ReadError {
   }
 };
 
+/// `crs` and `heights`: the coordinate reference system of the ground coordinates.
+struct GroundCrs {
+  /// What `crs` gave (geodesy.hpp: CrsSpec::definition); empty: a Cartesian frame.
+  std::string definition;
+  std::string heights;   ///< what `heights` gave (CrsSpec::heights)
+  int line = 0;          ///< the `crs` line (0: none)
+  int heights_line = 0;  ///< the `heights` line (0: none)
+  int dms_line = 0;      ///< the first row with a latitude or longitude in d:m:s (0: none)
+  /// The hemisphere letters of the first two ground coordinates (X, Y; `approx` and `prior`
+  /// the same): 'N' for N or S (a latitude), 'E' for E or W (a longitude), 0 none; and the
+  /// first line with one.
+  char hemisphere[2] = {0, 0};
+  int hemisphere_line[2] = {0, 0};
+  int approx_line = 0;  ///< the `approx` line (0: none)
+  int prior_line = 0;   ///< the `prior` line (0: none)
+};
+
+/// Records the hemisphere letter `letter` (N S E W; 0: none) of ground coordinate `axis` (0 or
+/// 1) on `line`; the message when the same coordinate has had the other kind before.
+inline std::string note_hemisphere(GroundCrs& crs, int axis, char letter, int line) {
+  if (letter == 0 || axis < 0 || axis > 1) return {};
+  const char kind = letter == 'N' || letter == 'S' ? 'N' : 'E';
+  const auto k = std::size_t(axis);
+  if (crs.hemisphere[k] == 0) {
+    crs.hemisphere[k] = kind, crs.hemisphere_line[k] = line;
+    return {};
+  }
+  if (crs.hemisphere[k] == kind) return {};
+  return std::string("the ") + (axis == 0 ? "first" : "second") +
+         " ground coordinate is a latitude (N, S) on one line and a longitude (E, W) on another "
+         "(line " +
+         std::to_string(crs.hemisphere_line[k]) + "): are some rows' columns swapped?";
+}
+
 /// The contents of an observation file.
 struct ObservationFile {
   /// Camera, weights, control points (problem.points) and check points (problem.check_points),
@@ -57,6 +91,10 @@ struct ObservationFile {
   std::vector<PointUse> uses;
   /// `allow upward_view`: set Options::allow_upward_view for this image.
   bool allow_upward_view = false;
+  /// `crs`: the ground coordinates (of the control, check and off points, `approx` and
+  /// `prior`) are in this CRS; problem.crs says so to the solver, which refuses them until
+  /// geodesy.hpp's to_local_frame() has converted them into the local frame.
+  GroundCrs crs;
   /// A plan: `columns` without `x y`, the point rows give only where the points are; their
   /// photo coordinates are the exact projection at the planned pose `approx` (required), for
   /// `resect simulate` to predict the precision of the image before it is taken.

@@ -74,6 +74,10 @@ struct Problem {
   /// Interior-orientation parameters (IopIndex) estimated with the exterior orientation
   /// (self-calibration); the others are held at `interior`.
   std::array<bool, kNumIop> estimate = {};
+  /// The coordinate reference system the ground coordinates are in, when it is not a
+  /// Cartesian frame (an observation file's `crs`); empty: Cartesian. The solver refuses a
+  /// problem with one: geodesy.hpp's to_local_frame() converts it into the local frame first.
+  std::string crs;
 };
 
 /// A control point in another scalar type.
@@ -286,6 +290,7 @@ Problem<Other> cast_problem(const Problem<Scalar>& problem) {
   out.prior_sigma = problem.prior_sigma.template cast<Other>();
   out.fixed = problem.fixed;
   out.estimate = problem.estimate;
+  out.crs = problem.crs;
   return out;
 }
 
@@ -491,6 +496,11 @@ Validation validate_settings(const Problem<Scalar>& problem) {
     v.keyword = keyword;
     return v;
   };
+  if (!problem.crs.empty())
+    return fail("the ground coordinates are in the coordinate reference system `" + problem.crs +
+                    "`, where the collinearity equations do not hold: convert them into the "
+                    "local frame first (resection/geodesy.hpp: to_local_frame())",
+                "crs");
   const auto& io = problem.interior;
   if (!isfinite(io.f) || !(io.f > Scalar(0)))
     return fail("the principal distance f must be a finite number > 0 [mm]", "f");

@@ -664,13 +664,20 @@ PyBatch solve_batch_arrays(const py::object& image_xy, const py::object& ground_
 
 /// The problems of the images of a file or a COLMAP model (records, in mm); InputError at the
 /// first error.
-std::vector<std::shared_ptr<PyProblem>> problems_of(resection::ImagesResult& r) {
+std::vector<std::shared_ptr<PyProblem>> problems_of(resection::ImagesResult& r,
+                                                    const std::string& file) {
   if (!r.ok()) raise_input_error(r.error);
   std::vector<std::shared_ptr<PyProblem>> out;
   for (auto& block : r.images) {
     if (!block.read.ok()) raise_input_error(block.read.error);
-    auto p = std::make_shared<PyProblem>();
     auto& d = block.read.data;
+    // what resect does before the adjustment and this module does not (yet): refused, not
+    // silently left undone
+    if (d.crs.line != 0)
+      raise_input_error({resection::ReadError::Kind::parse, file, d.crs.line,
+                         "`crs`: the module does not convert coordinate reference systems yet "
+                         "(resect does; in C++, resection/geodesy.hpp)"});
+    auto p = std::make_shared<PyProblem>();
     p->problem = std::move(d.problem);
     p->approximation = d.approximation;
     p->pixels = d.pixels;
@@ -698,7 +705,7 @@ std::vector<std::shared_ptr<PyProblem>> read_file(const py::object& file) {
     py::gil_scoped_release release;
     r = resection::read_image_file(path);
   }
-  return problems_of(r);
+  return problems_of(r, path);
 }
 
 /// resection.read_colmap(dir, sigma_px): every image of a COLMAP model (text or binary), its
@@ -719,7 +726,7 @@ std::vector<std::shared_ptr<PyProblem>> read_colmap(const py::object& path, doub
       r = resection::colmap_images(model.model, o);
     }
   }
-  return problems_of(r);
+  return problems_of(r, dir);
 }
 
 /// resection.simulate(problem, truth, runs, seed, threads): the predicted precision at the true

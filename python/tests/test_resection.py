@@ -319,6 +319,16 @@ def test_files_with_errors_raise_input_error(tmp_path):
     with pytest.raises(resection.InputError) as e:
         resection.read(str(tmp_path / "missing.txt"))
     assert e.value.line == 0
+    # what resect does before the adjustment and the module does not: refused, not ignored
+    with open(os.path.join(DATA, "exercise.txt"), encoding="utf-8") as exercise:
+        text = exercise.read()
+    for keyword in ("crs EPSG:31983\nheights ellipsoidal",):
+        f = tmp_path / "crs.txt"
+        f.write_text(text + keyword + "\n")
+        with pytest.raises(resection.InputError) as e:
+            resection.read(str(f))
+        assert e.value.line == text.count("\n") + 1
+        assert keyword.split()[0] in e.value.message
 
 
 def test_solve_batch_agrees_with_solve_and_releases_the_gil():

@@ -4,6 +4,9 @@ find_package(nlohmann_json 3 REQUIRED CONFIG)
 add_executable(resect main.cpp)
 target_link_libraries(resect PRIVATE resection::resection CLI11::CLI11
   nlohmann_json::nlohmann_json)
+if(RESECTION_HAVE_PROJ)
+  target_link_libraries(resect PRIVATE resection::geodesy)
+endif()
 resection_warnings(resect)
 target_compile_options(resect PRIVATE ${RESECTION_CLI_COMPILE_OPTIONS})
 # build/<preset>/resect, the path the README's quick start runs.

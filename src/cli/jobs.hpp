@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <deque>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "georeference.hpp"
 #include "outcome.hpp"
 #include "settings.hpp"
 
@@ -39,6 +41,8 @@ struct Job {
   /// blocks cost their error messages, not 10⁵ reports).
   std::unique_ptr<Outcome> outcome;
   int exit = kExitOk;
+  /// With `crs`: what the ground control went through (null: no `crs`).
+  Georeference* geo = nullptr;
   const Outcome& out() const { return *outcome; }
   /// "FILE" or "FILE, photo NAME": how the reports name the image.
   std::string label() const { return image.empty() ? file : file + ", photo " + image; }
@@ -51,15 +55,24 @@ struct Inputs {
   bool blocks = false;  ///< some file holds `photo` blocks
   /// --colmap: the model read (its images are the jobs, in its order).
   std::optional<resection::ColmapModel> colmap;
+  /// The Georeference of every image with `crs` (a deque: the jobs point in).
+  std::deque<Georeference> geo;
   /// One image of a file without `photo` blocks: its report is not wrapped as one of many.
   bool single() const { return jobs.size() == 1 && !blocks; }
 };
 
 /// One job per image of `r` (its data, or the error of its block), from `name`; each named by its
-/// `photo` line, or (`all_named`: the photos of a COLMAP model) all by their names.
-inline void add_image_jobs(const resection::ImagesResult& r, const std::string& name,
-                           bool all_named, Inputs& in) {
-  for (const auto& img : r.images) {
+/// `photo` line, or (`all_named`: the photos of a COLMAP model) all by their names. An image
+/// with `crs` is converted into its local frame (georeference()) here.
+inline void add_image_jobs(resection::ImagesResult& r, const std::string& name, bool all_named,
+                           Inputs& in) {
+  for (auto& img : r.images) {
+    Georeference* geo = nullptr;
+    if (img.read.ok() && !img.read.data.crs.definition.empty()) {
+      geo = &in.geo.emplace_back();
+      resection::ReadError e = georeference(img.read.data, name, *geo);
+      if (e.kind != resection::ReadError::Kind::none) img.read.error = e;
+    }
     Job j;
     j.file = name;
     j.image = all_named ? displayable(img.name) : img.line > 0 ? img.name : std::string();
@@ -67,6 +80,7 @@ inline void add_image_jobs(const resection::ImagesResult& r, const std::string& 
     in.blocks = in.blocks || all_named || img.line > 0;
     if (img.read.ok()) {
       j.data = &img.read.data;
+      j.geo = geo;
     } else {
       j.error = img.read.error;
       j.error.file = name;
@@ -88,7 +102,7 @@ inline void read_inputs(const std::vector<std::string>& files, Inputs& in) {
     const std::string name = f == "-" ? std::string("<stdin>") : displayable(f);
     in.reads.push_back(f == "-" ? resection::read_images(std::cin, name)
                                 : resection::read_image_file(f));
-    const auto& r = in.reads.back();
+    auto& r = in.reads.back();
     if (!r.ok()) {
       Job j;
       j.file = name;

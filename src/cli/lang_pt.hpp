@@ -413,6 +413,36 @@ inline const char* const kPortuguese[][2] = {
      "  ATENÇÃO: a redundância r = %d é menor que as u = %d incógnitas: a autocalibração se apoia "
      "em poucas observações; acrescente pontos de apoio, em mais profundidades e sobre toda a "
      "imagem\n"},
+    {"Ground frame: the local east-north-up frame at latitude %.8f°, longitude %.8f°, "
+     "ellipsoidal height %.3f m (the centroid of the control; crs %s): the approximation, the "
+     "exterior orientation and the ground coordinates below are in it; the projection centre in "
+     "the CRS is at the end\n\n",
+     "Referencial do terreno: o sistema geodésico local leste-norte-cima na latitude %.8f°, "
+     "longitude %.8f°, altitude elipsoidal %.3f m (o centroide do apoio; crs %s): a aproximação, "
+     "a orientação exterior e as coordenadas do terreno abaixo estão nele; o centro perspectivo "
+     "no SRC está no fim\n\n"},
+    {"  Heading, pitch, roll relative to the same frame (as above: forward = image +y, right = "
+     "image +x, down = the viewing direction)\n",
+     "  Rumo, arfagem, rolamento em relação ao mesmo sistema (como acima: frente = +y da imagem, "
+     "direita = +x da imagem, baixo = a direção de visada)\n"},
+    {"\nIn the coordinate reference system\n", "\nNo sistema de referência de coordenadas\n"},
+    {"  CRS            %s (crs %s%s%s)\n", "  SRC            %s (crs %s%s%s)\n"},
+    {"  heights        %s\n", "  altitudes      %s\n"},
+    {"  Projection centre (σ along east, north, up [m])\n",
+     "  Centro perspectivo (σ ao longo de leste, norte, cima [m])\n"},
+    {"  Attitude relative to the local level frame at the projection centre (east, north, up "
+     "along the ellipsoidal normal)\n",
+     "  Atitude em relação ao sistema local horizontal no centro perspectivo (leste, norte, cima "
+     "ao longo da normal ao elipsoide)\n"},
+    {"  Attitude relative to the map grid (grid east, grid north, up at the projection centre; "
+     "meridian convergence γ = %.6f°, the azimuth of grid north from true north)\n",
+     "  Atitude em relação à quadrícula do mapa (leste e norte da quadrícula, cima no centro "
+     "perspectivo; convergência meridiana γ = %.6f°, o azimute do norte da quadrícula a partir "
+     "do norte verdadeiro)\n"},
+    {"  (with `crs`: X0 Y0 Z0 in the CRS, along its axes; ω φ κ relative to its map grid, or "
+     "to the local level frame for latitude and longitude)\n",
+     "  (com `crs`: X0 Y0 Z0 no SRC, ao longo dos seus eixos; ω φ κ em relação à sua "
+     "quadrícula, ou ao sistema local horizontal para latitude e longitude)\n"},
 };
 
 inline const char* tr(const char* english) {

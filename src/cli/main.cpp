@@ -127,8 +127,12 @@ SimulationFailure simulate_image(const Job& job, resect::Settings& s, bool singl
                                                            sim, reliability),
                                    single ? 2 : -1)
               << "\n";
-  else
+  else {
+#ifdef RESECTION_HAVE_GEODESY
+    if (job.geo != nullptr) resect::print_frame_note(std::cout, *job.geo);
+#endif
     resect::print_simulation(std::cout, job.label(), data, s.sim_options, sim, reliability, truth);
+  }
   return {};
 }
 
@@ -178,11 +182,22 @@ int run_check(const std::vector<Job>& all) {
   return worst;
 }
 
+/// The JSON of what an image with `crs` went through: "georeference" (the results in the CRS).
+void add_georeference_json(nlohmann::ordered_json& j, const Job& job) {
+  const resect::Georeference& g = *job.geo;
+  (void)j, (void)g;  // without PROJ there is no `crs` image
+#ifdef RESECTION_HAVE_GEODESY
+  const auto& r = job.out().screening.report;
+  if (g.frame) j["georeference"] = resect::georeference_json(r, resect::shown_covariance(r), g);
+#endif
+}
+
 /// The JSON of one solved image, of the same shape for one image and many: one indented object
 /// for a single image, else one line (JSON Lines).
 void write_json(const Job& job, bool single) {
-  const auto j = resect::json_report(job.label(), resect::json_head(job.file, job.image), *job.data,
-                                     job.out());
+  auto j = resect::json_report(job.label(), resect::json_head(job.file, job.image), *job.data,
+                               job.out());
+  if (job.geo != nullptr) add_georeference_json(j, job);
   resect::write_json_report(std::cout, j, *job.data, job.out(), single ? 2 : -1);
   std::cout << "\n";
 }
@@ -195,7 +210,15 @@ void write_text(const Job& job, std::size_t k, std::size_t n, bool single,
               << resect::fmt(resect::tr("==== Image %zu of %zu: %s"), k + 1, n, job.label().c_str())
               << (job.line > 0 ? resect::fmt(resect::tr(" (line %d)"), job.line) : "")
               << " ====\n\n";
+#ifdef RESECTION_HAVE_GEODESY
+  if (job.geo != nullptr) resect::print_frame_note(std::cout, *job.geo);
+#endif
   resect::print_text_report(std::cout, job.label(), *job.data, options, job.out());
+  if (job.geo == nullptr) return;
+#ifdef RESECTION_HAVE_GEODESY
+  const auto& r = job.out().screening.report;
+  resect::print_georeference(std::cout, r, resect::shown_covariance(r), *job.geo);
+#endif
 }
 
 /// Why the steps of an image cannot be shown although its model is the plain one (empty when

@@ -34,10 +34,20 @@ inline void print_summary_row(std::ostream& os, const Job& j, std::size_t width,
   const std::string check = r.check_points.empty()
                                 ? std::string("-")
                                 : fmt("%.4f %.4f", r.check_rms.x(), r.check_rms.y());
-  os << "  " << name << " " << status
-     << fmt(" %8.4f %14.4f %14.4f %11.4f", s0, e.position.x(), e.position.y(), e.position.z())
-     << " " << angle_field(e.omega, aw, 6) << " " << angle_field(e.phi, aw, 6) << " "
-     << angle_field(e.kappa, aw, 6)
+  Eigen::Vector3d centre = e.position, angles(e.omega, e.phi, e.kappa);
+  const char* position = " %8.4f %14.4f %14.4f %11.4f";
+#ifdef RESECTION_HAVE_GEODESY
+  if (j.geo != nullptr && j.geo->frame) {  // in the CRS, the attitude to its grid (or level)
+    const InCrs c = in_crs(*j.geo->frame, r, shown_covariance(r));
+    centre = c.centre;
+    angles = j.geo->frame->geographic_crs() || !std::isfinite(c.convergence) ? c.level.angles
+                                                                             : c.grid.angles;
+    if (j.geo->frame->geographic_crs()) position = " %8.4f %14.9f %14.9f %11.4f";
+  }
+#endif
+  os << "  " << name << " " << status << fmt(position, s0, centre.x(), centre.y(), centre.z())
+     << " " << angle_field(angles(0), aw, 6) << " " << angle_field(angles(1), aw, 6) << " "
+     << angle_field(angles(2), aw, 6)
      << fmt(" %7.3f %15s\n", q.computed ? std::abs(q.worst_statistic) : std::nan(""),
             check.c_str());
 }
@@ -51,6 +61,11 @@ inline void print_summary(std::ostream& os, const std::vector<Job>& all) {
       tr("  (σ̂0: a-posteriori std dev of unit weight; X0 Y0 Z0 [m]; ω φ κ [%s]; max |w|: the\n"
          "  largest test statistic of a photo coordinate; check RMS x, y [mm])\n"),
       angle_unit());
+  if (std::any_of(all.begin(), all.end(),
+                  [](const Job& j) { return j.geo && !j.geo->crs.empty(); }))
+    os << tr(
+        "  (with `crs`: X0 Y0 Z0 in the CRS, along its axes; ω φ κ relative to its map "
+        "grid, or to the local level frame for latitude and longitude)\n");
   std::size_t width = 5;
   for (const Job& j : all) width = std::max(width, (j.image.empty() ? j.file : j.image).size());
   const int aw = style().angles == Style::Angles::dms ? 16 : 11;
@@ -94,6 +109,11 @@ inline void print_colmap_summary(std::ostream& os, const std::vector<Job>& all) 
                "from the stored one [model units];\n  Δrot: angle of the rotation from the "
                "stored one [%s])\n"),
             angle_unit());
+  if (std::any_of(all.begin(), all.end(),
+                  [](const Job& j) { return j.geo && !j.geo->crs.empty(); }))
+    os << tr(
+        "  (with `crs`: X0 Y0 Z0 in the CRS, along its axes; ω φ κ relative to its map "
+        "grid, or to the local level frame for latitude and longitude)\n");
   std::size_t width = 5;
   for (const Job& j : all) width = std::max(width, j.image.size());
   os << "  " << pad_right(tr("photo"), width) << " " << pad_right(tr("status"), 24)

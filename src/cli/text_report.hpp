@@ -485,15 +485,14 @@ inline const resection::Matrix6<double>& shown_covariance(const resection::Repor
   return p.redundancy == 0 && !r.relative_precision ? p.covariance_apriori : p.covariance;
 }
 
-/// Heading, pitch and roll (conventions.hpp) with their standard deviations (shown_covariance()).
-inline void print_heading_pitch_roll(std::ostream& os, const resection::Report<double>& r) {
-  const auto h = resection::heading_pitch_roll(r.estimate);
-  const Eigen::Matrix3d C =
-      resection::heading_pitch_roll_covariance(r.estimate, shown_covariance(r));
-  os << tr(
-      "\nHeading, pitch, roll (yaw-pitch-roll z-y-x of the camera as a vehicle: forward = "
-      "image +y,\n  right = image +x, down = the viewing direction; ground frame taken as "
-      "east-north-up)\n");
+/// Heading, pitch and roll (conventions.hpp) of `e` with their standard deviations from `cov`,
+/// under `title`.
+inline void print_heading_pitch_roll(std::ostream& os,
+                                     const resection::ExteriorOrientation<double>& e,
+                                     const resection::Matrix6<double>& cov, const char* title) {
+  const auto h = resection::heading_pitch_roll(e);
+  const Eigen::Matrix3d C = resection::heading_pitch_roll_covariance(e, cov);
+  os << title;
   const char* names[3] = {tr("heading"), tr("pitch  "), tr("roll   ")};
   const double v[3] = {h.heading, h.pitch, h.roll};
   for (int i = 0; i < 3; ++i) {
@@ -667,7 +666,12 @@ inline void print_orientation(std::ostream& os, const resection::ObservationFile
               angle_text(alt.eop.kappa, 7).c_str(), alt.vtpv);
   }
   // heading, pitch and roll take the ground frame as east-north-up, which COLMAP's is not
-  if (!data.colmap_image_id) print_heading_pitch_roll(os, r);
+  if (!data.colmap_image_id)
+    print_heading_pitch_roll(
+        os, r.estimate, shown_covariance(r),
+        tr("\nHeading, pitch, roll (yaw-pitch-roll z-y-x of the camera as a vehicle: forward = "
+           "image +y,\n  right = image +x, down = the viewing direction; ground frame taken as "
+           "east-north-up)\n"));
   print_colmap_pose(os, data, r);
 }
 

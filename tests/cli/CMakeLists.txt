@@ -704,3 +704,34 @@ endif()
 add_test(NAME "cli: hardening (outputs, endless input, names, limits)"
   COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/hardening.sh" "$<TARGET_FILE:resect>" "${_data}"
     ${_sanitized})
+
+# Control in a CRS (resection::geodesy, PROJ): a photo simulated in the geocentric frame
+# (bench/crs_effect) resects to the true projection centre its file's comment gives, from UTM
+# and from latitude and longitude in d:m:s; the errors of a CRS name the line.
+if(TARGET resection::geodesy)
+  # the numbers: crs_same_pose.py; here what the report says
+  resection_cli_test(crs_utm EXIT 0 ARGS "${_data}/aerial_utm.txt"
+    STDOUT "^Ground frame: the local east-north-up frame at latitude -23\\.00000153°.*global test: .*passed.*SIRGAS 2000 / UTM zone 23S \\(crs EPSG:31983, heights ellipsoidal\\).*Easting E +44875[89]\\.[0-9]+ metre +± 0\\.09[0-9]+ m.*Northing N +745639[23]\\.[0-9]+ metre.*Ellipsoidal height h +5389\\.9[0-9]+ metre.*local level frame.*κ  = +(30\\.0|29\\.9)[0-9]*°.*heading = +330\\.0.*map grid.*γ = 0\\.195")
+  resection_cli_test(crs_latlon_dms EXIT 0 ARGS "${_data}/aerial_latlon.txt"
+    STDOUT "Geodetic latitude Lat +-23\\.0000[0-9]*° = -23° 00′ 00\\.[0-9]+″.*Geodetic longitude Lon +-45\\.49999[0-9]*° = -45° 29′ 59\\.99[0-9]+″.*Ellipsoidal height h +5389\\.9"
+    STDOUT_NOT "map grid")
+  resection_cli_test(crs_json EXIT 0 ARGS --json "${_data}/aerial_utm.txt"
+    STDOUT "\"georeference\": {.*\"crs\": \"EPSG:31983\".*\"projection_centre\": \\[")
+  if(RESECTION_SYSTEM_PYTHON3)
+    add_test(NAME "cli: crs_same_pose (UTM and lat/lon d:m:s, cs2cs, the truth)"
+      COMMAND "${RESECTION_SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/crs_same_pose.py"
+        "$<TARGET_FILE:resect>" "${_data}")
+  endif()
+  resection_cli_test(crs_pt EXIT 0 ARGS --lang pt "${_data}/aerial_utm.txt"
+    ENV RESECT_STRICT_LANG=1 STDOUT "No sistema de referência de coordenadas.*Centro perspectivo")
+  resection_cli_test(crs_two_photos EXIT 0 ARGS "${_cli}/crs_two_photos.txt"
+    STDOUT "with `crs`: X0 Y0 Z0 in the CRS.*\n  a +converged +[0-9.]+ +448758\.78[12][0-9] +7456392\.87[45][0-9] +5390\.000[0-9] .* 30\.195[0-9]*.*\n  b +converged +[0-9.]+ +448758\.78[12][0-9] +7456392\.87[45][0-9] +5390\.000[0-9]")
+  resection_cli_test(crs_unknown EXIT 2 ARGS "${_bad}/crs_unknown.txt"
+    STDERR "crs_unknown\\.txt:1: `EPSG:99999` is not a coordinate reference system PROJ knows")
+  resection_cli_test(crs_no_height EXIT 2 ARGS "${_bad}/crs_no_height.txt"
+    STDERR "crs_no_height\\.txt:1: .*has no height axis: .*heights ellipsoidal")
+  resection_cli_test(crs_missing_grid EXIT 2 ARGS "${_bad}/crs_missing_grid.txt"
+    STDERR "crs_missing_grid\\.txt:2: .*geoid grid us_nga_egm08_25\\.tif, which is not installed")
+  resection_cli_test(crs_outside EXIT 2 ARGS "${_bad}/crs_outside.txt"
+    STDERR "crs_outside\\.txt:7: point 3: .*outside the area of use")
+endif()

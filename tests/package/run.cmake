@@ -38,4 +38,8 @@ foreach(mode ${MODE})
     message(FATAL_ERROR "${mode}: unexpected consumer output: ${last_output}")
   endif()
   message(STATUS "${mode}: ${last_output}")
+  if(GEODESY)  # resection was built with resection::geodesy: the consumer must have it too
+    run("${b}/consumer_geodesy")
+    message(STATUS "${mode}: ${last_output}")
+  endif()
 endforeach()

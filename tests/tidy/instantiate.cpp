@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <resection/camera_models.hpp>
 #include <resection/colmap.hpp>
+#include <resection/geodesy.hpp>
 #include <resection/io.hpp>
 #include <resection/resection.hpp>
 
@@ -80,9 +81,14 @@ int main(int argc, char** argv) {
                       resection::from_colmap_pose(resection::to_colmap(r.estimate))
                           .position.isApprox(r.estimate.position) &&
                       resection::colmap_covariance(r.estimate, r.precision.covariance).allFinite();
-  const bool ok = r.usable() && !poor && r0.usable() && q.computed && snoop.report.usable() &&
-                  robust.report.usable() && compact.usable() && batch[1].usable() && sim.ok() &&
-                  cf.ok && camera && colmap && conventions;
+  auto file = resection::read_observation_file(RESECTION_DATA_DIR "/aerial_utm.txt");
+  auto local = resection::geodesy::to_local_frame(file.data, "aerial_utm.txt");
+  const bool geodesy = file.ok() && local.ok() && local.frame &&
+                       local.frame->to_crs(Eigen::Vector3d::Zero()).allFinite() &&
+                       std::isfinite(local.frame->convergence(Eigen::Vector3d::Zero()));
+  const bool ok = geodesy && r.usable() && !poor && r0.usable() && q.computed &&
+                  snoop.report.usable() && robust.report.usable() && compact.usable() &&
+                  batch[1].usable() && sim.ok() && cf.ok && camera && colmap && conventions;
   std::printf("%s: X0 = %.4f m\n", ok ? "ok" : "FAILED", r.estimate.position.x());
   return ok ? 0 : 1;
 }

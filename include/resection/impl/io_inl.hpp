@@ -142,6 +142,30 @@ inline std::string apply_camera(ReadState& s, int* line) {
   return {};
 }
 
+/// What `crs` and `heights` cannot go with (on *line); empty when nothing.
+inline std::string crs_conflict(ReadState& s, int* line) {
+  const GroundCrs& crs = s.out.crs;
+  *line = crs.heights_line;
+  if (crs.heights_line != 0 && crs.line == 0)
+    return "`heights` says how the heights of a `crs` are given: there is no `crs` line";
+  *line = crs.dms_line;
+  if (crs.dms_line != 0 && crs.line == 0)
+    return "a latitude or longitude in d:m:s needs a geographic `crs` (crs EPSG:4979, say)";
+  *line = keyword_line(s, "fix");
+  if (crs.line != 0 && *line != 0)
+    return "`fix` with `crs`: the parameters it would hold are those of the local frame the "
+           "adjustment runs in, not the CRS's; give a `prior` with small standard deviations "
+           "instead";
+  *line = crs.line;
+  if (crs.line != 0 && s.out.planned)
+    return "a plan with `crs`: not supported yet (the plan's photo coordinates would be "
+           "projected from the CRS's coordinates as if they were Cartesian); plan in a Cartesian "
+           "frame, or simulate a file with photo coordinates";
+  s.out.crs.approx_line = keyword_line(s, "approx");
+  s.out.crs.prior_line = keyword_line(s, "prior");
+  return {};
+}
+
 /// The checks of an image once its lines are read (`last`: its last line, `end`: how the
 /// messages call its end); on an error, *line receives the line it concerns. Also converts
 /// pixel rows into photo coordinates.
@@ -173,6 +197,8 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
   *line = keyword_line(s, "fix");
   if (*line != 0 && !out.approximation)
     return "`fix` holds parameters at the approximation: add an `approx` line";
+  std::string crs = crs_conflict(s, line);
+  if (!crs.empty()) return crs;
   // Pixels, principal point and rows against the image, before the rows become mm.
   std::string odd = out.pixels ? implausible(s, true, line) : std::string();
   if (!odd.empty()) return odd;
@@ -207,7 +233,10 @@ inline std::string finish_image(ReadState& s, int last, const std::string& end, 
   // What the solver would refuse (every parameter fixed, a coordinate that overflowed in the
   // pixel conversion, ...): an error of the file, at the line it concerns, as --check says.
   const Validation v = validate(out.problem);
-  if (v.ok) return {};
+  if (v.ok) {
+    out.problem.crs = out.crs.definition;  // the solver refuses it until it is converted
+    return {};
+  }
   const int given = v.keyword != nullptr ? keyword_line(s, v.keyword) : 0;
   *line = v.point < n ? out.problem.points[v.point].line : given > 0 ? given : last;
   return v.message;

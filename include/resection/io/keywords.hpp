@@ -28,7 +28,14 @@ struct KeywordLine {
   double v[6] = {0, 0, 0, 0, 0, 0};
   std::size_t nvalues = 0;
   int previous = 0;
+  int line = 0;  ///< the keyword's line
   std::string value(std::size_t k) const { return std::string(tokens[k + 1]); }
+  /// The values as one text, single spaces between them (a PROJ string of several words).
+  std::string rest() const {
+    std::string text;
+    for (std::size_t t = 1; t < tokens.size(); ++t) text += (t > 1 ? " " : "") + value(t - 1);
+    return text;
+  }
 };
 
 /// How the values of a keyword are read.
@@ -267,6 +274,22 @@ inline std::string handle_columns(ReadState& s, const KeywordLine& k) {
   return {};
 }
 
+/// `crs DEFINITION`: the coordinate reference system of the ground coordinates, the rest of
+/// the line as PROJ takes it (an EPSG code, a PROJ string of several words, a WKT).
+inline std::string handle_crs(ReadState& s, const KeywordLine& k) {
+  s.out.crs.definition = k.rest();
+  s.out.crs.line = k.line;
+  return {};
+}
+
+/// `heights ellipsoidal` or `heights VERTICAL_CRS`: how the heights of a CRS without a height
+/// axis are given.
+inline std::string handle_heights(ReadState& s, const KeywordLine& k) {
+  s.out.crs.heights = k.rest();
+  s.out.crs.heights_line = k.line;
+  return {};
+}
+
 /// The keywords, in the order the documentation gives them (which is also the order in which
 /// closest_keyword() prefers one of two equally close).
 inline constexpr KeywordSpec kKeywordTable[] = {
@@ -305,11 +328,20 @@ inline constexpr KeywordSpec kKeywordTable[] = {
      "outside_image",
      false, KeywordValues::names, handle_allow},
     {"columns", kAnyCount, "", false, KeywordValues::names, handle_columns},
+    {"crs", kOneOrMore,
+     "the coordinate reference system of the ground coordinates (`crs EPSG:31983`, a PROJ "
+     "string)",
+     false, KeywordValues::names, handle_crs},
+    {"heights", kOneOrMore, "`ellipsoidal`, or a vertical CRS (`heights EPSG:5773`)", false,
+     KeywordValues::names, handle_heights},
 };
 static_assert(std::size(kKeywordTable) == kKeywordCount, "kKeywordCount is the table's size");
 
 /// The index of keyword `name` in kKeywordTable, or −1.
 inline int keyword_index(std::string_view name) {
+  // every keyword begins with a lower-case letter: a point row's id (every line of a large
+  // file) is rejected at its first character
+  if (name.empty() || name[0] < 'a' || name[0] > 'z') return -1;
   for (std::size_t k = 0; k < std::size(kKeywordTable); ++k)
     if (name == kKeywordTable[k].name) return int(k);
   return -1;
@@ -445,6 +477,7 @@ inline std::string handle_keyword(ReadState& s, std::size_t index, const Line& l
   int& where = s.keyword_line[index];
   KeywordLine k{line.tokens};
   k.previous = where;
+  k.line = line.number;
   if (where != 0 && !(s.block_line > 0 && where < s.block_line))
     return "the keyword `" + name + "` is given twice (first on line " + std::to_string(where) +
            ")";
@@ -464,9 +497,19 @@ inline std::string handle_keyword(ReadState& s, std::size_t index, const Line& l
         k.v[j] = std::numeric_limits<double>::quiet_NaN();
         continue;
       }
-      if (!parse_number(line.tokens[j + 1], k.v[j], &why))
-        return "value " + std::to_string(j + 1) + " of `" + name + "`, `" + k.value(j) + "`, " +
-               why;
+      if (parse_number(line.tokens[j + 1], k.v[j], &why)) continue;
+      // the latitude and longitude of a geographic `crs` may be d:m:s (parse_dms())
+      const bool position = (name == "approx" || name == "prior") && j < 2;
+      std::string dms_why;
+      char letter = 0;
+      if (position && parse_dms(line.tokens[j + 1], k.v[j], &dms_why, &letter)) {
+        if (s.out.crs.dms_line == 0) s.out.crs.dms_line = line.number;
+        why = note_hemisphere(s.out.crs, int(j), letter, line.number);
+        if (!why.empty()) return "`" + name + "`: " + why;
+        continue;
+      }
+      return "value " + std::to_string(j + 1) + " of `" + name + "`, `" + k.value(j) + "`, " +
+             (dms_why.empty() ? why : dms_why);
     }
   return spec.handle(s, k);
 }

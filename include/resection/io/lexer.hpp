@@ -150,5 +150,48 @@ inline bool parse_number(std::string_view token, double& value, std::string* why
   return true;
 }
 
+/// A latitude or longitude written in degrees, minutes and seconds, `[-]D:M:S[.s][H]` or
+/// `[-]D°M′S[.s]″[H]` (`'` and `"` for ′ and ″), with the hemisphere H one of N S E W (S and W
+/// negative; not with a minus sign): into `degrees`, the letter into *hemisphere (0: none).
+/// False when `t` is not one (*why says so when it looks like one but is wrong).
+inline bool parse_dms(std::string_view token, double& degrees, std::string* why,
+                      char* hemisphere = nullptr) {
+  std::string text(token);
+  for (const char* mark : {"\xC2\xB0", "\xE2\x80\xB2", "'"})  // ° ′ ': a separator
+    for (std::size_t at; (at = text.find(mark)) != std::string::npos;)
+      text.replace(at, std::string_view(mark).size(), ":");
+  for (const char* mark : {"\xE2\x80\xB3", "\""})  // ″ ": the seconds' end
+    for (std::size_t at; (at = text.find(mark)) != std::string::npos;)
+      text.erase(at, std::string_view(mark).size());
+  std::string_view t = text;
+  if (t.find(':') == std::string_view::npos) return false;
+  *why =
+      "is not an angle d:m:s (degrees:minutes:seconds or d°m′s″, minutes and seconds below 60, "
+      "then N S E W or a - before it, not both)";
+  double sign = 1;
+  const bool letter =
+      !t.empty() && (t.back() == 'N' || t.back() == 'S' || t.back() == 'E' || t.back() == 'W');
+  if (letter && (t.back() == 'S' || t.back() == 'W')) sign = -1;
+  if (hemisphere != nullptr) *hemisphere = letter ? t.back() : '\0';
+  if (letter) t.remove_suffix(1);
+  if (!t.empty() && t.front() == '-') {
+    if (letter) return false;  // -23:00:00S: which of the two?
+    sign = -1, t.remove_prefix(1);
+  }
+  double part[3] = {0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t colon = k < 2 ? t.find(':') : t.size();
+    std::string inner;
+    if (colon == std::string_view::npos || colon == 0 ||
+        !parse_number(t.substr(0, colon), part[k], &inner) || part[k] < 0 ||
+        (k < 2 && part[k] != std::floor(part[k])) || (k > 0 && part[k] >= 60))
+      return false;
+    t.remove_prefix(std::min(t.size(), colon + 1));
+  }
+  why->clear();
+  degrees = sign * (part[0] + part[1] / 60 + part[2] / 3600);
+  return true;
+}
+
 }  // namespace detail
 }  // namespace resection

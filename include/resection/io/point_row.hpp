@@ -56,14 +56,29 @@ inline void start_rows(ReadState& s, int line) {
 inline constexpr double kMaxGroundCoordinate = 1e12;
 
 /// Field `t` of column `kind` (named `c`), the k-th value of point p's row (the id not counted),
-/// into p; the message of an error.
+/// into p; the message of an error. A latitude or longitude in d:m:s (X and Y, parse_dms())
+/// sets *dms and records its hemisphere letter (note_hemisphere()).
 inline std::string read_field(ControlPoint<double>& p, Column kind, const std::string& c,
-                              std::string_view t, std::size_t k) {
+                              std::string_view t, std::size_t k, bool* dms, GroundCrs& crs) {
   const bool optional = kind > Column::Z;
   double value = std::numeric_limits<double>::quiet_NaN();
   std::string why;
   const std::string& id = p.id;
-  if (!(optional && t == "-") && !parse_number(t, value, &why))
+  if (!(optional && t == "-") && !parse_number(t, value, &why) &&
+      (kind == Column::X || kind == Column::Y)) {
+    // not a number: perhaps a latitude or longitude in d:m:s (tried only now: no cost to a
+    // number)
+    std::string dms_why;
+    char letter = 0;
+    if (parse_dms(t, value, &dms_why, &letter)) {
+      *dms = true;
+      why = note_hemisphere(crs, int(kind) - int(Column::X), letter, p.line);
+      if (!why.empty()) return "point " + id + ": " + why;
+    } else if (!dms_why.empty()) {
+      why = dms_why;
+    }
+  }
+  if (!why.empty())
     return "value " + std::to_string(k) + " of point " + id + ", `" + std::string(t) + "`, " + why +
            " (column " + c + ")";
   switch (kind) {
@@ -150,15 +165,18 @@ inline std::string read_point_row(ReadState& s, const Line& line) {
   p.id = id;
   p.line = line.number;
   PointUse use = PointUse::control;
+  bool dms = false;
   for (std::size_t k = 0; k < line.tokens.size(); ++k) {
     const Column kind = s.kinds[k];
     std::string err;
     if (kind == Column::id) continue;
     const std::size_t value_number = k + (k < id_field ? 1 : 0);  // the fields after the id
-    err = kind == Column::use ? read_use(id, line.tokens[k], use)
-                              : read_field(p, kind, s.columns[k], line.tokens[k], value_number);
+    err = kind == Column::use
+              ? read_use(id, line.tokens[k], use)
+              : read_field(p, kind, s.columns[k], line.tokens[k], value_number, &dms, s.out.crs);
     if (!err.empty()) return err;
   }
+  if (dms && s.out.crs.dms_line == 0) s.out.crs.dms_line = line.number;
   if (std::isnan(p.sigma(0)) != std::isnan(p.sigma(1)))
     return "point " + id + ": give both sx and sy, or `-` for both";
   if (p.ground_sigma.array().isNaN().any() && !p.ground_sigma.array().isNaN().all())

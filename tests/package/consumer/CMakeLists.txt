@@ -12,3 +12,9 @@ endif()
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE resection::resection)
+
+# resection::geodesy, when resection has it (PROJ found where it was built)
+if(TARGET resection::geodesy)
+  add_executable(consumer_geodesy geodesy.cpp)
+  target_link_libraries(consumer_geodesy PRIVATE resection::geodesy)
+endif()
