@@ -39,7 +39,7 @@ if(RESECTION_BUILD_CLI)
 endif()
 
 set(RESECTION_UNIT_TESTS camera_model camera_models colmap gauss_newton collinearity closed_form quality solve
-  reliability io kernels rotation outliers precision statistics point_arrays)
+  reliability io kernels rotation outliers precision statistics point_arrays refraction)
 if(RESECTION_HEADER_ONLY_TESTS)
   list(PREPEND RESECTION_UNIT_TESTS no_malloc solve_float)
 endif()

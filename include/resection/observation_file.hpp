@@ -95,6 +95,9 @@ struct ObservationFile {
   /// `prior`) are in this CRS; problem.crs says so to the solver, which refuses them until
   /// geodesy.hpp's to_local_frame() has converted them into the local frame.
   GroundCrs crs;
+  /// `refraction standard`: the line (0: none); the CLI corrects the photo coordinates for
+  /// atmospheric refraction (refraction.hpp) before the adjustment.
+  int refraction_line = 0;
   /// A plan: `columns` without `x y`, the point rows give only where the points are; their
   /// photo coordinates are the exact projection at the planned pose `approx` (required), for
   /// `resect simulate` to predict the precision of the image before it is taken.

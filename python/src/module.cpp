@@ -673,10 +673,14 @@ std::vector<std::shared_ptr<PyProblem>> problems_of(resection::ImagesResult& r,
     auto& d = block.read.data;
     // what resect does before the adjustment and this module does not (yet): refused, not
     // silently left undone
-    if (d.crs.line != 0)
-      raise_input_error({resection::ReadError::Kind::parse, file, d.crs.line,
-                         "`crs`: the module does not convert coordinate reference systems yet "
-                         "(resect does; in C++, resection/geodesy.hpp)"});
+    const int line = d.crs.line != 0 ? d.crs.line : d.refraction_line;
+    if (line != 0)
+      raise_input_error({resection::ReadError::Kind::parse, file, line,
+                         d.crs.line != 0
+                             ? "`crs`: the module does not convert coordinate reference systems "
+                               "yet (resect does; in C++, resection/geodesy.hpp)"
+                             : "`refraction`: the module does not correct for refraction yet "
+                               "(resect does)"});
     auto p = std::make_shared<PyProblem>();
     p->problem = std::move(d.problem);
     p->approximation = d.approximation;

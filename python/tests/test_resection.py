@@ -322,7 +322,7 @@ def test_files_with_errors_raise_input_error(tmp_path):
     # what resect does before the adjustment and the module does not: refused, not ignored
     with open(os.path.join(DATA, "exercise.txt"), encoding="utf-8") as exercise:
         text = exercise.read()
-    for keyword in ("crs EPSG:31983\nheights ellipsoidal",):
+    for keyword in ("crs EPSG:31983\nheights ellipsoidal", "refraction standard"):
         f = tmp_path / "crs.txt"
         f.write_text(text + keyword + "\n")
         with pytest.raises(resection.InputError) as e:

@@ -1,13 +1,15 @@
 #pragma once
 // Ground control in a coordinate reference system (`crs`): each image's data converted into the
 // local frame of its control before the adjustment (resection::geodesy, when resect is built
-// with PROJ), and the results given back in the CRS.
+// with PROJ), and the results given back in the CRS; and the photo coordinates corrected for
+// atmospheric refraction (`refraction standard`).
 
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <resection/io.hpp>
+#include <resection/refraction.hpp>
 #include <resection/resection.hpp>
 #include <string>
 
@@ -26,6 +28,11 @@ struct Georeference {
 #endif
   std::string crs;      ///< `crs` as the file gave it (empty: none)
   std::string heights;  ///< `heights` as the file gave it
+  /// `refraction standard`: the photo coordinates were corrected at the orientation of a
+  /// first adjustment; the heights the correction used [m] and its largest size [mm].
+  bool refracted = false;
+  double camera_height = 0, ground_height = 0, largest_correction = 0;
+  std::string refusal;  ///< why the correction was refused (refraction_refusal())
 };
 
 /// Converts a `crs` image into its local frame (`g` keeps the frame); the error, naming the
@@ -44,6 +51,88 @@ inline resection::ReadError georeference(resection::ObservationFile& data, const
           "`crs`: this resect was built without PROJ, which coordinate reference systems need "
           "(install libproj-dev and build it again)"};
 #endif
+}
+
+/// The heights [m above sea level] and the vertical at the camera the refraction correction
+/// of `problem` at orientation `eo` takes: from the CRS (its height axis) with `crs`, else the
+/// Z coordinates (a Cartesian frame whose Z is the height above sea level).
+inline resection::RefractionHeights refraction_heights(
+    const resection::Problem<double>& problem, const resection::ExteriorOrientation<double>& eo,
+    const Georeference& g) {
+  resection::RefractionHeights h;
+  (void)g;  // without PROJ, only Z
+  auto height = [&](const Eigen::Vector3d& x) {
+#ifdef RESECTION_HAVE_GEODESY
+    if (g.frame) return g.frame->height(x);
+#endif
+    return x.z();
+  };
+  h.camera = height(eo.position);
+#ifdef RESECTION_HAVE_GEODESY
+  if (g.frame) h.up = g.frame->level_rotation(eo.position).row(2).transpose();
+#endif
+  for (const auto& p : problem.points) h.points.push_back(height(p.ground));
+  for (const auto& p : problem.check_points) h.check_points.push_back(height(p.ground));
+  return h;
+}
+
+/// Why the standard atmosphere's K cannot be used for these heights [m] (empty: it can): the
+/// formula holds for heights above sea level, the ground (control and check points) below the
+/// camera, within the atmosphere the model describes (to 30 km), on the earth.
+inline std::string refraction_refusal(const resection::RefractionHeights& h, const Georeference& g,
+                                      int line) {
+  const std::string keyword = "`refraction standard` (line " + std::to_string(line) + ")";
+#ifdef RESECTION_HAVE_GEODESY
+  if (g.frame && std::abs(g.frame->semi_major() - 6378137.0) > 50e3)
+    return keyword + " is the earth's atmosphere, and `" + g.frame->name() +
+           "` is not on the earth";
+#else
+  (void)g;
+#endif
+  double lowest = h.points.empty() ? 0 : h.points.front(), highest = lowest;
+  for (const auto* list : {&h.points, &h.check_points})
+    for (const double z : *list) lowest = std::min(lowest, z), highest = std::max(highest, z);
+  if (lowest < 0)
+    return keyword + ": a control or check point lies " + fmt("%.1f", -lowest) +
+           " m below sea level, where the standard atmosphere's formula does not hold (it "
+           "takes heights above sea level)";
+  if (!(h.camera > highest + 10) || h.camera > 30000)
+    return keyword + ": the camera at " + fmt("%.1f", h.camera) +
+           " m is not above the control (up to " + fmt("%.1f", highest) +
+           " m) within the standard atmosphere's 30 km: the formula does not hold";
+  return {};
+}
+
+/// `refraction standard`: `data` with its photo coordinates corrected for refraction at the
+/// orientation `eo` of a first adjustment (`g` records the heights and the largest
+/// correction); null when the heights are outside the formula's domain (g.refusal says why).
+inline std::unique_ptr<resection::ObservationFile> corrected_for_refraction(
+    const resection::ObservationFile& data, const resection::ExteriorOrientation<double>& eo,
+    Georeference& g) {
+  const resection::RefractionHeights h = refraction_heights(data.problem, eo, g);
+  if (std::string why = refraction_refusal(h, g, data.refraction_line); !why.empty()) {
+    g.refusal = why;
+    return nullptr;
+  }
+  auto out = std::make_unique<resection::ObservationFile>(data);
+  out->problem = resection::corrected_for_refraction(data.problem, eo, h, &g.largest_correction);
+  g.refracted = true;
+  g.camera_height = h.camera;
+  double sum = 0;
+  for (const double z : h.points) sum += z;
+  g.ground_height = h.points.empty() ? 0 : sum / double(h.points.size());
+  return out;
+}
+
+/// The refraction line of the report, when the photo coordinates were corrected.
+inline void print_refraction(std::ostream& os, const Georeference& g) {
+  if (!g.refracted) return;
+  const double K = resection::refraction_constant(g.camera_height, g.ground_height);
+  os << fmt(tr("\nAtmospheric refraction: photo coordinates corrected (standard atmosphere; "
+               "camera at %.1f m, ground at %.1f m on average, %s taken as heights above sea "
+               "level: K = %.2f µrad; largest correction %.4f mm)\n"),
+            g.camera_height, g.ground_height, g.crs.empty() ? tr("Z") : tr("the CRS's heights"),
+            K * 1e6, g.largest_correction);
 }
 
 #ifdef RESECTION_HAVE_GEODESY

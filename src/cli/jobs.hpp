@@ -41,8 +41,11 @@ struct Job {
   /// blocks cost their error messages, not 10⁵ reports).
   std::unique_ptr<Outcome> outcome;
   int exit = kExitOk;
-  /// With `crs`: what the ground control went through (null: no `crs`).
+  /// With `crs` or `refraction`: what the ground control and the photo coordinates went
+  /// through (null: neither).
   Georeference* geo = nullptr;
+  /// `refraction standard`: the data with the photo coordinates corrected (data points here).
+  std::unique_ptr<resection::ObservationFile> refracted;
   const Outcome& out() const { return *outcome; }
   /// "FILE" or "FILE, photo NAME": how the reports name the image.
   std::string label() const { return image.empty() ? file : file + ", photo " + image; }
@@ -55,7 +58,7 @@ struct Inputs {
   bool blocks = false;  ///< some file holds `photo` blocks
   /// --colmap: the model read (its images are the jobs, in its order).
   std::optional<resection::ColmapModel> colmap;
-  /// The Georeference of every image with `crs` (a deque: the jobs point in).
+  /// The Georeference of every image with `crs` or `refraction` (a deque: the jobs point in).
   std::deque<Georeference> geo;
   /// One image of a file without `photo` blocks: its report is not wrapped as one of many.
   bool single() const { return jobs.size() == 1 && !blocks; }
@@ -68,7 +71,8 @@ inline void add_image_jobs(resection::ImagesResult& r, const std::string& name, 
                            Inputs& in) {
   for (auto& img : r.images) {
     Georeference* geo = nullptr;
-    if (img.read.ok() && !img.read.data.crs.definition.empty()) {
+    if (img.read.ok() &&
+        (!img.read.data.crs.definition.empty() || img.read.data.refraction_line != 0)) {
       geo = &in.geo.emplace_back();
       resection::ReadError e = georeference(img.read.data, name, *geo);
       if (e.kind != resection::ReadError::Kind::none) img.read.error = e;
@@ -154,8 +158,8 @@ inline void refuse_plans(std::vector<Job>& jobs) {
   }
 }
 
-/// Solves one image the way the settings say (plain, snooping or robust); sets job.exit.
-inline void solve_job(Job& job, const Settings& s) {
+/// Adjusts one image the way the settings say (plain, snooping or robust); sets job.exit.
+inline void adjust_job(Job& job, const Settings& s) {
   const auto& data = *job.data;
   resection::Options<double> options = s.options;
   options.allow_upward_view = options.allow_upward_view || data.allow_upward_view;
@@ -196,6 +200,27 @@ inline void solve_job(Job& job, const Settings& s) {
     job.exit = kExitBadInput;
   else
     job.exit = report.usable() ? kExitOk : kExitUnusable;
+}
+
+/// Solves one image (adjust_job()); with `refraction standard`, again with its photo coordinates
+/// corrected for refraction at the orientation of the first adjustment (a second pass moves
+/// the orientation by far less than its precision: the correction changes with the nadir
+/// angles, which the first pass already has to a fraction of a degree).
+inline void solve_job(Job& job, const Settings& s) {
+  adjust_job(job, s);
+  if (job.geo == nullptr || job.data->refraction_line == 0) return;
+  const auto& report = job.out().screening.report;
+  if (!report.usable()) return;
+  job.refracted = corrected_for_refraction(*job.data, report.estimate, *job.geo);
+  if (!job.refracted) {  // heights outside the formula's domain: bad input, no answer
+    auto& r = job.outcome->screening.report;
+    r.status = resection::Status::invalid_input;
+    r.message = job.geo->refusal;
+    job.exit = kExitBadInput;
+    return;
+  }
+  job.data = job.refracted.get();
+  adjust_job(job, s);
 }
 
 /// A progress bar on stderr, redrawn every 50 images from any thread.

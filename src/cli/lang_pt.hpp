@@ -413,6 +413,14 @@ inline const char* const kPortuguese[][2] = {
      "  ATENÇÃO: a redundância r = %d é menor que as u = %d incógnitas: a autocalibração se apoia "
      "em poucas observações; acrescente pontos de apoio, em mais profundidades e sobre toda a "
      "imagem\n"},
+    {"\nAtmospheric refraction: photo coordinates corrected (standard atmosphere; camera at "
+     "%.1f m, ground at %.1f m on average, %s taken as heights above sea level: K = %.2f µrad; "
+     "largest correction %.4f mm)\n",
+     "\nRefração atmosférica: fotocoordenadas corrigidas (atmosfera padrão; câmera a %.1f m, "
+     "terreno a %.1f m em média, %s tomadas como altitudes acima do nível do mar: K = %.2f "
+     "µrad; maior correção %.4f mm)\n"},
+    {"Z", "Z"},
+    {"the CRS's heights", "as altitudes do SRC"},
     {"Ground frame: the local east-north-up frame at latitude %.8f°, longitude %.8f°, "
      "ellipsoidal height %.3f m (the centroid of the control; crs %s): the approximation, the "
      "exterior orientation and the ground coordinates below are in it; the projection centre in "

@@ -99,6 +99,10 @@ SimulationFailure simulate_image(const Job& job, resect::Settings& s, bool singl
             job.label() +
                 ": a plan needs `sigma`, the precision its photo measurements will have: "
                 "without it nothing can be predicted"};
+  if (data.refraction_line != 0)
+    std::cerr << "resect: " << job.label()
+              << ": note: simulate does not apply `refraction standard` (line "
+              << data.refraction_line << "): the precision it predicts does not depend on it\n";
   auto report = data.approximation ? resection::solve(data.problem, *data.approximation, s.options)
                                    : resection::solve(data.problem, s.options);
   // a fit spoilt by blunders or a systematic error is no truth to simulate around
@@ -182,10 +186,17 @@ int run_check(const std::vector<Job>& all) {
   return worst;
 }
 
-/// The JSON of what an image with `crs` went through: "georeference" (the results in the CRS).
+/// The JSON of what an image with `crs` or `refraction` went through: "refraction" and
+/// "georeference" (the results in the CRS).
 void add_georeference_json(nlohmann::ordered_json& j, const Job& job) {
   const resect::Georeference& g = *job.geo;
-  (void)j, (void)g;  // without PROJ there is no `crs` image
+  if (g.refracted)
+    j["refraction"] = {
+        {"model", "standard atmosphere"},
+        {"camera_height_m", g.camera_height},
+        {"mean_ground_height_m", g.ground_height},
+        {"K_microrad", resection::refraction_constant(g.camera_height, g.ground_height) * 1e6},
+        {"largest_correction_mm", g.largest_correction}};
 #ifdef RESECTION_HAVE_GEODESY
   const auto& r = job.out().screening.report;
   if (g.frame) j["georeference"] = resect::georeference_json(r, resect::shown_covariance(r), g);
@@ -215,6 +226,7 @@ void write_text(const Job& job, std::size_t k, std::size_t n, bool single,
 #endif
   resect::print_text_report(std::cout, job.label(), *job.data, options, job.out());
   if (job.geo == nullptr) return;
+  resect::print_refraction(std::cout, *job.geo);
 #ifdef RESECTION_HAVE_GEODESY
   const auto& r = job.out().screening.report;
   resect::print_georeference(std::cout, r, resect::shown_covariance(r), *job.geo);

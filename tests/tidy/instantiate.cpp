@@ -9,6 +9,7 @@
 #include <resection/colmap.hpp>
 #include <resection/geodesy.hpp>
 #include <resection/io.hpp>
+#include <resection/refraction.hpp>
 #include <resection/resection.hpp>
 
 namespace {
@@ -86,7 +87,14 @@ int main(int argc, char** argv) {
   const bool geodesy = file.ok() && local.ok() && local.frame &&
                        local.frame->to_crs(Eigen::Vector3d::Zero()).allFinite() &&
                        std::isfinite(local.frame->convergence(Eigen::Vector3d::Zero()));
-  const bool ok = geodesy && r.usable() && !poor && r0.usable() && q.computed &&
+  resection::RefractionHeights heights;
+  heights.camera = 3000;
+  heights.points = {900, 900, 900};
+  resection::Problem<double> three = pb;
+  three.points.resize(3);
+  const bool refraction =
+      resection::corrected_for_refraction(three, r.estimate, heights).points.size() == 3;
+  const bool ok = geodesy && refraction && r.usable() && !poor && r0.usable() && q.computed &&
                   snoop.report.usable() && robust.report.usable() && compact.usable() &&
                   batch[1].usable() && sim.ok() && cf.ok && camera && colmap && conventions;
   std::printf("%s: X0 = %.4f m\n", ok ? "ok" : "FAILED", r.estimate.position.x());

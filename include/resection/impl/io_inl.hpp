@@ -142,7 +142,7 @@ inline std::string apply_camera(ReadState& s, int* line) {
   return {};
 }
 
-/// What `crs` and `heights` cannot go with (on *line); empty when nothing.
+/// What `crs`, `heights` and `refraction` cannot go with (on *line); empty when nothing.
 inline std::string crs_conflict(ReadState& s, int* line) {
   const GroundCrs& crs = s.out.crs;
   *line = crs.heights_line;
@@ -156,6 +156,11 @@ inline std::string crs_conflict(ReadState& s, int* line) {
     return "`fix` with `crs`: the parameters it would hold are those of the local frame the "
            "adjustment runs in, not the CRS's; give a `prior` with small standard deviations "
            "instead";
+  *line = s.out.refraction_line;
+  if (*line != 0 && s.out.camera)
+    return "`refraction` with `camera`: the correction is for the photogrammetric camera (`f`, "
+           "mm); a camera model of computer vision is not supported";
+  if (*line != 0 && s.out.planned) return "`refraction` in a plan: there is nothing to correct";
   *line = crs.line;
   if (crs.line != 0 && s.out.planned)
     return "a plan with `crs`: not supported yet (the plan's photo coordinates would be "

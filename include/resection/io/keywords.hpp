@@ -290,6 +290,15 @@ inline std::string handle_heights(ReadState& s, const KeywordLine& k) {
   return {};
 }
 
+/// `refraction standard`: correct the photo coordinates for atmospheric refraction
+/// (refraction.hpp).
+inline std::string handle_refraction(ReadState& s, const KeywordLine& k) {
+  if (k.tokens[1] != "standard")
+    return "`refraction` takes `standard` (the standard atmosphere), not `" + k.value(0) + "`";
+  s.out.refraction_line = k.line;
+  return {};
+}
+
 /// The keywords, in the order the documentation gives them (which is also the order in which
 /// closest_keyword() prefers one of two equally close).
 inline constexpr KeywordSpec kKeywordTable[] = {
@@ -334,6 +343,8 @@ inline constexpr KeywordSpec kKeywordTable[] = {
      false, KeywordValues::names, handle_crs},
     {"heights", kOneOrMore, "`ellipsoidal`, or a vertical CRS (`heights EPSG:5773`)", false,
      KeywordValues::names, handle_heights},
+    {"refraction", counts({1}), "1 value (`standard`)", false, KeywordValues::names,
+     handle_refraction},
 };
 static_assert(std::size(kKeywordTable) == kKeywordCount, "kKeywordCount is the table's size");
 

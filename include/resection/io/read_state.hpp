@@ -34,7 +34,7 @@ enum class Allow { upward_view, wide_angle, narrow_angle, any_pixel_size, outsid
 inline constexpr std::size_t kAllowCount = 5;
 
 /// The number of keywords of the format (the entries of kKeywordTable, keywords.hpp).
-inline constexpr std::size_t kKeywordCount = 18;
+inline constexpr std::size_t kKeywordCount = 19;
 
 /// The state of the reader of one image (one segment, or the shared lines and one block).
 struct ReadState {
