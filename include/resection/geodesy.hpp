@@ -405,10 +405,14 @@ inline GeodesyError LocalFrame::choose_operation(PJ* source, bool vertical) {
       proj_ellipsoid_get_parameters(ctx, ellipsoid.get(), &a, &b, &computed, &rf) == 0)
     return {"`" + name_ + "`: no ellipsoid"};
   a_ = a;
-  const std::string shape = rf > 0 ? " +a=" + detail::number(a) + " +rf=" + detail::number(rf)
-                                   : " +R=" + detail::number(a);
-  cart_.reset(proj_create(ctx, ("+proj=pipeline +step +proj=unitconvert +xy_in=deg +xy_out=rad "
-                                "+step +proj=cart" +
+  // every digit of the datum's ellipsoid (rf = 298.257223563 is not 298.2572236)
+  char shape[96];
+  if (rf > 0)
+    std::snprintf(shape, sizeof shape, " +a=%.17g +rf=%.17g", a, rf);
+  else
+    std::snprintf(shape, sizeof shape, " +R=%.17g", a);
+  cart_.reset(proj_create(ctx, (std::string("+proj=pipeline +step +proj=unitconvert +xy_in=deg "
+                                            "+xy_out=rad +step +proj=cart") +
                                 shape)
                                    .c_str()));
   if (!cart_) return {"`" + name_ + "`: " + detail::proj_message(ctx)};
