@@ -208,6 +208,15 @@ TEST_CASE("points across the antimeridian are inside a zone that ends there") {
   CHECK(resection::geodesy::detail::longitude_outside(-45, -48, -42) == 0);
 }
 
+TEST_CASE("to_local_frame() of data without records is an error, not a crash") {
+  resection::ObservationFile data;
+  data.crs.definition = "EPSG:4979";
+  data.crs.line = 1;
+  const auto local = resection::geodesy::to_local_frame(data, "f.txt");
+  CHECK_FALSE(local.ok());
+  CHECK_THAT(local.error.what(), Catch::StartsWith("f.txt:1:") && Catch::Contains("none"));
+}
+
 TEST_CASE("a problem whose control is still in its CRS is refused by the solver") {
   std::istringstream in(std::string("crs EPSG:31983\nheights ellipsoidal\n") + kRows);
   const resection::ReadResult r = resection::read_observations(in, "f.txt");

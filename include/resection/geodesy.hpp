@@ -632,6 +632,10 @@ inline LocalData to_local_frame(ObservationFile& data, const std::string& file) 
     return std::move(out);
   };
   Problem<double>& pb = data.problem;
+  if (pb.points.empty())  // the caller's arrays (Problem::arrays) are theirs: not rewritten
+    return fail(data.crs.line,
+                "to_local_frame() converts the control points of records "
+                "(Problem::points), and there are none");
   std::vector<Eigen::Vector3d> ground;
   for (const auto& p : pb.points) ground.push_back(p.ground);
   FrameResult made = LocalFrame::make({data.crs.definition, data.crs.heights}, ground, false);
