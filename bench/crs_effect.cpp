@@ -10,10 +10,6 @@
 #include <cstring>
 #include <fstream>
 #include <random>
-#include <resection/geodesy.hpp>
-#include <resection/io.hpp>
-#include <resection/resection.hpp>
-#include <sstream>
 #include <string>
 
 #include "support/geocentric_photo.hpp"
@@ -28,26 +24,12 @@ struct Case {
       f;  ///< flying height over the terrain [m], extent of the control [m], f [mm]
 };
 
-/// Solves the file; with `crs`, in its local frame. The centre in the file's coordinates and
-/// the a-priori σ of the centre along east, north, up [m].
+/// The centre and its a-priori σ along east, north, up of the file resected; false (with the
+/// message on stderr) when it cannot be.
 bool resect(const std::string& text, Eigen::Vector3d& centre, Eigen::Vector3d& sd) {
-  std::istringstream in(text);
-  resection::ReadResult r = resection::read_observations(in, "simulated");
-  if (!r.ok()) return std::fprintf(stderr, "%s\n", r.error.what().c_str()), false;
-  auto local = resection::geodesy::to_local_frame(r.data, "simulated");
-  if (!local.ok()) return std::fprintf(stderr, "%s\n", local.error.what().c_str()), false;
-  const auto rep = resection::solve(r.data.problem, *r.data.approximation);
-  if (!rep.usable()) return false;
-  // a priori (σ0²·N⁻¹): the simulated photo coordinates have no noise to estimate σ̂0 from
-  const Eigen::Matrix3d P = rep.precision.covariance_apriori.topLeftCorner<3, 3>();
-  if (local.frame) {
-    centre = local.frame->to_crs(rep.estimate.position);
-    const Eigen::Matrix3d A = local.frame->level_rotation(rep.estimate.position);
-    sd = (A * P * A.transpose()).diagonal().cwiseSqrt();
-  } else {
-    centre = rep.estimate.position;
-    sd = P.diagonal().cwiseSqrt();
-  }
+  const auto r = resection::test::resect_file_text(text);
+  if (!r.ok) return std::fprintf(stderr, "%s\n", r.message.c_str()), false;
+  centre = r.centre, sd = r.sd_enu;
   return true;
 }
 

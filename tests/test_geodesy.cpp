@@ -34,26 +34,13 @@ Eigen::Vector3d run_tool(const std::string& command, const Eigen::Vector3d& in) 
 const std::vector<Eigen::Vector3d> kLatLon = {
     {-23.0, -45.5, 800.0}, {-23.02, -45.47, 812.5}, {-22.97, -45.53, 790.1}};
 
-/// The problem of a simulated file, read and converted into its local frame.
-resection::Report<double> resect_text(const std::string& text, Eigen::Vector3d* centre,
-                                      Eigen::Vector3d* level_angles) {
-  std::istringstream in(text);
-  resection::ReadResult r = resection::read_observations(in, "simulated");
-  REQUIRE(r.ok());
-  auto local = resection::geodesy::to_local_frame(r.data, "simulated");
-  REQUIRE(local.ok());
-  const auto rep = resection::solve(r.data.problem, *r.data.approximation);
-  REQUIRE(rep.usable());
-  if (local.frame) {
-    *centre = local.frame->to_crs(rep.estimate.position);
-    const Eigen::Matrix3d M =
-        resection::rotation_matrix(rep.estimate.omega, rep.estimate.phi, rep.estimate.kappa) *
-        local.frame->level_rotation(rep.estimate.position).transpose();
-    resection::angles_from_rotation(M, level_angles->x(), level_angles->y(), level_angles->z());
-  } else {
-    *centre = rep.estimate.position;
-  }
-  return rep;
+/// The centre and the level attitude of a simulated file resected (resect_file_text()).
+void resect_text(const std::string& text, Eigen::Vector3d* centre, Eigen::Vector3d* level_angles) {
+  const auto r = resection::test::resect_file_text(text);
+  INFO(r.message);
+  REQUIRE(r.ok);
+  *centre = r.centre;
+  *level_angles = r.level_angles;
 }
 
 /// The reader's and the conversion's error for `text` (empty: none).

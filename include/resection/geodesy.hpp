@@ -28,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "detail/format.hpp"
 #include "observation_file.hpp"
 #include "rotation.hpp"
 
@@ -72,12 +73,7 @@ struct PjDeleter {
 using Context = std::unique_ptr<PJ_CONTEXT, ContextDeleter>;
 using Pj = std::unique_ptr<PJ, PjDeleter>;
 
-/// "%.10g" of v.
-inline std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+using resection::detail::format_number;
 
 /// The rotation from geocentric axes into east-north-up at geodetic latitude φ and longitude λ
 /// [rad]: rows e = (−sλ, cλ, 0), n = (−sφcλ, −sφsλ, cφ), u = (cφcλ, cφsλ, sφ).
@@ -186,7 +182,15 @@ class LocalFrame {
 
   /// A point of the CRS into the local frame [m]; NaN when PROJ cannot convert it.
   Eigen::Vector3d to_local(const Eigen::Vector3d& crs) const {
-    return enu_of_geocentric(geocentric(crs));
+    return local_of_geographic(geographic_of_crs(crs));
+  }
+  /// Latitude, longitude [degrees] and ellipsoidal height [m] of a CRS point (NaN when PROJ
+  /// cannot convert it): the first half of to_local().
+  Eigen::Vector3d geographic_of_crs(const Eigen::Vector3d& crs) const;
+  /// The local point [m] of latitude, longitude [degrees], ellipsoidal height [m]: the second
+  /// half of to_local().
+  Eigen::Vector3d local_of_geographic(const Eigen::Vector3d& llh) const {
+    return enu_of_geocentric(geocentric_of_geographic(llh));
   }
   /// A point of the local frame [m] into the CRS; NaN when PROJ cannot convert it.
   Eigen::Vector3d to_crs(const Eigen::Vector3d& local) const {
@@ -219,7 +223,11 @@ class LocalFrame {
   /// Why the CRS point `crs` is no point of this CRS, if it is not: PROJ cannot convert it, or
   /// it lies more than 1° outside the CRS's area of use (a survey often runs a little past a
   /// zone's edge; farther, the CRS or the zone is wrong, or the columns are swapped).
-  std::string outside(const Eigen::Vector3d& crs) const;
+  std::string outside(const Eigen::Vector3d& crs) const {
+    return outside_at(geographic_of_crs(crs));
+  }
+  /// outside() of a point given by latitude, longitude [degrees] and ellipsoidal height [m].
+  std::string outside_at(const Eigen::Vector3d& llh) const;
   /// The height of a local point as the CRS gives it (its height axis: orthometric in a
   /// compound CRS, else ellipsoidal); the ellipsoidal height for a geocentric CRS [m].
   double height(const Eigen::Vector3d& local) const {
@@ -228,7 +236,11 @@ class LocalFrame {
   }
 
   /// Geocentric X, Y, Z [m] of a CRS point (NaN when PROJ cannot convert it).
-  Eigen::Vector3d geocentric(const Eigen::Vector3d& crs) const;
+  Eigen::Vector3d geocentric(const Eigen::Vector3d& crs) const {
+    return geocentric_of_geographic(geographic_of_crs(crs));
+  }
+  /// Geocentric X, Y, Z [m] of latitude, longitude [degrees] and ellipsoidal height [m].
+  Eigen::Vector3d geocentric_of_geographic(const Eigen::Vector3d& llh) const;
   /// Local e, n, u [m] of a geocentric point.
   Eigen::Vector3d enu_of_geocentric(const Eigen::Vector3d& xyz) const {
     return R_ * (xyz - origin_);
@@ -349,7 +361,7 @@ inline GeodesyError LocalFrame::choose_operation(PJ* source, bool vertical) {
   if (!target) {  // a geocentric CRS: the geographic 3D CRS of its datum
     detail::Pj datum(proj_crs_get_datum_forced(ctx, geodetic.get()));
     detail::Pj cs(proj_create_ellipsoidal_3D_cs(ctx, PJ_ELLPS3D_LATITUDE_LONGITUDE_HEIGHT, "degree",
-                                                0.0174532925199433, "metre", 1.0));
+                                                deg_to_rad(1.0), "metre", 1.0));
     target.reset(datum && cs ? proj_create_geographic_crs_from_datum(ctx, "geographic 3D",
                                                                      datum.get(), cs.get())
                              : nullptr);
@@ -422,28 +434,32 @@ inline GeodesyError LocalFrame::choose_operation(PJ* source, bool vertical) {
 inline Eigen::Vector3d LocalFrame::llh_of(const PJ_COORD& c) const {
   const int lat = detail::axis_index(geographic_axes_, "north");
   const int lon = detail::axis_index(geographic_axes_, "east");
-  return {c.v[lat] * geographic_axes_[std::size_t(lat)].to_si / 0.0174532925199433,
-          c.v[lon] * geographic_axes_[std::size_t(lon)].to_si / 0.0174532925199433, c.v[2]};
+  return {rad_to_deg(c.v[lat] * geographic_axes_[std::size_t(lat)].to_si),
+          rad_to_deg(c.v[lon] * geographic_axes_[std::size_t(lon)].to_si), c.v[2]};
 }
 
 inline PJ_COORD LocalFrame::coord_of_llh(const Eigen::Vector3d& llh) const {
   const int lat = detail::axis_index(geographic_axes_, "north");
   const int lon = detail::axis_index(geographic_axes_, "east");
   PJ_COORD c = proj_coord(0, 0, llh.z(), 0);
-  c.v[lat] = llh.x() * 0.0174532925199433 / geographic_axes_[std::size_t(lat)].to_si;
-  c.v[lon] = llh.y() * 0.0174532925199433 / geographic_axes_[std::size_t(lon)].to_si;
+  c.v[lat] = deg_to_rad(llh.x()) / geographic_axes_[std::size_t(lat)].to_si;
+  c.v[lon] = deg_to_rad(llh.y()) / geographic_axes_[std::size_t(lon)].to_si;
   return c;
 }
 
-inline Eigen::Vector3d LocalFrame::geocentric(const Eigen::Vector3d& crs) const {
-  Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+inline Eigen::Vector3d LocalFrame::geographic_of_crs(const Eigen::Vector3d& crs) const {
   proj_errno_reset(to_geographic_.get());
   const PJ_COORD g =
       proj_trans(to_geographic_.get(), PJ_FWD, proj_coord(crs.x(), crs.y(), crs.z(), 0));
-  if (g.v[0] == HUGE_VAL || !std::isfinite(g.v[0]) || !std::isfinite(g.v[2])) return nan;
-  const Eigen::Vector3d llh = llh_of(g);
+  if (g.v[0] == HUGE_VAL || !std::isfinite(g.v[0]) || !std::isfinite(g.v[2]))
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return llh_of(g);
+}
+
+inline Eigen::Vector3d LocalFrame::geocentric_of_geographic(const Eigen::Vector3d& llh) const {
   const PJ_COORD x = proj_trans(cart_.get(), PJ_FWD, proj_coord(llh.y(), llh.x(), llh.z(), 0));
-  if (x.v[0] == HUGE_VAL) return nan;
+  if (!llh.allFinite() || x.v[0] == HUGE_VAL)
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   return {x.v[0], x.v[1], x.v[2]};
 }
 
@@ -474,8 +490,7 @@ inline Eigen::Matrix3d LocalFrame::jacobian_to_crs(const Eigen::Vector3d& local)
 
 inline Eigen::Matrix3d LocalFrame::level_rotation(const Eigen::Vector3d& local) const {
   const Eigen::Vector3d llh = geographic(local);
-  constexpr double rad = 0.0174532925199433;
-  return detail::enu_rotation(llh.x() * rad, llh.y() * rad) * R_.transpose();
+  return detail::enu_rotation(deg_to_rad(llh.x()), deg_to_rad(llh.y())) * R_.transpose();
 }
 
 inline double LocalFrame::convergence(const Eigen::Vector3d& local) const {
@@ -491,18 +506,28 @@ inline double LocalFrame::convergence(const Eigen::Vector3d& local) const {
   return std::atan2(d.x(), d.y());
 }
 
-inline std::string LocalFrame::outside(const Eigen::Vector3d& crs) const {
-  const Eigen::Vector3d llh = geographic(enu_of_geocentric(geocentric(crs)));
+inline std::string LocalFrame::outside_at(const Eigen::Vector3d& llh) const {
   if (!llh.allFinite()) return "PROJ cannot convert it from `" + name_ + "`";
   constexpr double margin = 1.0;  // [deg]
   const double lat = llh.x(), lon = llh.y();
   const bool lon_in = detail::longitude_outside(lon, west_, east_) <= margin;
   if (lon_in && lat >= south_ - margin && lat <= north_ + margin) return {};
-  return "it lies at latitude " + detail::number(lat) + "°, longitude " + detail::number(lon) +
-         "°, more than 1° outside the area of use of `" + name_ + "` (" + area_name_ +
-         ": latitude " + detail::number(south_) + "° to " + detail::number(north_) +
-         "°, longitude " + detail::number(west_) + "° to " + detail::number(east_) +
+  return "it lies at latitude " + detail::format_number(lat, "%.10g") + "°, longitude " +
+         detail::format_number(lon, "%.10g") + "°, more than 1° outside the area of use of `" +
+         name_ + "` (" + area_name_ + ": latitude " + detail::format_number(south_, "%.10g") +
+         "° to " + detail::format_number(north_, "%.10g") + "°, longitude " +
+         detail::format_number(west_, "%.10g") + "° to " + detail::format_number(east_, "%.10g") +
          "°): the wrong CRS or zone, or coordinates in the wrong columns?";
+}
+
+/// ω φ κ [rad] of an orientation (ω φ κ relative to the current frame) relative to a frame
+/// whose axes are B·(the current ones), v_new = B·v: M_new = M·Bᵀ (rotation.hpp's M).
+inline Eigen::Vector3d angles_relative_to(const Eigen::Matrix3d& B, double omega, double phi,
+                                          double kappa) {
+  Eigen::Vector3d a;
+  angles_from_rotation(Eigen::Matrix3d(rotation_matrix(omega, phi, kappa) * B.transpose()), a(0),
+                       a(1), a(2));
+  return a;
 }
 
 /// A LocalFrame, or why there is none.
@@ -519,12 +544,16 @@ inline FrameResult LocalFrame::make(const CrsSpec& spec, const std::vector<Eigen
   proj_context_set_enable_network(f->ctx_.get(), 0);
   GeodesyError e = f->open(spec);
   if (!e.ok()) return {nullptr, std::move(e)};
-  // The origin: the centroid of the control in geocentric coordinates.
+  // The origin: the centroid of the control in geocentric coordinates (one pass: each point
+  // converted once, and checked against the area of use on the way).
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d x = f->geocentric(points[i]);
+    const Eigen::Vector3d llh = f->geographic_of_crs(points[i]);
+    const Eigen::Vector3d x = f->geocentric_of_geographic(llh);
     if (!x.allFinite())
       return {nullptr, {"PROJ cannot convert it from `" + f->name_ + "`", std::ptrdiff_t(i)}};
+    if (std::string why = check_area ? f->outside_at(llh) : std::string(); !why.empty())
+      return {nullptr, {std::move(why), std::ptrdiff_t(i)}};
     sum += x;
   }
   if (points.empty()) return {nullptr, {"no points to place the local frame at", -1}};
@@ -532,11 +561,7 @@ inline FrameResult LocalFrame::make(const CrsSpec& spec, const std::vector<Eigen
   const PJ_COORD g = proj_trans(f->cart_.get(), PJ_INV,
                                 proj_coord(f->origin_.x(), f->origin_.y(), f->origin_.z(), 0));
   f->origin_geographic_ << g.v[1], g.v[0], g.v[2];
-  constexpr double rad = 0.0174532925199433;
-  f->R_ = detail::enu_rotation(g.v[1] * rad, g.v[0] * rad);
-  for (std::size_t i = 0; check_area && i < points.size(); ++i)
-    if (std::string why = f->outside(points[i]); !why.empty())
-      return {nullptr, {std::move(why), std::ptrdiff_t(i)}};
+  f->R_ = detail::enu_rotation(deg_to_rad(g.v[1]), deg_to_rad(g.v[0]));
   return {std::move(f), GeodesyError{}};
 }
 
@@ -549,12 +574,13 @@ struct LocalData {
 
 namespace detail {
 
-/// M relative to the local level frame at the camera (east, north, up) → relative to `frame`:
-/// M·A with A = level_rotation(X0) (v_level = A·v_local).
+/// ω φ κ relative to the local level frame at the camera (east, north, up) → relative to
+/// `frame`: angles_relative_to() with B = A⁻¹, A = level_rotation(X0) (v_level = A·v_local).
 inline void angles_into_frame(const LocalFrame& frame, const Eigen::Vector3d& position,
                               double& omega, double& phi, double& kappa) {
-  const Eigen::Matrix3d M = rotation_matrix(omega, phi, kappa) * frame.level_rotation(position);
-  angles_from_rotation(M, omega, phi, kappa);
+  const Eigen::Vector3d a =
+      angles_relative_to(frame.level_rotation(position).transpose(), omega, phi, kappa);
+  omega = a(0), phi = a(1), kappa = a(2);
 }
 
 /// Why d:m:s cannot be read in `frame`'s CRS: it is not geographic, or not in degrees.
@@ -582,13 +608,14 @@ inline std::string letter_misfit(const LocalFrame& frame, const GroundCrs& crs, 
          " there: X Y Z are the CRS's axes in its order (are the columns swapped?)";
 }
 
-/// Why a ground point of `frame`'s CRS is not on the ground: an ellipsoidal height beyond
+/// Why a ground point (latitude, longitude [deg], ellipsoidal h [m]) of `frame`'s CRS is not on
+/// the ground: an ellipsoidal height beyond
 /// [−1000 m, 10 000 m] (the Dead Sea's shore and the highest summits, with their geoid): the
 /// coordinates are not of this CRS, or not of this planet's surface.
-inline std::string off_the_ground(const LocalFrame& frame, const Eigen::Vector3d& crs) {
-  const double h = frame.geographic(frame.to_local(crs)).z();
+inline std::string off_the_ground(const LocalFrame& frame, const Eigen::Vector3d& llh) {
+  const double h = llh.z();
   if (h >= -1000 && h <= 10000) return {};
-  return "its ellipsoidal height would be " + detail::number(h) +
+  return "its ellipsoidal height would be " + detail::format_number(h, "%.10g") +
          " m, far from the ground: the coordinates are not of `" + frame.name() +
          "` (another CRS, or the heights in another unit?)";
 }
@@ -657,11 +684,12 @@ inline LocalData to_local_frame(ObservationFile& data, const std::string& file) 
     if (std::string why = detail::letter_misfit(frame, data.crs, k); !why.empty())
       return fail(data.crs.hemisphere_line[k], why);
   for (auto* list : {&pb.points, &pb.check_points, &data.off_points})
-    for (auto& p : *list) {
-      std::string why = frame.outside(p.ground);
-      if (why.empty()) why = detail::off_the_ground(frame, p.ground);
+    for (auto& p : *list) {  // each point converted once: into φ λ h, checked, then local
+      const Eigen::Vector3d llh = frame.geographic_of_crs(p.ground);
+      std::string why = frame.outside_at(llh);
+      if (why.empty()) why = detail::off_the_ground(frame, llh);
       if (!why.empty()) return fail(p.line, "point " + p.id + ": " + why);
-      p.ground = frame.to_local(p.ground);
+      p.ground = frame.local_of_geographic(llh);
     }
   if (data.approximation) {
     auto& a = *data.approximation;

@@ -137,33 +137,32 @@ inline void print_refraction(std::ostream& os, const Georeference& g) {
 
 #ifdef RESECTION_HAVE_GEODESY
 
-/// The attitude relative to the frame whose axes are B·(those of the local frame), and its
-/// covariance from that of (ω, φ, κ) in the local frame: M·Bᵀ, its Jacobian by central
-/// differences.
+/// The attitude relative to the frame whose axes are B·(those of the local frame)
+/// (geodesy.hpp: angles_relative_to()), and its covariance from that of the orientation
+/// (conventions.hpp: propagate()).
 struct Attitude {
   Eigen::Vector3d angles;  ///< ω φ κ [rad]
   Eigen::Matrix3d covariance;
+  /// The orientation with these angles (the position left as `e`'s), for conventions.hpp.
+  resection::ExteriorOrientation<double> orientation(
+      const resection::ExteriorOrientation<double>& e) const {
+    auto o = e;
+    o.omega = angles(0), o.phi = angles(1), o.kappa = angles(2);
+    return o;
+  }
 };
 
 inline Attitude attitude_in(const resection::ExteriorOrientation<double>& e,
-                            const Eigen::Matrix3d& cov, const Eigen::Matrix3d& B) {
-  auto angles = [&](const Eigen::Vector3d& a) {
-    Eigen::Vector3d out;
-    resection::angles_from_rotation(
-        Eigen::Matrix3d(resection::rotation_matrix(a(0), a(1), a(2)) * B.transpose()), out(0),
-        out(1), out(2));
-    return out;
-  };
-  const Eigen::Vector3d a(e.omega, e.phi, e.kappa);
-  Eigen::Matrix3d J;
-  for (int k = 0; k < 3; ++k) {
-    Eigen::Vector3d d = Eigen::Vector3d::Zero();
-    d(k) = 1e-6;
-    Eigen::Vector3d diff = angles(a + d) - angles(a - d);
-    for (int i = 0; i < 3; ++i) diff(i) = std::remainder(diff(i), 2 * M_PI);  // across ±180°
-    J.col(k) = diff / 2e-6;
-  }
-  return {angles(a), J * cov * J.transpose()};
+                            const resection::Matrix6<double>& cov, const Eigen::Matrix3d& B) {
+  using resection::geodesy::angles_relative_to;
+  const Eigen::Vector3d a0 = angles_relative_to(B, e.omega, e.phi, e.kappa);
+  const Eigen::Matrix3d C =
+      resection::propagate<3>(e, cov, [&](const resection::ExteriorOrientation<double>& x) {
+        Eigen::Vector3d a = angles_relative_to(B, x.omega, x.phi, x.kappa) - a0;
+        for (int i = 0; i < 3; ++i) a(i) = std::remainder(a(i), 2 * M_PI);  // across ±180°
+        return Eigen::Vector3d(a0 + a);
+      });
+  return {a0, C};
 }
 
 /// What the report gives in the CRS: the projection centre with its covariance (CRS units),
@@ -187,13 +186,12 @@ inline InCrs in_crs(const resection::geodesy::LocalFrame& f, const resection::Re
   c.covariance = J * P * J.transpose();
   const Eigen::Matrix3d A = f.level_rotation(e.position);
   c.sd_enu = (A * P * A.transpose()).diagonal().cwiseSqrt();
-  const Eigen::Matrix3d angles_cov = cov.bottomRightCorner<3, 3>();
-  c.level = attitude_in(e, angles_cov, A);
+  c.level = attitude_in(e, cov, A);
   c.convergence = f.convergence(e.position);
   const double g = std::isfinite(c.convergence) ? c.convergence : 0.0;
   Eigen::Matrix3d grid;  // level (e, n, u) → grid (east, north, up): a turn by γ about up
   grid << std::cos(g), -std::sin(g), 0, std::sin(g), std::cos(g), 0, 0, 0, 1;
-  c.grid = attitude_in(e, angles_cov, grid * A);
+  c.grid = attitude_in(e, cov, grid * A);
   return c;
 }
 
@@ -254,11 +252,9 @@ inline void print_georeference(std::ostream& os, const resection::Report<double>
       "up along the ellipsoidal normal)\n");
   for (int k = 0; k < 3; ++k)
     print_adjusted_angle(os, 3 + k, c.level.angles(k), std::sqrt(c.level.covariance(k, k)), false);
-  resection::ExteriorOrientation<double> level = r.estimate;
-  level.omega = c.level.angles(0), level.phi = c.level.angles(1), level.kappa = c.level.angles(2);
   resection::Matrix6<double> level_cov = resection::Matrix6<double>::Zero();
   level_cov.bottomRightCorner<3, 3>() = c.level.covariance;
-  print_heading_pitch_roll(os, level, level_cov,
+  print_heading_pitch_roll(os, c.level.orientation(r.estimate), level_cov,
                            tr("  Heading, pitch, roll relative to the same frame (as above: "
                               "forward = image +y, right = image +x, down = the viewing "
                               "direction)\n"));
@@ -315,9 +311,7 @@ inline nlohmann::ordered_json georeference_json(const resection::Report<double>&
   j["attitude_level"] = attitude(
       c.level,
       "local level at the projection centre: east, north, up along the ellipsoidal normal");
-  resection::ExteriorOrientation<double> level = r.estimate;
-  level.omega = c.level.angles(0), level.phi = c.level.angles(1), level.kappa = c.level.angles(2);
-  const auto h = resection::heading_pitch_roll(level);
+  const auto h = resection::heading_pitch_roll(c.level.orientation(r.estimate));
   j["attitude_level"]["heading_pitch_roll_deg"] = {h.heading * deg, h.pitch * deg, h.roll * deg};
   if (std::isfinite(c.convergence) && !f.geographic_crs()) {
     j["meridian_convergence_deg"] = c.convergence * deg;

@@ -11,7 +11,11 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
+#include <resection/geodesy.hpp>
+#include <resection/io.hpp>
+#include <resection/resection.hpp>
 #include <resection/rotation.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -134,6 +138,37 @@ inline std::string simulated_file(const GeocentricPhoto& g, ControlForm form) {
     std::snprintf(row, sizeof row, "P%zu %.6f %.6f ", i + 1, g.photo[i].x(), g.photo[i].y());
     out += row + coordinates(g.points[i]) + "\n";
   }
+  return out;
+}
+
+/// An observation file's text resected (its control converted by to_local_frame() when it has
+/// a `crs`): the projection centre in the file's coordinates, the attitude relative to the
+/// local level frame at the camera (the local frame's own without `crs`), and the a-priori σ
+/// (σ0²·N⁻¹: simulated coordinates without noise have no σ̂0) of the centre along east, north,
+/// up [m]; `message` says why there is none.
+struct FileResection {
+  bool ok = false;
+  std::string message;
+  Eigen::Vector3d centre, level_angles, sd_enu;
+};
+
+inline FileResection resect_file_text(const std::string& text) {
+  FileResection out;
+  std::istringstream in(text);
+  resection::ReadResult r = resection::read_observations(in, "simulated");
+  if (!r.ok()) return out.message = r.error.what(), out;
+  auto local = resection::geodesy::to_local_frame(r.data, "simulated");
+  if (!local.ok()) return out.message = local.error.what(), out;
+  const auto rep = resection::solve(r.data.problem, *r.data.approximation);
+  if (!rep.usable()) return out.message = rep.message, out;
+  const auto& e = rep.estimate;
+  const Eigen::Matrix3d P = rep.precision.covariance_apriori.topLeftCorner<3, 3>();
+  const Eigen::Matrix3d A =
+      local.frame ? local.frame->level_rotation(e.position) : Eigen::Matrix3d::Identity();
+  out.centre = local.frame ? local.frame->to_crs(e.position) : e.position;
+  out.level_angles = resection::geodesy::angles_relative_to(A, e.omega, e.phi, e.kappa);
+  out.sd_enu = (A * P * A.transpose()).diagonal().cwiseSqrt();
+  out.ok = true;
   return out;
 }
 

@@ -60,6 +60,23 @@ struct ReadState {
   Eigen::Matrix<double, 6, 1> prior_sigma = prior;
 };
 
+/// Records the hemisphere letter `letter` (N S E W; 0: none) of ground coordinate `axis` (0 or
+/// 1) on `line`; the message when the same coordinate has had the other kind before.
+inline std::string note_hemisphere(GroundCrs& crs, int axis, char letter, int line) {
+  if (letter == 0 || axis < 0 || axis > 1) return {};
+  const char kind = letter == 'N' || letter == 'S' ? 'N' : 'E';
+  const auto k = std::size_t(axis);
+  if (crs.hemisphere[k] == 0) {
+    crs.hemisphere[k] = kind, crs.hemisphere_line[k] = line;
+    return {};
+  }
+  if (crs.hemisphere[k] == kind) return {};
+  return std::string("the ") + (axis == 0 ? "first" : "second") +
+         " ground coordinate is a latitude (N, S) on one line and a longitude (E, W) on another "
+         "(line " +
+         std::to_string(crs.hemisphere_line[k]) + "): are some rows' columns swapped?";
+}
+
 /// Whether the image's `allow` switched check `a` off.
 inline bool allows(const ReadState& s, Allow a) {
   return s.allowed[std::size_t(a)];
