@@ -587,10 +587,11 @@ inline void angles_into_frame(const LocalFrame& frame, const Eigen::Vector3d& po
 inline std::string dms_misfit(const LocalFrame& frame, const GroundCrs& crs) {
   if (crs.dms_line == 0) return {};
   if (!frame.geographic_crs())
-    return "a latitude or longitude in d:m:s, but `" + frame.name() + "` is not a geographic CRS";
+    return crs.dms_what + ": a latitude or longitude in d:m:s, but `" + frame.name() +
+           "` is not a geographic CRS";
   if (frame.axes()[0].unit.find("degree") == std::string::npos)
-    return "a latitude or longitude in d:m:s, but `" + frame.name() + "` counts them in " +
-           frame.axes()[0].unit + ", not degrees";
+    return crs.dms_what + ": a latitude or longitude in d:m:s, but `" + frame.name() +
+           "` counts them in " + frame.axes()[0].unit + ", not degrees";
   return {};
 }
 
@@ -602,9 +603,9 @@ inline std::string letter_misfit(const LocalFrame& frame, const GroundCrs& crs, 
   const CrsAxis& axis = frame.axes()[std::size_t(k)];
   const bool latitude = axis.direction == "north" || axis.direction == "south";
   if (latitude == (kind == 'N')) return {};
-  return std::string("the ") + (k == 0 ? "first" : "second") + " ground coordinate is a " +
-         (kind == 'N' ? "latitude (N, S)" : "longitude (E, W)") + ", but `" + frame.name() +
-         "` has its " + axis.name +
+  return crs.hemisphere_what[std::size_t(k)] + ": the " + (k == 0 ? "first" : "second") +
+         " ground coordinate is a " + (kind == 'N' ? "latitude (N, S)" : "longitude (E, W)") +
+         ", but `" + frame.name() + "` has its " + axis.name +
          " there: X Y Z are the CRS's axes in its order (are the columns swapped?)";
 }
 

@@ -4,6 +4,7 @@
 /// approximation, the pixel grid, the uses of the rows), the images of a file of several, and
 /// the error that stopped the reading, naming the file and the line.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -49,8 +50,10 @@ struct GroundCrs {
   /// first line with one.
   char hemisphere[2] = {0, 0};
   int hemisphere_line[2] = {0, 0};
-  int approx_line = 0;  ///< the `approx` line (0: none)
-  int prior_line = 0;   ///< the `prior` line (0: none)
+  std::array<std::string, 2> hemisphere_what;  ///< "point ID" or "`approx`" of hemisphere_line
+  std::string dms_what;                        ///< the same of dms_line
+  int approx_line = 0;                         ///< the `approx` line (0: none)
+  int prior_line = 0;                          ///< the `prior` line (0: none)
 };
 
 /// The contents of an observation file.

@@ -79,8 +79,9 @@ inline resection::RefractionHeights refraction_heights(
 /// Why the standard atmosphere's K cannot be used for these heights [m] (empty: it can): the
 /// formula holds for heights above sea level, the ground (control and check points) below the
 /// camera, within the atmosphere the model describes (to 30 km), on the earth.
-inline std::string refraction_refusal(const resection::RefractionHeights& h, const Georeference& g,
-                                      int line) {
+inline std::string refraction_refusal(const resection::RefractionHeights& h,
+                                      const resection::Problem<double>& problem,
+                                      const Georeference& g, int line) {
   const std::string keyword = "`refraction standard` (line " + std::to_string(line) + ")";
 #ifdef RESECTION_HAVE_GEODESY
   if (g.frame && std::abs(g.frame->semi_major() - 6378137.0) > 50e3)
@@ -89,16 +90,24 @@ inline std::string refraction_refusal(const resection::RefractionHeights& h, con
 #else
   (void)g;
 #endif
-  double lowest = h.points.empty() ? 0 : h.points.front(), highest = lowest;
-  for (const auto* list : {&h.points, &h.check_points})
-    for (const double z : *list) lowest = std::min(lowest, z), highest = std::max(highest, z);
-  if (lowest < 0)
-    return keyword + ": a control or check point lies " + fmt("%.1f", -lowest) +
+  // the lowest and the highest point, control or check (h: the control's, then the checks')
+  const resection::ControlPoint<double>*lowest = nullptr, *highest = nullptr;
+  double low = 0, high = 0;
+  for (const bool check : {false, true}) {
+    const auto& list = check ? problem.check_points : problem.points;
+    const auto& z = check ? h.check_points : h.points;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (lowest == nullptr || z[i] < low) lowest = &list[i], low = z[i];
+      if (highest == nullptr || z[i] > high) highest = &list[i], high = z[i];
+    }
+  }
+  if (lowest != nullptr && low < 0)
+    return keyword + ": " + resection::describe_point(*lowest) + " lies " + fmt("%.1f", -low) +
            " m below sea level, where the standard atmosphere's formula does not hold (it "
            "takes heights above sea level)";
-  if (!(h.camera > highest + 10) || h.camera > 30000)
-    return keyword + ": the camera at " + fmt("%.1f", h.camera) +
-           " m is not above the control (up to " + fmt("%.1f", highest) +
+  if (highest != nullptr && (!(h.camera > high + 10) || h.camera > 30000))
+    return keyword + ": the camera at " + fmt("%.1f", h.camera) + " m is not above " +
+           resection::describe_point(*highest) + " (at " + fmt("%.1f", high) +
            " m) within the standard atmosphere's 30 km: the formula does not hold";
   return {};
 }
@@ -110,7 +119,8 @@ inline std::unique_ptr<resection::ObservationFile> corrected_for_refraction(
     const resection::ObservationFile& data, const resection::ExteriorOrientation<double>& eo,
     Georeference& g) {
   const resection::RefractionHeights h = refraction_heights(data.problem, eo, g);
-  if (std::string why = refraction_refusal(h, g, data.refraction_line); !why.empty()) {
+  if (std::string why = refraction_refusal(h, data.problem, g, data.refraction_line);
+      !why.empty()) {
     g.refusal = why;
     return nullptr;
   }

@@ -27,20 +27,14 @@ inline const char* const kPortugueseMessages[][2] = {
     // refraction (the CLI's refusal of heights outside the standard atmosphere's formula)
     {"`refraction standard` (line {}) is the earth's atmosphere, and `{}` is not on the earth",
      "`refraction standard` (linha {}) é a atmosfera da Terra, e `{}` não está na Terra"},
-    {"`refraction standard` (line {}): a control or check point lies {} m below sea level, where "
-     "the "
-     "standard "
+    {"`refraction standard` (line {}): {} lies {} m below sea level, where the standard "
      "atmosphere's formula does not hold (it takes heights above sea level)",
-     "`refraction standard` (linha {}): um ponto de apoio ou de verificação está {} m abaixo do "
-     "nível do mar, onde a "
-     "fórmula "
-     "da atmosfera padrão não vale (ela toma altitudes acima do nível do mar)"},
-    {"`refraction standard` (line {}): the camera at {} m is not above the control (up to {} m) "
-     "within "
-     "the standard atmosphere's 30 km: the formula does not hold",
-     "`refraction standard` (linha {}): a câmera a {} m não está acima do apoio (até {} m) dentro "
-     "dos 30 km "
-     "da atmosfera padrão: a fórmula não vale"},
+     "`refraction standard` (linha {}): {} está {} m abaixo do nível do mar, onde a fórmula da "
+     "atmosfera padrão não vale (ela toma altitudes acima do nível do mar)"},
+    {"`refraction standard` (line {}): the camera at {} m is not above {} (at {} m) within the "
+     "standard atmosphere's 30 km: the formula does not hold",
+     "`refraction standard` (linha {}): a câmera a {} m não está acima do {} (a {} m) dentro "
+     "dos 30 km da atmosfera padrão: a fórmula não vale"},
     // diagnosis of an adjustment
     {"converged after {}", "convergiu após {}"},
     {"converged, but {}", "convergiu, mas {}"},

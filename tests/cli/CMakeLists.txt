@@ -736,6 +736,6 @@ if(TARGET resection::geodesy)
     STDERR "crs_outside\\.txt:7: point 3: .*outside the area of use")
 endif()
 resection_cli_test(refraction_below_sea EXIT 2 ARGS "${_bad}/refraction_below_sea.txt"
-  STDERR "refraction_below_sea\\.txt: `refraction standard` \\(line 8\\): a control or check point lies 97\\.0 m below sea level")
+  STDERR "refraction_below_sea\\.txt: `refraction standard` \\(line 8\\): point 2 \\(line 13\\) lies 97\\.0 m below sea level")
 resection_cli_test(refraction EXIT 0 ARGS "${_data}/exercise_refraction.txt"
   STDOUT "Atmospheric refraction: photo coordinates corrected \\(standard atmosphere; camera at 2800\\.[0-9] m, ground at 915\\.6 m")

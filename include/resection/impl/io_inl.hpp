@@ -150,7 +150,8 @@ inline std::string crs_conflict(ReadState& s, int* line) {
     return "`heights` says how the heights of a `crs` are given: there is no `crs` line";
   *line = crs.dms_line;
   if (crs.dms_line != 0 && crs.line == 0)
-    return "a latitude or longitude in d:m:s needs a geographic `crs` (crs EPSG:4979, say)";
+    return crs.dms_what +
+           ": a latitude or longitude in d:m:s needs a geographic `crs` (crs EPSG:4979, say)";
   *line = keyword_line(s, "fix");
   if (crs.line != 0 && *line != 0)
     return "`fix` with `crs`: the parameters it would hold are those of the local frame the "

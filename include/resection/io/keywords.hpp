@@ -514,8 +514,9 @@ inline std::string handle_keyword(ReadState& s, std::size_t index, const Line& l
       std::string dms_why;
       char letter = 0;
       if (position && parse_dms(line.tokens[j + 1], k.v[j], &dms_why, &letter)) {
-        if (s.out.crs.dms_line == 0) s.out.crs.dms_line = line.number;
-        why = note_hemisphere(s.out.crs, int(j), letter, line.number);
+        if (s.out.crs.dms_line == 0)
+          s.out.crs.dms_line = line.number, s.out.crs.dms_what = "`" + name + "`";
+        why = note_hemisphere(s.out.crs, int(j), letter, line.number, "`" + name + "`");
         if (!why.empty()) return "`" + name + "`: " + why;
         continue;
       }

@@ -72,7 +72,7 @@ inline std::string read_field(ControlPoint<double>& p, Column kind, const std::s
     char letter = 0;
     if (parse_dms(t, value, &dms_why, &letter)) {
       *dms = true;
-      why = note_hemisphere(crs, int(kind) - int(Column::X), letter, p.line);
+      why = note_hemisphere(crs, int(kind) - int(Column::X), letter, p.line, "point " + id);
       if (!why.empty()) return "point " + id + ": " + why;
     } else if (!dms_why.empty()) {
       why = dms_why;
@@ -176,7 +176,8 @@ inline std::string read_point_row(ReadState& s, const Line& line) {
               : read_field(p, kind, s.columns[k], line.tokens[k], value_number, &dms, s.out.crs);
     if (!err.empty()) return err;
   }
-  if (dms && s.out.crs.dms_line == 0) s.out.crs.dms_line = line.number;
+  if (dms && s.out.crs.dms_line == 0)
+    s.out.crs.dms_line = line.number, s.out.crs.dms_what = "point " + id;
   if (std::isnan(p.sigma(0)) != std::isnan(p.sigma(1)))
     return "point " + id + ": give both sx and sy, or `-` for both";
   if (p.ground_sigma.array().isNaN().any() && !p.ground_sigma.array().isNaN().all())

@@ -62,12 +62,13 @@ struct ReadState {
 
 /// Records the hemisphere letter `letter` (N S E W; 0: none) of ground coordinate `axis` (0 or
 /// 1) on `line`; the message when the same coordinate has had the other kind before.
-inline std::string note_hemisphere(GroundCrs& crs, int axis, char letter, int line) {
+inline std::string note_hemisphere(GroundCrs& crs, int axis, char letter, int line,
+                                   const std::string& what) {
   if (letter == 0 || axis < 0 || axis > 1) return {};
   const char kind = letter == 'N' || letter == 'S' ? 'N' : 'E';
   const auto k = std::size_t(axis);
   if (crs.hemisphere[k] == 0) {
-    crs.hemisphere[k] = kind, crs.hemisphere_line[k] = line;
+    crs.hemisphere[k] = kind, crs.hemisphere_line[k] = line, crs.hemisphere_what[k] = what;
     return {};
   }
   if (crs.hemisphere[k] == kind) return {};
